@@ -1,0 +1,32 @@
+# ORIL-ROS front door. `make demo` and `make test` are the two commands of
+# README.md: each installs missing Debian packages, builds, and runs.
+.PHONY: demo test build deps lint format clean help
+
+help:
+	@echo "make demo   install deps, build, run the demo pipeline"
+	@echo "make test   install deps, build, run every gtest/rostest + lint"
+	@echo "make build  install deps and build the catkin workspace (ws/)"
+	@echo "make lint   catkin_lint + clang-format check"
+	@echo "make format clang-format our C++ sources in place"
+	@echo "make clean  remove the workspace (ws/)"
+
+deps:
+	@scripts/install_deps.sh
+
+build: deps
+	@scripts/build.sh
+
+demo: build
+	@scripts/demo.sh
+
+test: build
+	@scripts/test.sh
+
+lint:
+	@scripts/lint.sh
+
+format:
+	@scripts/lint.sh --fix
+
+clean:
+	rm -rf ws

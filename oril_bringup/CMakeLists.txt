@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.10)
+project(oril_bringup)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(catkin REQUIRED)
+
+catkin_package()
+
+# Warnings are errors in our own targets only.
+set(ORIL_WARNINGS -Wall -Wextra -Werror)
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(oril_msgs REQUIRED)
+  find_package(roscpp REQUIRED)
+  find_package(rostest REQUIRED)
+  set(test_include_dirs ${oril_msgs_INCLUDE_DIRS} ${roscpp_INCLUDE_DIRS})
+
+  # Every message type between two nodes.
+  add_executable(message_echo_node test/message_echo_node.cpp)
+  target_include_directories(message_echo_node SYSTEM PRIVATE ${test_include_dirs})
+  target_compile_options(message_echo_node PRIVATE ${ORIL_WARNINGS})
+  target_link_libraries(message_echo_node ${roscpp_LIBRARIES})
+  add_dependencies(message_echo_node oril_msgs_generate_messages_cpp)
+  add_dependencies(tests message_echo_node)
+
+  add_rostest_gtest(message_roundtrip_test test/message_roundtrip.test
+    test/message_roundtrip_test.cpp)
+  target_include_directories(message_roundtrip_test SYSTEM PRIVATE ${test_include_dirs})
+  target_compile_options(message_roundtrip_test PRIVATE ${ORIL_WARNINGS})
+  target_link_libraries(message_roundtrip_test ${roscpp_LIBRARIES})
+  add_dependencies(message_roundtrip_test oril_msgs_generate_messages_cpp)
+endif()

@@ -1,0 +1,17 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>oril_bringup</name>
+  <version>0.1.0</version>
+  <description>
+    Suite-level launch files (record, train, deploy, sim, demo, evaluate),
+    YAML presets, and the system rostests of ORIL-ROS.
+  </description>
+  <maintainer email="oril-ros@example.org">ORIL-ROS maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <test_depend>oril_msgs</test_depend>
+  <test_depend>roscpp</test_depend>
+  <test_depend>rostest</test_depend>
+</package>

@@ -1,0 +1,20 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>oril_learning</name>
+  <version>0.1.0</version>
+  <description>
+    Offline Reinforced Imitation Learning on LibTorch: a ROS-free core
+    (dataset, networks, reward models, CRR, BC, evaluation math) and a thin
+    ROS layer (bag to dataset, learner node and CLI, policy node).
+  </description>
+  <maintainer email="oril-ros@example.org">ORIL-ROS maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <!-- LibTorch 1.13 (Debian: libtorch-dev) on OpenBLAS -->
+  <build_depend>libtorch-dev</build_depend>
+  <exec_depend>libopenblas0-pthread</exec_depend>
+
+  <test_depend>rosunit</test_depend>
+</package>

@@ -1,0 +1,27 @@
+cmake_minimum_required(VERSION 3.10)
+project(oril_msgs)
+
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
+
+add_message_files(FILES
+  ActionCommand.msg
+  EpisodeEvent.msg
+  TaskStatus.msg
+)
+add_service_files(FILES ResetEpisode.srv)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(roscpp_serialization REQUIRED)
+  catkin_add_gtest(oril_msgs_serialization_test test/serialization_test.cpp)
+  target_include_directories(oril_msgs_serialization_test SYSTEM PRIVATE
+    ${catkin_INCLUDE_DIRS} ${roscpp_serialization_INCLUDE_DIRS})
+  target_compile_options(oril_msgs_serialization_test PRIVATE
+    -Wall -Wextra -Werror)
+  target_link_libraries(oril_msgs_serialization_test
+    ${roscpp_serialization_LIBRARIES}
+    GTest::gtest_main)
+  add_dependencies(oril_msgs_serialization_test ${PROJECT_NAME}_generate_messages_cpp)
+endif()

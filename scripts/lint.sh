@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Static checks: catkin_lint on every package, clang-format on our C++.
+#   lint.sh              check, print findings, exit non-zero on any
+#   lint.sh --fix        reformat C++ sources in place
+#   lint.sh --junit DIR  also write one JUnit case per check into DIR
+set -uo pipefail
+source "$(dirname "$0")/common.sh"
+
+mode=check
+junit_dir=""
+case "${1:-}" in
+  --fix) mode=fix ;;
+  --junit) junit_dir="${2:?--junit needs a directory}" ;;
+esac
+
+cd "$ORIL_ROOT"
+mapfile -t sources < <(git ls-files --cached --others --exclude-standard \
+  -- '*.cpp' '*.cc' '*.h' '*.hpp' 2>/dev/null)
+
+if [[ $mode == fix ]]; then
+  [[ ${#sources[@]} -gt 0 ]] && clang-format -i "${sources[@]}"
+  exit 0
+fi
+
+xml_escape() { sed -e 's/&/\&amp;/g' -e 's/</\&lt;/g' -e 's/>/\&gt;/g'; }
+
+write_case() {  # name status output
+  [[ -z $junit_dir ]] && return 0
+  mkdir -p "$junit_dir"
+  local file="$junit_dir/$1.xml" failures=0 body=""
+  if [[ $2 -ne 0 ]]; then
+    failures=1
+    body="<failure message=\"$1 reported problems\">$(printf '%s' "$3" | xml_escape)</failure>"
+  fi
+  printf '<testsuite name="lint" tests="1" failures="%d" errors="0">\n<testcase classname="lint" name="%s">%s</testcase>\n</testsuite>\n' \
+    "$failures" "$1" "$body" >"$file"
+}
+
+status=0
+
+# catkin_lint: errors fail; warnings are printed.
+lint_out=$(catkin_lint --quiet "$ORIL_ROOT" 2>&1)
+lint_status=$?
+if [[ $lint_status -ne 0 ]] || grep -q 'error:' <<<"$lint_out"; then lint_status=1; fi
+[[ -n $lint_out ]] && echo "$lint_out"
+write_case catkin_lint "$lint_status" "$lint_out"
+[[ $lint_status -ne 0 ]] && status=1
+
+# clang-format: every C++ file must already be formatted.
+format_out=""
+for f in "${sources[@]}"; do
+  clang-format --dry-run --Werror "$f" >/dev/null 2>&1 || format_out+="$f"$'\n'
+done
+format_status=0
+if [[ -n $format_out ]]; then
+  format_status=1
+  echo "clang-format: not formatted (run 'make format'):"
+  echo -n "$format_out"
+fi
+write_case clang_format "$format_status" "$format_out"
+[[ $format_status -ne 0 ]] && status=1
+
+[[ $status -eq 0 ]] && echo "lint: catkin_lint and clang-format clean"
+exit $status
