@@ -9,12 +9,17 @@ mkdir -p "$ORIL_WS/src"
 # cloned into another workspace's src/, catkin must not crawl into ws/.
 touch "$ORIL_WS/CATKIN_IGNORE"
 
-# src/ holds one relative symlink per package; drop links to removed ones.
+# src/ holds one relative symlink per selected package; links to packages
+# removed or no longer selected go.
+mapfile -t packages < <(oril_packages)
 for link in "$ORIL_WS"/src/*; do
-  [[ -L "$link" && ! -e "$link/package.xml" ]] && rm -f "$link"
+  [[ -L "$link" && "$(basename "$link")" != CMakeLists.txt ]] || continue
+  [[ " ${packages[*]} " == *" $(basename "$link") "* && -e "$link/package.xml" ]] \
+    || rm -f "$link"
 done
-for pkg in $(oril_packages); do
-  ln -sfn "../../$pkg" "$ORIL_WS/src/$pkg"
+for pkg in "${packages[@]}"; do
+  [[ -f "$ORIL_ROOT/$pkg/package.xml" ]] || { echo "build: no package '$pkg'" >&2; exit 1; }
+  ln -sfn "$(realpath --relative-to="$ORIL_WS/src" "$ORIL_ROOT/$pkg")" "$ORIL_WS/src/$pkg"
 done
 
 cd "$ORIL_WS"

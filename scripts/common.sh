@@ -9,8 +9,14 @@ ORIL_JOBS="${ORIL_JOBS:-$(nproc)}"
 export PATH="/usr/bin:$PATH"
 export PYTHON_EXECUTABLE=/usr/bin/python3
 
-# Our packages: every top-level folder with a package.xml.
+# Our packages: every top-level folder with a package.xml, or the subset
+# named in ORIL_PACKAGES (space-separated; for a side workspace that builds
+# a few packages only).
 oril_packages() {
+  if [[ -n "${ORIL_PACKAGES:-}" ]]; then
+    echo "$ORIL_PACKAGES" | tr ' ' '\n' | sed '/^$/d'
+    return
+  fi
   local xml
   for xml in "$ORIL_ROOT"/*/package.xml; do
     basename "$(dirname "$xml")"
