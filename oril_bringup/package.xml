@@ -11,6 +11,8 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <exec_depend>oril_recorder</exec_depend>
+
   <test_depend>oril_msgs</test_depend>
   <test_depend>roscpp</test_depend>
   <test_depend>rostest</test_depend>

@@ -15,6 +15,21 @@
   <!-- LibTorch 1.13 (Debian: libtorch-dev) on OpenBLAS -->
   <build_depend>libtorch-dev</build_depend>
   <exec_depend>libopenblas0-pthread</exec_depend>
+  <!-- configs (YAML), checkpoint and policy specs (JSON), benchmark CLI -->
+  <depend>yaml-cpp</depend>
+  <build_depend>nlohmann-json-dev</build_depend>
+  <build_depend>libcli11-dev</build_depend>
+
+  <!-- ROS layer: bags, messages, tf, images; roscpp for the nodes only -->
+  <depend>geometry_msgs</depend>
+  <depend>oril_msgs</depend>
+  <depend>rosbag_storage</depend>
+  <depend>roscpp</depend>
+  <depend>sensor_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_msgs</depend>
+  <depend>libopencv-dev</depend>
 
   <test_depend>rosunit</test_depend>
 </package>

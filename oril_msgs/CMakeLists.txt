@@ -7,6 +7,7 @@ add_message_files(FILES
   ActionCommand.msg
   EpisodeEvent.msg
   TaskStatus.msg
+  TrainingProgress.msg
 )
 add_service_files(FILES ResetEpisode.srv)
 generate_messages(DEPENDENCIES std_msgs)

@@ -5,15 +5,27 @@
   <description>
     Episode recorder: logs any configured topics into one rosbag per episode,
     cut at oril_msgs/EpisodeEvent START/END, with a summary and drop
-    detection.
+    detection; crash recovery, an operator tool and a dataset inspector.
   </description>
   <maintainer email="oril-ros@example.org">ORIL-ROS maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <build_depend>message_generation</build_depend>
+  <build_depend>cli11</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+
   <depend>oril_msgs</depend>
   <depend>rosbag_storage</depend>
+  <depend>roscpp</depend>
+  <depend>roslz4</depend>
+  <depend>topic_tools</depend>
+  <depend>yaml-cpp</depend>
 
+  <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>sensor_msgs</test_depend>
+  <test_depend>std_msgs</test_depend>
+  <test_depend>rosbag</test_depend>
 </package>

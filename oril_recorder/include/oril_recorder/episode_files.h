@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace oril_recorder {
 
@@ -25,6 +26,23 @@ std::string EpisodeBagPath(const std::string& dir, const std::string& id);
 
 // <dir>/<id>.yaml: the episode summary written next to the bag.
 std::string EpisodeSummaryPath(const std::string& dir, const std::string& id);
+
+// <dir>/<id>.bag.active: the bag while it is being written (as rosbag
+// names it); renamed to <id>.bag once closed.
+std::string ActiveBagPath(const std::string& dir, const std::string& id);
+
+// Paths of every "*.bag.active" file directly in `dir`, sorted; empty when
+// `dir` does not exist.
+std::vector<std::string> FindActiveBags(const std::string& dir);
+
+// Paths of every "*.bag" file directly in `dir`, sorted.
+std::vector<std::string> FindBags(const std::string& dir);
+
+// "ep_3" for ".../ep_3.bag" or ".../ep_3.bag.active".
+std::string EpisodeIdOfBag(const std::string& path);
+
+// Directory part of a file path ("." when there is none).
+std::string DirectoryOf(const std::string& path);
 
 }  // namespace oril_recorder
 

@@ -1,0 +1,121 @@
+// Prints bag -> dataset conversion throughput against plain rosbag::View
+// iteration over the same bags in the same run, and the cache load rate.
+// Bags: synthetic episodes like the simulator's (64x64 rgb8 camera and
+// commands at 20 Hz, joint states at 100 Hz, tf at 50 Hz), or --bags.
+//
+//   rosrun oril_learning bag_conversion_benchmark [--episodes 40 --steps 400]
+#include <ATen/ATen.h>
+#include <rosbag/view.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "../test/synthetic_bags.h"
+#include "oril_learning/bag_dataset.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace oril_learning;  // NOLINT: benchmark program
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bag -> dataset conversion benchmark"};
+  int episodes = 40, steps = 400, repeats = 5;
+  app.add_option("--episodes", episodes, "synthetic episodes (bags)");
+  app.add_option("--steps", steps, "control steps per episode");
+  app.add_option("--repeats", repeats, "timed repetitions (median reported)");
+  CLI11_PARSE(app, argc, argv);
+
+  char pattern[] = "/tmp/oril_conversion_benchmark_XXXXXX";
+  if (!mkdtemp(pattern)) return 1;
+  const std::string dir = pattern;
+  testing_bags::BagOptions options;
+  options.steps = steps;
+  options.image_width = options.image_height = 64;
+  options.image_encoding = "rgb8";
+  std::vector<std::string> bags;
+  double bytes = 0;
+  for (int e = 0; e < episodes; ++e) {
+    options.episode_id = "ep" + std::to_string(e);
+    bags.push_back(dir + "/" + (e == 0 ? "demo_" : "u_") + std::to_string(e) +
+                   ".bag");
+    testing_bags::WriteBag(bags.back(), options);
+    bytes += fs::file_size(bags.back());
+  }
+  DatasetConfig config = testing_bags::Config(dir);
+  config.image.width = config.image.height = 64;
+  const double megabytes = bytes / 1e6;
+  std::printf("%d bags, %d steps each, %.1f MB\n", episodes, steps, megabytes);
+
+  std::vector<double> view_s, convert_s, load_s;
+  for (int r = 0; r < repeats; ++r) {
+    // 1. Plain iteration: read and deserialise every message.
+    Clock::time_point start = Clock::now();
+    size_t messages = 0;
+    for (const std::string& path : bags) {
+      rosbag::Bag bag(path, rosbag::bagmode::Read);
+      rosbag::View view(bag);
+      for (const rosbag::MessageInstance& m : view) {
+        if (m.getDataType() == "sensor_msgs/Image") {
+          messages += m.instantiate<sensor_msgs::Image>()->data.size() > 0;
+        } else if (m.getDataType() == "sensor_msgs/JointState") {
+          messages += m.instantiate<sensor_msgs::JointState>()->name.size() > 0;
+        } else {
+          ++messages;
+        }
+      }
+    }
+    view_s.push_back(Seconds(start));
+
+    // 2. Conversion into a fresh cache (alignment, tf, images, writing).
+    fs::remove_all(dir + "/cache");
+    start = Clock::now();
+    const CachedDataset converted =
+        LoadBagDataset(config, [](const std::string&) {});
+    convert_s.push_back(Seconds(start));
+
+    // 3. Restart: map the cache and touch every byte of it.
+    start = Clock::now();
+    const CachedDataset loaded =
+        LoadBagDataset(config, [](const std::string&) {});
+    const double checksum = loaded.dataset.state().sum().item<double>() +
+                            loaded.dataset.image().sum().item<double>();
+    load_s.push_back(Seconds(start));
+    if (r == 0) {
+      std::printf(
+          "%zu messages, %lld steps converted, checksum %.0f\n", messages,
+          static_cast<long long>(converted.dataset.num_steps()), checksum);
+    }
+  }
+  const double view = Median(view_s), convert = Median(convert_s),
+               load = Median(load_s);
+  std::printf("median of %d runs           seconds    MB/s (bag bytes)\n",
+              repeats);
+  std::printf("rosbag::View iteration     %8.3f  %8.1f\n", view,
+              megabytes / view);
+  std::printf(
+      "bag -> dataset conversion  %8.3f  %8.1f   (%.2fx the iteration time)\n",
+      convert, megabytes / convert, convert / view);
+  std::printf(
+      "cache load (mmap + touch)  %8.3f  %8.1f   (%.1fx faster than "
+      "converting)\n",
+      load, megabytes / load, convert / load);
+  fs::remove_all(dir);
+  return 0;
+}

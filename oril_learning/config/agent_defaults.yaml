@@ -1,0 +1,60 @@
+# Learner agent configuration (oril_learning core). Every key is optional;
+# the values below are the defaults. Unknown keys are errors.
+# Test: config_test.cpp checks that this file reads back as the defaults.
+
+agent: ORIL_P            # FR | ORIL_R | ORIL_P (alias ORIL) | ORIL_T | CRR_GT | BC_pos | BC_all
+seed: 0                  # seeds the D_U split, sampling, augmentation, initialisation
+device: cpu              # cpu | cuda | cuda:N
+intra_op_threads: 1      # ATen threads [count]; 1 is fastest for MLPs on 2 cores
+blas_threads: 1          # OpenBLAS threads [count]; 0 = leave as is
+
+network:
+  preset: cpu            # cpu (width 256, 2 blocks) | paper (width 1024, 4 blocks, 256-d embeddings); keys below override it
+  state_embedding: 64    # proprio/state encoder Linear -> LayerNorm -> tanh [units]
+  cnn_channels: [16, 32, 32]  # IMPALA residual CNN stages (images only)
+  image_embedding: 64    # CNN output Linear [units]
+  torso_width: 256       # residual LayerNorm MLP width [units]
+  torso_blocks: 2        # residual blocks
+  mixture_components: 5  # GMM policy components
+  min_scale: 0.001       # GMM scale floor [normalised action]
+  atoms: 51              # categorical critic atoms
+  v_min: 0.0             # critic support [return]
+  v_max: 100.0           # rewards in (0, 1), gamma 0.99 -> returns <= 100
+
+batch:                   # Algorithm 1: batch = B_E + B_U^1 + B_U^2
+  expert: 32             # B_E from D_E [transitions]
+  unlabeled_1: 32        # B_U^1 from D_U^1 (the reward model's half)
+  unlabeled_2: 32        # B_U^2 from D_U^2
+  early: 16              # ORIL_T: states from each early set (t < reward.early_steps)
+
+reward:                  # ORIL_R, ORIL_P, ORIL_T
+  eta: 0.5               # ORIL_P positive class prior
+  non_negative: false    # ORIL_P: clamp the negative-class risk at 0 (nnPU)
+  learning_rate: 0.0001  # Adam
+  gradient_clip: 40.0    # global gradient norm
+  split_unlabeled: true  # reward model sees only D_U^1 (policy and critic see all)
+  early_steps: 10        # ORIL_T early states: t < early_steps
+  augmentation:
+    enabled: true
+    image_shift: 4       # random shift/crop up to +/- [px]
+    brightness: 0.1      # per-image gain jitter +/- [fraction]
+    channel_shift: 0.05  # per-image, per-channel offset +/- [0..1 intensity]
+    state_noise: 0.01    # Gaussian noise on the normalised state [std]
+
+crr:                     # FR, ORIL_*, CRR_GT
+  discount: 0.99         # gamma; episodes are time-limited: always bootstrap
+  target_update_period: 100  # hard copy of target networks every N updates
+  action_samples: 4      # m sampled actions for the advantage baseline
+  baseline: mean         # mean | max over the m samples
+  weights: binary        # binary 1[A > 0] | exp min(exp(A / beta), weight_clip)
+  beta: 1.0
+  weight_clip: 20.0
+  learning_rate: 0.0001  # Adam, critic and policy
+  gradient_clip: 40.0    # global gradient norm per network
+  schedule: joint        # joint (Algorithm 1) | two_phase (reward first, annotate, then CRR)
+  reward_steps: 5000     # two_phase: reward-model updates before CRR
+
+bc:                      # BC_pos, BC_all
+  learning_rate: 0.0001
+  gradient_clip: 40.0
+  batch_size: 96         # [transitions]

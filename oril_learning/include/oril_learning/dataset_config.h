@@ -1,0 +1,102 @@
+// How a dataset is made from episode bags: which bags are demonstrations and
+// which are unlabeled, and how observations and actions are built from their
+// topics (DESIGN.md §5). Loaded from YAML; every key is documented in
+// oril_learning/README.md and oril_bringup/config/dataset_template.yaml.
+// ROS-free: this is the plain options struct the converter consumes.
+#ifndef ORIL_LEARNING_DATASET_CONFIG_H_
+#define ORIL_LEARNING_DATASET_CONFIG_H_
+
+#include <string>
+#include <vector>
+
+namespace oril_learning {
+
+// Bags of one label: every bag matching any glob, optionally kept only when
+// its episode's EpisodeEvent.source is one of `sources`.
+struct BagSelection {
+  std::vector<std::string> bags;     // glob patterns or paths (~ expands)
+  std::vector<std::string> sources;  // empty = any source
+};
+
+// The proprioceptive vector from a sensor_msgs/JointState topic.
+struct ProprioConfig {
+  std::string topic = "joint_states";
+  // Order of the joints in the vector; every one must be in each message.
+  std::vector<std::string> joints;
+  // Which JointState fields, in order: position, velocity, effort.
+  std::vector<std::string> fields = {"position", "velocity"};
+};
+
+// An extra vector observation from another topic.
+struct VectorTopicConfig {
+  std::string key;    // observation key, e.g. "object_poses"
+  std::string topic;  // e.g. "object_poses"
+  // geometry_msgs/PoseArray (7 per pose: x y z qx qy qz qw [m, unitless]),
+  // std_msgs/Float64MultiArray, or std_msgs/Float32MultiArray.
+  std::string type = "geometry_msgs/PoseArray";
+  // Values per message; 0 = take it from the first message. Every message
+  // of the topic must then have this many.
+  int size = 0;
+};
+
+// A transform observation looked up from the recorded /tf and /tf_static:
+// 7 values x y z [m], qx qy qz qw, of `child` in `parent`.
+struct TransformConfig {
+  std::string key;     // e.g. "tool_pose"
+  std::string parent;  // e.g. "base_link"
+  std::string child;   // e.g. "tool_frame"
+};
+
+struct ImageConfig {
+  std::string topic;  // empty = no image observation
+  // The model's image size [px]; other sizes are resized to it with
+  // cv::INTER_AREA, exactly as the policy node does.
+  int width = 64;
+  int height = 64;
+};
+
+struct ActionConfig {
+  std::string topic = "command";
+  // oril_msgs/ActionCommand, std_msgs/Float64MultiArray (ros_control
+  // JointGroupVelocityController) or sensor_msgs/JointState.
+  std::string type = "oril_msgs/ActionCommand";
+  // Action vector order [rad/s]. ActionCommand/JointState: matched by name;
+  // a named joint missing from a message is an error. Float64MultiArray:
+  // the names of data[0..n-1] in that order.
+  std::vector<std::string> joints;
+  // sensor_msgs/JointState only: the field holding the command.
+  std::string joint_state_field = "velocity";
+};
+
+struct DatasetConfig {
+  BagSelection demonstrations;
+  BagSelection unlabeled;
+  // Topic of oril_msgs/EpisodeEvent; a bag without events is one episode.
+  std::string episode_topic = "episode";
+  ProprioConfig proprio;
+  std::vector<VectorTopicConfig> vectors;
+  std::vector<TransformConfig> transforms;
+  ImageConfig image;
+  ActionConfig action;
+  // An observation message belongs to an action at stamp t when its stamp is
+  // in [t - tolerance, t] [s].
+  double alignment_tolerance = 0.05;
+  // oril_msgs/TaskStatus ground truth (CRR_GT only); empty = none.
+  std::string reward_topic;
+  // Converted-dataset cache folder; empty = `.oril_cache` beside the first
+  // demonstration bag.
+  std::string cache_dir;
+  // A bag that fails to convert: false = skip it and report, true = refuse
+  // the whole dataset before training.
+  bool strict = false;
+};
+
+// Parses the YAML file (throws std::invalid_argument naming the file and key).
+DatasetConfig LoadDatasetConfig(const std::string& path);
+// Parses a YAML document; `origin` names it in errors.
+DatasetConfig ParseDatasetConfig(const std::string& yaml,
+                                 const std::string& origin);
+
+}  // namespace oril_learning
+
+#endif  // ORIL_LEARNING_DATASET_CONFIG_H_

@@ -1,0 +1,32 @@
+// What `train` (CLI) and `learner_node` share: dataset from bags, one
+// training run, annotated bags. No master needed; the node only adds topics.
+#ifndef ORIL_LEARNING_LEARNER_H_
+#define ORIL_LEARNING_LEARNER_H_
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "oril_learning/bag_dataset.h"
+#include "oril_learning/training_config.h"
+#include "oril_learning/training_run.h"
+
+namespace oril_learning {
+
+struct LearnerHooks {
+  LogFunction log;
+  TrainingRun::ProgressCallback on_progress;
+};
+
+// One line for the console: step, percent, rate, ETA and the main losses.
+std::string FormatProgress(const TrainingProgress& progress);
+
+// Runs the job; returns true when training finished, false when *stop
+// interrupted it (a checkpoint was saved: run again to resume). Throws on
+// bad config or data, before any training.
+bool RunLearner(const TrainingJobConfig& job, const LearnerHooks& hooks,
+                const std::atomic<bool>* stop);
+
+}  // namespace oril_learning
+
+#endif  // ORIL_LEARNING_LEARNER_H_

@@ -1,0 +1,36 @@
+// Sizes of the learner's networks and their presets, without LibTorch
+// headers (configs and the ROS layer include this, not networks.h).
+#ifndef ORIL_LEARNING_NETWORK_CONFIG_H_
+#define ORIL_LEARNING_NETWORK_CONFIG_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace oril_learning {
+
+// Sizes of all networks. Defaults = the `cpu` preset.
+struct NetworkConfig {
+  int64_t state_embedding = 64;  // proprio/state encoder output [units]
+  std::vector<int64_t> cnn_channels{16, 32, 32};  // IMPALA stages
+  int64_t image_embedding = 64;    // image encoder output [units]
+  int64_t torso_width = 256;       // residual MLP width [units]
+  int64_t torso_blocks = 2;        // residual blocks
+  int64_t mixture_components = 5;  // GMM policy components
+  double min_scale = 1e-3;         // GMM scale floor [normalised action]
+  int64_t atoms = 51;              // categorical critic atoms
+  double v_min = 0.0;              // critic support lower bound [return]
+  double v_max = 100.0;            // critic support upper bound [return]
+
+  bool operator==(const NetworkConfig& other) const;
+};
+
+// "cpu" (width 256, 2 blocks; the default on this machine) or "paper"
+// (width 1024, 4 blocks, 256-wide embeddings). Throws std::invalid_argument
+// naming `parameter` for other names.
+NetworkConfig NetworkPreset(const std::string& name,
+                            const std::string& parameter = "network.preset");
+
+}  // namespace oril_learning
+
+#endif  // ORIL_LEARNING_NETWORK_CONFIG_H_

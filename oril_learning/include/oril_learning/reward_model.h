@@ -1,0 +1,66 @@
+// Learned reward models R(s) in (0, 1) contrasting demonstration states
+// with unlabeled ones (DESIGN.md §6): ORIL_R (classifier), ORIL_P
+// (positive-unlabeled, eta, optionally non-negative), ORIL_T (TRAIL early
+// state constraint). FR has no model (the agent labels by episode).
+#ifndef ORIL_LEARNING_REWARD_MODEL_H_
+#define ORIL_LEARNING_REWARD_MODEL_H_
+
+#include <ATen/core/Generator.h>
+#include <c10/core/Device.h>
+#include <torch/optim/adam.h>
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "oril_learning/augmentation.h"
+#include "oril_learning/config.h"
+#include "oril_learning/networks.h"
+
+namespace oril_learning {
+
+enum class RewardLoss { kClassifier, kPositiveUnlabeled, kTrail };
+
+class RewardModel {
+ public:
+  RewardModel(RewardLoss loss, const RewardConfig& config,
+              const ObservationSpec& spec, const NetworkConfig& network,
+              const c10::Device& device);
+
+  // The loss on (augmented) expert vs unlabeled states; `early_*` are used
+  // by ORIL_T only (may be empty otherwise).
+  torch::Tensor Loss(const NetworkInput& expert, const NetworkInput& unlabeled,
+                     const NetworkInput& early_expert,
+                     const NetworkInput& early_unlabeled);
+
+  // One Adam step on Loss over augmented inputs; returns metrics
+  // (reward_loss, reward_expert, reward_unlabeled [mean R]). Throws
+  // std::runtime_error on a non-finite loss.
+  std::map<std::string, double> Update(const NetworkInput& expert,
+                                       const NetworkInput& unlabeled,
+                                       const NetworkInput& early_expert,
+                                       const NetworkInput& early_unlabeled,
+                                       at::Generator host_generator,
+                                       at::Generator generator);
+
+  // R(s) in (0, 1) without gradient, from the target (or online) network.
+  torch::Tensor Reward(const NetworkInput& input, bool use_target);
+
+  void UpdateTarget() { CopyParameters(*net_, *target_); }
+  RewardNet& net() { return net_; }
+  RewardNet& target() { return target_; }
+  torch::optim::Adam& optimizer() { return *optimizer_; }
+  double ForwardFlops() const { return net_->ForwardFlops(); }
+
+ private:
+  RewardLoss loss_;
+  RewardConfig config_;
+  RewardNet net_{nullptr};
+  RewardNet target_{nullptr};
+  std::unique_ptr<torch::optim::Adam> optimizer_;
+  torch::Tensor last_expert_logits_, last_unlabeled_logits_;
+};
+
+}  // namespace oril_learning
+
+#endif  // ORIL_LEARNING_REWARD_MODEL_H_

@@ -1,0 +1,33 @@
+// The one YAML file a training run is started from:
+//
+//   dataset: <path to a dataset config> | { ...dataset config keys... }
+//   agent:   { ...agent config keys (config.h)... }
+//   training: { output_dir, steps, log_every, checkpoint_every, resume }
+//   annotate_bags: true   # write a copy of each bag with a `reward` topic
+//
+// Relative paths (dataset file, bag globs, cache_dir, output_dir) are taken
+// relative to the folder of this file. Unknown keys are errors. ROS-free.
+#ifndef ORIL_LEARNING_TRAINING_CONFIG_H_
+#define ORIL_LEARNING_TRAINING_CONFIG_H_
+
+#include <string>
+
+#include "oril_learning/config.h"
+#include "oril_learning/dataset_config.h"
+#include "oril_learning/training_run.h"
+
+namespace oril_learning {
+
+struct TrainingJobConfig {
+  DatasetConfig dataset;
+  AgentConfig agent;
+  TrainingOptions training;
+  bool annotate_bags = true;
+};
+
+// Throws std::invalid_argument naming the file and key.
+TrainingJobConfig LoadTrainingJobConfig(const std::string& path);
+
+}  // namespace oril_learning
+
+#endif  // ORIL_LEARNING_TRAINING_CONFIG_H_

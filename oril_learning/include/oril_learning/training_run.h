@@ -1,0 +1,88 @@
+// One training run in an output folder (DESIGN.md §5): resolved config,
+// metrics CSV, atomic checkpoints for exact resume, the policy artifact and
+// learned-reward annotations per episode. The learner CLI and the learner
+// node both drive this class; it is ROS-free (ROS-side outputs such as the
+// annotated bags hang off the callbacks).
+//
+//   <output_dir>/
+//     resolved_config.yaml   agent config with every default filled in
+//     dataset_report.yaml    episodes used (label, source, length), bags
+//     skipped metrics.csv            step,metric,value (long format: agents
+//     differ) checkpoint/            latest checkpoint (networks, optimisers,
+//     RNG) policy/                policy artifact for the policy node
+//     annotations/           <episode_id>.csv and summary.csv (reward agents)
+#ifndef ORIL_LEARNING_TRAINING_RUN_H_
+#define ORIL_LEARNING_TRAINING_RUN_H_
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "oril_learning/agent.h"
+#include "oril_learning/config.h"
+#include "oril_learning/dataset_cache.h"
+
+namespace oril_learning {
+
+struct TrainingOptions {
+  std::string output_dir;           // created if missing
+  int64_t steps = 20000;            // total updates of the run
+  int64_t log_every = 100;          // [updates] metrics row + progress callback
+  int64_t checkpoint_every = 2000;  // [updates]
+  bool resume = true;  // continue from <output_dir>/checkpoint if present
+};
+
+struct TrainingProgress {
+  int64_t step = 0, total = 0;
+  double steps_per_second = 0.0;
+  double eta_seconds = 0.0;  // at the current rate
+  Metrics metrics;           // of the latest update
+};
+
+// Learned rewards of one episode: reward[t] = R(s_t+1), the reward of
+// transition t (one fewer than stamps: the last step has no successor).
+struct EpisodeAnnotation {
+  const EpisodeRecord* episode = nullptr;
+  std::vector<int64_t> stamps;  // [ns] of each step
+  std::vector<float> reward;
+};
+
+class TrainingRun {
+ public:
+  using ProgressCallback = std::function<void(const TrainingProgress&)>;
+  using AnnotationCallback = std::function<void(const EpisodeAnnotation&)>;
+
+  // Throws std::invalid_argument on bad options or an agent that cannot
+  // train on this dataset (e.g. no demonstrations).
+  TrainingRun(TrainingOptions options, const AgentConfig& config,
+              std::shared_ptr<const CachedDataset> data);
+
+  // Trains until options.steps or until *stop turns true (then saves a
+  // checkpoint and returns false: run again to resume). At the end exports
+  // the policy and annotations and returns true.
+  bool Run(const ProgressCallback& on_progress,
+           const AnnotationCallback& on_annotation = {},
+           const std::atomic<bool>* stop = nullptr);
+
+  // Update the run resumed from (0 for a fresh run).
+  int64_t resumed_from() const { return resumed_from_; }
+  Agent& agent() { return *agent_; }
+  const std::string& output_dir() const { return options_.output_dir; }
+
+ private:
+  void SaveCheckpoint();
+  void WriteAnnotations(const AnnotationCallback& on_annotation);
+
+  TrainingOptions options_;
+  AgentConfig config_;
+  std::shared_ptr<const CachedDataset> data_;
+  std::unique_ptr<Agent> agent_;
+  int64_t resumed_from_ = 0;
+};
+
+}  // namespace oril_learning
+
+#endif  // ORIL_LEARNING_TRAINING_RUN_H_

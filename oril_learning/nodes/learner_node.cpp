@@ -1,0 +1,89 @@
+// Wires a training run to ROS: parameter ~config (training YAML), progress
+// on ~progress (oril_msgs/TrainingProgress) and each metric on
+// ~metrics/<name> (std_msgs/Float64, for rqt_plot). Shutdown saves a
+// checkpoint; restarting resumes.
+#include <oril_msgs/TrainingProgress.h>
+#include <ros/ros.h>
+#include <std_msgs/Float64.h>
+
+#include <atomic>
+#include <map>
+#include <thread>
+
+#include "oril_learning/learner.h"
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "learner");
+  ros::NodeHandle private_nh("~");
+  std::string config_path;
+  if (!private_nh.getParam("config", config_path)) {
+    ROS_FATAL(
+        "learner: parameter ~config (path of the training YAML) is required");
+    return 1;
+  }
+  oril_learning::TrainingJobConfig job;
+  try {
+    job = oril_learning::LoadTrainingJobConfig(config_path);
+    std::string output_dir;
+    if (private_nh.getParam("output_dir", output_dir) && !output_dir.empty()) {
+      job.training.output_dir = output_dir;
+    }
+    int steps = 0;
+    if (private_nh.getParam("steps", steps) && steps > 0)
+      job.training.steps = steps;
+  } catch (const std::exception& error) {
+    ROS_FATAL("learner: %s", error.what());
+    return 1;
+  }
+
+  ros::Publisher progress_pub =
+      private_nh.advertise<oril_msgs::TrainingProgress>("progress", 10, true);
+  std::map<std::string, ros::Publisher> metric_pubs;
+  std::atomic<bool> stop{false};
+  oril_learning::LearnerHooks hooks;
+  hooks.log = [](const std::string& line) { ROS_INFO("%s", line.c_str()); };
+  hooks.on_progress = [&](const oril_learning::TrainingProgress& p) {
+    ROS_INFO("%s", oril_learning::FormatProgress(p).c_str());
+    oril_msgs::TrainingProgress msg;
+    msg.header.stamp = ros::Time::now();
+    msg.agent = job.agent.agent;
+    msg.step = p.step;
+    msg.total_steps = p.total;
+    msg.steps_per_second = p.steps_per_second;
+    msg.eta = p.eta_seconds;
+    for (const auto& [name, value] : p.metrics) {
+      if (name == "step") continue;
+      msg.names.push_back(name);
+      msg.values.push_back(value);
+      auto pub = metric_pubs.find(name);
+      if (pub == metric_pubs.end()) {
+        pub = metric_pubs
+                  .emplace(name, private_nh.advertise<std_msgs::Float64>(
+                                     "metrics/" + name, 10))
+                  .first;
+      }
+      std_msgs::Float64 value_msg;
+      value_msg.data = value;
+      pub->second.publish(value_msg);
+    }
+    progress_pub.publish(msg);
+    if (!ros::ok()) stop = true;
+  };
+  // ros::ok() turns false on Ctrl-C / rosnode kill; the run then checkpoints.
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  std::thread watchdog([&stop] {
+    while (ros::ok()) ros::WallDuration(0.1).sleep();
+    stop = true;
+  });
+  int status = 0;
+  try {
+    oril_learning::RunLearner(job, hooks, &stop);  // interrupted is fine too
+  } catch (const std::exception& error) {
+    ROS_FATAL("learner: %s", error.what());
+    status = 1;
+  }
+  ros::shutdown();
+  watchdog.join();
+  return status;
+}

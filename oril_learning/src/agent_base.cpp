@@ -1,0 +1,277 @@
+#include "agent_base.h"
+
+#include <ATen/ATen.h>
+#include <ATen/CPUGeneratorImpl.h>
+#include <torch/serialize/input-archive.h>
+#include <torch/serialize/output-archive.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "oril_learning/policy.h"
+#include "oril_learning/torch_runtime.h"
+
+namespace oril_learning {
+namespace {
+
+using nlohmann::json;
+constexpr int kCheckpointFormatVersion = 1;
+
+std::vector<float> ToVector(const at::Tensor& tensor) {
+  const at::Tensor host = tensor.to(at::kCPU).to(at::kFloat).contiguous();
+  return std::vector<float>(host.data_ptr<float>(),
+                            host.data_ptr<float>() + host.numel());
+}
+
+}  // namespace
+
+AgentBase::AgentBase(const AgentConfig& config,
+                     std::shared_ptr<const Dataset> dataset)
+    : name_(CanonicalAgentName(config.agent)),
+      config_(config),
+      dataset_(std::move(dataset)),
+      device_(ConfigureRuntime(config.runtime)) {
+  if (!dataset_) throw std::invalid_argument("agent: no dataset");
+  const Normalization stats = Normalization::Compute(*dataset_);
+  normalization_.state_mean = stats.state_mean.to(device_);
+  normalization_.state_std = stats.state_std.to(device_);
+  normalization_.action_mean = stats.action_mean.to(device_);
+  normalization_.action_std = stats.action_std.to(device_);
+  split_ = SplitUnlabeled(*dataset_, config.seed);
+  pools_ = MakePools(*dataset_, split_, config.reward.early_steps);
+  host_generator_ = at::detail::createCPUGenerator(config.seed);
+  if (device_.is_cpu()) {
+    generator_ = host_generator_;
+  } else {
+    generator_ = at::globalContext().defaultGenerator(device_);
+    generator_.set_current_seed(config.seed);
+  }
+  // Parameter initialisation draws from the global generator: seed it.
+  torch::manual_seed(config.seed);
+  encoder_ = ObservationEncoder(dataset_->spec(), config.network);
+  policy_ = PolicyNet(encoder_->output_size(), dataset_->action_size(),
+                      config.network);
+  encoder_->to(device_);
+  policy_->to(device_);
+}
+
+void AgentBase::RegisterModule(const std::string& key,
+                               torch::nn::Module* module) {
+  modules_.emplace_back(key, module);
+}
+
+void AgentBase::RegisterOptimizer(const std::string& key,
+                                  torch::optim::Optimizer* optimizer) {
+  optimizers_.emplace_back(key, optimizer);
+}
+
+void AgentBase::RegisterTensor(const std::string& key, at::Tensor* tensor) {
+  tensors_.emplace_back(key, tensor);
+}
+
+std::string AgentBase::Signature() const {
+  const ObservationSpec& spec = dataset_->spec();
+  json vectors = json::array();
+  for (const auto& key : spec.vector_keys) {
+    vectors.push_back({key.first, key.second});
+  }
+  const NetworkConfig& n = config_.network;
+  return json({{"agent", name_},
+               {"vectors", vectors},
+               {"image", {spec.image_key, spec.image_height, spec.image_width}},
+               {"actions", dataset_->action_names()},
+               {"network",
+                {n.state_embedding, n.cnn_channels, n.image_embedding,
+                 n.torso_width, n.torso_blocks, n.mixture_components,
+                 n.min_scale, n.atoms, n.v_min, n.v_max}},
+               {"schedule", static_cast<int>(config_.crr.schedule)}})
+      .dump();
+}
+
+void AgentBase::SaveCheckpoint(const std::string& dir) const {
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path base(dir);
+  torch::serialize::OutputArchive archive;
+  for (const auto& [key, module] : modules_) {
+    torch::serialize::OutputArchive part;
+    module->save(part);
+    archive.write("module/" + key, part);
+  }
+  for (const auto& [key, optimizer] : optimizers_) {
+    torch::serialize::OutputArchive part;
+    optimizer->save(part);
+    archive.write("optimizer/" + key, part);
+  }
+  for (const auto& [key, tensor] : tensors_) {
+    archive.write("tensor_defined/" + key,
+                  at::tensor(static_cast<int64_t>(tensor->defined())));
+    if (tensor->defined()) archive.write("tensor/" + key, *tensor);
+  }
+  archive.write("step", at::tensor(step_));
+  archive.write("rng/host", host_generator_.get_state());
+  if (!device_.is_cpu()) archive.write("rng/device", generator_.get_state());
+  // Write to temporary names, then rename: a crash mid-write never leaves a
+  // half-written checkpoint under the real name.
+  const std::filesystem::path weights = base / kCheckpointFile;
+  const std::filesystem::path meta = base / kCheckpointMetaFile;
+  archive.save_to(weights.string() + ".tmp");
+  {
+    std::ofstream out(meta.string() + ".tmp");
+    out << json({{"format_version", kCheckpointFormatVersion},
+                 {"step", step_},
+                 {"signature", Signature()}})
+               .dump(2)
+        << "\n";
+    if (!out) throw std::runtime_error("cannot write '" + meta.string() + "'");
+  }
+  std::filesystem::rename(weights.string() + ".tmp", weights);
+  std::filesystem::rename(meta.string() + ".tmp", meta);
+}
+
+void AgentBase::LoadCheckpoint(const std::string& dir) {
+  const std::filesystem::path base(dir);
+  const std::string weights = (base / kCheckpointFile).string();
+  const std::string meta = (base / kCheckpointMetaFile).string();
+  std::ifstream in(meta);
+  if (!in) throw std::runtime_error("cannot read checkpoint '" + meta + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string signature;
+  try {
+    const json j = json::parse(text.str());
+    if (j.at("format_version").get<int>() != kCheckpointFormatVersion) {
+      throw std::runtime_error("unsupported format_version");
+    }
+    signature = j.at("signature").get<std::string>();
+  } catch (const std::exception& error) {
+    throw std::runtime_error("checkpoint '" + meta + "' is corrupt (" +
+                             error.what() + ")");
+  }
+  if (signature != Signature()) {
+    throw std::runtime_error(
+        "checkpoint '" + meta +
+        "' was made by another agent, dataset spec or network config: it "
+        "holds " +
+        signature + ", this agent is " + Signature());
+  }
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(weights);
+    for (const auto& [key, module] : modules_) {
+      torch::serialize::InputArchive part;
+      archive.read("module/" + key, part);
+      LoadModuleChecked(*module, part, weights + " module " + key);
+    }
+    for (const auto& [key, optimizer] : optimizers_) {
+      torch::serialize::InputArchive part;
+      archive.read("optimizer/" + key, part);
+      optimizer->load(part);
+    }
+    for (const auto& [key, tensor] : tensors_) {
+      at::Tensor defined;
+      archive.read("tensor_defined/" + key, defined);
+      if (defined.item<int64_t>() != 0) {
+        at::Tensor value;
+        archive.read("tensor/" + key, value);
+        *tensor = value.to(device_);
+      } else {
+        *tensor = at::Tensor();
+      }
+    }
+    at::Tensor step, host_state;
+    archive.read("step", step);
+    archive.read("rng/host", host_state);
+    host_generator_.set_state(host_state);
+    if (!device_.is_cpu()) {
+      at::Tensor device_state;
+      archive.read("rng/device", device_state);
+      generator_.set_state(device_state);
+    }
+    step_ = step.item<int64_t>();
+  } catch (const c10::Error& error) {
+    throw std::runtime_error("checkpoint '" + weights +
+                             "' is corrupt or does not fit this agent (" +
+                             error.what_without_backtrace() + ")");
+  }
+}
+
+void AgentBase::ExportPolicy(const std::string& dir) const {
+  PolicySpec spec;
+  spec.agent = name_;
+  spec.step = step_;
+  spec.observation = dataset_->spec();
+  spec.action_names = dataset_->action_names();
+  // The policy never commands beyond what the data did.
+  spec.action_low = ToVector(std::get<0>(dataset_->actions().min(0)));
+  spec.action_high = ToVector(std::get<0>(dataset_->actions().max(0)));
+  spec.state_mean = ToVector(normalization_.state_mean);
+  spec.state_std = ToVector(normalization_.state_std);
+  spec.action_mean = ToVector(normalization_.action_mean);
+  spec.action_std = ToVector(normalization_.action_std);
+  spec.network = config_.network;
+  WritePolicyArtifact(dir, spec, encoder_, policy_);
+}
+
+at::Tensor AgentBase::RewardOf(const ObservationBatch&) {
+  throw std::logic_error("agent " + name_ +
+                         " has no learned reward model (RewardOf is for "
+                         "ORIL_R, ORIL_P, ORIL_T)");
+}
+
+void AgentBase::CheckObservations(const ObservationBatch& observations) const {
+  const ObservationSpec& spec = dataset_->spec();
+  if (!observations.state.defined() || observations.state.dim() != 2 ||
+      observations.state.size(1) != spec.state_size()) {
+    throw std::invalid_argument(
+        "agent " + name_ + ": observation state must be [B, " +
+        std::to_string(spec.state_size()) + "] as in the dataset");
+  }
+  if (spec.has_image() &&
+      (!observations.image.defined() || observations.image.dim() != 4 ||
+       observations.image.size(1) != spec.image_height ||
+       observations.image.size(2) != spec.image_width ||
+       observations.image.size(3) != 3)) {
+    throw std::invalid_argument("agent " + name_ + ": image '" +
+                                spec.image_key + "' must be [B, " +
+                                std::to_string(spec.image_height) + ", " +
+                                std::to_string(spec.image_width) + ", 3]");
+  }
+}
+
+void AgentBase::CheckFinite(double value, const std::string& what) const {
+  if (!std::isfinite(value)) {
+    throw std::runtime_error("agent " + name_ + ": non-finite " + what +
+                             " at step " + std::to_string(step_));
+  }
+}
+
+at::Tensor AnnotateEpisode(Agent& agent, const Dataset& dataset,
+                           size_t episode) {
+  constexpr int64_t kAnnotationBatch = 256;  // states per forward pass
+  const EpisodeInfo& info = dataset.episodes().at(episode);
+  std::vector<at::Tensor> parts;
+  for (int64_t t = 1; t < info.length; t += kAnnotationBatch) {
+    const int64_t end = std::min(info.length, t + kAnnotationBatch);
+    parts.push_back(agent.RewardOf(dataset.Observations(
+        at::arange(info.begin + t, info.begin + end, at::kLong))));
+  }
+  if (parts.empty()) return at::zeros({0});
+  return at::cat(parts).to(at::kCPU);
+}
+
+std::unique_ptr<Agent> MakeAgent(const AgentConfig& config,
+                                 std::shared_ptr<const Dataset> dataset) {
+  ValidateAgentConfig(config);
+  const std::string name = CanonicalAgentName(config.agent);
+  if (name == "BC_pos" || name == "BC_all") {
+    return MakeBcAgent(config, std::move(dataset));
+  }
+  return MakeCrrAgent(config, std::move(dataset));
+}
+
+}  // namespace oril_learning

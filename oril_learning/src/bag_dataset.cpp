@@ -1,0 +1,216 @@
+#include "oril_learning/bag_dataset.h"
+
+#include <glob.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "oril_learning/bag_converter.h"
+
+namespace oril_learning {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr char kCacheFolder[] = ".oril_cache";
+
+bool Selected(const std::vector<std::string>& sources,
+              const std::string& source) {
+  return sources.empty() ||
+         std::find(sources.begin(), sources.end(), source) != sources.end();
+}
+
+// The conversion settings as text: every field that changes the arrays.
+std::string ConversionSettings(const DatasetConfig& c) {
+  std::ostringstream out;
+  const auto list = [&out](const std::vector<std::string>& items) {
+    for (const std::string& item : items) out << item << ',';
+    out << ';';
+  };
+  out << c.episode_topic << ';' << c.proprio.topic << ';';
+  list(c.proprio.joints);
+  list(c.proprio.fields);
+  for (const VectorTopicConfig& v : c.vectors) {
+    out << v.key << ',' << v.topic << ',' << v.type << ',' << v.size << ';';
+  }
+  for (const TransformConfig& t : c.transforms) {
+    out << t.key << ',' << t.parent << ',' << t.child << ';';
+  }
+  out << c.image.topic << ',' << c.image.width << ',' << c.image.height << ';';
+  out << c.action.topic << ',' << c.action.type << ','
+      << c.action.joint_state_field << ';';
+  list(c.action.joints);
+  list(c.demonstrations.sources);
+  list(c.unlabeled.sources);
+  out << c.alignment_tolerance << ';' << c.reward_topic;
+  return out.str();
+}
+
+std::string DefaultCacheDir(
+    const DatasetConfig& config,
+    const std::vector<std::string>& demonstration_bags) {
+  if (!config.cache_dir.empty()) return config.cache_dir;
+  const fs::path beside =
+      fs::path(demonstration_bags.front()).parent_path() / kCacheFolder;
+  std::error_code error;
+  fs::create_directories(beside, error);
+  if (!error && access(beside.c_str(), W_OK) == 0) return beside.string();
+  // Read-only data folder: cache under ROS_HOME instead.
+  const char* ros_home = std::getenv("ROS_HOME");
+  const char* home = std::getenv("HOME");
+  const fs::path fallback =
+      ros_home ? fs::path(ros_home) / "oril_cache"
+               : fs::path(home ? home : "/tmp") / ".ros" / "oril_cache";
+  return fallback.string();
+}
+
+}  // namespace
+
+std::vector<std::string> ExpandBagGlobs(
+    const std::vector<std::string>& patterns, const std::string& config_key) {
+  std::set<std::string> paths;
+  for (const std::string& pattern : patterns) {
+    glob_t matches{};
+    const int status =
+        glob(pattern.c_str(), GLOB_TILDE | GLOB_BRACE, nullptr, &matches);
+    if (status == GLOB_NOMATCH || matches.gl_pathc == 0) {
+      globfree(&matches);
+      throw std::invalid_argument("dataset config key '" + config_key +
+                                  "': pattern '" + pattern +
+                                  "' matches no bag");
+    }
+    if (status != 0) {
+      globfree(&matches);
+      throw std::invalid_argument("dataset config key '" + config_key +
+                                  "': cannot expand pattern '" + pattern + "'");
+    }
+    for (size_t i = 0; i < matches.gl_pathc; ++i)
+      paths.insert(matches.gl_pathv[i]);
+    globfree(&matches);
+  }
+  return {paths.begin(), paths.end()};
+}
+
+std::string DatasetCacheKey(const DatasetConfig& config,
+                            const std::vector<std::string>& demonstration_bags,
+                            const std::vector<std::string>& unlabeled_bags) {
+  uint64_t hash = HashString(ConversionSettings(config));
+  for (const auto* bags : {&demonstration_bags, &unlabeled_bags}) {
+    hash = HashString(bags == &demonstration_bags ? "D_E" : "D_U", hash);
+    for (const std::string& bag : *bags) {
+      hash = HashString(bag, hash);
+      hash = HashString(std::to_string(HashFileContent(bag)), hash);
+    }
+  }
+  char text[17];
+  std::snprintf(text, sizeof(text), "%016llx",
+                static_cast<unsigned long long>(hash));
+  return text;
+}
+
+CachedDataset LoadBagDataset(const DatasetConfig& config,
+                             const LogFunction& log) {
+  const std::vector<std::string> demonstrations =
+      ExpandBagGlobs(config.demonstrations.bags, "demonstrations.bags");
+  const std::vector<std::string> unlabeled =
+      ExpandBagGlobs(config.unlabeled.bags, "unlabeled.bags");
+  const std::set<std::string> demonstration_set(demonstrations.begin(),
+                                                demonstrations.end());
+  const std::set<std::string> unlabeled_set(unlabeled.begin(), unlabeled.end());
+  std::set<std::string> all(demonstration_set);
+  all.insert(unlabeled.begin(), unlabeled.end());
+
+  const std::string cache_dir = DefaultCacheDir(config, demonstrations);
+  const std::string key = DatasetCacheKey(config, demonstrations, unlabeled);
+  std::optional<CachedDataset> cached = LoadDatasetCache(cache_dir, key);
+  if (cached) {
+    log("dataset: mapped cache " + cached->path + " (" +
+        std::to_string(cached->dataset.num_steps()) + " steps, " +
+        std::to_string(cached->episodes.size()) + " episodes)");
+  } else {
+    log("dataset: converting " + std::to_string(all.size()) + " bags into " +
+        cache_dir + "/" + key);
+    std::vector<int64_t> vector_sizes;
+    std::vector<SkippedBag> skipped;
+    std::optional<DatasetCacheWriter> writer;
+    size_t done = 0;
+    for (const std::string& bag : all) {
+      ++done;
+      std::vector<ConvertedEpisode> episodes;
+      try {
+        std::vector<int64_t> sizes = vector_sizes;
+        episodes = ConvertBag(bag, config, &sizes);
+        vector_sizes = sizes;
+      } catch (const BagConversionError& error) {
+        if (config.strict) {
+          throw std::runtime_error(std::string(error.what()) +
+                                   " (strict: refusing the dataset)");
+        }
+        log(std::string("dataset: skipping ") + error.what());
+        skipped.push_back({bag, error.what()});
+        continue;
+      }
+      if (!writer) {
+        writer.emplace(cache_dir, key, SpecFor(config, vector_sizes),
+                       config.action.joints, !config.reward_topic.empty());
+      }
+      for (const ConvertedEpisode& episode : episodes) {
+        if (demonstration_set.count(bag) &&
+            Selected(config.demonstrations.sources, episode.source)) {
+          writer->AddEpisode(episode, EpisodeLabel::kDemonstration);
+        } else if (unlabeled_set.count(bag) &&
+                   Selected(config.unlabeled.sources, episode.source)) {
+          writer->AddEpisode(episode, EpisodeLabel::kUnlabeled);
+        }
+        if (episode.dropped_steps > 0) {
+          log("dataset: bag '" + bag + "' episode '" + episode.id +
+              "': dropped " + std::to_string(episode.dropped_steps) +
+              " steps (" + episode.drop_reason + ")");
+        }
+      }
+      if (done % 50 == 0 || done == all.size()) {
+        log("dataset: converted " + std::to_string(done) + "/" +
+            std::to_string(all.size()) + " bags");
+      }
+    }
+    if (!writer) {
+      throw std::runtime_error(
+          "dataset: no bag could be converted (first error: " +
+          skipped.front().reason + ")");
+    }
+    for (const SkippedBag& s : skipped) writer->AddSkipped(s);
+    writer->Commit();
+    cached = LoadDatasetCache(cache_dir, key);
+    if (!cached)
+      throw std::runtime_error("dataset: cache vanished after writing");
+  }
+  int64_t demos = 0, others = 0;
+  for (const EpisodeRecord& e : cached->episodes) {
+    (e.label == EpisodeLabel::kDemonstration ? demos : others)++;
+  }
+  for (const SkippedBag& s : cached->skipped) {
+    log("dataset: skipped bag '" + s.bag + "': " + s.reason);
+  }
+  if (demos == 0) {
+    throw std::invalid_argument(
+        "dataset: no demonstration episode (check "
+        "'demonstrations.bags' and '.sources')");
+  }
+  if (others == 0) {
+    throw std::invalid_argument(
+        "dataset: no unlabeled episode (check "
+        "'unlabeled.bags' and '.sources')");
+  }
+  log("dataset: " + std::to_string(demos) + " demonstration and " +
+      std::to_string(others) + " unlabeled episodes, " +
+      std::to_string(cached->dataset.num_steps()) + " steps, " +
+      std::to_string(cached->skipped.size()) + " bags skipped");
+  return std::move(*cached);
+}
+
+}  // namespace oril_learning

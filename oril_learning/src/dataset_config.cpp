@@ -1,0 +1,159 @@
+#include "oril_learning/dataset_config.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "yaml_map_reader.h"
+
+namespace oril_learning {
+namespace {
+
+const std::vector<std::string> kJointStateFields = {"position", "velocity",
+                                                    "effort"};
+const std::vector<std::string> kVectorTypes = {"geometry_msgs/PoseArray",
+                                               "std_msgs/Float64MultiArray",
+                                               "std_msgs/Float32MultiArray"};
+const std::vector<std::string> kActionTypes = {"oril_msgs/ActionCommand",
+                                               "std_msgs/Float64MultiArray",
+                                               "sensor_msgs/JointState"};
+
+bool Contains(const std::vector<std::string>& names, const std::string& name) {
+  for (const std::string& n : names) {
+    if (n == name) return true;
+  }
+  return false;
+}
+
+std::string Joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+BagSelection ReadSelection(YamlMapReader reader) {
+  BagSelection selection;
+  reader.Read("bags", &selection.bags);
+  reader.Read("sources", &selection.sources);
+  reader.Finish();
+  return selection;
+}
+
+}  // namespace
+
+DatasetConfig ParseDatasetConfig(const std::string& yaml,
+                                 const std::string& origin) {
+  DatasetConfig config;
+  YamlMapReader top(YamlMapReader::Parse(yaml, origin), "", origin);
+  config.demonstrations = ReadSelection(top.Child("demonstrations"));
+  config.unlabeled = ReadSelection(top.Child("unlabeled"));
+  top.Read("episode_topic", &config.episode_topic);
+  top.Read("alignment_tolerance", &config.alignment_tolerance);
+  top.Read("reward_topic", &config.reward_topic);
+  top.Read("cache_dir", &config.cache_dir);
+  top.Read("strict", &config.strict);
+
+  YamlMapReader observation = top.Child("observation");
+  {
+    YamlMapReader proprio = observation.Child("proprio");
+    proprio.Read("topic", &config.proprio.topic);
+    proprio.Read("joints", &config.proprio.joints);
+    proprio.Read("fields", &config.proprio.fields);
+    for (const std::string& field : config.proprio.fields) {
+      if (!Contains(kJointStateFields, field)) {
+        throw proprio.KeyError("fields", "has '" + field + "', expected " +
+                                             Joined(kJointStateFields));
+      }
+    }
+    if (config.proprio.joints.empty()) {
+      throw proprio.KeyError("joints", "must list at least one joint");
+    }
+    proprio.Finish();
+  }
+  for (YamlMapReader item : observation.Children("vectors")) {
+    VectorTopicConfig vector;
+    item.Read("key", &vector.key);
+    item.Read("topic", &vector.topic);
+    item.Read("type", &vector.type);
+    item.Read("size", &vector.size);
+    if (vector.key.empty()) throw item.KeyError("key", "must be set");
+    if (vector.topic.empty()) throw item.KeyError("topic", "must be set");
+    if (!Contains(kVectorTypes, vector.type)) {
+      throw item.KeyError(
+          "type", "is '" + vector.type + "', expected " + Joined(kVectorTypes));
+    }
+    if (vector.size < 0) throw item.KeyError("size", "must be >= 0");
+    item.Finish();
+    config.vectors.push_back(vector);
+  }
+  for (YamlMapReader item : observation.Children("transforms")) {
+    TransformConfig transform;
+    item.Read("key", &transform.key);
+    item.Read("parent", &transform.parent);
+    item.Read("child", &transform.child);
+    if (transform.key.empty() || transform.parent.empty() ||
+        transform.child.empty()) {
+      throw item.KeyError("key", "parent and child must all be set");
+    }
+    item.Finish();
+    config.transforms.push_back(transform);
+  }
+  {
+    YamlMapReader image = observation.Child("image");
+    image.Read("topic", &config.image.topic);
+    image.Read("width", &config.image.width);
+    image.Read("height", &config.image.height);
+    if (config.image.width <= 0 || config.image.height <= 0) {
+      throw image.KeyError("width", "and height must be > 0");
+    }
+    image.Finish();
+  }
+  observation.Finish();
+
+  {
+    YamlMapReader action = top.Child("action");
+    action.Read("topic", &config.action.topic);
+    action.Read("type", &config.action.type);
+    action.Read("joints", &config.action.joints);
+    action.Read("joint_state_field", &config.action.joint_state_field);
+    if (!Contains(kActionTypes, config.action.type)) {
+      throw action.KeyError("type", "is '" + config.action.type +
+                                        "', expected " + Joined(kActionTypes));
+    }
+    if (config.action.joints.empty()) {
+      throw action.KeyError("joints", "must list at least one joint");
+    }
+    if (!Contains(kJointStateFields, config.action.joint_state_field)) {
+      throw action.KeyError("joint_state_field",
+                            "expected " + Joined(kJointStateFields));
+    }
+    action.Finish();
+  }
+  top.Finish();
+
+  if (config.demonstrations.bags.empty()) {
+    throw std::invalid_argument(origin +
+                                ": key 'demonstrations.bags' must list at "
+                                "least one bag or glob");
+  }
+  if (config.unlabeled.bags.empty()) {
+    throw std::invalid_argument(
+        origin + ": key 'unlabeled.bags' must list at least one bag or glob");
+  }
+  if (!(config.alignment_tolerance >= 0.0)) {
+    throw std::invalid_argument(origin +
+                                ": key 'alignment_tolerance' must be >= 0 [s]");
+  }
+  return config;
+}
+
+DatasetConfig LoadDatasetConfig(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) {
+    throw std::invalid_argument("cannot read dataset config '" + path + "'");
+  }
+  std::stringstream text;
+  text << file.rdbuf();
+  return ParseDatasetConfig(text.str(), path);
+}
+
+}  // namespace oril_learning

@@ -1,0 +1,220 @@
+#include "oril_learning/training_run.h"
+
+#include <ATen/ATen.h>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace oril_learning {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr char kCheckpointDir[] = "checkpoint";
+constexpr char kCheckpointNew[] = "checkpoint.new";
+constexpr char kCheckpointOld[] = "checkpoint.old";
+constexpr char kMetricsFile[] = "metrics.csv";
+constexpr char kMetricsHeader[] = "step,metric,value";
+
+const char* LabelName(EpisodeLabel label) {
+  return label == EpisodeLabel::kDemonstration ? "demonstration" : "unlabeled";
+}
+
+void WriteText(const fs::path& path, const std::string& text) {
+  std::ofstream file(path);
+  file << text;
+  if (!file.flush()) {
+    throw std::runtime_error("cannot write '" + path.string() +
+                             "' (disk full?)");
+  }
+}
+
+// Keeps the metrics rows up to `step`: after a crash, rows logged past the
+// last checkpoint would otherwise appear twice once the run resumes.
+void TruncateMetrics(const fs::path& path, int64_t step) {
+  std::ifstream in(path);
+  if (!in) return;
+  std::string line, kept;
+  std::getline(in, line);
+  kept = line + "\n";
+  while (std::getline(in, line)) {
+    if (std::stoll(line.substr(0, line.find(','))) <= step) kept += line + "\n";
+  }
+  in.close();
+  WriteText(path, kept);
+}
+
+std::string DatasetReport(const CachedDataset& data) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "cache" << YAML::Value << data.path;
+  out << YAML::Key << "steps" << YAML::Value << data.dataset.num_steps();
+  out << YAML::Key << "episodes" << YAML::Value << YAML::BeginSeq;
+  for (const EpisodeRecord& e : data.episodes) {
+    out << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "id" << YAML::Value << e.id;
+    out << YAML::Key << "label" << YAML::Value << LabelName(e.label);
+    out << YAML::Key << "source" << YAML::Value << e.source;
+    out << YAML::Key << "length" << YAML::Value << e.length;
+    out << YAML::Key << "bag" << YAML::Value << e.bag;
+    if (e.dropped_steps > 0) {
+      out << YAML::Key << "dropped_steps" << YAML::Value << e.dropped_steps;
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  out << YAML::Key << "skipped" << YAML::Value << YAML::BeginSeq;
+  for (const SkippedBag& s : data.skipped) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "bag" << YAML::Value
+        << s.bag << YAML::Key << "reason" << YAML::Value << s.reason
+        << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace
+
+TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
+                         std::shared_ptr<const CachedDataset> data)
+    : options_(std::move(options)), config_(config), data_(std::move(data)) {
+  if (options_.output_dir.empty()) {
+    throw std::invalid_argument("training option 'output_dir' must be set");
+  }
+  if (options_.steps < 1 || options_.log_every < 1 ||
+      options_.checkpoint_every < 1) {
+    throw std::invalid_argument(
+        "training options 'steps', 'log_every' and 'checkpoint_every' must "
+        "be >= 1");
+  }
+  const fs::path out(options_.output_dir);
+  std::error_code error;
+  fs::create_directories(out, error);
+  if (error) {
+    throw std::invalid_argument("cannot create output_dir '" + out.string() +
+                                "': " + error.message());
+  }
+  agent_ = MakeAgent(config_,
+                     std::shared_ptr<const Dataset>(data_, &data_->dataset));
+
+  // A crash between the renames of SaveCheckpoint leaves only .old.
+  if (!fs::exists(out / kCheckpointDir) && fs::exists(out / kCheckpointOld)) {
+    fs::rename(out / kCheckpointOld, out / kCheckpointDir);
+  }
+  if (options_.resume && fs::exists(out / kCheckpointDir / kCheckpointFile)) {
+    agent_->LoadCheckpoint((out / kCheckpointDir).string());
+    resumed_from_ = agent_->step();
+    TruncateMetrics(out / kMetricsFile, resumed_from_);
+  } else {
+    WriteText(out / kMetricsFile, std::string(kMetricsHeader) + "\n");
+  }
+  WriteText(out / "resolved_config.yaml",
+            AgentConfigToYaml(config_) +
+                "\ntraining:\n  steps: " + std::to_string(options_.steps) +
+                "\n  log_every: " + std::to_string(options_.log_every) +
+                "\n  checkpoint_every: " +
+                std::to_string(options_.checkpoint_every) + "\n");
+  WriteText(out / "dataset_report.yaml", DatasetReport(*data_));
+}
+
+void TrainingRun::SaveCheckpoint() {
+  const fs::path out(options_.output_dir);
+  fs::remove_all(out / kCheckpointNew);
+  agent_->SaveCheckpoint((out / kCheckpointNew).string());
+  fs::remove_all(out / kCheckpointOld);
+  if (fs::exists(out / kCheckpointDir)) {
+    fs::rename(out / kCheckpointDir, out / kCheckpointOld);
+  }
+  fs::rename(out / kCheckpointNew, out / kCheckpointDir);
+  fs::remove_all(out / kCheckpointOld);
+}
+
+bool TrainingRun::Run(const ProgressCallback& on_progress,
+                      const AnnotationCallback& on_annotation,
+                      const std::atomic<bool>* stop) {
+  const fs::path out(options_.output_dir);
+  std::ofstream metrics(out / kMetricsFile, std::ios::app);
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point window_start = Clock::now();
+  int64_t window_steps = 0;
+  while (agent_->step() < options_.steps) {
+    if (stop && stop->load()) {
+      SaveCheckpoint();
+      return false;
+    }
+    const Metrics step_metrics = agent_->Step();
+    ++window_steps;
+    const int64_t step = agent_->step();
+    if (step % options_.log_every == 0 || step == options_.steps) {
+      for (const auto& [name, value] : step_metrics) {
+        if (name != "step")
+          metrics << step << ',' << name << ',' << value << '\n';
+      }
+      metrics.flush();
+      const double seconds =
+          std::chrono::duration<double>(Clock::now() - window_start).count();
+      TrainingProgress progress;
+      progress.step = step;
+      progress.total = options_.steps;
+      progress.steps_per_second = seconds > 0 ? window_steps / seconds : 0.0;
+      progress.eta_seconds =
+          progress.steps_per_second > 0
+              ? (options_.steps - step) / progress.steps_per_second
+              : 0.0;
+      progress.metrics = step_metrics;
+      if (on_progress) on_progress(progress);
+      window_start = Clock::now();
+      window_steps = 0;
+    }
+    if (step % options_.checkpoint_every == 0) SaveCheckpoint();
+  }
+  SaveCheckpoint();
+  agent_->ExportPolicy((out / "policy").string());
+  if (agent_->has_reward_model()) WriteAnnotations(on_annotation);
+  return true;
+}
+
+void TrainingRun::WriteAnnotations(const AnnotationCallback& on_annotation) {
+  const fs::path dir = fs::path(options_.output_dir) / "annotations";
+  fs::create_directories(dir);
+  std::ostringstream summary;
+  summary << "episode,label,source,outcome,length,mean_reward\n";
+  for (size_t index = 0; index < data_->episodes.size(); ++index) {
+    const EpisodeRecord& e = data_->episodes[index];
+    EpisodeAnnotation annotation;
+    annotation.episode = &e;
+    const at::Tensor reward = AnnotateEpisode(*agent_, data_->dataset, index)
+                                  .to(at::kCPU)
+                                  .to(at::kFloat)
+                                  .contiguous();
+    annotation.reward.assign(reward.data_ptr<float>(),
+                             reward.data_ptr<float>() + reward.numel());
+    const at::Tensor stamps =
+        data_->stamps.slice(0, e.begin, e.begin + e.length);
+    annotation.stamps.assign(stamps.data_ptr<int64_t>(),
+                             stamps.data_ptr<int64_t>() + e.length);
+    std::ostringstream csv;
+    csv << "step,stamp_ns,reward\n";
+    double sum = 0.0;
+    for (int64_t t = 0; t < e.length; ++t) {
+      csv << t << ',' << annotation.stamps[t] << ',';
+      if (t + 1 < e.length) {
+        csv << annotation.reward[t];
+        sum += annotation.reward[t];
+      }
+      csv << '\n';
+    }
+    WriteText(dir / (e.id + ".csv"), csv.str());
+    summary << e.id << ',' << LabelName(e.label) << ',' << e.source << ','
+            << e.outcome << ',' << e.length << ','
+            << (e.length > 1 ? sum / (e.length - 1) : 0.0) << '\n';
+    if (on_annotation) on_annotation(annotation);
+  }
+  WriteText(dir / "summary.csv", summary.str());
+}
+
+}  // namespace oril_learning

@@ -1,0 +1,447 @@
+// Agents end to end on small data: every agent steps, exact resume from a
+// checkpoint, the policy artifact, and bad input.
+#include "oril_learning/agent.h"
+
+#include <ATen/ATen.h>
+#include <gtest/gtest.h>
+#include <torch/serialize/input-archive.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "oril_learning/networks.h"
+#include "oril_learning/policy.h"
+#include "test_data.h"
+
+namespace oril_learning {
+namespace {
+
+using testing::PointDataset;
+using testing::TinyConfig;
+
+bool Mentions(const std::exception& error, const std::string& what) {
+  return std::string(error.what()).find(what) != std::string::npos;
+}
+
+std::string TempDir(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("oril_agent_test_" + std::to_string(::getpid()) + "_" + name);
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+std::shared_ptr<const Dataset> PointData() {
+  return std::make_shared<Dataset>(PointDataset(3, 2, 5, 15, 4));
+}
+
+// A small dataset with proprio and a 16x16 image.
+std::shared_ptr<const Dataset> PixelData() {
+  ObservationSpec spec;
+  spec.vector_keys = {{"proprio", 4}};
+  spec.image_key = "camera";
+  spec.image_height = 16;
+  spec.image_width = 16;
+  DatasetBuilder builder(spec, testing::ActionNames(2));
+  for (int e = 0; e < 6; ++e) {
+    builder.BeginEpisode(
+        "pix_" + std::to_string(e),
+        e < 2 ? EpisodeLabel::kDemonstration : EpisodeLabel::kUnlabeled);
+    for (int t = 0; t < 12; ++t) {
+      StepObservation observation;
+      observation.vectors["proprio"] = {0.1f * t, 0.2f * e, -0.1f * t, 1.0f};
+      observation.image.resize(16 * 16 * 3);
+      for (size_t i = 0; i < observation.image.size(); ++i) {
+        observation.image[i] = static_cast<uint8_t>((i * 7 + t * 13 + e) % 256);
+      }
+      builder.AddStep(observation, {0.1f * e, -0.05f * t}, 0.1f * t);
+    }
+    builder.EndEpisode();
+  }
+  return std::make_shared<Dataset>(builder.Build());
+}
+
+class EveryAgent : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryAgent, StepsOnStateAndPixelsWithFiniteLosses) {
+  for (const auto& dataset : {PointData(), PixelData()}) {
+    AgentConfig config = TinyConfig(GetParam());
+    auto agent = MakeAgent(config, dataset);
+    EXPECT_EQ(agent->name(), GetParam());
+    Metrics metrics;
+    for (int i = 0; i < 3; ++i) metrics = agent->Step();
+    EXPECT_EQ(agent->step(), 3);
+    EXPECT_EQ(metrics.at("step"), 3);
+    for (const auto& [key, value] : metrics) {
+      EXPECT_TRUE(std::isfinite(value)) << key;
+    }
+    EXPECT_GT(agent->FlopsPerStep(), 0.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(All, EveryAgent,
+                         ::testing::Values("FR", "ORIL_R", "ORIL_P", "ORIL_T",
+                                           "CRR_GT", "BC_pos", "BC_all"));
+
+TEST(CrrOptions, ExpWeightsMaxBaselineNonNegativeAndTwoPhase) {
+  AgentConfig config = TinyConfig("ORIL_P");
+  config.reward.non_negative = true;
+  config.crr.weights = WeightMode::kExp;
+  config.crr.baseline = AdvantageBaseline::kMax;
+  config.crr.schedule = Schedule::kTwoPhase;
+  config.crr.reward_steps = 2;
+  auto agent = MakeAgent(config, PointData());
+  const Metrics first = agent->Step();
+  EXPECT_EQ(first.at("phase"), 1);
+  EXPECT_EQ(first.count("critic_loss"), 0u);  // reward model only
+  agent->Step();
+  const Metrics third = agent->Step();
+  EXPECT_EQ(third.at("phase"), 2);
+  EXPECT_EQ(third.count("reward_loss"), 0u);  // CRR on annotated rewards
+  // exp weights are positive and clipped; a max baseline makes A <= 0.
+  EXPECT_GT(third.at("weight_mean"), 0.0);
+  EXPECT_LE(third.at("weight_mean"), config.crr.weight_clip);
+  EXPECT_GT(third.at("reward_mean"), 0.0);
+  EXPECT_LT(third.at("reward_mean"), 1.0);
+}
+
+TEST(TargetNetworks, CopiedEveryPeriodUpdates) {
+  AgentConfig config = TinyConfig("ORIL_P");
+  config.crr.target_update_period = 4;
+  auto agent = MakeAgent(config, PointData());
+  std::vector<int> updated;
+  for (int i = 1; i <= 12; ++i) {
+    if (agent->Step().at("target_update") == 1.0) updated.push_back(i);
+  }
+  EXPECT_EQ(updated, (std::vector<int>{4, 8, 12}));
+  // Right after a copy the target reward network is the online one, so the
+  // rewards CRR uses change only at the period.
+  ObservationBatch states;
+  states.state = at::linspace(-1.0, 1.0, 5).view({5, 1});
+  const at::Tensor after_copy = agent->RewardOf(states);
+  for (int i = 13; i <= 15; ++i) agent->Step();
+  EXPECT_TRUE(at::equal(agent->RewardOf(states), after_copy));
+  agent->Step();  // step 16 copies
+  EXPECT_FALSE(at::equal(agent->RewardOf(states), after_copy));
+}
+
+TEST(AnnotateEpisode, RewardOfEverySuccessorState) {
+  const auto dataset = PointData();
+  auto agent = MakeAgent(TinyConfig("ORIL_R"), dataset);
+  agent->Step();
+  const EpisodeInfo& episode = dataset->episodes()[2];
+  const at::Tensor rewards = AnnotateEpisode(*agent, *dataset, 2);
+  ASSERT_EQ(rewards.numel(), episode.length - 1);
+  const at::Tensor expected = agent->RewardOf(dataset->Observations(at::arange(
+      episode.begin + 1, episode.begin + episode.length, at::kLong)));
+  EXPECT_TRUE(at::allclose(rewards, expected));
+  EXPECT_TRUE((rewards > 0).all().item<bool>());
+  EXPECT_TRUE((rewards < 1).all().item<bool>());
+  EXPECT_THROW(AnnotateEpisode(*agent, *dataset, 99), std::out_of_range);
+  auto bc = MakeAgent(TinyConfig("BC_pos"), dataset);
+  EXPECT_THROW(AnnotateEpisode(*bc, *dataset, 0), std::logic_error);
+}
+
+// Exported policy parameters of an agent, by name.
+std::map<std::string, at::Tensor> PolicyParameters(const Agent& agent,
+                                                   const std::string& name) {
+  const std::string dir = TempDir(name);
+  agent.ExportPolicy(dir);
+  std::ifstream in(dir + "/" + kPolicySpecFile);
+  std::stringstream text;
+  text << in.rdbuf();
+  const PolicySpec spec = PolicySpecFromJson(text.str(), name);
+  ObservationEncoder encoder(spec.observation, spec.network);
+  PolicyNet policy(encoder->output_size(), spec.action_names.size(),
+                   spec.network);
+  torch::serialize::InputArchive archive, encoder_archive, policy_archive;
+  archive.load_from(dir + "/" + kPolicyWeightsFile);
+  archive.read("encoder", encoder_archive);
+  archive.read("policy", policy_archive);
+  encoder->load(encoder_archive);
+  policy->load(policy_archive);
+  std::map<std::string, at::Tensor> parameters;
+  for (const auto& item : encoder->named_parameters()) {
+    parameters["encoder." + item.key()] = item.value().detach().clone();
+  }
+  for (const auto& item : policy->named_parameters()) {
+    parameters["policy." + item.key()] = item.value().detach().clone();
+  }
+  std::filesystem::remove_all(dir);
+  return parameters;
+}
+
+struct ResumeCase {
+  std::string agent;
+  Schedule schedule;
+  bool pixels;
+};
+
+class Resume : public ::testing::TestWithParam<ResumeCase> {};
+
+TEST_P(Resume, StopSaveLoadContinueEqualsUninterrupted) {
+  const ResumeCase& param = GetParam();
+  const auto dataset = param.pixels ? PixelData() : PointData();
+  AgentConfig config = TinyConfig(param.agent);
+  config.crr.schedule = param.schedule;
+  config.crr.reward_steps = 6;
+  config.crr.target_update_period = 4;
+  constexpr int kTotal = 14;
+  constexpr int kStop = 9;  // after a target update and phase switch
+
+  auto uninterrupted = MakeAgent(config, dataset);
+  for (int i = 0; i < kTotal; ++i) uninterrupted->Step();
+  const Metrics last = uninterrupted->Step();
+
+  const std::string dir = TempDir("resume");
+  {
+    auto first = MakeAgent(config, dataset);
+    for (int i = 0; i < kStop; ++i) first->Step();
+    first->SaveCheckpoint(dir);
+    // Steps after the save must not leak into the resumed run.
+    first->Step();
+  }
+  auto resumed = MakeAgent(config, dataset);
+  resumed->LoadCheckpoint(dir);
+  EXPECT_EQ(resumed->step(), kStop);
+  for (int i = kStop; i < kTotal; ++i) resumed->Step();
+  EXPECT_EQ(resumed->Step(), last);  // every metric, bit for bit
+
+  const auto expected = PolicyParameters(*uninterrupted, "a");
+  const auto actual = PolicyParameters(*resumed, "b");
+  ASSERT_EQ(expected.size(), actual.size());
+  for (const auto& [key, value] : expected) {
+    EXPECT_TRUE(at::equal(value, actual.at(key))) << key;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Agents, Resume,
+    ::testing::Values(ResumeCase{"ORIL_P", Schedule::kJoint, false},
+                      ResumeCase{"ORIL_T", Schedule::kTwoPhase, false},
+                      ResumeCase{"ORIL_R", Schedule::kJoint, true},
+                      ResumeCase{"BC_all", Schedule::kJoint, false}));
+
+TEST(Checkpoint, RejectsMismatchedAndCorruptFiles) {
+  const auto dataset = PointData();
+  const std::string dir = TempDir("bad_checkpoint");
+  auto agent = MakeAgent(TinyConfig("ORIL_P"), dataset);
+  agent->Step();
+  agent->SaveCheckpoint(dir);
+
+  // Another agent, another network size.
+  auto other = MakeAgent(TinyConfig("ORIL_R"), dataset);
+  try {
+    other->LoadCheckpoint(dir);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_TRUE(Mentions(error, kCheckpointMetaFile)) << error.what();
+  }
+  AgentConfig wider = TinyConfig("ORIL_P");
+  wider.network.torso_width = 48;
+  EXPECT_THROW(MakeAgent(wider, dataset)->LoadCheckpoint(dir),
+               std::runtime_error);
+
+  // Corrupt weights, corrupt meta, missing directory.
+  { std::ofstream(dir + "/" + kCheckpointFile) << "not a checkpoint"; }
+  auto same = MakeAgent(TinyConfig("ORIL_P"), dataset);
+  try {
+    same->LoadCheckpoint(dir);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_TRUE(Mentions(error, kCheckpointFile)) << error.what();
+  }
+  { std::ofstream(dir + "/" + kCheckpointMetaFile) << "{ broken"; }
+  EXPECT_THROW(same->LoadCheckpoint(dir), std::runtime_error);
+  EXPECT_THROW(same->LoadCheckpoint(dir + "/missing"), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PolicyArtifact, LoadsAndActsWithinLimits) {
+  const auto dataset = PixelData();
+  auto agent = MakeAgent(TinyConfig("ORIL_P"), dataset);
+  for (int i = 0; i < 2; ++i) agent->Step();
+  const std::string dir = TempDir("artifact");
+  agent->ExportPolicy(dir);
+  Policy policy(dir, "cpu", 1);
+  EXPECT_EQ(policy.spec().agent, "ORIL_P");
+  EXPECT_EQ(policy.spec().step, 2);
+  EXPECT_EQ(policy.spec().observation, dataset->spec());
+  EXPECT_EQ(policy.spec().action_names, dataset->action_names());
+  StepObservation observation;
+  observation.vectors["proprio"] = {0.1f, 0.2f, 0.3f, 0.4f};
+  observation.image.assign(16 * 16 * 3, 100);
+  const std::vector<float> mode = policy.Act(observation, true);
+  ASSERT_EQ(mode.size(), 2u);
+  EXPECT_EQ(policy.Act(observation, true), mode);  // deterministic
+  for (int i = 0; i < 20; ++i) {
+    const std::vector<float> sample = policy.Act(observation, false);
+    for (size_t k = 0; k < sample.size(); ++k) {
+      EXPECT_GE(sample[k], policy.spec().action_low[k]);
+      EXPECT_LE(sample[k], policy.spec().action_high[k]);
+    }
+  }
+  // Wrong observation sizes name the entry.
+  StepObservation bad = observation;
+  bad.vectors["proprio"].push_back(0.0f);
+  try {
+    policy.Act(bad, true);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_TRUE(Mentions(error, "proprio")) << error.what();
+  }
+  bad = observation;
+  bad.image.resize(10);
+  EXPECT_THROW(policy.Act(bad, true), std::invalid_argument);
+  bad = observation;
+  bad.vectors["proprio"][0] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(policy.Act(bad, true), std::invalid_argument);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PolicyArtifact, RejectsCorruptOrMismatchedArtifacts) {
+  const auto dataset = PointData();
+  auto agent = MakeAgent(TinyConfig("BC_all"), dataset);
+  const std::string dir = TempDir("bad_artifact");
+  agent->ExportPolicy(dir);
+  const std::string spec_path = dir + "/" + kPolicySpecFile;
+  std::stringstream text;
+  text << std::ifstream(spec_path).rdbuf();
+  const std::string good_spec = text.str();
+
+  // A spec whose network does not match the weights.
+  PolicySpec spec = PolicySpecFromJson(good_spec, spec_path);
+  spec.network.torso_width = 64;
+  { std::ofstream(spec_path) << PolicySpecToJson(spec); }
+  try {
+    Policy policy(dir);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_TRUE(Mentions(error, kPolicyWeightsFile)) << error.what();
+  }
+  // Normalisation of the wrong size; unparsable spec; missing fields.
+  spec = PolicySpecFromJson(good_spec, spec_path);
+  spec.state_mean.push_back(0.0f);
+  { std::ofstream(spec_path) << PolicySpecToJson(spec); }
+  EXPECT_THROW(Policy policy(dir), std::runtime_error);
+  { std::ofstream(spec_path) << "{\"format_version\": 1}"; }
+  EXPECT_THROW(Policy policy(dir), std::runtime_error);
+  { std::ofstream(spec_path) << "not json"; }
+  try {
+    Policy policy(dir);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_TRUE(Mentions(error, kPolicySpecFile)) << error.what();
+  }
+  // Good spec, corrupt weights.
+  { std::ofstream(spec_path) << good_spec; }
+  { std::ofstream(dir + "/" + kPolicyWeightsFile) << "garbage"; }
+  EXPECT_THROW(Policy policy(dir), std::runtime_error);
+  EXPECT_THROW(Policy policy(dir + "/missing"), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(BadInput, EmptyDemonstrationSet) {
+  const auto no_demos = std::make_shared<Dataset>(PointDataset(0, 2, 4, 10, 1));
+  for (const char* name : {"ORIL_P", "ORIL_R", "ORIL_T", "FR", "BC_pos"}) {
+    try {
+      MakeAgent(TinyConfig(name), no_demos);
+      FAIL() << "expected std::invalid_argument for " << name;
+    } catch (const std::invalid_argument& error) {
+      EXPECT_TRUE(Mentions(error, "D_E is empty")) << error.what();
+    }
+  }
+  // Agents that do not need D_E still work.
+  EXPECT_NO_THROW(MakeAgent(TinyConfig("BC_all"), no_demos)->Step());
+  EXPECT_NO_THROW(MakeAgent(TinyConfig("CRR_GT"), no_demos)->Step());
+}
+
+TEST(BadInput, MissingRewardsOrUnlabeledEpisodes) {
+  ObservationSpec spec;
+  spec.vector_keys = {{"x", 1}};
+  DatasetBuilder builder(spec, testing::ActionNames(1));
+  for (int e = 0; e < 3; ++e) {
+    builder.BeginEpisode(
+        "e" + std::to_string(e),
+        e == 0 ? EpisodeLabel::kDemonstration : EpisodeLabel::kUnlabeled);
+    for (int t = 0; t < 4; ++t)
+      builder.AddStep({{{"x", {1.0f * t}}}, {}}, {0.0f});
+    builder.EndEpisode();
+  }
+  const auto dataset = std::make_shared<Dataset>(builder.Build());
+  try {
+    MakeAgent(TinyConfig("CRR_GT"), dataset);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_TRUE(Mentions(error, "ground-truth")) << error.what();
+  }
+  const auto one_unlabeled =
+      std::make_shared<Dataset>(PointDataset(2, 0, 1, 10, 1));
+  EXPECT_THROW(MakeAgent(TinyConfig("ORIL_P"), one_unlabeled),
+               std::invalid_argument);
+  AgentConfig no_split = TinyConfig("ORIL_P");
+  no_split.reward.split_unlabeled = false;
+  EXPECT_NO_THROW(MakeAgent(no_split, one_unlabeled)->Step());
+}
+
+TEST(BadInput, NanInABatchIsCaughtBeforeTraining) {
+  // NaN can only reach a batch through the data; the dataset refuses it,
+  // naming where.
+  at::Tensor state = at::zeros({6, 1});
+  state[4][0] = std::numeric_limits<float>::quiet_NaN();
+  ObservationSpec spec;
+  spec.vector_keys = {{"x", 1}};
+  try {
+    Dataset dataset(spec, testing::ActionNames(1),
+                    {{"d", EpisodeLabel::kDemonstration, 0, 3},
+                     {"u", EpisodeLabel::kUnlabeled, 3, 3}},
+                    state, at::Tensor(), at::zeros({6, 1}), at::Tensor());
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_TRUE(Mentions(error, "episode 'u' step 1")) << error.what();
+  }
+}
+
+TEST(BadInput, DivergingTrainingStopsWithAClearError) {
+  // Absurd learning rates and no clipping make the losses overflow; the
+  // agent must say so instead of training on NaN.
+  AgentConfig config = TinyConfig("CRR_GT");
+  config.crr.learning_rate = 1e12;
+  config.crr.gradient_clip = 1e30;
+  auto agent = MakeAgent(config, PointData());
+  bool stopped = false;
+  for (int i = 0; i < 50 && !stopped; ++i) {
+    try {
+      agent->Step();
+    } catch (const std::runtime_error& error) {
+      stopped = true;
+      EXPECT_TRUE(Mentions(error, "non-finite")) << error.what();
+    }
+  }
+  EXPECT_TRUE(stopped);
+}
+
+TEST(BadInput, RewardOfChecksSizesAndAgent) {
+  auto agent = MakeAgent(TinyConfig("ORIL_P"), PixelData());
+  ObservationBatch wrong;
+  wrong.state = at::zeros({2, 5});
+  wrong.image = at::zeros({2, 16, 16, 3}, at::kByte);
+  EXPECT_THROW(agent->RewardOf(wrong), std::invalid_argument);
+  wrong.state = at::zeros({2, 4});
+  wrong.image = at::zeros({2, 8, 16, 3}, at::kByte);
+  EXPECT_THROW(agent->RewardOf(wrong), std::invalid_argument);
+  wrong.image = at::zeros({2, 16, 16, 3}, at::kByte);
+  EXPECT_EQ(agent->RewardOf(wrong).sizes(), (at::IntArrayRef{2}));
+  auto bc = MakeAgent(TinyConfig("BC_all"), PixelData());
+  EXPECT_FALSE(bc->has_reward_model());
+  EXPECT_THROW(bc->RewardOf(wrong), std::logic_error);
+}
+
+}  // namespace
+}  // namespace oril_learning

@@ -1,0 +1,254 @@
+// Bags written here with the rosbag API and known content: jittered
+// joint-state stamps at 100 Hz, a 640x480 bgr8 camera and commands at 20 Hz,
+// tf at 50 Hz, ground-truth status; then the exact transitions are checked,
+// and every kind of bad input gets an error naming bag and topic.
+#include "oril_learning/bag_dataset.h"
+
+#include <ATen/ATen.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "oril_learning/bag_converter.h"
+#include "synthetic_bags.h"
+
+namespace oril_learning {
+namespace {
+
+namespace fs = std::filesystem;
+
+using namespace testing_bags;  // NOLINT: test helpers
+
+bool Has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+class BagDatasetTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/oril_bag_dataset_XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Bag(const std::string& name) const {
+    return dir_ + "/" + name + ".bag";
+  }
+
+  std::string dir_;
+  std::vector<std::string> log_;
+  LogFunction Log() {
+    return [this](const std::string& line) { log_.push_back(line); };
+  }
+};
+
+TEST_F(BagDatasetTest, ConvertsExactlyTheAlignedSteps) {
+  WriteBag(Bag("demo_0"), {});
+  std::vector<int64_t> sizes;
+  const auto episodes = ConvertBag(Bag("demo_0"), Config(dir_), &sizes);
+  ASSERT_EQ(episodes.size(), 1u);
+  const ConvertedEpisode& e = episodes[0];
+  EXPECT_EQ(e.id, "ep");
+  EXPECT_EQ(e.source, "scripted/expert");
+  EXPECT_EQ(e.outcome, 1);
+  EXPECT_TRUE(e.complete);
+  ASSERT_EQ(e.steps.size(), static_cast<size_t>(kSteps));
+  for (int k = 0; k < kSteps; ++k) {
+    const ConvertedStep& s = e.steps[k];
+    const double t = kStart + k * kControl;
+    // The joint message this step must take: latest stamp at or before t.
+    int expected = -1;
+    for (int i = 0; JointStamp(i) <= t + 1e-9; ++i) expected = i;
+    ASSERT_GE(expected, 0);
+    const auto& proprio = s.observation.vectors.at("proprio");
+    ASSERT_EQ(proprio.size(), 4u);  // {j1, j2} x {position, velocity}
+    EXPECT_FLOAT_EQ(proprio[0], expected * 0.001f) << "step " << k;
+    EXPECT_FLOAT_EQ(proprio[1], 1.0f + expected * 0.001f);
+    EXPECT_FLOAT_EQ(proprio[2], -expected * 0.001f);
+    EXPECT_FLOAT_EQ(proprio[3], -1.0f);
+    EXPECT_FLOAT_EQ(s.action[0], k * 0.1f);
+    EXPECT_FLOAT_EQ(s.action[1], k * 0.1f + 0.01f);
+    // bgr (k, 100, 200) -> rgb (200, 100, k), resized to 64x48.
+    ASSERT_EQ(s.observation.image.size(), 64u * 48u * 3u);
+    EXPECT_EQ(s.observation.image[0], 200);
+    EXPECT_EQ(s.observation.image[1], 100);
+    EXPECT_EQ(s.observation.image[2], k);
+    // tf x grows 1 m/s since START, interpolated at the step's stamp.
+    EXPECT_NEAR(s.observation.vectors.at("tool_pose")[0], k * kControl, 1e-6);
+    EXPECT_FLOAT_EQ(s.observation.vectors.at("tool_pose")[6], 1.0f);
+    // Ground truth of (s_k, a_k, s_k+1) is the status of s_k+1.
+    const float reward = (std::min(k + 1, kSteps - 1) >= 5) ? 1.0f : 0.0f;
+    EXPECT_EQ(*s.reward, reward) << "step " << k;
+  }
+}
+
+TEST_F(BagDatasetTest,
+       StepsWithoutObservationWithinToleranceAreDroppedAndCounted) {
+  WriteBag(Bag("demo_0"), {});
+  DatasetConfig config = Config(dir_);
+  config.alignment_tolerance = 0.004;  // shorter than the joint period
+  std::vector<int64_t> sizes;
+  const auto episodes = ConvertBag(Bag("demo_0"), config, &sizes);
+  ASSERT_EQ(episodes.size(), 1u);
+  // Steps 2, 5 and 8 see their nearest earlier joint message 12 ms before.
+  EXPECT_EQ(episodes[0].steps.size(), static_cast<size_t>(kSteps - 3));
+  EXPECT_EQ(episodes[0].dropped_steps, 3);
+  EXPECT_TRUE(Has(episodes[0].drop_reason, "/joint_states"))
+      << episodes[0].drop_reason;
+}
+
+TEST_F(BagDatasetTest, LabelsBuildsTheCacheAndMapsItOnRestart) {
+  WriteBag(Bag("demo_0"), {"d0"});
+  WriteBag(Bag("other_1"), {"u1", "scripted/random"});
+  WriteBag(Bag("other_2"), {"u2", "scripted/noisy_0.5"});
+  const DatasetConfig config = Config(dir_);
+  const CachedDataset first = LoadBagDataset(config, Log());
+  ASSERT_EQ(first.episodes.size(), 3u);
+  EXPECT_EQ(first.episodes[0].id, "d0");
+  EXPECT_EQ(first.episodes[0].label, EpisodeLabel::kDemonstration);
+  EXPECT_EQ(first.episodes[1].label, EpisodeLabel::kUnlabeled);
+  EXPECT_EQ(first.dataset.num_steps(), 3 * kSteps);
+  EXPECT_EQ(first.dataset.spec().state_size(), 4 + 7);
+  EXPECT_TRUE(first.dataset.has_rewards());
+  ASSERT_TRUE(first.dataset.image().defined());
+  EXPECT_EQ(first.dataset.image().size(1), 48);
+  ASSERT_EQ(first.stamps.size(0), 3 * kSteps);
+  EXPECT_EQ(first.stamps[1].item<int64_t>(),
+            static_cast<int64_t>(At(kStart + kControl).toNSec()));
+
+  log_.clear();
+  const CachedDataset second = LoadBagDataset(config, Log());
+  EXPECT_EQ(second.path, first.path);
+  EXPECT_NE(log_.front().find("mapped cache"), std::string::npos)
+      << log_.front();
+  EXPECT_TRUE(at::equal(first.dataset.state(), second.dataset.state()));
+  EXPECT_TRUE(at::equal(first.dataset.image(), second.dataset.image()));
+  EXPECT_TRUE(at::equal(first.dataset.actions(), second.dataset.actions()));
+
+  // A changed bag is a new key: converted again, never a stale cache.
+  WriteBag(Bag("other_2"), {"u2", "scripted/noisy_0.5", true, "rgb8"});
+  log_.clear();
+  const CachedDataset third = LoadBagDataset(config, Log());
+  EXPECT_NE(third.path, first.path);
+  EXPECT_NE(log_.front().find("converting"), std::string::npos);
+}
+
+TEST_F(BagDatasetTest, SelectsDemonstrationsBySource) {
+  WriteBag(Bag("a"), {"a", "teleop"});
+  WriteBag(Bag("b"), {"b", "scripted/random"});
+  DatasetConfig config = Config(dir_);
+  config.demonstrations.bags = {dir_ + "/*.bag"};
+  config.demonstrations.sources = {"teleop"};
+  const CachedDataset data = LoadBagDataset(config, Log());
+  ASSERT_EQ(data.episodes.size(), 2u);
+  EXPECT_EQ(data.episodes[0].label, EpisodeLabel::kDemonstration);
+  EXPECT_EQ(data.episodes[1].label, EpisodeLabel::kUnlabeled);
+}
+
+// Runs the conversion of one bad bag and returns the error text.
+std::string ConversionError(const std::string& bag,
+                            const DatasetConfig& config) {
+  std::vector<int64_t> sizes;
+  try {
+    ConvertBag(bag, config, &sizes);
+  } catch (const BagConversionError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST_F(BagDatasetTest, MissingTopicNamesBagAndTopic) {
+  BagOptions options;
+  options.skip_camera = true;
+  WriteBag(Bag("demo_0"), options);
+  const std::string error = ConversionError(Bag("demo_0"), Config(dir_));
+  EXPECT_TRUE(Has(error, "demo_0.bag") && Has(error, "camera/image_raw"))
+      << error;
+}
+
+TEST_F(BagDatasetTest, WrongImageEncodingNamesBagAndTopic) {
+  BagOptions options;
+  options.image_encoding = "32FC1";
+  WriteBag(Bag("demo_0"), options);
+  const std::string error = ConversionError(Bag("demo_0"), Config(dir_));
+  EXPECT_TRUE(Has(error, "demo_0.bag") && Has(error, "/camera/image_raw") &&
+              Has(error, "32FC1"))
+      << error;
+}
+
+TEST_F(BagDatasetTest, NanInJointStatesNamesBagTopicAndJoint) {
+  BagOptions options;
+  options.nan_joint = true;
+  WriteBag(Bag("demo_0"), options);
+  const std::string error = ConversionError(Bag("demo_0"), Config(dir_));
+  EXPECT_TRUE(Has(error, "/joint_states") && Has(error, "position of j1"))
+      << error;
+}
+
+TEST_F(BagDatasetTest, MismatchedActionNamesAreNamed) {
+  BagOptions options;
+  options.command_joint = "j9";
+  WriteBag(Bag("demo_0"), options);
+  const std::string error = ConversionError(Bag("demo_0"), Config(dir_));
+  EXPECT_TRUE(Has(error, "/command") && Has(error, "'j2'")) << error;
+}
+
+TEST_F(BagDatasetTest, TruncatedBagIsUnreadableNotACrash) {
+  WriteBag(Bag("demo_0"), {});
+  fs::resize_file(Bag("demo_0"), fs::file_size(Bag("demo_0")) / 2);
+  const std::string error = ConversionError(Bag("demo_0"), Config(dir_));
+  EXPECT_TRUE(Has(error, "demo_0.bag") && Has(error, "unreadable")) << error;
+}
+
+TEST_F(BagDatasetTest, BadBagIsSkippedAndTheRestLoads) {
+  WriteBag(Bag("demo_0"), {"d0"});
+  WriteBag(Bag("u_1"), {"u1", "scripted/random"});
+  BagOptions bad;
+  bad.episode_id = "u2";
+  bad.nan_joint = true;
+  WriteBag(Bag("u_2"), bad);
+  const CachedDataset data = LoadBagDataset(Config(dir_), Log());
+  EXPECT_EQ(data.episodes.size(), 2u);
+  ASSERT_EQ(data.skipped.size(), 1u);
+  EXPECT_TRUE(Has(data.skipped[0].bag, "u_2.bag"));
+  EXPECT_TRUE(Has(data.skipped[0].reason, "/joint_states"));
+}
+
+TEST_F(BagDatasetTest, StrictRefusesTheDatasetOnABadBag) {
+  WriteBag(Bag("demo_0"), {"d0"});
+  BagOptions bad;
+  bad.nan_joint = true;
+  WriteBag(Bag("u_2"), bad);
+  DatasetConfig config = Config(dir_);
+  config.strict = true;
+  EXPECT_THROW(LoadBagDataset(config, Log()), std::runtime_error);
+}
+
+TEST_F(BagDatasetTest, GlobMatchingNothingIsAClearError) {
+  DatasetConfig config = Config(dir_);
+  try {
+    LoadBagDataset(config, Log());
+    FAIL();
+  } catch (const std::invalid_argument& error) {
+    EXPECT_TRUE(Has(error.what(), "demonstrations.bags") &&
+                Has(error.what(), "matches no bag"))
+        << error.what();
+  }
+}
+
+TEST_F(BagDatasetTest, EpisodeCutOffWithoutEndIsKeptAndMarkedIncomplete) {
+  BagOptions options;
+  options.with_end = false;
+  WriteBag(Bag("demo_0"), options);
+  std::vector<int64_t> sizes;
+  const auto episodes = ConvertBag(Bag("demo_0"), Config(dir_), &sizes);
+  ASSERT_EQ(episodes.size(), 1u);
+  EXPECT_FALSE(episodes[0].complete);
+  EXPECT_EQ(episodes[0].steps.size(), static_cast<size_t>(kSteps));
+}
+
+}  // namespace
+}  // namespace oril_learning

@@ -1,0 +1,106 @@
+#include "oril_learning/dataset_config.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "oril_learning/training_config.h"
+
+namespace oril_learning {
+namespace {
+
+constexpr char kFull[] = R"(
+demonstrations: {bags: ["demos/*.bag"], sources: [teleop]}
+unlabeled: {bags: ["all/*.bag"]}
+episode_topic: episode
+alignment_tolerance: 0.02
+reward_topic: task_status
+strict: true
+observation:
+  proprio: {topic: joint_states, joints: [a, b], fields: [position]}
+  vectors:
+    - {key: object_poses, topic: object_poses, type: geometry_msgs/PoseArray}
+  transforms:
+    - {key: tool_pose, parent: base_link, child: tool_frame}
+  image: {topic: camera/image_raw, width: 32, height: 24}
+action:
+  topic: joint_group_velocity_controller/command
+  type: std_msgs/Float64MultiArray
+  joints: [a, b]
+)";
+
+TEST(ParseDatasetConfig, ReadsEveryKey) {
+  const DatasetConfig c = ParseDatasetConfig(kFull, "full.yaml");
+  EXPECT_EQ(c.demonstrations.sources, std::vector<std::string>{"teleop"});
+  EXPECT_EQ(c.unlabeled.bags, std::vector<std::string>{"all/*.bag"});
+  EXPECT_DOUBLE_EQ(c.alignment_tolerance, 0.02);
+  EXPECT_TRUE(c.strict);
+  EXPECT_EQ(c.proprio.fields, std::vector<std::string>{"position"});
+  ASSERT_EQ(c.vectors.size(), 1u);
+  EXPECT_EQ(c.vectors[0].key, "object_poses");
+  ASSERT_EQ(c.transforms.size(), 1u);
+  EXPECT_EQ(c.transforms[0].child, "tool_frame");
+  EXPECT_EQ(c.image.width, 32);
+  EXPECT_EQ(c.action.type, "std_msgs/Float64MultiArray");
+}
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    ParseDatasetConfig(yaml, "bad.yaml");
+  } catch (const std::invalid_argument& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(ParseDatasetConfig, UnknownKeyIsNamedWithItsPath) {
+  std::string yaml = kFull;
+  yaml += "observation_typo: 1\n";
+  EXPECT_NE(ErrorOf(yaml).find("observation_typo"), std::string::npos);
+  const std::string nested = std::string(kFull).replace(
+      std::string(kFull).find("fields"), 6, "feilds");
+  const std::string error = ErrorOf(nested);
+  EXPECT_NE(error.find("observation.proprio.feilds"), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("bad.yaml"), std::string::npos) << error;
+}
+
+TEST(ParseDatasetConfig, RejectsUnsupportedActionType) {
+  std::string yaml = kFull;
+  yaml.replace(yaml.find("std_msgs/Float64MultiArray"), 26,
+               "kinova_msgs/JointVelocity");
+  EXPECT_NE(ErrorOf(yaml).find("action.type"), std::string::npos);
+}
+
+TEST(ParseDatasetConfig, RequiresBagsOfBothLabels) {
+  EXPECT_NE(
+      ErrorOf("observation: {proprio: {joints: [a]}}\naction: {joints: [a]}\n")
+          .find("demonstrations.bags"),
+      std::string::npos);
+}
+
+TEST(LoadTrainingJobConfig, ResolvesPathsAgainstTheConfigFolder) {
+  char pattern[] = "/tmp/oril_job_config_XXXXXX";
+  ASSERT_NE(mkdtemp(pattern), nullptr);
+  const std::string dir = pattern;
+  std::ofstream(dir + "/train.yaml")
+      << "dataset:\n"
+         "  demonstrations: {bags: [bags/demo_*.bag]}\n"
+         "  unlabeled: {bags: [/abs/*.bag]}\n"
+         "  observation: {proprio: {joints: [a]}}\n"
+         "  action: {joints: [a]}\n"
+         "agent: {agent: BC_all}\n"
+         "training: {output_dir: out, steps: 7}\n";
+  const TrainingJobConfig job = LoadTrainingJobConfig(dir + "/train.yaml");
+  EXPECT_EQ(job.dataset.demonstrations.bags[0], dir + "/bags/demo_*.bag");
+  EXPECT_EQ(job.dataset.unlabeled.bags[0], "/abs/*.bag");
+  EXPECT_EQ(job.training.output_dir, dir + "/out");
+  EXPECT_EQ(job.training.steps, 7);
+  EXPECT_EQ(job.agent.agent, "BC_all");
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace oril_learning

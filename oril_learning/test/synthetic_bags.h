@@ -1,0 +1,137 @@
+// Episode bags with known content for the bag-reading tests: joint states
+// at 100 Hz with -2/0/+2 ms stamp jitter, a 640x480 bgr8 camera, commands
+// and ground-truth status at 20 Hz, tf base_link -> tool_frame at 50 Hz.
+#ifndef ORIL_LEARNING_TEST_SYNTHETIC_BAGS_H_
+#define ORIL_LEARNING_TEST_SYNTHETIC_BAGS_H_
+
+#include <oril_msgs/ActionCommand.h>
+#include <oril_msgs/EpisodeEvent.h>
+#include <oril_msgs/TaskStatus.h>
+#include <rosbag/bag.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "oril_learning/dataset_config.h"
+
+namespace oril_learning {
+namespace testing_bags {
+
+inline const std::vector<std::string> kJoints = {"j1", "j2"};
+constexpr double kStart = 100.0;       // [s] START stamp
+constexpr int kSteps = 10;             // commands per episode
+constexpr double kControl = 0.05;      // [s]
+constexpr double kJointPeriod = 0.01;  // [s]
+
+inline ros::Time At(double seconds) { return ros::Time(seconds); }
+
+// Joint message i: stamps jittered by -2, 0, +2 ms around i * 10 ms.
+inline double JointStamp(int i) {
+  return kStart + i * kJointPeriod + ((i % 3) - 1) * 0.002;
+}
+
+struct BagOptions {
+  std::string episode_id = "ep";
+  std::string source = "scripted/expert";
+  bool with_end = true;
+  std::string image_encoding = "bgr8";
+  bool nan_joint = false;
+  std::string command_joint = "j2";  // second command joint's name
+  bool skip_camera = false;
+  int steps = kSteps;                         // commands in the episode
+  int image_width = 640, image_height = 480;  // [px]
+};
+
+inline void WriteBag(const std::string& path, const BagOptions& o) {
+  rosbag::Bag bag(path, rosbag::bagmode::Write);
+  oril_msgs::EpisodeEvent event;
+  event.header.stamp = At(kStart);
+  event.event = oril_msgs::EpisodeEvent::START;
+  event.episode_id = o.episode_id;
+  event.task = "reach";
+  event.source = o.source;
+  event.outcome = oril_msgs::EpisodeEvent::OUTCOME_UNKNOWN;
+  bag.write("/episode", event.header.stamp, event);
+  const double end = kStart + o.steps * kControl;
+  for (int i = 0; JointStamp(i) < end; ++i) {
+    sensor_msgs::JointState js;
+    js.header.stamp = At(JointStamp(i));
+    js.name = {"j2", "j1", "finger"};  // another order than the config
+    js.position = {1.0 + i * 0.001, i * 0.001, 0.5};
+    js.velocity = {-1.0, -i * 0.001, 0.0};
+    if (o.nan_joint && i == 7)
+      js.position[1] = std::numeric_limits<double>::quiet_NaN();
+    bag.write("/joint_states", js.header.stamp, js);
+  }
+  for (int k = 0; k * 0.02 < o.steps * kControl; ++k) {
+    tf2_msgs::TFMessage tf;
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = At(kStart + k * 0.02);
+    t.header.frame_id = "base_link";
+    t.child_frame_id = "tool_frame";
+    t.transform.translation.x = k * 0.02;  // x = time since START [m]
+    t.transform.rotation.w = 1.0;
+    tf.transforms.push_back(t);
+    bag.write("/tf", t.header.stamp, tf);
+  }
+  for (int k = 0; k < o.steps; ++k) {
+    const ros::Time stamp = At(kStart + k * kControl);
+    if (!o.skip_camera) {
+      sensor_msgs::Image image;
+      image.header.stamp = stamp;
+      image.encoding = o.image_encoding;
+      image.width = o.image_width;
+      image.height = o.image_height;
+      image.step = o.image_width * 3;
+      image.data.resize(image.step * o.image_height);
+      for (size_t p = 0; p < image.data.size(); p += 3) {
+        image.data[p] = static_cast<uint8_t>(k);  // blue
+        image.data[p + 1] = 100;
+        image.data[p + 2] = 200;  // red
+      }
+      bag.write("/camera/image_raw", stamp, image);
+    }
+    oril_msgs::TaskStatus status;
+    status.header.stamp = stamp;
+    status.reward = k >= 5 ? 1.0f : 0.0f;
+    bag.write("/task_status", stamp, status);
+    oril_msgs::ActionCommand command;
+    command.header.stamp = stamp;  // answers the observation of step k
+    command.name = {"j1", o.command_joint};
+    command.velocity = {k * 0.1, k * 0.1 + 0.01};
+    bag.write("/command", stamp + ros::Duration(0.003), command);
+  }
+  if (o.with_end) {
+    event.header.stamp = At(end);
+    event.event = oril_msgs::EpisodeEvent::END;
+    event.outcome = oril_msgs::EpisodeEvent::OUTCOME_SUCCESS;
+    bag.write("/episode", event.header.stamp, event);
+  }
+  bag.close();
+}
+
+inline DatasetConfig Config(const std::string& dir) {
+  DatasetConfig config;
+  config.demonstrations.bags = {dir + "/demo_*.bag"};
+  config.unlabeled.bags = {dir + "/*.bag"};
+  config.proprio.joints = kJoints;
+  config.transforms.push_back({"tool_pose", "base_link", "tool_frame"});
+  config.image.topic = "camera/image_raw";
+  config.image.width = 64;
+  config.image.height = 48;
+  config.action.joints = kJoints;
+  // One joint period plus the jitter: every step finds its joint message.
+  config.alignment_tolerance = 0.015;
+  config.reward_topic = "task_status";
+  config.cache_dir = dir + "/cache";
+  return config;
+}
+
+}  // namespace testing_bags
+}  // namespace oril_learning
+
+#endif  // ORIL_LEARNING_TEST_SYNTHETIC_BAGS_H_

@@ -1,0 +1,147 @@
+// A training run end to end on bags written here: dataset through the
+// cache, updates, metrics, checkpoints, resume, artifact, annotations.
+#include "oril_learning/training_run.h"
+
+#include <gtest/gtest.h>
+#include <rosbag/view.h>
+#include <std_msgs/Float32.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "oril_learning/annotated_bag.h"
+#include "oril_learning/bag_converter.h"
+#include "oril_learning/bag_dataset.h"
+#include "oril_learning/policy.h"
+#include "synthetic_bags.h"
+
+namespace oril_learning {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace testing_bags;  // NOLINT: test helpers
+
+// Tiny networks: the test checks the plumbing, not learning.
+constexpr char kTinyAgent[] = R"(
+agent: ORIL_P
+seed: 3
+network: {preset: cpu, state_embedding: 8, cnn_channels: [4, 4, 4],
+          image_embedding: 8, torso_width: 16, torso_blocks: 1, atoms: 11}
+batch: {expert: 4, unlabeled_1: 4, unlabeled_2: 4, early: 2}
+)";
+
+class TrainingRunTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/oril_training_run_XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+    WriteBag(dir_ + "/demo_0.bag", {"d0"});
+    WriteBag(dir_ + "/u_1.bag", {"u1", "scripted/random"});
+    WriteBag(dir_ + "/u_2.bag", {"u2", "scripted/noisy_0.5"});
+    data_ = std::make_shared<CachedDataset>(
+        LoadBagDataset(Config(dir_), [](const std::string&) {}));
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  TrainingOptions Options(int64_t steps) const {
+    TrainingOptions options;
+    options.output_dir = dir_ + "/run";
+    options.steps = steps;
+    options.log_every = 2;
+    options.checkpoint_every = 3;
+    return options;
+  }
+
+  std::string dir_;
+  std::shared_ptr<const CachedDataset> data_;
+};
+
+std::string ReadAll(const fs::path& path) {
+  std::ifstream file(path);
+  return std::string(std::istreambuf_iterator<char>(file), {});
+}
+
+TEST_F(TrainingRunTest, WritesMetricsCheckpointArtifactAndAnnotations) {
+  const AgentConfig config = AgentConfigFromYaml(kTinyAgent);
+  TrainingRun run(Options(6), config, data_);
+  std::vector<int64_t> progress_steps;
+  std::vector<std::string> annotated;
+  ASSERT_TRUE(run.Run(
+      [&](const TrainingProgress& p) { progress_steps.push_back(p.step); },
+      [&](const EpisodeAnnotation& a) {
+        annotated.push_back(WriteAnnotatedBag(a, dir_ + "/annotated"));
+      }));
+  EXPECT_EQ(progress_steps, (std::vector<int64_t>{2, 4, 6}));
+  const fs::path out = dir_ + "/run";
+  EXPECT_TRUE(fs::exists(out / "checkpoint" / kCheckpointFile));
+  EXPECT_TRUE(fs::exists(out / "resolved_config.yaml"));
+  EXPECT_NE(ReadAll(out / "dataset_report.yaml").find("u_2.bag"),
+            std::string::npos);
+  const std::string metrics = ReadAll(out / "metrics.csv");
+  EXPECT_EQ(metrics.rfind("step,metric,value\n", 0), 0u);
+  EXPECT_NE(metrics.find("\n6,critic_loss,"), std::string::npos) << metrics;
+
+  // The artifact loads into a policy that acts on a converted observation.
+  Policy policy((out / "policy").string());
+  EXPECT_EQ(policy.spec().action_names, kJoints);
+  std::vector<int64_t> sizes;
+  const auto episode = ConvertBag(dir_ + "/demo_0.bag", Config(dir_), &sizes);
+  EXPECT_EQ(policy.Act(episode[0].steps[0].observation, true).size(), 2u);
+
+  // One annotation per episode: a CSV row per step, a bag with `reward`.
+  EXPECT_TRUE(fs::exists(out / "annotations" / "summary.csv"));
+  const std::string csv = ReadAll(out / "annotations" / "d0.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), kSteps + 1);
+  ASSERT_EQ(annotated.size(), 3u);
+  rosbag::Bag bag(annotated[0], rosbag::bagmode::Read);
+  rosbag::View rewards(bag,
+                       rosbag::TopicQuery(std::string("/") + kRewardTopic));
+  EXPECT_EQ(rewards.size(), static_cast<uint32_t>(kSteps - 1));
+  for (const rosbag::MessageInstance& m : rewards) {
+    const float r = m.instantiate<std_msgs::Float32>()->data;
+    EXPECT_GT(r, 0.0f);
+    EXPECT_LT(r, 1.0f);
+  }
+  rosbag::View all(bag);
+  EXPECT_GT(all.size(), rewards.size());  // the original topics are kept
+}
+
+TEST_F(TrainingRunTest, InterruptedRunResumesToTheSameWeights) {
+  const AgentConfig config = AgentConfigFromYaml(kTinyAgent);
+  {  // Uninterrupted reference in its own folder.
+    TrainingOptions options = Options(6);
+    options.output_dir = dir_ + "/reference";
+    TrainingRun reference(options, config, data_);
+    ASSERT_TRUE(reference.Run({}));
+  }
+  {
+    std::atomic<bool> stop{false};
+    TrainingRun first(Options(6), config, data_);
+    // Stop after the progress report at step 4 (between checkpoints 3 and 6).
+    EXPECT_FALSE(first.Run(
+        [&](const TrainingProgress& p) {
+          if (p.step == 4) stop = true;
+        },
+        {}, &stop));
+  }
+  TrainingRun second(Options(6), config, data_);
+  EXPECT_EQ(second.resumed_from(), 4);
+  ASSERT_TRUE(second.Run({}));
+  const std::string resumed = ReadAll(dir_ + "/run/metrics.csv");
+  const std::string reference = ReadAll(dir_ + "/reference/metrics.csv");
+  EXPECT_EQ(resumed, reference);
+  EXPECT_EQ(ReadAll(dir_ + "/run/policy/" + kPolicyWeightsFile),
+            ReadAll(dir_ + "/reference/policy/" + kPolicyWeightsFile));
+}
+
+TEST_F(TrainingRunTest, MissingOutputDirIsRefused) {
+  TrainingOptions options = Options(2);
+  options.output_dir.clear();
+  EXPECT_THROW(TrainingRun(options, AgentConfigFromYaml(kTinyAgent), data_),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace oril_learning

@@ -1,0 +1,32 @@
+// Reads std_msgs/Header fields straight from a serialized message of any
+// type, so the generic recorder can check header.seq and use header.stamp
+// without knowing the type. ROS-free.
+#ifndef ORIL_RECORDER_HEADER_PREFIX_H_
+#define ORIL_RECORDER_HEADER_PREFIX_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace oril_recorder {
+
+// The leading fields of a serialized std_msgs/Header.
+struct HeaderPrefix {
+  uint32_t seq = 0;
+  // header.stamp [ns].
+  int64_t stamp_ns = 0;
+};
+
+// True when the first field of a full message definition (as in the
+// connection header's "message_definition") is a std_msgs/Header, i.e. the
+// serialized message starts with seq, stamp.
+bool DefinitionStartsWithHeader(const std::string& definition);
+
+// seq and stamp from the first 12 bytes (little endian); nullopt when the
+// buffer is shorter.
+std::optional<HeaderPrefix> ParseHeaderPrefix(const uint8_t* data, size_t size);
+
+}  // namespace oril_recorder
+
+#endif  // ORIL_RECORDER_HEADER_PREFIX_H_

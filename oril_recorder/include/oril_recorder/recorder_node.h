@@ -1,0 +1,105 @@
+// Wires up ROS topics to the episode recorder: generic subscriptions (any
+// type, as `rosbag record`) feed a bounded write queue; a writer thread
+// runs the EpisodeCutter, which writes one bag per episode via BagSink.
+#ifndef ORIL_RECORDER_RECORDER_NODE_H_
+#define ORIL_RECORDER_RECORDER_NODE_H_
+
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <topic_tools/shape_shifter.h>
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "oril_recorder/bag_sink.h"
+#include "oril_recorder/episode_cutter.h"
+#include "oril_recorder/topic_stats.h"
+
+namespace oril_recorder {
+
+// Default relative names, expected to be remapped.
+constexpr char kDefaultEpisodeTopic[] = "episode";
+
+// Parameters of the node (see README: ~dir, ~topics, ...).
+struct RecorderOptions {
+  std::string dir;
+  std::vector<std::string> topics;
+  std::string episode_topic = kDefaultEpisodeTopic;
+  bool lz4 = false;
+  uint32_t chunk_size = 768 * 1024;  // [bytes]
+  // roscpp subscriber queue per topic [messages].
+  int subscriber_queue = 1000;
+  // Write queue between callbacks and the writer [bytes].
+  uint64_t buffer_bytes = 256ull << 20;
+  double preroll_s = 1.0;   // [s]
+  double postroll_s = 0.5;  // [s, wall]
+  bool use_header_stamps = true;
+  // Warn about topics with no publisher after this long [s].
+  double type_timeout_s = 5.0;
+  int callback_threads = 2;
+};
+
+// Reads ~parameters; throws std::invalid_argument naming the parameter.
+RecorderOptions LoadRecorderOptions(const ros::NodeHandle& private_nh);
+
+class RecorderNode {
+ public:
+  RecorderNode(const RecorderOptions& options, ros::NodeHandle nh);
+  ~RecorderNode();
+
+  // Stops subscriptions, writes everything queued, closes open episodes
+  // (an episode without END becomes incomplete with `reason`).
+  void Shutdown(const std::string& reason);
+
+ private:
+  struct Item {
+    enum Kind { kMessage, kEvent, kDrop } kind = kMessage;
+    QueuedMessage message;
+    EpisodeEventInfo event;
+  };
+
+  void RecoverLeftovers();
+  void Subscribe(const std::string& topic);
+  void OnMessage(const ros::MessageEvent<topic_tools::ShapeShifter const>& ev,
+                 const std::string& topic);
+  void Push(Item item, bool droppable);
+  void WriterLoop();
+  void CheckTopics(const ros::WallTimerEvent&);
+  void Log(LogLevel level, const std::string& text);
+
+  RecorderOptions options_;
+  ros::NodeHandle nh_;
+  ros::CallbackQueue callback_queue_;
+  std::unique_ptr<ros::AsyncSpinner> spinner_;
+  std::vector<ros::Subscriber> subscribers_;
+  ros::WallTimer topic_check_timer_;
+  std::string episode_topic_;  // resolved
+
+  SeqTracker seq_tracker_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Item> queue_;
+  uint64_t queued_bytes_ = 0;
+  bool stopping_ = false;
+  std::map<std::string, uint64_t> dropped_total_;
+  std::set<std::string> seen_topics_;
+  std::set<std::string> warned_topics_;
+  ros::WallTime started_;
+
+  std::unique_ptr<BagSink> sink_;
+  std::unique_ptr<EpisodeCutter> cutter_;
+  std::thread writer_;
+  bool shut_down_ = false;
+};
+
+}  // namespace oril_recorder
+
+#endif  // ORIL_RECORDER_RECORDER_NODE_H_

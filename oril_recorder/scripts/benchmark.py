@@ -1,0 +1,211 @@
+#!/usr/bin/env python3
+"""Benchmark: oril_recorder against stock `rosbag record` on the same streams.
+
+Both recorders subscribe to one publisher (64x64 rgb8 images + joint_states)
+in the same run, on a private ROS master:
+  1. CPU time and peak RSS of each recorder over --duration seconds
+     (images at --image-rate, joint states at --joint-rate);
+  2. the highest image rate each one records with zero drops, from a sweep
+     of short runs (--sweep-duration) over --sweep-rates.
+Figures are printed, with oril/rosbag ratios. Needs a sourced workspace
+(`source ws/devel/setup.bash`); run with the system python3.
+
+  rosrun oril_recorder benchmark.py --duration 120
+"""
+import argparse
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import rosbag
+import yaml
+
+CLK_TCK = os.sysconf("SC_CLK_TCK")
+SAMPLE_PERIOD_S = 0.5
+STOCK_RECORD = "/usr/lib/rosbag/record"  # what `rosbag record` runs
+TOPICS = ["/camera/image_raw", "/joint_states"]
+EPISODE_TOPIC = "/episode"
+
+
+def proc_stats(pid):
+    """(cpu seconds, peak RSS [kB]) of a process; None once it is gone."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        cpu = (int(fields[11]) + int(fields[12])) / CLK_TCK
+        with open(f"/proc/{pid}/status") as f:
+            hwm = re.search(r"VmHWM:\s+(\d+)", f.read())
+        return cpu, int(hwm.group(1)) if hwm else 0
+    except (FileNotFoundError, ProcessLookupError):
+        return None
+
+
+def start(cmd, env, log):
+    return subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT,
+                            start_new_session=True)
+
+
+def stop(proc, timeout=20):
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
+def run_trial(env, work, image_rate, joint_rate, duration, tag, queue):
+    """One run of both recorders; returns per-recorder figures."""
+    ours_dir = os.path.join(work, f"{tag}_oril")
+    stock_dir = os.path.join(work, f"{tag}_rosbag")
+    os.makedirs(stock_dir)
+    log = open(os.path.join(work, f"{tag}.log"), "w")
+    # ~topics was set on the parameter server for this node name.
+    ours = start(["rosrun", "oril_recorder", "recorder_node",
+                  f"__name:=bench_recorder_{tag}", f"_dir:={ours_dir}",
+                  f"_subscriber_queue:={queue}"],
+                 env, log)
+    stock = start([STOCK_RECORD, "-O", os.path.join(stock_dir, "bench.bag"),
+                   *TOPICS, EPISODE_TOPIC, f"__name:=bench_rosbag_{tag}"],
+                  env, log)
+    publisher = subprocess.Popen(
+        ["rosrun", "oril_recorder", "stream_publisher_node",
+         f"__name:=bench_publisher_{tag}", "_subscribers:=2",
+         f"_duration:={duration}", f"_image_rate:={image_rate}",
+         f"_joint_rate:={joint_rate}", "_between:=0"],
+        env=env, stdout=subprocess.PIPE, stderr=log, text=True)
+    peak = {"oril": [0.0, 0], "rosbag": [0.0, 0]}
+    while publisher.poll() is None:
+        for name, proc in (("oril", ours), ("rosbag", stock)):
+            s = proc_stats(proc.pid)
+            if s:
+                peak[name] = [max(peak[name][0], s[0]), max(peak[name][1], s[1])]
+        time.sleep(SAMPLE_PERIOD_S)
+    out = publisher.stdout.read()
+    m = re.search(r"PUBLISHED images=(\d+) joints=(\d+)", out)
+    if not m:
+        raise RuntimeError(f"publisher failed ({tag}); see {log.name}")
+    published = {TOPICS[0]: int(m.group(1)), TOPICS[1]: int(m.group(2))}
+    time.sleep(1.0)  # post-roll and queues
+    for name, proc in (("oril", ours), ("rosbag", stock)):
+        s = proc_stats(proc.pid)
+        if s:
+            peak[name] = [max(peak[name][0], s[0]), max(peak[name][1], s[1])]
+    stop(ours)
+    stop(stock)
+    log.close()
+
+    def counts(path):
+        with rosbag.Bag(path) as bag:
+            info = bag.get_type_and_topic_info().topics
+            return {t: info[t].message_count if t in info else 0 for t in TOPICS}
+
+    ours_bag = os.path.join(ours_dir, "stream_ep_timed.bag")
+    ours_counts = counts(ours_bag)
+    with open(os.path.join(ours_dir, "stream_ep_timed.yaml")) as f:
+        summary = yaml.safe_load(f)
+    stock_counts = counts(os.path.join(stock_dir, "bench.bag"))
+    return {
+        "published": published,
+        "elapsed": duration,
+        "oril": {"cpu_s": peak["oril"][0], "rss_kb": peak["oril"][1],
+                 "counts": ours_counts,
+                 "dropped": summary["dropped"] + summary["seq_missing"],
+                 "lossless": ours_counts == published and
+                 summary["dropped"] == 0 and summary["seq_missing"] == 0},
+        "rosbag": {"cpu_s": peak["rosbag"][0], "rss_kb": peak["rosbag"][1],
+                   "counts": stock_counts,
+                   "lossless": stock_counts == published},
+    }
+
+
+def ratio(a, b):
+    return a / b if b else float("nan")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawTextHelpFormatter)
+    parser.add_argument("--duration", type=float, default=120.0,
+                        help="main run length [s] (the issue's figure: 120)")
+    parser.add_argument("--image-rate", type=float, default=50.0, help="[Hz]")
+    parser.add_argument("--joint-rate", type=float, default=100.0, help="[Hz]")
+    parser.add_argument("--sweep-rates", default="50,100,200,400,800,1600",
+                        help="image rates of the zero-drop sweep [Hz]")
+    parser.add_argument("--sweep-duration", type=float, default=10.0,
+                        help="length of each sweep run [s]")
+    parser.add_argument("--subscriber-queue", type=int, default=100,
+                        help="oril_recorder's ~subscriber_queue; 100 is what "
+                        "rosbag record uses (like for like); the node's "
+                        "default is 1000")
+    parser.add_argument("--port", type=int, default=11411,
+                        help="port of the private ROS master")
+    parser.add_argument("--keep", action="store_true", help="keep the bags")
+    args = parser.parse_args()
+
+    env = dict(os.environ)
+    env["ROS_MASTER_URI"] = f"http://localhost:{args.port}"
+    env["PATH"] = "/usr/bin:" + env.get("PATH", "")
+    work = tempfile.mkdtemp(prefix="oril_recorder_bench_")
+    core = subprocess.Popen(["roscore", "-p", str(args.port)], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    try:
+        time.sleep(3.0)
+        # Each recorder node reads ~topics; set them for every run's name.
+        main_tag = "main"
+        rates = [float(r) for r in args.sweep_rates.split(",") if r]
+        for tag in [main_tag] + [f"sweep{int(r)}" for r in rates]:
+            subprocess.run(["rosparam", "set", f"/bench_recorder_{tag}/topics",
+                            "[camera/image_raw, joint_states]"], env=env,
+                           check=True)
+
+        print(f"== main run: {args.duration:.0f} s, 64x64 rgb8 at "
+              f"{args.image_rate:g} Hz + joint_states at {args.joint_rate:g} Hz"
+              f" (oril ~subscriber_queue {args.subscriber_queue}, rosbag 100)")
+        r = run_trial(env, work, args.image_rate, args.joint_rate,
+                      args.duration, main_tag, args.subscriber_queue)
+        for name in ("oril", "rosbag"):
+            f = r[name]
+            print(f"  {name:7s} CPU {f['cpu_s']:7.2f} s "
+                  f"({100 * f['cpu_s'] / args.duration:5.1f} % of one core)  "
+                  f"peak RSS {f['rss_kb'] / 1024:7.1f} MiB  "
+                  f"recorded {f['counts']} of {r['published']}  "
+                  f"lossless {f['lossless']}")
+        print(f"  ratio oril/rosbag: CPU {ratio(r['oril']['cpu_s'], r['rosbag']['cpu_s']):.2f}  "
+              f"peak RSS {ratio(r['oril']['rss_kb'], r['rosbag']['rss_kb']):.2f}")
+
+        print(f"== zero-drop sweep: {args.sweep_duration:g} s per rate")
+        best = {"oril": 0.0, "rosbag": 0.0}
+        for rate in rates:
+            s = run_trial(env, work, rate, args.joint_rate, args.sweep_duration,
+                          f"sweep{int(rate)}", args.subscriber_queue)
+            achieved = s["published"][TOPICS[0]] / args.sweep_duration
+            line = f"  {rate:6g} Hz (published {achieved:7.1f} Hz):"
+            for name in ("oril", "rosbag"):
+                ok = s[name]["lossless"]
+                if ok:
+                    best[name] = max(best[name], achieved)
+                line += f"  {name} {'no drops' if ok else 'DROPS ' + str(s[name]['counts'])}"
+            print(line)
+        print(f"  highest image rate with zero drops: oril {best['oril']:.1f} Hz, "
+              f"rosbag {best['rosbag']:.1f} Hz, ratio "
+              f"{ratio(best['oril'], best['rosbag']):.2f}"
+              " (the sweep's top rate bounds both)")
+    finally:
+        core.send_signal(signal.SIGINT)
+        core.wait(20)
+        if not args.keep:
+            shutil.rmtree(work, ignore_errors=True)
+        else:
+            print(f"bags kept in {work}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

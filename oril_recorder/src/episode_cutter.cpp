@@ -1,0 +1,289 @@
+#include "oril_recorder/episode_cutter.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "oril_recorder/episode_files.h"
+
+namespace oril_recorder {
+
+EpisodeCutter::EpisodeCutter(const CutterOptions& options, EpisodeSink* sink,
+                             LogFn log)
+    : options_(options), sink_(sink), log_(std::move(log)) {}
+
+int64_t EpisodeCutter::TimeOf(const MessageInfo& info) const {
+  return MessageTimeNs(info, options_.use_header_stamps);
+}
+
+EpisodeCutter::Episode* EpisodeCutter::Find(int64_t time_ns) {
+  // Newest first: at a shared boundary instant the new episode wins.
+  for (auto it = open_.rbegin(); it != open_.rend(); ++it) {
+    Episode* e = it->get();
+    if (time_ns < e->summary.start_ns) continue;
+    if (e->ended && time_ns > e->summary.end_ns) continue;
+    return e;
+  }
+  return nullptr;
+}
+
+void EpisodeCutter::OnEvent(const EpisodeEventInfo& event,
+                            const QueuedMessage& message, int64_t wall_ns) {
+  if (event.start) {
+    Start(event, message, wall_ns);
+  } else {
+    End(event, message, wall_ns);
+  }
+  Tick(wall_ns);
+}
+
+void EpisodeCutter::Start(const EpisodeEventInfo& event,
+                          const QueuedMessage& message, int64_t wall_ns) {
+  try {
+    CheckEpisodeId(event.episode_id);
+  } catch (const InvalidEpisodeId& e) {
+    log_(LogLevel::kError,
+         std::string("START ignored, nothing recorded: ") + e.what());
+    return;
+  }
+  for (const auto& open : open_) {
+    if (open->summary.episode_id == event.episode_id) {
+      log_(LogLevel::kError, "START of episode '" + event.episode_id +
+                                 "' while it is already open: ignored");
+      return;
+    }
+  }
+  for (const EpisodeSummary& done : closed_) {
+    if (done.episode_id == event.episode_id) {
+      log_(LogLevel::kError, "START of episode '" + event.episode_id +
+                                 "', which was already recorded: ignored " +
+                                 "(episode ids must be unique)");
+      return;
+    }
+  }
+  for (auto& open : open_) {
+    if (open->ended) continue;
+    // The running episode never got its END: keep what it has, say so.
+    const std::string problem = "interrupted by START of episode '" +
+                                event.episode_id + "' before its END";
+    log_(LogLevel::kWarn, "START of episode '" + event.episode_id +
+                              "' while recording '" + open->summary.episode_id +
+                              "': '" + open->summary.episode_id +
+                              "' is closed as incomplete");
+    open->summary.problems.push_back(problem);
+    open->ended = true;
+    open->summary.end_ns = event.stamp_ns - 1;
+    open->close_at_wall_ns = wall_ns + options_.postroll_wall_ns;
+  }
+
+  auto episode = std::make_unique<Episode>();
+  EpisodeSummary& s = episode->summary;
+  s.episode_id = event.episode_id;
+  s.task = event.task;
+  s.source = event.source;
+  s.status = EpisodeStatus::kRecording;
+  s.start_ns = event.stamp_ns;
+  s.bag = event.episode_id + ".bag";
+  s.compression = options_.compression;
+  s.chunk_size = options_.chunk_size;
+  for (const std::string& topic : options_.expected_topics) s.topics[topic];
+  const int64_t lag_ns = message.info.receive_ns - event.stamp_ns;
+  if (event.stamp_ns < options_.recording_since_ns ||
+      lag_ns > options_.preroll_ns) {
+    // E.g. a latched START delivered when the recorder connected.
+    s.problems.push_back(
+        "joined late: START is stamped " +
+        std::to_string(static_cast<double>(lag_ns) / 1e9) +
+        " s before it reached the recorder; the beginning may be missing");
+    log_(LogLevel::kWarn, "episode '" + event.episode_id +
+                              "': " + s.problems.back() +
+                              "; it will be marked incomplete");
+  }
+  try {
+    sink_->Open(s);
+  } catch (const std::exception& e) {
+    log_(LogLevel::kError, "episode '" + event.episode_id +
+                               "' is NOT being recorded: " + e.what());
+    return;
+  }
+  log_(LogLevel::kInfo, "episode '" + event.episode_id + "' started (task '" +
+                            event.task + "', source '" + event.source + "')");
+  Episode* e = episode.get();
+  open_.push_back(std::move(episode));
+  WriteTo(e, message, event.stamp_ns);
+  // Latched state published before the episode (/tf_static, ...).
+  for (const auto& [key, held] : latched_) {
+    if (TimeOf(held.info) < s.start_ns) WriteTo(e, held, TimeOf(held.info));
+  }
+  // Messages that arrived before the START but belong to the episode.
+  for (const QueuedMessage& held : preroll_) {
+    if (Find(TimeOf(held.info)) == e) WriteTo(e, held, TimeOf(held.info));
+  }
+  for (auto it = preroll_drops_.begin(); it != preroll_drops_.end();) {
+    if (Find(TimeOf(*it)) == e) {
+      CountDrop(e, *it);
+      it = preroll_drops_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void EpisodeCutter::End(const EpisodeEventInfo& event,
+                        const QueuedMessage& message, int64_t wall_ns) {
+  Episode* recording = nullptr;
+  for (auto& open : open_) {
+    if (!open->ended) recording = open.get();
+  }
+  if (recording == nullptr) {
+    log_(LogLevel::kWarn, "END of episode '" + event.episode_id +
+                              "' without START: ignored, nothing recorded");
+    return;
+  }
+  if (recording->summary.episode_id != event.episode_id) {
+    log_(LogLevel::kError, "END of episode '" + event.episode_id +
+                               "' while recording '" +
+                               recording->summary.episode_id + "': ignored, '" +
+                               recording->summary.episode_id + "' goes on");
+    return;
+  }
+  EpisodeSummary& s = recording->summary;
+  s.end_ns = std::max(event.stamp_ns, s.start_ns);
+  s.outcome = event.outcome;
+  if (!event.source.empty()) s.source = event.source;
+  if (!event.task.empty()) s.task = event.task;
+  WriteTo(recording, message, s.end_ns);
+  recording->ended = true;
+  recording->close_at_wall_ns = wall_ns + options_.postroll_wall_ns;
+}
+
+void EpisodeCutter::OnMessage(const QueuedMessage& message, int64_t wall_ns) {
+  const int64_t time_ns = TimeOf(message.info);
+  Episode* episode = Find(time_ns);
+  if (episode != nullptr) WriteTo(episode, message, time_ns);
+  if (message.info.latched) {
+    latched_[{message.info.topic, message.info.publisher}] = message;
+  }
+  Remember(message);
+  Tick(wall_ns);
+}
+
+void EpisodeCutter::OnDropped(const MessageInfo& info) {
+  const int64_t time_ns = TimeOf(info);
+  Episode* episode = Find(time_ns);
+  if (episode != nullptr) {
+    CountDrop(episode, info);
+    return;
+  }
+  // Maybe it belongs to an episode whose START is still on the way.
+  preroll_drops_.push_back(info);
+  while (!preroll_drops_.empty() &&
+         TimeOf(preroll_drops_.front()) < time_ns - options_.preroll_ns) {
+    preroll_drops_.pop_front();
+  }
+}
+
+void EpisodeCutter::CountDrop(Episode* episode, const MessageInfo& info) {
+  TopicStats& stats = episode->summary.topics[info.topic];
+  if (stats.datatype.empty()) stats.datatype = info.datatype;
+  ++stats.dropped;
+  // A header.seq gap seen just before the dropped message still counts.
+  if (info.seq_missing_before > 0) {
+    stats.seq_missing += info.seq_missing_before;
+    ++stats.seq_gaps;
+  }
+}
+
+void EpisodeCutter::WriteTo(Episode* episode, const QueuedMessage& message,
+                            int64_t time_ns) {
+  TopicStats& stats = episode->summary.topics[message.info.topic];
+  if (episode->failed) {
+    if (stats.datatype.empty()) stats.datatype = message.info.datatype;
+    ++stats.write_failed;
+    return;
+  }
+  try {
+    sink_->Write(episode->summary.episode_id, message);
+    stats.AddRecorded(message.info, time_ns);
+  } catch (const std::exception& e) {
+    episode->failed = true;
+    if (stats.datatype.empty()) stats.datatype = message.info.datatype;
+    ++stats.write_failed;
+    const std::string problem = std::string("write failed: ") + e.what();
+    episode->summary.problems.push_back(problem);
+    log_(LogLevel::kError, "episode '" + episode->summary.episode_id +
+                               "': " + problem +
+                               "; the rest of the episode is lost and it " +
+                               "will be marked incomplete");
+  }
+}
+
+void EpisodeCutter::Remember(const QueuedMessage& message) {
+  preroll_.push_back(message);
+  preroll_bytes_ += message.info.bytes;
+  const int64_t newest = TimeOf(message.info);
+  while (!preroll_.empty() &&
+         (preroll_bytes_ > options_.preroll_max_bytes ||
+          TimeOf(preroll_.front().info) < newest - options_.preroll_ns)) {
+    preroll_bytes_ -= preroll_.front().info.bytes;
+    preroll_.pop_front();
+  }
+}
+
+void EpisodeCutter::Tick(int64_t wall_ns) {
+  for (size_t i = 0; i < open_.size();) {
+    Episode* e = open_[i].get();
+    if (e->ended && wall_ns >= e->close_at_wall_ns) {
+      CloseEpisode(e);
+      open_.erase(open_.begin() + static_cast<std::ptrdiff_t>(i));
+    } else {
+      ++i;
+    }
+  }
+}
+
+void EpisodeCutter::CloseEpisode(Episode* e) {
+  EpisodeSummary& s = e->summary;
+  if (!e->ended) {
+    s.problems.push_back("no END event");
+  }
+  s.status = s.problems.empty() ? EpisodeStatus::kComplete
+                                : EpisodeStatus::kIncomplete;
+  try {
+    sink_->Close(s);
+  } catch (const std::exception& ex) {
+    s.problems.push_back(std::string("closing failed: ") + ex.what());
+    s.status = EpisodeStatus::kIncomplete;
+    log_(LogLevel::kError,
+         "episode '" + s.episode_id + "': closing failed: " + ex.what());
+  }
+  const bool lossy = s.TotalDropped() + s.TotalSeqMissing() > 0;
+  log_(s.complete() && !lossy ? LogLevel::kInfo : LogLevel::kWarn,
+       FormatSummary(s));
+  closed_.push_back(s);
+}
+
+void EpisodeCutter::Shutdown(const std::string& reason) {
+  for (auto& open : open_) {
+    if (!open->ended) {
+      open->summary.problems.push_back(reason);
+      open->ended = true;
+    }
+    CloseEpisode(open.get());
+  }
+  open_.clear();
+}
+
+std::vector<std::string> EpisodeCutter::OpenEpisodes() const {
+  std::vector<std::string> ids;
+  for (const auto& open : open_) ids.push_back(open->summary.episode_id);
+  return ids;
+}
+
+std::string EpisodeCutter::RecordingEpisode() const {
+  for (const auto& open : open_) {
+    if (!open->ended) return open->summary.episode_id;
+  }
+  return "";
+}
+
+}  // namespace oril_recorder

@@ -1,0 +1,80 @@
+// episode_operator: starts and ends episodes on a real robot. Services
+// ~start (oril_recorder/StartEpisode) and ~end (oril_recorder/EndEpisode)
+// publish oril_msgs/EpisodeEvent on `episode`. See README.md.
+#include <oril_msgs/EpisodeEvent.h>
+#include <oril_recorder/EndEpisode.h>
+#include <oril_recorder/StartEpisode.h>
+#include <ros/ros.h>
+
+#include "oril_recorder/episode_operator.h"
+
+namespace {
+
+constexpr int kQueueSize = 10;
+
+oril_msgs::EpisodeEvent ToMsg(const oril_recorder::EpisodeEventInfo& e) {
+  oril_msgs::EpisodeEvent msg;
+  msg.header.stamp.fromNSec(static_cast<uint64_t>(e.stamp_ns));
+  msg.event =
+      e.start ? oril_msgs::EpisodeEvent::START : oril_msgs::EpisodeEvent::END;
+  msg.episode_id = e.episode_id;
+  msg.task = e.task;
+  msg.source = e.source;
+  msg.outcome = static_cast<int8_t>(e.outcome);
+  return msg;
+}
+
+int64_t NowNs() { return static_cast<int64_t>(ros::Time::now().toNSec()); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "episode_operator");
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  std::string prefix = "episode";
+  std::string task;
+  std::string source = "teleop";
+  std::string dir;
+  pnh.param("id_prefix", prefix, prefix);
+  pnh.param("task", task, task);
+  pnh.param("source", source, source);
+  pnh.param("dir", dir, dir);
+  oril_recorder::EpisodeOperator op(
+      prefix, task, source,
+      dir.empty() ? 0 : oril_recorder::NextEpisodeNumber(dir, prefix));
+
+  ros::Publisher pub =
+      nh.advertise<oril_msgs::EpisodeEvent>("episode", kQueueSize);
+  auto reply = [&pub](const oril_recorder::OperatorResult& r, auto* res) {
+    res->ok = r.ok;
+    res->message = r.message;
+    res->episode_id = r.event.episode_id;
+    if (r.ok) {
+      pub.publish(ToMsg(r.event));
+      ROS_INFO_STREAM(r.message);
+    } else {
+      ROS_WARN_STREAM("refused: " << r.message);
+    }
+    return true;
+  };
+  ros::ServiceServer start =
+      pnh.advertiseService<oril_recorder::StartEpisode::Request,
+                           oril_recorder::StartEpisode::Response>(
+          "start", [&](oril_recorder::StartEpisode::Request& req,
+                       oril_recorder::StartEpisode::Response& res) {
+            return reply(
+                op.Start(req.episode_id, req.task, req.source, NowNs()), &res);
+          });
+  ros::ServiceServer end =
+      pnh.advertiseService<oril_recorder::EndEpisode::Request,
+                           oril_recorder::EndEpisode::Response>(
+          "end", [&](oril_recorder::EndEpisode::Request& req,
+                     oril_recorder::EndEpisode::Response& res) {
+            return reply(op.End(req.outcome, req.source, NowNs()), &res);
+          });
+  ROS_INFO_STREAM("episode operator ready: " << start.getService() << ", "
+                                             << end.getService());
+  ros::spin();
+  return 0;
+}

@@ -1,0 +1,349 @@
+#include "oril_recorder/recorder_node.h"
+
+#include <oril_msgs/EpisodeEvent.h>
+#include <ros/callback_queue.h>
+
+#include <stdexcept>
+#include <utility>
+
+#include "oril_recorder/bag_recovery.h"
+#include "oril_recorder/episode_files.h"
+#include "oril_recorder/header_prefix.h"
+#include "oril_recorder/raw_message.h"
+
+namespace oril_recorder {
+namespace {
+
+constexpr double kBytesPerMegabyte = 1024.0 * 1024.0;
+constexpr double kNsPerSecond = 1e9;
+constexpr double kDropWarnPeriodS = 2.0;
+// How often the writer wakes up to close episodes in post-roll [s].
+constexpr double kWriterTickS = 0.05;
+constexpr uint32_t kMinChunkSize = 1024;  // [bytes]
+
+int64_t ToNs(double seconds) {
+  return static_cast<int64_t>(seconds * kNsPerSecond);
+}
+
+int64_t WallNowNs() {
+  return static_cast<int64_t>(ros::WallTime::now().toNSec());
+}
+
+}  // namespace
+
+RecorderOptions LoadRecorderOptions(const ros::NodeHandle& pnh) {
+  RecorderOptions o;
+  if (!pnh.getParam("dir", o.dir) || o.dir.empty()) {
+    throw std::invalid_argument("parameter " + pnh.resolveName("dir") +
+                                " (recording directory) is required");
+  }
+  if (pnh.hasParam("topics") && !pnh.getParam("topics", o.topics)) {
+    throw std::invalid_argument("parameter " + pnh.resolveName("topics") +
+                                " must be a list of topic names");
+  }
+  pnh.param("episode_topic", o.episode_topic, o.episode_topic);
+  pnh.param("lz4", o.lz4, o.lz4);
+  int chunk = static_cast<int>(o.chunk_size);
+  pnh.param("chunk_size", chunk, chunk);
+  if (chunk < static_cast<int>(kMinChunkSize)) {
+    throw std::invalid_argument("parameter " + pnh.resolveName("chunk_size") +
+                                " must be >= 1024 [bytes], got " +
+                                std::to_string(chunk));
+  }
+  o.chunk_size = static_cast<uint32_t>(chunk);
+  pnh.param("subscriber_queue", o.subscriber_queue, o.subscriber_queue);
+  double buffer_mb = static_cast<double>(o.buffer_bytes) / kBytesPerMegabyte;
+  pnh.param("buffer_size", buffer_mb, buffer_mb);
+  if (buffer_mb <= 0.0) {
+    throw std::invalid_argument("parameter " + pnh.resolveName("buffer_size") +
+                                " must be > 0 [MB]");
+  }
+  o.buffer_bytes = static_cast<uint64_t>(buffer_mb * kBytesPerMegabyte);
+  pnh.param("preroll", o.preroll_s, o.preroll_s);
+  pnh.param("postroll", o.postroll_s, o.postroll_s);
+  if (o.preroll_s < 0.0 || o.postroll_s < 0.0) {
+    throw std::invalid_argument("parameters " + pnh.resolveName("preroll") +
+                                " and " + pnh.resolveName("postroll") +
+                                " must be >= 0 [s]");
+  }
+  pnh.param("use_header_stamps", o.use_header_stamps, o.use_header_stamps);
+  pnh.param("type_timeout", o.type_timeout_s, o.type_timeout_s);
+  pnh.param("callback_threads", o.callback_threads, o.callback_threads);
+  if (o.callback_threads < 1) o.callback_threads = 1;
+  return o;
+}
+
+RecorderNode::RecorderNode(const RecorderOptions& options, ros::NodeHandle nh)
+    : options_(options), nh_(std::move(nh)) {
+  CheckWritableDirectory(options_.dir);
+  episode_topic_ = nh_.resolveName(options_.episode_topic);
+  RecoverLeftovers();
+
+  BagSinkOptions sink_options;
+  sink_options.dir = options_.dir;
+  sink_options.lz4 = options_.lz4;
+  sink_options.chunk_size = options_.chunk_size;
+  sink_ = std::make_unique<BagSink>(sink_options);
+
+  CutterOptions cutter_options;
+  cutter_options.episode_topic = episode_topic_;
+  cutter_options.use_header_stamps = options_.use_header_stamps;
+  cutter_options.preroll_ns = ToNs(options_.preroll_s);
+  cutter_options.postroll_wall_ns = ToNs(options_.postroll_s);
+  cutter_options.compression = options_.lz4 ? "lz4" : "none";
+  cutter_options.chunk_size = options_.chunk_size;
+  cutter_options.recording_since_ns =
+      static_cast<int64_t>(ros::Time::now().toNSec());
+  cutter_options.expected_topics.push_back(episode_topic_);
+  for (const std::string& topic : options_.topics) {
+    cutter_options.expected_topics.push_back(nh_.resolveName(topic));
+  }
+  cutter_ = std::make_unique<EpisodeCutter>(
+      cutter_options, sink_.get(),
+      [this](LogLevel level, const std::string& text) { Log(level, text); });
+  writer_ = std::thread(&RecorderNode::WriterLoop, this);
+
+  nh_.setCallbackQueue(&callback_queue_);
+  std::set<std::string> subscribed;
+  Subscribe(episode_topic_);
+  subscribed.insert(episode_topic_);
+  for (const std::string& topic : options_.topics) {
+    const std::string resolved = nh_.resolveName(topic);
+    if (!subscribed.insert(resolved).second) continue;
+    Subscribe(resolved);
+  }
+  started_ = ros::WallTime::now();
+  topic_check_timer_ = nh_.createWallTimer(
+      ros::WallDuration(std::max(options_.type_timeout_s, kWriterTickS)),
+      &RecorderNode::CheckTopics, this, /*oneshot=*/true);
+  spinner_ = std::make_unique<ros::AsyncSpinner>(options_.callback_threads,
+                                                 &callback_queue_);
+  spinner_->start();
+  ROS_INFO_STREAM("recording " << subscribed.size() << " topics into '"
+                               << options_.dir << "' ("
+                               << (options_.lz4 ? "lz4" : "uncompressed")
+                               << ", chunks of " << options_.chunk_size
+                               << " bytes), cutting at " << episode_topic_);
+}
+
+RecorderNode::~RecorderNode() { Shutdown("recorder shut down"); }
+
+void RecorderNode::RecoverLeftovers() {
+  for (const std::string& active : FindActiveBags(options_.dir)) {
+    try {
+      const RecoveryReport report = RecoverActiveBag(active, episode_topic_);
+      ROS_WARN_STREAM("recovered '"
+                      << active << "' (left by a recorder that died) as '"
+                      << report.bag_path << "': " << report.messages
+                      << " messages from " << report.chunks_intact
+                      << " closed chunks, " << report.bytes_lost
+                      << " bytes lost; marked incomplete\n"
+                      << FormatSummary(report.summary));
+    } catch (const RecoveryError& e) {
+      ROS_ERROR_STREAM("cannot recover leftover bag: " << e.what());
+    }
+  }
+}
+
+void RecorderNode::Subscribe(const std::string& topic) {
+  ros::SubscribeOptions ops;
+  ops.topic = topic;
+  ops.queue_size = static_cast<uint32_t>(options_.subscriber_queue);
+  ops.md5sum = ros::message_traits::md5sum<topic_tools::ShapeShifter>();
+  ops.datatype = ros::message_traits::datatype<topic_tools::ShapeShifter>();
+  ops.helper = boost::make_shared<ros::SubscriptionCallbackHelperT<
+      const ros::MessageEvent<topic_tools::ShapeShifter const>&>>(
+      [this,
+       topic](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
+        OnMessage(ev, topic);
+      });
+  ops.transport_hints = ros::TransportHints().tcpNoDelay();
+  subscribers_.push_back(nh_.subscribe(ops));
+}
+
+void RecorderNode::OnMessage(
+    const ros::MessageEvent<topic_tools::ShapeShifter const>& ev,
+    const std::string& topic) {
+  const auto& msg = ev.getConstMessage();
+  auto raw = std::make_shared<RawMessage>();
+  raw->datatype = msg->getDataType();
+  raw->md5sum = msg->getMD5Sum();
+  raw->definition = msg->getMessageDefinition();
+  raw->data.resize(msg->size());
+  ros::serialization::OStream stream(raw->data.data(),
+                                     static_cast<uint32_t>(raw->data.size()));
+  msg->write(stream);
+  raw->connection_header = ev.getConnectionHeaderPtr();
+  if (!raw->connection_header) {
+    // Only TCP/UDP connections carry a header; make the one rosbag needs.
+    raw->connection_header =
+        boost::make_shared<std::map<std::string, std::string>>();
+    (*raw->connection_header)["type"] = raw->datatype;
+    (*raw->connection_header)["md5sum"] = raw->md5sum;
+    (*raw->connection_header)["message_definition"] = raw->definition;
+  }
+
+  Item item;
+  MessageInfo& info = item.message.info;
+  info.topic = topic;
+  info.datatype = raw->datatype;
+  info.publisher = ev.getPublisherName();
+  info.receive_ns = static_cast<int64_t>(ev.getReceiptTime().toNSec());
+  info.bytes = raw->data.size();
+  const auto latching = raw->connection_header->find("latching");
+  info.latched =
+      latching != raw->connection_header->end() && latching->second == "1";
+  if (DefinitionStartsWithHeader(raw->definition)) {
+    const auto prefix = ParseHeaderPrefix(raw->data.data(), raw->data.size());
+    if (prefix) {
+      info.stamp_ns = prefix->stamp_ns;
+      info.seq_missing_before =
+          seq_tracker_.Observe(topic, info.publisher, prefix->seq);
+    }
+  }
+  if (info.seq_missing_before > 0) {
+    ROS_WARN_STREAM_THROTTLE(
+        kDropWarnPeriodS, topic << ": header.seq jumped, "
+                                << info.seq_missing_before << " messages from "
+                                << info.publisher
+                                << " never reached the recorder");
+  }
+  item.message.payload = raw;
+
+  if (topic == episode_topic_) {
+    const auto event = msg->instantiate<oril_msgs::EpisodeEvent>();
+    if (!event) {
+      ROS_ERROR_STREAM_THROTTLE(kDropWarnPeriodS,
+                                topic << " carries " << raw->datatype
+                                      << ", not oril_msgs/EpisodeEvent: "
+                                      << "ignored");
+      return;
+    }
+    item.kind = Item::kEvent;
+    item.event.start = event->event == oril_msgs::EpisodeEvent::START;
+    item.event.episode_id = event->episode_id;
+    item.event.task = event->task;
+    item.event.source = event->source;
+    item.event.outcome = event->outcome;
+    item.event.stamp_ns =
+        event->header.stamp.isZero()
+            ? info.receive_ns
+            : static_cast<int64_t>(event->header.stamp.toNSec());
+    if (event->event != oril_msgs::EpisodeEvent::START &&
+        event->event != oril_msgs::EpisodeEvent::END) {
+      ROS_ERROR_STREAM(topic << ": event " << static_cast<int>(event->event)
+                             << " is neither START nor END: ignored");
+      return;
+    }
+    Push(std::move(item), /*droppable=*/false);
+  } else {
+    Push(std::move(item), /*droppable=*/true);
+  }
+}
+
+void RecorderNode::Push(Item item, bool droppable) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    seen_topics_.insert(item.message.info.topic);
+    if (stopping_) return;
+    const uint64_t bytes = item.message.info.bytes;
+    if (droppable && queued_bytes_ + bytes > options_.buffer_bytes) {
+      // Queue full: drop this message, keep a record of the loss.
+      const uint64_t total = ++dropped_total_[item.message.info.topic];
+      ROS_WARN_STREAM_THROTTLE(
+          kDropWarnPeriodS, "write queue full ("
+                                << options_.buffer_bytes << " bytes): dropped "
+                                << item.message.info.topic << " message, "
+                                << total << " so far");
+      item.kind = Item::kDrop;
+      item.message.payload.reset();
+      item.message.info.bytes = 0;
+    } else {
+      queued_bytes_ += bytes;
+    }
+    queue_.push_back(std::move(item));
+  }
+  cv_.notify_one();
+}
+
+void RecorderNode::WriterLoop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    cv_.wait_for(lock, std::chrono::duration<double>(kWriterTickS),
+                 [this] { return !queue_.empty() || stopping_; });
+    if (queue_.empty()) {
+      if (stopping_) return;
+      lock.unlock();
+      cutter_->Tick(WallNowNs());
+      lock.lock();
+      continue;
+    }
+    Item item = std::move(queue_.front());
+    queue_.pop_front();
+    queued_bytes_ -= item.message.info.bytes;
+    lock.unlock();
+    const int64_t now = WallNowNs();
+    switch (item.kind) {
+      case Item::kEvent:
+        cutter_->OnEvent(item.event, item.message, now);
+        break;
+      case Item::kMessage:
+        cutter_->OnMessage(item.message, now);
+        break;
+      case Item::kDrop:
+        cutter_->OnDropped(item.message.info);
+        break;
+    }
+    lock.lock();
+  }
+}
+
+void RecorderNode::CheckTopics(const ros::WallTimerEvent&) {
+  std::vector<std::string> silent;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const ros::Subscriber& sub : subscribers_) {
+      const std::string topic = sub.getTopic();
+      if (seen_topics_.count(topic) == 0 && sub.getNumPublishers() == 0) {
+        silent.push_back(topic);
+      }
+    }
+  }
+  for (const std::string& topic : silent) {
+    ROS_WARN_STREAM("topic " << topic << ": no publisher after "
+                             << options_.type_timeout_s
+                             << " s, its type is unresolved; nothing is "
+                             << "recorded from it until one appears");
+  }
+}
+
+void RecorderNode::Log(LogLevel level, const std::string& text) {
+  switch (level) {
+    case LogLevel::kInfo:
+      ROS_INFO_STREAM(text);
+      break;
+    case LogLevel::kWarn:
+      ROS_WARN_STREAM(text);
+      break;
+    case LogLevel::kError:
+      ROS_ERROR_STREAM(text);
+      break;
+  }
+}
+
+void RecorderNode::Shutdown(const std::string& reason) {
+  if (shut_down_) return;
+  shut_down_ = true;
+  if (spinner_) spinner_->stop();
+  for (ros::Subscriber& sub : subscribers_) sub.shutdown();
+  topic_check_timer_.stop();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  cv_.notify_one();
+  if (writer_.joinable()) writer_.join();  // drains the queue first
+  if (cutter_) cutter_->Shutdown(reason);
+}
+
+}  // namespace oril_recorder

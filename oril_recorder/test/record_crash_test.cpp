@@ -1,0 +1,249 @@
+// rostest: the recorder stopped mid-episode. SIGINT/SIGTERM give a valid
+// bag (no .active) marked incomplete holding every message; SIGKILL then a
+// restart gives a recovered bag holding every closed chunk, the loss
+// bounded by the chunk size; an unwritable directory is a clear error.
+// This test publishes the stream itself and runs the recorder as a child
+// process, so it can signal and restart it.
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bag_checks.h"
+#include "oril_recorder/episode_files.h"
+#include "oril_recorder/episode_summary.h"
+#include "stream_publisher.h"
+
+namespace oril_recorder {
+namespace {
+
+constexpr char kRecorderName[] = "/crash_recorder";
+constexpr int kChunkSize = 64 * 1024;  // [bytes]
+constexpr int kImages = 60;
+constexpr int kJoints = 120;
+constexpr double kJointRateHz = 200.0;  // [Hz]
+constexpr int kImageBytes = 64 * 64 * 3;
+constexpr double kStartTimeoutS = 20.0;
+constexpr double kDefaultBufferMb = 256.0;
+// A write queue smaller than one image [MB]: every image overflows it.
+constexpr double kTinyBufferMb = 0.005;
+constexpr double kExitTimeoutS = 15.0;
+// Time for the recorder to write what was published [s].
+constexpr double kDrainS = 1.5;
+
+std::string TestDir(const std::string& name) {
+  const std::string dir =
+      "/tmp/oril_crash_test_" + std::to_string(getpid()) + "_" + name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+// Sets the recorder's parameters and starts it; returns its pid.
+pid_t SpawnRecorder(const std::string& dir, bool lz4, const std::string& log,
+                    double buffer_mb = kDefaultBufferMb) {
+  ros::param::set(std::string(kRecorderName) + "/dir", dir);
+  ros::param::set(std::string(kRecorderName) + "/buffer_size", buffer_mb);
+  ros::param::set(std::string(kRecorderName) + "/topics",
+                  std::vector<std::string>{"camera/image_raw", "joint_states"});
+  ros::param::set(std::string(kRecorderName) + "/lz4", lz4);
+  ros::param::set(std::string(kRecorderName) + "/chunk_size", kChunkSize);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string name = std::string("__name:=") + (kRecorderName + 1);
+    if (freopen(log.c_str(), "w", stdout) == nullptr ||
+        dup2(fileno(stdout), STDERR_FILENO) < 0) {
+      _exit(127);
+    }
+    execlp("rosrun", "rosrun", "oril_recorder", "recorder_node", name.c_str(),
+           static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Exit status of `pid`, or -1 if it is still running after `timeout_s`.
+int WaitExit(pid_t pid, double timeout_s) {
+  const ros::WallTime deadline =
+      ros::WallTime::now() + ros::WallDuration(timeout_s);
+  int status = 0;
+  while (ros::WallTime::now() < deadline) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return status;
+    ros::WallDuration(0.05).sleep();
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class RecordCrash : public ::testing::Test {
+ protected:
+  RecordCrash() : publisher_(ros::NodeHandle(), Options()) {}
+
+  static StreamOptions Options() {
+    StreamOptions o;
+    o.images_per_episode = kImages;
+    o.joints_per_episode = kJoints;
+    o.joint_rate_hz = kJointRateHz;
+    return o;
+  }
+
+  void StopWith(pid_t pid, int signal) {
+    ASSERT_EQ(kill(pid, signal), 0);
+    const int status = WaitExit(pid, kExitTimeoutS);
+    ASSERT_NE(status, -1) << "recorder did not exit";
+    if (signal == SIGKILL) {
+      EXPECT_TRUE(WIFSIGNALED(status));
+    } else {
+      ASSERT_TRUE(WIFEXITED(status));
+      EXPECT_EQ(WEXITSTATUS(status), 0);
+    }
+  }
+
+  // Stops the recorder with `signal` mid-episode; checks a complete-less,
+  // valid bag holding everything that was published.
+  void CheckCleanStop(int signal, const std::string& name) {
+    const std::string dir = TestDir(name);
+    const pid_t pid = SpawnRecorder(dir, false, dir + ".log");
+    ASSERT_TRUE(publisher_.WaitForSubscribers(1, kStartTimeoutS));
+    ros::WallDuration(0.5).sleep();
+    publisher_.PublishEpisode(name, /*send_end=*/false, 0);
+    ros::WallDuration(kDrainS).sleep();
+    StopWith(pid, signal);
+
+    EXPECT_TRUE(FindActiveBags(dir).empty()) << ".active left behind";
+    const std::string bag = EpisodeBagPath(dir, name);
+    ASSERT_TRUE(std::filesystem::exists(bag));
+    auto counts = CountByTopic(bag);
+    EXPECT_EQ(counts["/camera/image_raw"], kImages);
+    EXPECT_EQ(counts["/joint_states"], kJoints);
+    EXPECT_EQ(counts["/episode"], 1);
+    const EpisodeSummary s = ReadSummaryFile(EpisodeSummaryPath(dir, name));
+    EXPECT_EQ(s.status, EpisodeStatus::kIncomplete);
+    ASSERT_FALSE(s.problems.empty());
+    const std::string signal_name = signal == SIGINT ? "SIGINT" : "SIGTERM";
+    EXPECT_NE(s.problems[0].find(signal_name), std::string::npos)
+        << s.problems[0];
+    std::string out;
+    EXPECT_TRUE(RosbagCheckPasses(bag, &out)) << out;
+    EXPECT_EQ(PythonRosbagCount(bag), kImages + kJoints + 1);
+    std::filesystem::remove_all(dir);
+  }
+
+  StreamPublisher publisher_;
+};
+
+TEST_F(RecordCrash, SigintMidEpisodeGivesAValidBagMarkedIncomplete) {
+  CheckCleanStop(SIGINT, "sigint_ep");
+}
+
+TEST_F(RecordCrash, SigtermMidEpisodeGivesAValidBagMarkedIncomplete) {
+  CheckCleanStop(SIGTERM, "sigterm_ep");
+}
+
+TEST_F(RecordCrash, SigkillThenRestartRecoversEveryClosedChunk) {
+  const std::string dir = TestDir("sigkill");
+  const std::string id = "sigkill_ep";
+  const pid_t first = SpawnRecorder(dir, /*lz4=*/true, dir + "_1.log");
+  ASSERT_TRUE(publisher_.WaitForSubscribers(1, kStartTimeoutS));
+  ros::WallDuration(0.5).sleep();
+  publisher_.PublishEpisode(id, /*send_end=*/false, 0);
+  ros::WallDuration(kDrainS).sleep();
+  StopWith(first, SIGKILL);
+  ASSERT_TRUE(std::filesystem::exists(ActiveBagPath(dir, id)));
+  EXPECT_EQ(ReadSummaryFile(EpisodeSummaryPath(dir, id)).status,
+            EpisodeStatus::kRecording);
+
+  // The restarted recorder recovers the leftover before it records.
+  const std::string log = dir + "_2.log";
+  const pid_t second = SpawnRecorder(dir, true, log);
+  const std::string bag = EpisodeBagPath(dir, id);
+  ASSERT_TRUE(WaitForFile(bag, kStartTimeoutS)) << ReadText(log);
+  ASSERT_TRUE(publisher_.WaitForSubscribers(1, kStartTimeoutS));
+  EXPECT_FALSE(std::filesystem::exists(ActiveBagPath(dir, id)));
+  StopWith(second, SIGINT);
+  EXPECT_NE(ReadText(log).find("recovered"), std::string::npos);
+
+  auto counts = CountByTopic(bag);
+  const int images = counts["/camera/image_raw"];
+  const int joints = counts["/joint_states"];
+  EXPECT_EQ(counts["/episode"], 1) << "START is in the first chunk";
+  EXPECT_LE(images, kImages);
+  EXPECT_LE(joints, kJoints);
+  EXPECT_GT(images, 0);
+  // At most the open chunk is lost: its bytes are below the threshold plus
+  // the message that would have closed it.
+  const int lost_bytes = (kImages - images) * kImageBytes;
+  EXPECT_LE(lost_bytes, kChunkSize + kImageBytes)
+      << images << " of " << kImages << " images recovered";
+  const EpisodeSummary s = ReadSummaryFile(EpisodeSummaryPath(dir, id));
+  EXPECT_EQ(s.status, EpisodeStatus::kRecovered);
+  EXPECT_FALSE(s.complete());
+  EXPECT_EQ(s.source, "scripted/test");
+  EXPECT_EQ(s.topics.at("/camera/image_raw").count,
+            static_cast<uint64_t>(images));
+  std::string out;
+  EXPECT_TRUE(RosbagCheckPasses(bag, &out)) << out;
+  EXPECT_EQ(PythonRosbagCount(bag), images + joints + 1);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_F(RecordCrash, QueueOverflowIsCountedNeverSilent) {
+  const std::string dir = TestDir("overflow");
+  const std::string log = dir + ".log";
+  const pid_t pid = SpawnRecorder(dir, false, log, kTinyBufferMb);
+  ASSERT_TRUE(publisher_.WaitForSubscribers(1, kStartTimeoutS));
+  ros::WallDuration(0.5).sleep();
+  publisher_.PublishEpisode("overflow_ep", /*send_end=*/true, 1);
+  ros::WallDuration(kDrainS).sleep();
+  StopWith(pid, SIGINT);
+  const EpisodeSummary s =
+      ReadSummaryFile(EpisodeSummaryPath(dir, "overflow_ep"));
+  const TopicStats& images = s.topics.at("/camera/image_raw");
+  EXPECT_EQ(images.count, 0u);
+  EXPECT_EQ(images.dropped, static_cast<uint64_t>(kImages));
+  EXPECT_EQ(s.topics.at("/joint_states").count, static_cast<uint64_t>(kJoints));
+  EXPECT_EQ(s.TotalDropped(), static_cast<uint64_t>(kImages));
+  EXPECT_EQ(
+      CountByTopic(EpisodeBagPath(dir, "overflow_ep"))["/camera/image_raw"], 0);
+  EXPECT_NE(ReadText(log).find("write queue full"), std::string::npos);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(log);
+}
+
+TEST_F(RecordCrash, UnwritableDirectoryIsAClearErrorNotACrash) {
+  const std::string dir = "/proc/oril_not_writable";
+  const std::string log = TestDir("unwritable") + ".log";
+  const pid_t pid = SpawnRecorder(dir, false, log);
+  const int status = WaitExit(pid, kExitTimeoutS);
+  ASSERT_NE(status, -1);
+  ASSERT_TRUE(WIFEXITED(status)) << "crashed";
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(ReadText(log).find(dir), std::string::npos) << ReadText(log);
+  std::filesystem::remove(log);
+}
+
+}  // namespace
+}  // namespace oril_recorder
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "record_crash_test");
+  ros::NodeHandle nh;  // keeps the node up between tests
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  return RUN_ALL_TESTS();
+}

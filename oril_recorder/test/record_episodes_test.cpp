@@ -1,0 +1,144 @@
+// rostest: N published episodes give N bags holding exactly the expected
+// message counts, each complete, lossless, passing `rosbag check`, readable
+// by Python rosbag, and playable. The publishing side is a launch argument
+// (our stream_publisher, or the simulator).
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <std_msgs/UInt32.h>
+
+#include <atomic>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bag_checks.h"
+#include "oril_recorder/episode_files.h"
+#include "oril_recorder/episode_summary.h"
+
+namespace oril_recorder {
+namespace {
+
+struct Params {
+  std::string dir;
+  int episodes = 0;
+  std::vector<std::string> topics;
+  std::vector<int> counts;
+  double timeout_s = 60.0;
+};
+
+Params Load() {
+  ros::NodeHandle pnh("~");
+  Params p;
+  pnh.getParam("dir", p.dir);
+  pnh.getParam("episodes", p.episodes);
+  pnh.getParam("expected_topics", p.topics);
+  pnh.getParam("expected_counts", p.counts);
+  pnh.param("timeout", p.timeout_s, p.timeout_s);
+  return p;
+}
+
+// Waits for `n` closed episodes (final summaries) in `dir`.
+std::vector<EpisodeSummary> WaitForEpisodes(const std::string& dir, int n,
+                                            double timeout_s) {
+  const ros::WallTime deadline =
+      ros::WallTime::now() + ros::WallDuration(timeout_s);
+  std::vector<EpisodeSummary> done;
+  while (ros::ok() && ros::WallTime::now() < deadline) {
+    done.clear();
+    for (const std::string& bag : FindBags(dir)) {
+      try {
+        const EpisodeSummary s =
+            ReadSummaryFile(EpisodeSummaryPath(dir, EpisodeIdOfBag(bag)));
+        if (s.status != EpisodeStatus::kRecording) done.push_back(s);
+      } catch (const SummaryError&) {
+      }
+    }
+    if (static_cast<int>(done.size()) >= n) break;
+    ros::WallDuration(0.1).sleep();
+  }
+  return done;
+}
+
+TEST(RecordEpisodes, EveryEpisodeGivesOneExactBag) {
+  const Params p = Load();
+  ASSERT_FALSE(p.dir.empty());
+  ASSERT_GT(p.episodes, 0);
+  ASSERT_EQ(p.topics.size(), p.counts.size());
+  const std::vector<EpisodeSummary> episodes =
+      WaitForEpisodes(p.dir, p.episodes, p.timeout_s);
+  ASSERT_EQ(static_cast<int>(episodes.size()), p.episodes)
+      << "closed episodes in " << p.dir;
+  EXPECT_TRUE(FindActiveBags(p.dir).empty());
+  EXPECT_EQ(static_cast<int>(FindBags(p.dir).size()), p.episodes);
+
+  for (const EpisodeSummary& s : episodes) {
+    SCOPED_TRACE(s.episode_id);
+    const std::string bag = EpisodeBagPath(p.dir, s.episode_id);
+    EXPECT_EQ(s.status, EpisodeStatus::kComplete);
+    EXPECT_TRUE(s.problems.empty());
+    EXPECT_EQ(s.TotalDropped(), 0u);
+    EXPECT_EQ(s.TotalSeqMissing(), 0u);
+    EXPECT_GT(s.end_ns, s.start_ns);
+    EXPECT_FALSE(s.source.empty());
+    const auto counts = CountByTopic(bag);
+    int total = 0;
+    for (size_t i = 0; i < p.topics.size(); ++i) {
+      const auto it = counts.find(p.topics[i]);
+      EXPECT_EQ(it == counts.end() ? 0 : it->second, p.counts[i])
+          << p.topics[i];
+      EXPECT_EQ(
+          s.topics.count(p.topics[i]) ? s.topics.at(p.topics[i]).count : 0u,
+          static_cast<uint64_t>(p.counts[i]))
+          << "summary of " << p.topics[i];
+    }
+    for (const auto& [topic, n] : counts) total += n;
+    EXPECT_EQ(static_cast<uint64_t>(total), s.TotalMessages());
+    std::string out;
+    EXPECT_TRUE(RosbagCheckPasses(bag, &out)) << out;
+    EXPECT_EQ(PythonRosbagCount(bag), total);
+  }
+}
+
+TEST(RecordEpisodes, BagPlaysBack) {
+  const Params p = Load();
+  const std::vector<EpisodeSummary> episodes =
+      WaitForEpisodes(p.dir, p.episodes, p.timeout_s);
+  ASSERT_FALSE(episodes.empty());
+  const std::string bag = EpisodeBagPath(p.dir, episodes.front().episode_id);
+  const int expected = CountByTopic(bag)["/camera/image_raw"];
+  ASSERT_GT(expected, 0);
+
+  ros::NodeHandle nh;
+  std::atomic<int> received{0};
+  ros::Subscriber sub = nh.subscribe<sensor_msgs::Image>(
+      "/playback/camera/image_raw", 1000,
+      [&received](const sensor_msgs::ImageConstPtr&) { ++received; });
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  std::string out;
+  const int rc = RunCommand(
+      "/usr/bin/rosbag play -q --immediate --wait-for-subscribers '" + bag +
+          "' --topics /camera/image_raw "
+          "/camera/image_raw:=/playback/camera/image_raw",
+      &out);
+  EXPECT_EQ(rc, 0) << out;
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(5);
+  while (received < expected && ros::WallTime::now() < deadline) {
+    ros::WallDuration(0.05).sleep();
+  }
+  EXPECT_EQ(received, expected);
+}
+
+}  // namespace
+}  // namespace oril_recorder
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "record_episodes_test");
+  ros::NodeHandle nh;  // keeps the node up between tests
+  const int result = RUN_ALL_TESTS();
+  // Bags of a failed run stay for inspection.
+  if (result == 0) std::filesystem::remove_all(oril_recorder::Load().dir);
+  return result;
+}
