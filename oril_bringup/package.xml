@@ -12,6 +12,7 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <exec_depend>oril_recorder</exec_depend>
+  <exec_depend>oril_sim_bridge</exec_depend>
 
   <test_depend>oril_msgs</test_depend>
   <test_depend>roscpp</test_depend>

@@ -15,6 +15,18 @@
   <!-- MuJoCo 2.2 (Debian: libmujoco-dev; its CMake config needs libqhull-dev) -->
   <build_depend>libmujoco-dev</build_depend>
   <build_depend>libqhull-dev</build_depend>
+  <!-- Headless rendering through EGL (Mesa's software rasteriser suffices) -->
+  <build_depend>libegl-dev</build_depend>
+  <build_depend>libegl1-mesa-dev</build_depend>
+  <exec_depend>libgl1-mesa-dri</exec_depend>
 
+  <depend>geometry_msgs</depend>
+  <depend>oril_msgs</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>sensor_msgs</depend>
+  <depend>tf2_ros</depend>
+
+  <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
 </package>

@@ -1,0 +1,60 @@
+// Conversions between the simulation core's types and ROS messages, as free
+// functions tested without a master.
+#ifndef ORIL_SIM_BRIDGE_MSG_CONVERSION_H_
+#define ORIL_SIM_BRIDGE_MSG_CONVERSION_H_
+
+#include <geometry_msgs/PoseArray.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <ros/time.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "oril_sim_bridge/simulator.h"
+
+namespace oril_sim_bridge {
+
+// Default topic and frame names; topics are relative, to be remapped.
+constexpr char kImageTopic[] = "camera/image_raw";
+constexpr char kCameraInfoTopic[] = "camera/camera_info";
+constexpr char kJointStatesTopic[] = "joint_states";
+constexpr char kObjectPosesTopic[] = "object_poses";
+constexpr char kCommandTopic[] = "command";
+constexpr char kEpisodeTopic[] = "episode";
+constexpr char kTaskStatusTopic[] = "task_status";
+constexpr char kResetService[] = "reset_episode";
+constexpr char kWorldFrame[] = "world";
+constexpr char kBaseFrame[] = "base_link";
+constexpr char kToolFrame[] = "tool_frame";
+constexpr char kCameraFrame[] = "camera_optical_frame";
+
+// All 9 joints: position [rad], velocity [rad/s]; effort empty.
+sensor_msgs::JointState ToJointState(const AgentObservation& obs,
+                                     const ros::Time& stamp);
+// Task objects in frame `world`, in ObjectNames(task) order.
+geometry_msgs::PoseArray ToPoseArray(const std::vector<Pose>& objects,
+                                     const ros::Time& stamp);
+// Back to an AgentObservation; joints matched by name. Returns "" or the
+// problem (a joint missing).
+std::string FromMessages(Task task, const sensor_msgs::JointState& joints,
+                         const geometry_msgs::PoseArray& objects,
+                         AgentObservation* obs);
+
+sensor_msgs::Image ToImage(const std::vector<std::uint8_t>& rgb, int width,
+                           int height, const ros::Time& stamp);
+// Pinhole model of a MuJoCo camera with vertical field of view `fovy_deg`.
+sensor_msgs::CameraInfo ToCameraInfo(double fovy_deg, int width, int height,
+                                     const ros::Time& stamp);
+
+// tf of the arm: world -> base_link -> j2n6s300_link_1 .. _6 -> tool_frame,
+// and world -> camera_optical_frame (z forward, x right, y down).
+std::vector<geometry_msgs::TransformStamped> ArmTransforms(
+    const mjModel* model, const mjData* data, const ros::Time& stamp);
+
+}  // namespace oril_sim_bridge
+
+#endif  // ORIL_SIM_BRIDGE_MSG_CONVERSION_H_

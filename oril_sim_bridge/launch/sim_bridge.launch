@@ -1,0 +1,34 @@
+<!-- The bridge, a scripted agent and (optionally) the episode runner. -->
+<launch>
+  <arg name="task" default="reach"/>
+  <arg name="mode" default="lockstep"/>
+  <arg name="use_sim_time" default="false"/>
+  <arg name="agent" default="true"/>
+  <arg name="runner" default="false"/>
+  <arg name="episodes" default="10"/>
+  <arg name="base_seed" default="0"/>
+  <arg name="episode_length" default="400"/>
+  <arg name="source" default="scripted/expert"/>
+  <arg name="bridge_config" default="$(find oril_sim_bridge)/config/sim_bridge.yaml"/>
+  <arg name="runner_config" default="$(find oril_sim_bridge)/config/runner.yaml"/>
+
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
+  <node pkg="oril_sim_bridge" type="sim_bridge_node" name="sim_bridge" output="screen" required="true">
+    <rosparam command="load" file="$(arg bridge_config)"/>
+    <param name="task" value="$(arg task)"/>
+    <param name="mode" value="$(arg mode)"/>
+    <param name="source" value="$(arg source)"/>
+    <param name="episode_length" value="$(arg episode_length)"/>
+    <!-- With the runner, episodes start on its resets; alone, at launch. -->
+    <param name="start_on_launch" value="$(eval not arg('runner'))"/>
+    <param name="auto_reset" value="$(eval not arg('runner'))"/>
+  </node>
+  <node if="$(arg agent)" pkg="oril_sim_bridge" type="scripted_agent_node" name="scripted_agent" output="screen"/>
+  <node if="$(arg runner)" pkg="oril_sim_bridge" type="episode_runner_node" name="episode_runner" output="screen" required="true">
+    <rosparam command="load" file="$(arg runner_config)"/>
+    <param name="task" value="$(arg task)"/>
+    <param name="episodes" value="$(arg episodes)"/>
+    <param name="base_seed" value="$(arg base_seed)"/>
+    <param name="episode_length" value="$(arg episode_length)"/>
+  </node>
+</launch>

@@ -1,0 +1,179 @@
+#include "oril_sim_bridge/msg_conversion.h"
+
+#include <cmath>
+
+namespace oril_sim_bridge {
+namespace {
+
+// A frame of the tf tree: position and rotation (row-major) in the world.
+struct Frame {
+  std::string name;
+  double pos[3];
+  double mat[9];
+};
+
+Frame BodyFrame(const mjModel* m, const mjData* d, const char* body) {
+  const int id = mj_name2id(m, mjOBJ_BODY, body);
+  Frame f{body, {}, {}};
+  for (int i = 0; i < 3; ++i) f.pos[i] = d->xpos[3 * id + i];
+  for (int i = 0; i < 9; ++i) f.mat[i] = d->xmat[9 * id + i];
+  return f;
+}
+
+geometry_msgs::TransformStamped Relative(const Frame& parent,
+                                         const Frame& child,
+                                         const ros::Time& stamp) {
+  // R = Rp^T Rc, t = Rp^T (pc - pp).
+  double r[9], t[3], diff[3];
+  for (int i = 0; i < 3; ++i) diff[i] = child.pos[i] - parent.pos[i];
+  mju_mulMatTVec(t, parent.mat, diff, 3, 3);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      double s = 0;
+      for (int k = 0; k < 3; ++k)
+        s += parent.mat[3 * k + i] * child.mat[3 * k + j];
+      r[3 * i + j] = s;
+    }
+  }
+  double q[4];
+  mju_mat2Quat(q, r);
+  geometry_msgs::TransformStamped out;
+  out.header.stamp = stamp;
+  out.header.frame_id = parent.name;
+  out.child_frame_id = child.name;
+  out.transform.translation.x = t[0];
+  out.transform.translation.y = t[1];
+  out.transform.translation.z = t[2];
+  out.transform.rotation.w = q[0];
+  out.transform.rotation.x = q[1];
+  out.transform.rotation.y = q[2];
+  out.transform.rotation.z = q[3];
+  return out;
+}
+
+}  // namespace
+
+sensor_msgs::JointState ToJointState(const AgentObservation& obs,
+                                     const ros::Time& stamp) {
+  sensor_msgs::JointState msg;
+  msg.header.stamp = stamp;
+  msg.header.frame_id = kBaseFrame;
+  msg.name.assign(kJointNames.begin(), kJointNames.end());
+  msg.position.assign(obs.position.begin(), obs.position.end());
+  msg.velocity.assign(obs.velocity.begin(), obs.velocity.end());
+  return msg;
+}
+
+geometry_msgs::PoseArray ToPoseArray(const std::vector<Pose>& objects,
+                                     const ros::Time& stamp) {
+  geometry_msgs::PoseArray msg;
+  msg.header.stamp = stamp;
+  msg.header.frame_id = kWorldFrame;
+  for (const Pose& p : objects) {
+    geometry_msgs::Pose pose;
+    pose.position.x = p.position[0];
+    pose.position.y = p.position[1];
+    pose.position.z = p.position[2];
+    pose.orientation.w = p.orientation[0];
+    pose.orientation.x = p.orientation[1];
+    pose.orientation.y = p.orientation[2];
+    pose.orientation.z = p.orientation[3];
+    msg.poses.push_back(pose);
+  }
+  return msg;
+}
+
+std::string FromMessages(Task task, const sensor_msgs::JointState& joints,
+                         const geometry_msgs::PoseArray& objects,
+                         AgentObservation* obs) {
+  obs->task = task;
+  for (int i = 0; i < kNumJoints; ++i) {
+    std::size_t k = 0;
+    while (k < joints.name.size() && joints.name[k] != kJointNames[i]) ++k;
+    if (k == joints.name.size() || k >= joints.position.size()) {
+      return std::string("joint_states lacks ") + kJointNames[i];
+    }
+    obs->position[i] = joints.position[k];
+    obs->velocity[i] = k < joints.velocity.size() ? joints.velocity[k] : 0.0;
+  }
+  obs->objects.clear();
+  for (const auto& pose : objects.poses) {
+    Pose p;
+    p.position = {pose.position.x, pose.position.y, pose.position.z};
+    p.orientation = {pose.orientation.w, pose.orientation.x, pose.orientation.y,
+                     pose.orientation.z};
+    obs->objects.push_back(p);
+  }
+  if (obs->objects.size() != ObjectNames(task).size()) {
+    return "object_poses has " + std::to_string(obs->objects.size()) +
+           " poses; task " + TaskName(task) + " has " +
+           std::to_string(ObjectNames(task).size());
+  }
+  return "";
+}
+
+sensor_msgs::Image ToImage(const std::vector<std::uint8_t>& rgb, int width,
+                           int height, const ros::Time& stamp) {
+  sensor_msgs::Image msg;
+  msg.header.stamp = stamp;
+  msg.header.frame_id = kCameraFrame;
+  msg.width = width;
+  msg.height = height;
+  msg.encoding = "rgb8";
+  msg.is_bigendian = 0;
+  msg.step = width * 3;
+  msg.data = rgb;
+  return msg;
+}
+
+sensor_msgs::CameraInfo ToCameraInfo(double fovy_deg, int width, int height,
+                                     const ros::Time& stamp) {
+  sensor_msgs::CameraInfo msg;
+  msg.header.stamp = stamp;
+  msg.header.frame_id = kCameraFrame;
+  msg.width = width;
+  msg.height = height;
+  msg.distortion_model = "plumb_bob";
+  msg.D.assign(5, 0.0);
+  const double f = 0.5 * height / std::tan(0.5 * fovy_deg * M_PI / 180.0);
+  const double cx = 0.5 * width, cy = 0.5 * height;
+  msg.K = {f, 0, cx, 0, f, cy, 0, 0, 1};
+  msg.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  msg.P = {f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0};
+  return msg;
+}
+
+std::vector<geometry_msgs::TransformStamped> ArmTransforms(
+    const mjModel* m, const mjData* d, const ros::Time& stamp) {
+  std::vector<geometry_msgs::TransformStamped> out;
+  Frame world{kWorldFrame, {0, 0, 0}, {1, 0, 0, 0, 1, 0, 0, 0, 1}};
+  static const char* const kChain[] = {"base_link",       "j2n6s300_link_1",
+                                       "j2n6s300_link_2", "j2n6s300_link_3",
+                                       "j2n6s300_link_4", "j2n6s300_link_5",
+                                       "j2n6s300_link_6"};
+  Frame parent = world;
+  for (const char* body : kChain) {
+    Frame child = BodyFrame(m, d, body);
+    out.push_back(Relative(parent, child, stamp));
+    parent = child;
+  }
+  const int site = mj_name2id(m, mjOBJ_SITE, "tool_frame");
+  Frame tool{kToolFrame, {}, {}};
+  for (int i = 0; i < 3; ++i) tool.pos[i] = d->site_xpos[3 * site + i];
+  for (int i = 0; i < 9; ++i) tool.mat[i] = d->site_xmat[9 * site + i];
+  out.push_back(Relative(parent, tool, stamp));
+  // MuJoCo cameras look along -z with y up; the optical frame looks along
+  // +z with y down: flip y and z.
+  const int cam = mj_name2id(m, mjOBJ_CAMERA, "front");
+  Frame camera{kCameraFrame, {}, {}};
+  for (int i = 0; i < 3; ++i) camera.pos[i] = d->cam_xpos[3 * cam + i];
+  for (int r = 0; r < 3; ++r) {
+    camera.mat[3 * r + 0] = d->cam_xmat[9 * cam + 3 * r + 0];
+    camera.mat[3 * r + 1] = -d->cam_xmat[9 * cam + 3 * r + 1];
+    camera.mat[3 * r + 2] = -d->cam_xmat[9 * cam + 3 * r + 2];
+  }
+  out.push_back(Relative(world, camera, stamp));
+  return out;
+}
+
+}  // namespace oril_sim_bridge

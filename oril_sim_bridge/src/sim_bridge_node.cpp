@@ -1,0 +1,356 @@
+// Wires the simulation core to ROS topics: observations out, velocity
+// commands in, episodes through the reset service. Lockstep or real time
+// (DESIGN.md section 4). See README.md for topics and parameters.
+#include <oril_msgs/ActionCommand.h>
+#include <oril_msgs/EpisodeEvent.h>
+#include <oril_msgs/ResetEpisode.h>
+#include <oril_msgs/TaskStatus.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <chrono>
+#include <ctime>
+#include <memory>
+
+#include "oril_sim_bridge/command.h"
+#include "oril_sim_bridge/episode_plan.h"
+#include "oril_sim_bridge/msg_conversion.h"
+#include "oril_sim_bridge/renderer.h"
+#include "oril_sim_bridge/simulator.h"
+
+namespace oril_sim_bridge {
+namespace {
+
+// The simulated clock starts here [s] so no stamp is ros::Time(0) ("latest").
+constexpr double kClockStart = 1.0;
+
+struct BridgeOptions {
+  std::string task = "reach";
+  int seed = 0;
+  std::string source = "scripted/expert";
+  bool lockstep = true;
+  bool start_on_launch = true;
+  bool auto_reset = false;
+  bool publish_tf = true;
+  double republish_period = 0.5;  // lockstep: re-send an unanswered step [s]
+  double command_timeout = 0.5;   // real time: stale commands -> zero [s]
+  SimOptions sim;
+};
+
+class SimBridge {
+ public:
+  SimBridge(ros::NodeHandle& nh, ros::NodeHandle& pnh)
+      : nh_(nh), pnh_(pnh), options_(LoadOptions(pnh)), sim_(options_.sim) {
+    nh_.param("/use_sim_time", use_sim_time_, false);
+    renderer_ = std::make_unique<Renderer>(options_.sim.scene.image_width,
+                                           options_.sim.scene.image_height);
+    ROS_INFO("sim_bridge: %s mode, EGL %s, %dx%d images, %d substeps of %g s",
+             options_.lockstep ? "lockstep" : "real-time",
+             renderer_->platform().c_str(), options_.sim.scene.image_width,
+             options_.sim.scene.image_height, sim_.substeps(),
+             options_.sim.scene.timestep);
+    image_pub_ = nh_.advertise<sensor_msgs::Image>(kImageTopic, 10);
+    info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>(kCameraInfoTopic, 10);
+    joints_pub_ = nh_.advertise<sensor_msgs::JointState>(kJointStatesTopic, 10);
+    poses_pub_ = nh_.advertise<geometry_msgs::PoseArray>(kObjectPosesTopic, 10);
+    status_pub_ = nh_.advertise<oril_msgs::TaskStatus>(kTaskStatusTopic, 10);
+    // Latched: a late subscriber still learns which episode is running.
+    episode_pub_ =
+        nh_.advertise<oril_msgs::EpisodeEvent>(kEpisodeTopic, 10, true);
+    if (use_sim_time_)
+      clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    command_sub_ = nh_.subscribe(kCommandTopic, 10, &SimBridge::OnCommand, this,
+                                 ros::TransportHints().tcpNoDelay());
+    reset_srv_ = nh_.advertiseService(kResetService, &SimBridge::OnReset, this);
+    char run[32];
+    const std::time_t now = std::time(nullptr);
+    std::strftime(run, sizeof(run), "%Y%m%dT%H%M%S", std::gmtime(&now));
+    run_ = run;
+    if (options_.start_on_launch) {
+      std::string error;
+      if (!StartEpisode(options_.task, options_.seed, options_.source,
+                        &error)) {
+        throw std::invalid_argument(error);
+      }
+    }
+  }
+
+  void Run() {
+    if (options_.lockstep) {
+      RunLockstep();
+    } else {
+      RunRealTime();
+    }
+  }
+
+ private:
+  static BridgeOptions LoadOptions(ros::NodeHandle& pnh) {
+    BridgeOptions o;
+    std::string mode = "lockstep";
+    pnh.param("mode", mode, mode);
+    if (mode != "lockstep" && mode != "realtime") {
+      throw std::invalid_argument(
+          "~mode must be 'lockstep' or 'realtime', not '" + mode + "'");
+    }
+    o.lockstep = mode == "lockstep";
+    pnh.param("task", o.task, o.task);
+    ParseTask(o.task);  // fail fast on an unknown task
+    pnh.param("seed", o.seed, o.seed);
+    pnh.param("source", o.source, o.source);
+    pnh.param("start_on_launch", o.start_on_launch, o.start_on_launch);
+    pnh.param("auto_reset", o.auto_reset, o.auto_reset);
+    pnh.param("publish_tf", o.publish_tf, o.publish_tf);
+    pnh.param("republish_period", o.republish_period, o.republish_period);
+    pnh.param("command_timeout", o.command_timeout, o.command_timeout);
+    pnh.param("control_period", o.sim.control_period, o.sim.control_period);
+    pnh.param("timestep", o.sim.scene.timestep, o.sim.scene.timestep);
+    pnh.param("episode_length", o.sim.episode_length, o.sim.episode_length);
+    pnh.param("success_fraction", o.sim.success_fraction,
+              o.sim.success_fraction);
+    pnh.param("image_width", o.sim.scene.image_width, o.sim.scene.image_width);
+    pnh.param("image_height", o.sim.scene.image_height,
+              o.sim.scene.image_height);
+    pnh.param("fast_render", o.sim.scene.fast_render, o.sim.scene.fast_render);
+    if (o.sim.control_period < 0.04 - 1e-9 ||
+        o.sim.control_period > 0.1 + 1e-9) {
+      throw std::invalid_argument(
+          "~control_period must be in [0.04, 0.1] s (10-25 Hz)");
+    }
+    return o;
+  }
+
+  ros::Time Stamp() const {
+    return use_sim_time_ ? ros::Time(kClockStart +
+                                     clock_steps_ * options_.sim.control_period)
+                         : ros::Time::now();
+  }
+
+  bool StartEpisode(const std::string& task_name, int seed,
+                    const std::string& source, std::string* error) {
+    Task task;
+    try {
+      task = ParseTask(task_name);
+    } catch (const std::invalid_argument& e) {
+      *error = e.what();
+      return false;
+    }
+    if (active_) EndEpisode();
+    // The episode length is read at every reset (the runner sets it).
+    int length = options_.sim.episode_length;
+    pnh_.param("episode_length", length, length);
+    if (length <= 0) {
+      *error = "~episode_length must be positive";
+      return false;
+    }
+    sim_.set_episode_length(length);
+    sim_.Reset(task, static_cast<std::uint32_t>(seed));
+    episode_id_ = MakeEpisodeId(task_name, run_, episode_index_++,
+                                static_cast<std::uint32_t>(seed));
+    source_ = source;
+    seed_ = seed;
+    active_ = true;
+    episode_wall_start_ = ros::WallTime::now();
+    stamp_ = Stamp();
+    published_ = false;
+    oril_msgs::EpisodeEvent event;
+    event.header.stamp = stamp_;
+    event.event = oril_msgs::EpisodeEvent::START;
+    event.episode_id = episode_id_;
+    event.task = task_name;
+    event.source = source_;
+    event.outcome = oril_msgs::EpisodeEvent::OUTCOME_UNKNOWN;
+    episode_pub_.publish(event);
+    ROS_INFO("episode %s: START task %s source %s", episode_id_.c_str(),
+             task_name.c_str(), source_.c_str());
+    return true;
+  }
+
+  void EndEpisode() {
+    active_ = false;
+    const bool success = sim_.Succeeded();
+    oril_msgs::EpisodeEvent event;
+    event.header.stamp = Stamp();
+    event.event = oril_msgs::EpisodeEvent::END;
+    event.episode_id = episode_id_;
+    event.task = TaskName(sim_.task());
+    event.source = source_;
+    event.outcome = success ? oril_msgs::EpisodeEvent::OUTCOME_SUCCESS
+                            : oril_msgs::EpisodeEvent::OUTCOME_FAILURE;
+    episode_pub_.publish(event);
+    const double wall = (ros::WallTime::now() - episode_wall_start_).toSec();
+    ROS_INFO(
+        "episode %s: END after %d steps, return %d, %s (%.0f control steps/s)",
+        episode_id_.c_str(), sim_.step(), sim_.rewarded_steps(),
+        success ? "SUCCESS" : "FAILURE", wall > 0 ? sim_.step() / wall : 0.0);
+  }
+
+  void PublishObservation() {
+    if (use_sim_time_) {
+      rosgraph_msgs::Clock clock;
+      clock.clock = stamp_;
+      clock_pub_.publish(clock);
+    }
+    const AgentObservation obs = sim_.Observe();
+    if (options_.publish_tf)
+      tf_.sendTransform(ArmTransforms(sim_.model(), sim_.data(), stamp_));
+    if (image_pub_.getNumSubscribers() > 0 ||
+        info_pub_.getNumSubscribers() > 0) {
+      renderer_->Render(sim_.model(), sim_.mujoco().data(), &rgb_);
+      const int camera = mj_name2id(sim_.model(), mjOBJ_CAMERA, "front");
+      info_pub_.publish(ToCameraInfo(sim_.model()->cam_fovy[camera],
+                                     renderer_->width(), renderer_->height(),
+                                     stamp_));
+      image_pub_.publish(
+          ToImage(rgb_, renderer_->width(), renderer_->height(), stamp_));
+    }
+    poses_pub_.publish(ToPoseArray(obs.objects, stamp_));
+    oril_msgs::TaskStatus status;
+    status.header.stamp = stamp_;
+    status.task = TaskName(sim_.task());
+    status.success = sim_.TaskConditionHolds();
+    status.reward = status.success ? 1.0f : 0.0f;
+    status_pub_.publish(status);
+    // Last: an agent acts once it has joint_states (and object_poses).
+    joints_pub_.publish(ToJointState(obs, stamp_));
+    published_ = true;
+    published_wall_ = ros::WallTime::now();
+  }
+
+  // Applies one command, advances the clock, ends or continues the episode.
+  void Advance(const JointVector& velocity) {
+    sim_.Step(velocity);
+    ++clock_steps_;
+    have_command_ = false;
+    if (sim_.Done()) {
+      EndEpisode();
+      if (options_.auto_reset) {
+        std::string error;
+        StartEpisode(TaskName(sim_.task()), seed_ + 1, source_, &error);
+      }
+      return;
+    }
+    stamp_ = Stamp();
+    published_ = false;
+  }
+
+  void RunLockstep() {
+    ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
+    while (ros::ok()) {
+      if (active_ && !published_) PublishObservation();
+      queue->callAvailable(ros::WallDuration(active_ ? 0.01 : 0.1));
+      if (!active_) continue;
+      if (have_command_) {
+        Advance(command_);
+      } else if (published_ &&
+                 (ros::WallTime::now() - published_wall_).toSec() >
+                     options_.republish_period) {
+        // Nobody answered (yet): send the same step again, same stamp.
+        PublishObservation();
+      }
+    }
+  }
+
+  void RunRealTime() {
+    ros::WallRate rate(1.0 / options_.sim.control_period);
+    while (ros::ok()) {
+      ros::spinOnce();
+      if (active_) {
+        if (!published_) PublishObservation();
+        const bool fresh =
+            have_latest_ && (ros::WallTime::now() - latest_wall_).toSec() <
+                                options_.command_timeout;
+        Advance(fresh ? latest_ : JointVector{});
+      } else {
+        ++clock_steps_;  // the clock keeps running between episodes
+        if (use_sim_time_) {
+          rosgraph_msgs::Clock clock;
+          clock.clock = Stamp();
+          clock_pub_.publish(clock);
+        }
+      }
+      rate.sleep();
+    }
+  }
+
+  void OnCommand(const oril_msgs::ActionCommand& msg) {
+    JointVector velocity;
+    const std::string problem = ParseCommand(msg.name, msg.velocity, &velocity);
+    if (!problem.empty()) {
+      ROS_WARN_THROTTLE(
+          1.0, "command rejected: %s; the step is answered with zero velocity",
+          problem.c_str());
+    }
+    if (options_.lockstep) {
+      // Only the command answering the current observation counts.
+      if (!active_ || !published_ || msg.header.stamp != stamp_ ||
+          have_command_)
+        return;
+      command_ = velocity;
+      have_command_ = true;
+    } else {
+      latest_ = velocity;
+      have_latest_ = true;
+      latest_wall_ = ros::WallTime::now();
+    }
+  }
+
+  bool OnReset(oril_msgs::ResetEpisode::Request& req,
+               oril_msgs::ResetEpisode::Response& res) {
+    const std::string task =
+        req.task.empty() ? TaskName(sim_.task()) : req.task;
+    const std::string source =
+        req.source.empty() ? options_.source : req.source;
+    std::string error;
+    res.ok = StartEpisode(task, static_cast<int>(req.seed), source, &error);
+    res.message = error;
+    if (res.ok) res.episode_id = episode_id_;
+    if (!res.ok) ROS_WARN("reset_episode refused: %s", error.c_str());
+    have_command_ = false;
+    return true;
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  BridgeOptions options_;
+  Simulator sim_;
+  std::unique_ptr<Renderer> renderer_;
+  bool use_sim_time_ = false;
+  ros::Publisher image_pub_, info_pub_, joints_pub_, poses_pub_, status_pub_,
+      episode_pub_, clock_pub_;
+  ros::Subscriber command_sub_;
+  ros::ServiceServer reset_srv_;
+  tf2_ros::TransformBroadcaster tf_;
+  std::vector<std::uint8_t> rgb_;
+
+  std::string run_;
+  int episode_index_ = 0;
+  std::string episode_id_, source_;
+  int seed_ = 0;
+  bool active_ = false;
+  long clock_steps_ = 0;
+  ros::Time stamp_;
+  bool published_ = false;
+  ros::WallTime published_wall_, episode_wall_start_;
+  bool have_command_ = false;
+  JointVector command_{};
+  bool have_latest_ = false;
+  JointVector latest_{};
+  ros::WallTime latest_wall_;
+};
+
+}  // namespace
+}  // namespace oril_sim_bridge
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "sim_bridge");
+  ros::NodeHandle nh, pnh("~");
+  try {
+    oril_sim_bridge::SimBridge bridge(nh, pnh);
+    bridge.Run();
+  } catch (const std::exception& error) {
+    ROS_FATAL("sim_bridge: %s", error.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,75 @@
+#include "oril_sim_bridge/msg_conversion.h"
+
+#include <gtest/gtest.h>
+
+namespace oril_sim_bridge {
+namespace {
+
+TEST(MsgConversion, JointStatesAndPosesRoundTrip) {
+  Simulator sim;
+  sim.Reset(Task::kInsertion, 2);
+  const AgentObservation obs = sim.Observe();
+  const ros::Time stamp(12.5);
+  const auto joints = ToJointState(obs, stamp);
+  ASSERT_EQ(joints.name.size(), 9u);
+  EXPECT_EQ(joints.name[0], "j2n6s300_joint_1");
+  EXPECT_EQ(joints.name[8], "j2n6s300_joint_finger_3");
+  EXPECT_EQ(joints.header.stamp, stamp);
+  const auto poses = ToPoseArray(obs.objects, stamp);
+  EXPECT_EQ(poses.header.frame_id, "world");
+  AgentObservation back;
+  EXPECT_EQ(FromMessages(Task::kInsertion, joints, poses, &back), "");
+  EXPECT_EQ(back.position, obs.position);
+  ASSERT_EQ(back.objects.size(), obs.objects.size());
+  EXPECT_EQ(back.objects[1].position, obs.objects[1].position);
+  // Missing joint or wrong object count: the problem is named.
+  auto short_joints = joints;
+  short_joints.name.pop_back();
+  short_joints.position.pop_back();
+  EXPECT_NE(FromMessages(Task::kInsertion, short_joints, poses, &back)
+                .find("j2n6s300_joint_finger_3"),
+            std::string::npos);
+  EXPECT_NE(FromMessages(Task::kLift, joints, poses, &back), "");
+}
+
+TEST(MsgConversion, ImageAndCameraInfo) {
+  std::vector<std::uint8_t> rgb(4 * 2 * 3, 7);
+  const auto image = ToImage(rgb, 4, 2, ros::Time(1));
+  EXPECT_EQ(image.encoding, "rgb8");
+  EXPECT_EQ(image.step, 12u);
+  EXPECT_EQ(image.header.frame_id, "camera_optical_frame");
+  const auto info = ToCameraInfo(90.0, 64, 64, ros::Time(1));
+  EXPECT_NEAR(info.K[0], 32.0, 1e-9);  // f = (h/2) / tan(45 deg)
+  EXPECT_NEAR(info.K[2], 32.0, 1e-9);
+}
+
+TEST(MsgConversion, TfChainEndsAtTheToolFrame) {
+  Simulator sim;
+  sim.Reset(Task::kReach, 0);
+  const auto tfs = ArmTransforms(sim.model(), sim.data(), ros::Time(3));
+  ASSERT_EQ(tfs.size(), 9u);
+  EXPECT_EQ(tfs.front().header.frame_id, "world");
+  EXPECT_EQ(tfs.front().child_frame_id, "base_link");
+  EXPECT_EQ(tfs[7].child_frame_id, "tool_frame");
+  EXPECT_EQ(tfs[8].child_frame_id, "camera_optical_frame");
+  // Composing the chain gives the tool position.
+  double pos[3] = {0, 0, 0}, rot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  for (int k = 0; k < 8; ++k) {
+    const auto& t = tfs[k].transform;
+    const double q[4] = {t.rotation.w, t.rotation.x, t.rotation.y,
+                         t.rotation.z};
+    double r[9], moved[3],
+        local[3] = {t.translation.x, t.translation.y, t.translation.z};
+    mju_quat2Mat(r, q);
+    mju_mulMatVec(moved, rot, local, 3, 3);
+    for (int i = 0; i < 3; ++i) pos[i] += moved[i];
+    double next[9];
+    mju_mulMatMat(next, rot, r, 3, 3, 3);
+    std::copy(next, next + 9, rot);
+  }
+  const Pose tool = sim.ToolPose();
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(pos[i], tool.position[i], 1e-9);
+}
+
+}  // namespace
+}  // namespace oril_sim_bridge
