@@ -7,7 +7,9 @@
 #include <std_msgs/Float64.h>
 
 #include <atomic>
+#include <iterator>
 #include <map>
+#include <sstream>
 #include <thread>
 
 #include "oril_learning/learner.h"

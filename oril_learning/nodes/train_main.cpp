@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
       "Train an ORIL agent (or a baseline) offline from episode bags."};
   std::string config_path, output_dir;
   int64_t steps = 0;
+  std::vector<std::string> demonstrations, unlabeled;
   bool fresh = false;
   app.add_option("-c,--config", config_path, "training config YAML")
       ->required();
@@ -26,6 +27,11 @@ int main(int argc, char** argv) {
                  "output folder (overrides training.output_dir)");
   app.add_option("-s,--steps", steps,
                  "total updates (overrides training.steps)");
+  app.add_option(
+      "-d,--demonstrations", demonstrations,
+      "demonstration bag globs (override dataset demonstrations.bags)");
+  app.add_option("-u,--unlabeled", unlabeled,
+                 "unlabeled bag globs (override dataset unlabeled.bags)");
   app.add_flag("--fresh", fresh,
                "ignore an existing checkpoint and start over");
   CLI11_PARSE(app, argc, argv);
@@ -38,6 +44,9 @@ int main(int argc, char** argv) {
     if (!output_dir.empty()) job.training.output_dir = output_dir;
     if (steps > 0) job.training.steps = steps;
     if (fresh) job.training.resume = false;
+    if (!demonstrations.empty())
+      job.dataset.demonstrations.bags = demonstrations;
+    if (!unlabeled.empty()) job.dataset.unlabeled.bags = unlabeled;
     oril_learning::LearnerHooks hooks;
     hooks.log = [](const std::string& line) { std::cout << line << std::endl; };
     hooks.on_progress = [](const oril_learning::TrainingProgress& progress) {

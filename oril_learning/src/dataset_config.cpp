@@ -146,6 +146,60 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
   return config;
 }
 
+std::string DatasetConfigToYaml(const DatasetConfig& c) {
+  YAML::Emitter out;
+  const auto selection = [&out](const char* key, const BagSelection& s) {
+    out << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "bags" << YAML::Value << YAML::Flow << s.bags;
+    out << YAML::Key << "sources" << YAML::Value << YAML::Flow << s.sources;
+    out << YAML::EndMap;
+  };
+  out << YAML::BeginMap;
+  selection("demonstrations", c.demonstrations);
+  selection("unlabeled", c.unlabeled);
+  out << YAML::Key << "episode_topic" << YAML::Value << c.episode_topic;
+  out << YAML::Key << "observation" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "proprio" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "topic" << YAML::Value << c.proprio.topic;
+  out << YAML::Key << "joints" << YAML::Value << YAML::Flow << c.proprio.joints;
+  out << YAML::Key << "fields" << YAML::Value << YAML::Flow << c.proprio.fields;
+  out << YAML::EndMap;
+  out << YAML::Key << "vectors" << YAML::Value << YAML::BeginSeq;
+  for (const VectorTopicConfig& v : c.vectors) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "key" << YAML::Value
+        << v.key << YAML::Key << "topic" << YAML::Value << v.topic << YAML::Key
+        << "type" << YAML::Value << v.type << YAML::Key << "size" << YAML::Value
+        << v.size << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  out << YAML::Key << "transforms" << YAML::Value << YAML::BeginSeq;
+  for (const TransformConfig& t : c.transforms) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "key" << YAML::Value
+        << t.key << YAML::Key << "parent" << YAML::Value << t.parent
+        << YAML::Key << "child" << YAML::Value << t.child << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  out << YAML::Key << "image" << YAML::Value << YAML::Flow << YAML::BeginMap
+      << YAML::Key << "topic" << YAML::Value << c.image.topic << YAML::Key
+      << "width" << YAML::Value << c.image.width << YAML::Key << "height"
+      << YAML::Value << c.image.height << YAML::EndMap;
+  out << YAML::EndMap;
+  out << YAML::Key << "action" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "topic" << YAML::Value << c.action.topic;
+  out << YAML::Key << "type" << YAML::Value << c.action.type;
+  out << YAML::Key << "joints" << YAML::Value << YAML::Flow << c.action.joints;
+  out << YAML::Key << "joint_state_field" << YAML::Value
+      << c.action.joint_state_field;
+  out << YAML::EndMap;
+  out << YAML::Key << "alignment_tolerance" << YAML::Value
+      << c.alignment_tolerance;
+  out << YAML::Key << "reward_topic" << YAML::Value << c.reward_topic;
+  out << YAML::Key << "cache_dir" << YAML::Value << c.cache_dir;
+  out << YAML::Key << "strict" << YAML::Value << c.strict;
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
 DatasetConfig LoadDatasetConfig(const std::string& path) {
   std::ifstream file(path);
   if (!file) {

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "oril_learning/annotated_bag.h"
 
@@ -49,6 +50,12 @@ bool RunLearner(const TrainingJobConfig& job, const LearnerHooks& hooks,
     }
   };
   const bool finished = run.Run(hooks.on_progress, annotate, stop);
+  if (finished) {
+    // The policy node reads how observations were built from topics.
+    std::ofstream(std::filesystem::path(run.output_dir()) / "policy" /
+                  kPolicyDatasetFile)
+        << DatasetConfigToYaml(job.dataset);
+  }
   hooks.log(finished
                 ? "learner: done; policy in " + run.output_dir() + "/policy"
                 : "learner: interrupted at step " +

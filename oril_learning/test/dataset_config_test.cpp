@@ -46,6 +46,18 @@ TEST(ParseDatasetConfig, ReadsEveryKey) {
   EXPECT_EQ(c.action.type, "std_msgs/Float64MultiArray");
 }
 
+TEST(DatasetConfigToYaml, RoundTripsThroughTheParser) {
+  const DatasetConfig c = ParseDatasetConfig(kFull, "full.yaml");
+  const DatasetConfig back =
+      ParseDatasetConfig(DatasetConfigToYaml(c), "written");
+  EXPECT_EQ(DatasetConfigToYaml(back), DatasetConfigToYaml(c));
+  EXPECT_EQ(back.vectors[0].type, "geometry_msgs/PoseArray");
+  EXPECT_EQ(back.transforms[0].parent, "base_link");
+  EXPECT_EQ(back.image.height, 24);
+  EXPECT_EQ(back.action.joints, c.action.joints);
+  EXPECT_TRUE(back.strict);
+}
+
 std::string ErrorOf(const std::string& yaml) {
   try {
     ParseDatasetConfig(yaml, "bad.yaml");

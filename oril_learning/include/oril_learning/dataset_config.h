@@ -91,6 +91,12 @@ struct DatasetConfig {
   bool strict = false;
 };
 
+// Every key with its value, in the layout ParseDatasetConfig reads. The
+// learner writes it beside the policy artifact (kPolicyDatasetFile), so the
+// policy node builds observations from topics exactly as training did.
+std::string DatasetConfigToYaml(const DatasetConfig& config);
+constexpr char kPolicyDatasetFile[] = "dataset.yaml";
+
 // Parses the YAML file (throws std::invalid_argument naming the file and key).
 DatasetConfig LoadDatasetConfig(const std::string& path);
 // Parses a YAML document; `origin` names it in errors.

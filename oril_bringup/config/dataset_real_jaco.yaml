@@ -1,0 +1,40 @@
+# Template for a real Kinova Jaco 2 (j2n6s300) recorded with oril_recorder.
+# Topic names are those of kinova-ros (kinova_bringup, robot name
+# j2n6s300); a camera driver publishes the image. Commands must be
+# recorded as one of: oril_msgs/ActionCommand (our teleop/policy nodes),
+# std_msgs/Float64MultiArray (ros_control JointGroupVelocityController,
+# one value per joint in `action.joints` order), or sensor_msgs/JointState.
+# kinova_msgs/JointVelocity (deg/s) on in/joint_velocity is NOT read
+# directly: relay it as Float64MultiArray in rad/s while recording.
+demonstrations:
+  bags: [/data/jaco/demos/*.bag]
+  # Or select by who acted, e.g. [teleop], across all bags.
+  sources: []
+unlabeled:
+  bags: [/data/jaco/**/*.bag]
+  sources: []
+episode_topic: episode
+observation:
+  proprio:
+    # 10 Hz by default (status_interval_seconds 0.1), ~40 Hz at best.
+    topic: j2n6s300_driver/out/joint_state
+    joints: [j2n6s300_joint_1, j2n6s300_joint_2, j2n6s300_joint_3,
+             j2n6s300_joint_4, j2n6s300_joint_5, j2n6s300_joint_6,
+             j2n6s300_joint_finger_1, j2n6s300_joint_finger_2,
+             j2n6s300_joint_finger_3]
+    # The driver reports finger velocities as 0: positions only.
+    fields: [position]
+  transforms:
+    - {key: tool_pose, parent: j2n6s300_link_base, child: j2n6s300_end_effector}
+  # A 640x480 camera is resized to the model's 64x64.
+  image: {topic: camera/color/image_raw, width: 64, height: 64}
+action:
+  topic: joint_group_velocity_controller/command
+  type: std_msgs/Float64MultiArray
+  joints: [j2n6s300_joint_1, j2n6s300_joint_2, j2n6s300_joint_3,
+           j2n6s300_joint_4, j2n6s300_joint_5, j2n6s300_joint_6]
+# The driver's joint state at 10 Hz is older than a 100 Hz command by up
+# to 0.1 s.
+alignment_tolerance: 0.12
+reward_topic: ""
+strict: false

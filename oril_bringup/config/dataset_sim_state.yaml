@@ -1,0 +1,47 @@
+# Dataset from simulator episode bags (oril_recorder layout), state-based:
+# proprioception + object poses. Paths are relative to this file unless
+# absolute; the demo pipeline writes its own copy with absolute globs.
+demonstrations:
+  # Bags of demonstration episodes (globs or paths).
+  bags: [demos/*.bag]
+  # Keep only episodes whose EpisodeEvent.source is listed; [] = any.
+  sources: []
+unlabeled:
+  bags: [bags/*.bag]
+  sources: []
+# oril_msgs/EpisodeEvent topic that cuts episodes (absent: one per bag).
+episode_topic: episode
+observation:
+  proprio:
+    topic: joint_states
+    # Vector order; every joint must be in each message.
+    joints: [j2n6s300_joint_1, j2n6s300_joint_2, j2n6s300_joint_3,
+             j2n6s300_joint_4, j2n6s300_joint_5, j2n6s300_joint_6,
+             j2n6s300_joint_finger_1, j2n6s300_joint_finger_2,
+             j2n6s300_joint_finger_3]
+    # JointState fields, in order [rad, rad/s].
+    fields: [position, velocity]
+  vectors:
+    # Privileged object state (simulator only): 7 values per pose [m, quat].
+    - {key: object_poses, topic: object_poses, type: geometry_msgs/PoseArray}
+  transforms:
+    # Tool pose in the base frame from the recorded /tf [m, quat].
+    - {key: tool_pose, parent: base_link, child: tool_frame}
+action:
+  topic: command
+  # oril_msgs/ActionCommand | std_msgs/Float64MultiArray | sensor_msgs/JointState
+  type: oril_msgs/ActionCommand
+  # Action vector order [rad/s]: the arm joints, then one entry per finger.
+  joints: [j2n6s300_joint_1, j2n6s300_joint_2, j2n6s300_joint_3,
+           j2n6s300_joint_4, j2n6s300_joint_5, j2n6s300_joint_6,
+           j2n6s300_joint_finger_1, j2n6s300_joint_finger_2,
+           j2n6s300_joint_finger_3]
+# An observation belongs to the action stamped t when stamped in
+# [t - tolerance, t] [s]. The simulator stamps both identically.
+alignment_tolerance: 0.025
+# Ground-truth reward (CRR_GT only; ORIL never reads it). "" = none.
+reward_topic: task_status
+# Converted-dataset cache; "" = .oril_cache beside the first demonstration bag.
+cache_dir: ""
+# false: skip a bag that fails to convert and report it; true: refuse.
+strict: false
