@@ -8,6 +8,12 @@ find_package(catkin REQUIRED)
 
 catkin_package()
 
+# The demo pipeline (record -> split -> train -> evaluate in simulation).
+catkin_install_python(PROGRAMS scripts/run_demo
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch config
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
 # Warnings are errors in our own targets only.
 set(ORIL_WARNINGS -Wall -Wextra -Werror)
 
@@ -31,4 +37,10 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(message_roundtrip_test PRIVATE ${ORIL_WARNINGS})
   target_link_libraries(message_roundtrip_test ${roscpp_LIBRARIES})
   add_dependencies(message_roundtrip_test oril_msgs_generate_messages_cpp)
+
+  # record.launch + sim.launch: N episodes -> N complete bags, exact counts
+  # (checked by oril_recorder's record_episodes_test).
+  add_rostest(test/record_sim.test)
+  # The demo pipeline end to end at a tiny size.
+  add_rostest(test/demo_pipeline.test)
 endif()

@@ -11,10 +11,15 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <exec_depend>oril_learning</exec_depend>
   <exec_depend>oril_recorder</exec_depend>
   <exec_depend>oril_sim_bridge</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rosbash</exec_depend>
 
   <test_depend>oril_msgs</test_depend>
   <test_depend>roscpp</test_depend>
+  <test_depend>oril_recorder</test_depend>
+  <test_depend>python3-rospkg</test_depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -5,7 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
-  geometry_msgs oril_msgs rosbag_storage roscpp sensor_msgs std_msgs tf2 tf2_msgs)
+  diagnostic_updater geometry_msgs oril_msgs rosbag_storage roscpp sensor_msgs std_msgs
+  std_srvs tf2 tf2_msgs)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(Torch REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -14,9 +15,10 @@ find_package(CLI11 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS geometry_msgs oril_msgs rosbag_storage roscpp sensor_msgs std_msgs tf2
-    tf2_msgs
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_safety
+    ${PROJECT_NAME}_deploy
+  CATKIN_DEPENDS diagnostic_updater geometry_msgs oril_msgs rosbag_storage roscpp
+    sensor_msgs std_msgs std_srvs tf2 tf2_msgs
 )
 
 # Warnings are errors in our own targets only.
@@ -86,12 +88,44 @@ target_link_libraries(${PROJECT_NAME}_benchmark
   ${PROJECT_NAME}_core CLI11::CLI11
 )
 
+# Policy node safety core (clip, per-step change, stale/disabled/NaN -> zero)
+# and latency percentiles: ROS-free, no LibTorch.
+add_library(${PROJECT_NAME}_safety
+  src/command_safety.cpp
+  src/latency_stats.cpp
+)
+target_include_directories(${PROJECT_NAME}_safety PUBLIC include)
+target_compile_options(${PROJECT_NAME}_safety PRIVATE ${ORIL_WARNINGS})
+
+# Live topics -> observation, as the bag converter builds it (no roscpp).
+add_library(${PROJECT_NAME}_deploy src/observation_assembler.cpp)
+target_compile_options(${PROJECT_NAME}_deploy PRIVATE ${ORIL_WARNINGS})
+target_link_libraries(${PROJECT_NAME}_deploy PUBLIC ${PROJECT_NAME}_ros)
+
+# `rosrun oril_learning policy_node _policy:=<artifact dir>`.
+add_executable(policy_node nodes/policy_node.cpp)
+target_compile_options(policy_node PRIVATE ${ORIL_WARNINGS})
+target_link_libraries(policy_node ${PROJECT_NAME}_deploy ${PROJECT_NAME}_safety)
+
+# Prints inference latency p50/p99 (state, 64x64 pixels) and 20 Hz loop
+# jitter (not a test).
+add_executable(policy_latency_benchmark benchmark/policy_latency_benchmark.cpp)
+target_compile_options(policy_latency_benchmark PRIVATE ${ORIL_WARNINGS})
+target_link_libraries(policy_latency_benchmark ${PROJECT_NAME}_deploy
+  ${PROJECT_NAME}_safety CLI11::CLI11)
+
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_benchmark
-    train learner_node bag_conversion_benchmark
+    train learner_node bag_conversion_benchmark ${PROJECT_NAME}_safety
+    ${PROJECT_NAME}_deploy policy_node policy_latency_benchmark
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
+# `rosrun oril_learning plot_training <run dir>`: learning curves and
+# learned rewards to PNG (matplotlib).
+catkin_install_python(PROGRAMS scripts/plot_training
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
 )
@@ -124,4 +158,30 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_compile_options(${PROJECT_NAME}_ros_test PRIVATE ${ORIL_WARNINGS})
   target_link_libraries(${PROJECT_NAME}_ros_test ${PROJECT_NAME}_ros GTest::gtest_main)
+
+  # Policy node: safety math and live observation assembly (no master).
+  catkin_add_gtest(${PROJECT_NAME}_deploy_test
+    test/command_safety_test.cpp
+    test/observation_assembler_test.cpp
+  )
+  target_compile_options(${PROJECT_NAME}_deploy_test PRIVATE ${ORIL_WARNINGS})
+  target_link_libraries(${PROJECT_NAME}_deploy_test ${PROJECT_NAME}_deploy
+    ${PROJECT_NAME}_safety GTest::gtest_main)
+
+  # Policy node on the live simulator (oril_sim_bridge, a test_depend): the
+  # fixture trains a tiny policy with `train`, then runs the node binary.
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(${PROJECT_NAME}_policy_node_rostest
+    test/policy_node_lockstep.test test/policy_node_rostest.cpp)
+  target_include_directories(${PROJECT_NAME}_policy_node_rostest SYSTEM PRIVATE
+    ${catkin_INCLUDE_DIRS})
+  target_compile_options(${PROJECT_NAME}_policy_node_rostest PRIVATE ${ORIL_WARNINGS})
+  target_compile_definitions(${PROJECT_NAME}_policy_node_rostest PRIVATE
+    ORIL_TRAIN_PATH="$<TARGET_FILE:train>"
+    ORIL_POLICY_NODE_PATH="$<TARGET_FILE:policy_node>")
+  target_link_libraries(${PROJECT_NAME}_policy_node_rostest ${catkin_LIBRARIES})
+  add_dependencies(${PROJECT_NAME}_policy_node_rostest train policy_node
+    ${catkin_EXPORTED_TARGETS})
+  add_rostest(test/policy_node_realtime.test
+    DEPENDENCIES ${PROJECT_NAME}_policy_node_rostest)
 endif()

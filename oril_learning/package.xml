@@ -29,7 +29,16 @@
   <depend>std_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_msgs</depend>
+  <!-- policy node: diagnostics, enable service -->
+  <depend>diagnostic_updater</depend>
+  <depend>std_srvs</depend>
   <depend>libopencv-dev</depend>
 
+  <!-- plot_training -->
+  <exec_depend>python3-matplotlib</exec_depend>
+
   <test_depend>rosunit</test_depend>
+  <!-- policy node rostests: the simulator, launched by the test files -->
+  <test_depend>rostest</test_depend>
+  <test_depend>oril_sim_bridge</test_depend>
 </package>

@@ -15,6 +15,7 @@ find_package(catkin REQUIRED COMPONENTS
 # mujoco finds OpenGL; use the GLVND libraries (EGL for headless rendering).
 set(OpenGL_GL_PREFERENCE GLVND)
 find_package(mujoco REQUIRED)
+find_package(nlohmann_json REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 
 catkin_package(
@@ -31,6 +32,7 @@ add_library(${PROJECT_NAME}_core
   src/agents.cpp
   src/command.cpp
   src/episode_plan.cpp
+  src/evaluation_report.cpp
   src/kinematics.cpp
   src/mujoco_model.cpp
   src/scene.cpp
@@ -38,7 +40,8 @@ add_library(${PROJECT_NAME}_core
 )
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${ORIL_WARNINGS})
-target_link_libraries(${PROJECT_NAME}_core PUBLIC mujoco::mujoco)
+target_link_libraries(${PROJECT_NAME}_core PUBLIC mujoco::mujoco
+  PRIVATE nlohmann_json::nlohmann_json)
 
 # ROS-free EGL offscreen renderer.
 add_library(${PROJECT_NAME}_render src/renderer.cpp)
@@ -92,6 +95,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core
     ${catkin_LIBRARIES} GTest::gtest_main)
   add_dependencies(${PROJECT_NAME}_core_test ${catkin_EXPORTED_TARGETS})
+
+  # The evaluation report alone (statistics, tally, files): no MuJoCo run.
+  catkin_add_gtest(${PROJECT_NAME}_report_test test/evaluation_report_test.cpp)
+  target_compile_options(${PROJECT_NAME}_report_test PRIVATE ${ORIL_WARNINGS})
+  target_link_libraries(${PROJECT_NAME}_report_test ${PROJECT_NAME}_core
+    nlohmann_json::nlohmann_json GTest::gtest_main)
 
   catkin_add_gtest(${PROJECT_NAME}_render_test test/renderer_test.cpp)
   target_compile_options(${PROJECT_NAME}_render_test PRIVATE ${ORIL_WARNINGS})

@@ -19,6 +19,8 @@
   <build_depend>libegl-dev</build_depend>
   <build_depend>libegl1-mesa-dev</build_depend>
   <exec_depend>libgl1-mesa-dri</exec_depend>
+  <!-- summary.json of the evaluation report -->
+  <build_depend>nlohmann-json-dev</build_depend>
 
   <depend>geometry_msgs</depend>
   <depend>oril_msgs</depend>

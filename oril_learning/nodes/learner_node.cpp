@@ -33,6 +33,16 @@ int main(int argc, char** argv) {
     int steps = 0;
     if (private_nh.getParam("steps", steps) && steps > 0)
       job.training.steps = steps;
+    // Space-separated glob lists overriding the dataset's bag selection.
+    for (const auto& [param, bags] :
+         {std::pair{"demonstrations", &job.dataset.demonstrations.bags},
+          std::pair{"unlabeled", &job.dataset.unlabeled.bags}}) {
+      std::string globs;
+      if (private_nh.getParam(param, globs) && !globs.empty()) {
+        std::istringstream words(globs);
+        bags->assign(std::istream_iterator<std::string>(words), {});
+      }
+    }
   } catch (const std::exception& error) {
     ROS_FATAL("learner: %s", error.what());
     return 1;

@@ -123,11 +123,21 @@ uint64_t HashString(const std::string& text, uint64_t seed) {
 uint64_t HashFileContent(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw std::runtime_error("cannot read '" + path + "'");
-  std::vector<uint8_t> buffer(kHashChunk);
+  std::vector<uint64_t> buffer(kHashChunk / sizeof(uint64_t));
   uint64_t hash = kFnvOffset;
   while (file) {
-    file.read(reinterpret_cast<char*>(buffer.data()), buffer.size());
-    hash = Fnv(buffer.data(), static_cast<size_t>(file.gcount()), hash);
+    file.read(reinterpret_cast<char*>(buffer.data()), kHashChunk);
+    const size_t bytes = static_cast<size_t>(file.gcount());
+    // FNV-1a over 64-bit words (8x fewer multiplies than per byte: every
+    // start hashes all bags), then the tail bytewise.
+    const size_t words = bytes / sizeof(uint64_t);
+    for (size_t i = 0; i < words; ++i) {
+      hash ^= buffer[i];
+      hash *= kFnvPrime;
+    }
+    hash = Fnv(reinterpret_cast<const uint8_t*>(buffer.data()) +
+                   words * sizeof(uint64_t),
+               bytes - words * sizeof(uint64_t), hash);
   }
   return hash;
 }

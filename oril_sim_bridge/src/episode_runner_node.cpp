@@ -1,14 +1,23 @@
 // Drives N episodes through the bridge's reset service with a mix of
-// sources, waits for each END, and reports success per source.
+// sources, waits for each END, and reports success per source; with
+// ~report_dir it also writes the evaluation report (ground-truth return,
+// success, length per episode; mean +/- std).
 #include <oril_msgs/EpisodeEvent.h>
 #include <oril_msgs/ResetEpisode.h>
+#include <oril_msgs/TaskStatus.h>
 #include <ros/callback_queue.h>
+#include <ros/network.h>
 #include <ros/ros.h>
+#include <xmlrpcpp/XmlRpcClient.h>
 
+#include <cmath>
+#include <limits>
 #include <map>
+#include <set>
 
 #include "oril_sim_bridge/agents.h"
 #include "oril_sim_bridge/episode_plan.h"
+#include "oril_sim_bridge/evaluation_report.h"
 #include "oril_sim_bridge/msg_conversion.h"
 
 namespace oril_sim_bridge {
@@ -23,6 +32,16 @@ struct RunnerOptions {
   double episode_timeout = 600.0;  // [s, wall]
   bool shutdown_when_done = true;
   std::map<std::string, double> mix = {{"scripted/expert", 1.0}};
+  std::string report_dir;    // "" = no evaluation report
+  std::string report_label;  // "" = the sources of the mix
+  // Nodes that must be connected to the bridge's wait_topic before the first
+  // reset (the recorder, the acting agent), waited for up to wait_timeout,
+  // then start_delay.
+  std::vector<std::string> wait_for_nodes;
+  std::string wait_topic = kJointStatesTopic;
+  double wait_timeout = 60.0;   // [s, wall]
+  double start_delay = 0.0;     // [s, wall]
+  double shutdown_delay = 0.0;  // [s, wall] after the last END
 };
 
 RunnerOptions LoadOptions(ros::NodeHandle& pnh) {
@@ -34,6 +53,13 @@ RunnerOptions LoadOptions(ros::NodeHandle& pnh) {
   pnh.param("bridge", o.bridge, o.bridge);
   pnh.param("episode_timeout", o.episode_timeout, o.episode_timeout);
   pnh.param("shutdown_when_done", o.shutdown_when_done, o.shutdown_when_done);
+  pnh.param("report_dir", o.report_dir, o.report_dir);
+  pnh.param("report_label", o.report_label, o.report_label);
+  pnh.param("wait_for_nodes", o.wait_for_nodes, o.wait_for_nodes);
+  pnh.param("wait_topic", o.wait_topic, o.wait_topic);
+  pnh.param("wait_timeout", o.wait_timeout, o.wait_timeout);
+  pnh.param("start_delay", o.start_delay, o.start_delay);
+  pnh.param("shutdown_delay", o.shutdown_delay, o.shutdown_delay);
   // ~mix: a list of {source: <string>, fraction: <number>} (sources hold
   // '/', which a parameter map key cannot).
   XmlRpc::XmlRpcValue mix;
@@ -61,7 +87,77 @@ RunnerOptions LoadOptions(ros::NodeHandle& pnh) {
   }
   if (o.episodes <= 0)
     throw std::invalid_argument("~episodes must be positive");
+  if (o.report_label.empty()) {
+    for (const auto& [source, fraction] : o.mix) {
+      if (fraction <= 0) continue;
+      o.report_label += (o.report_label.empty() ? "" : "+") + source;
+    }
+  }
   return o;
+}
+
+// Nodes connected to `publisher`'s `topic` (both resolved), from the
+// publisher's own bus info: a subscription the master knows of may not be
+// connected yet, and messages sent before the connection are lost to it.
+std::set<std::string> ConnectedSubscribers(const std::string& publisher,
+                                           const std::string& topic) {
+  std::set<std::string> nodes;
+  XmlRpc::XmlRpcValue request, response, payload;
+  request[0] = ros::this_node::getName();
+  request[1] = publisher;
+  std::string host;
+  uint32_t port = 0;
+  if (!ros::master::execute("lookupNode", request, response, payload, false) ||
+      payload.getType() != XmlRpc::XmlRpcValue::TypeString ||
+      !ros::network::splitURI(static_cast<std::string>(payload), host, port)) {
+    return nodes;
+  }
+  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
+  XmlRpc::XmlRpcValue args, result;
+  args[0] = ros::this_node::getName();
+  if (!client.execute("getBusInfo", args, result) ||
+      result.getType() != XmlRpc::XmlRpcValue::TypeArray || result.size() < 3) {
+    return nodes;
+  }
+  // Each entry: [id, other node, direction (o = out), transport, topic,
+  // connected].
+  XmlRpc::XmlRpcValue& connections = result[2];
+  for (int i = 0; i < connections.size(); ++i) {
+    XmlRpc::XmlRpcValue& c = connections[i];
+    if (c.getType() != XmlRpc::XmlRpcValue::TypeArray || c.size() < 5) {
+      continue;
+    }
+    if (static_cast<std::string>(c[2]) == "o" &&
+        static_cast<std::string>(c[4]) == topic) {
+      nodes.insert(static_cast<std::string>(c[1]));
+    }
+  }
+  return nodes;
+}
+
+// Waits until every node of `nodes` is connected to `publisher`'s `topic`;
+// false on timeout.
+bool WaitForSubscribers(const std::vector<std::string>& nodes,
+                        const std::string& publisher, const std::string& topic,
+                        double timeout) {
+  const ros::WallTime start = ros::WallTime::now();
+  while (ros::ok()) {
+    const std::set<std::string> present =
+        ConnectedSubscribers(publisher, topic);
+    std::string missing;
+    for (const std::string& node : nodes) {
+      const std::string name = ros::names::resolve(node);
+      if (!present.count(name)) missing += " " + name;
+    }
+    if (missing.empty()) return true;
+    if ((ros::WallTime::now() - start).toSec() > timeout) {
+      ROS_FATAL("episode_runner: %s has no connection on %s to%s within %.0f s",
+                publisher.c_str(), topic.c_str(), missing.c_str(), timeout);
+      return false;
+    }
+    ros::WallDuration(0.1).sleep();
+  }
+  return false;
 }
 
 }  // namespace
@@ -93,20 +189,56 @@ int main(int argc, char** argv) {
   }
   std::string ended;
   int8_t outcome = EpisodeEvent::OUTCOME_UNKNOWN;
-  auto sub = nh.subscribe<EpisodeEvent>(oril_sim_bridge::kEpisodeTopic, 10,
-                                        [&](const EpisodeEvent::ConstPtr& e) {
-                                          if (e->event == EpisodeEvent::END) {
-                                            ended = e->episode_id;
-                                            outcome = e->outcome;
-                                          }
-                                        });
+  std::map<std::string, ros::Time> starts;  // episode id -> START stamp
+  ros::Time end_stamp;
+  auto sub = nh.subscribe<EpisodeEvent>(
+      oril_sim_bridge::kEpisodeTopic, 10, [&](const EpisodeEvent::ConstPtr& e) {
+        if (e->event == EpisodeEvent::START) {
+          starts[e->episode_id] = e->header.stamp;
+        } else if (e->event == EpisodeEvent::END) {
+          ended = e->episode_id;
+          outcome = e->outcome;
+          end_stamp = e->header.stamp;
+        }
+      });
+  // Ground-truth rewards by step stamp, for the report.
+  oril_sim_bridge::RewardTally tally;
+  ros::Subscriber status_sub;
+  if (!options.report_dir.empty()) {
+    status_sub = nh.subscribe<oril_msgs::TaskStatus>(
+        oril_sim_bridge::kTaskStatusTopic, 1000,
+        [&](const oril_msgs::TaskStatus::ConstPtr& s) {
+          tally.Add(s->header.stamp.toNSec(), s->reward);
+        });
+  }
   auto client =
       nh.serviceClient<oril_msgs::ResetEpisode>(oril_sim_bridge::kResetService);
   if (!client.waitForExistence(ros::Duration(60.0))) {
     ROS_FATAL("episode_runner: no %s service", oril_sim_bridge::kResetService);
     return 1;
   }
-  std::map<std::string, std::pair<int, int>> tally;  // source -> (success, n)
+  if (!options.wait_for_nodes.empty() &&
+      !oril_sim_bridge::WaitForSubscribers(
+          options.wait_for_nodes, ros::names::resolve(options.bridge),
+          ros::names::resolve(options.wait_topic), options.wait_timeout)) {
+    return 1;
+  }
+  if (status_sub) {
+    // The bridge's task_status must reach us from the first step on.
+    const ros::WallTime start = ros::WallTime::now();
+    while (ros::ok() && status_sub.getNumPublishers() == 0 &&
+           (ros::WallTime::now() - start).toSec() < options.wait_timeout) {
+      ros::WallDuration(0.05).sleep();
+    }
+    if (status_sub.getNumPublishers() == 0) {
+      ROS_FATAL("episode_runner: nobody publishes %s; no report possible",
+                status_sub.getTopic().c_str());
+      return 1;
+    }
+  }
+  if (options.start_delay > 0) ros::WallDuration(options.start_delay).sleep();
+  std::map<std::string, std::pair<int, int>> successes;  // source -> (k, n)
+  std::vector<oril_sim_bridge::EpisodeResult> results;
   for (int i = 0; i < options.episodes && ros::ok(); ++i) {
     if (options.episode_length > 0) {
       nh.setParam("/" + options.bridge + "/episode_length",
@@ -131,18 +263,78 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
-    auto& t = tally[plan[i]];
+    auto& t = successes[plan[i]];
     t.first += outcome == EpisodeEvent::OUTCOME_SUCCESS ? 1 : 0;
     t.second += 1;
-    ROS_INFO("episode_runner: %d/%d %s %s -> %s", i + 1, options.episodes,
+    std::string return_text;
+    if (status_sub) {
+      // The steps of this episode are stamped in [START, END); the last
+      // task_status may arrive after END (another connection): wait for as
+      // many steps as requested, at most a second.
+      auto found = starts.find(id);
+      const std::int64_t begin = found != starts.end()
+                                     ? found->second.toNSec()
+                                     : std::numeric_limits<std::int64_t>::min();
+      const std::int64_t end = end_stamp.toNSec();
+      const ros::WallTime wait = ros::WallTime::now();
+      while (ros::ok() && options.episode_length > 0 &&
+             tally.CountIn(begin, end) < options.episode_length &&
+             (ros::WallTime::now() - wait).toSec() < 1.0) {
+        ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.01));
+      }
+      const auto [episode_return, length] = tally.Take(begin, end);
+      if (found == starts.end() ||
+          (options.episode_length > 0 && length != options.episode_length)) {
+        ROS_WARN(
+            "episode_runner: episode %s: %d task_status steps of %d "
+            "(START %s); its return may be incomplete",
+            id.c_str(), length, options.episode_length,
+            found == starts.end() ? "missed" : "seen");
+      }
+      oril_sim_bridge::EpisodeResult result;
+      result.index = i;
+      result.episode_id = id;
+      result.task = options.task;
+      result.source = plan[i];
+      result.seed = srv.request.seed;
+      result.length = length;
+      result.episode_return = episode_return;
+      result.success = outcome == EpisodeEvent::OUTCOME_SUCCESS;
+      results.push_back(result);
+      return_text =
+          " return " +
+          std::to_string(static_cast<int>(std::lround(episode_return)));
+    }
+    ROS_INFO("episode_runner: %d/%d %s %s -> %s%s", i + 1, options.episodes,
              id.c_str(), plan[i].c_str(),
-             outcome == EpisodeEvent::OUTCOME_SUCCESS ? "SUCCESS" : "FAILURE");
+             outcome == EpisodeEvent::OUTCOME_SUCCESS ? "SUCCESS" : "FAILURE",
+             return_text.c_str());
   }
-  for (const auto& [source, t] : tally) {
+  for (const auto& [source, t] : successes) {
     ROS_INFO("episode_runner: %-22s %d/%d successful", source.c_str(), t.first,
              t.second);
   }
+  if (status_sub && ros::ok() &&
+      static_cast<int>(results.size()) == options.episodes) {
+    const oril_sim_bridge::ReportInfo info{options.report_label, options.task,
+                                           options.base_seed,
+                                           options.episode_length};
+    try {
+      oril_sim_bridge::WriteReport(options.report_dir, info, results);
+    } catch (const std::exception& error) {
+      ROS_FATAL("episode_runner: %s", error.what());
+      return 1;
+    }
+    ROS_INFO(
+        "episode_runner: %s; report in %s/{episodes.csv,summary.json}",
+        oril_sim_bridge::SummaryLine(info, oril_sim_bridge::Summarize(results))
+            .c_str(),
+        options.report_dir.c_str());
+  }
   pnh.setParam("done", true);
+  if (options.shutdown_delay > 0) {
+    ros::WallDuration(options.shutdown_delay).sleep();
+  }
   if (options.shutdown_when_done) {
     ros::shutdown();
   } else {

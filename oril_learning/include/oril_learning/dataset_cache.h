@@ -43,7 +43,8 @@ struct CachedDataset {
   std::string path;   // the cache folder
 };
 
-// 64-bit FNV-1a over a file's bytes (throws std::runtime_error naming it).
+// 64-bit FNV-1a over a file's 64-bit words (throws std::runtime_error
+// naming it).
 uint64_t HashFileContent(const std::string& path);
 // 64-bit FNV-1a of a string, for composing keys.
 uint64_t HashString(const std::string& text, uint64_t seed = 0);

@@ -1,0 +1,49 @@
+# The demo pipeline (oril_bringup/scripts/run_demo): record -> split ->
+# train -> deploy + evaluate in simulation. Flat `key: value` entries only;
+# every key can be overridden on the command line (--episodes 80, ...).
+# The defaults are budgeted to finish in at most 15 minutes on a 2-core
+# machine (state-based learning, 1 LibTorch thread per training run).
+
+# --- dataset generation (demo.launch: recorder + simulator + runner) ---
+# Task: reach. On lift (the expert succeeds on every seed, noisy_0.3 on about
+# half) the learned agents do not succeed within this budget (0/20 each in
+# the measured run); on reach BC_pos succeeds in some episodes. README.md.
+task: reach
+# Episodes of the mixed dataset (sources: sim_runner.yaml's mix) [count].
+episodes: 60
+# Control steps per episode (0.05 s each) [steps]; also for evaluation.
+episode_length: 200
+# Episode i of the dataset uses seed base_seed + i.
+base_seed: 0
+
+# --- demonstrations (the paper: each success picked with chance 1/16) ---
+# D_E = min(successes, max(min_demos, round(demo_fraction * successes)))
+# successful episodes drawn at random (split_seed); every other episode,
+# the unpicked successes included, is unlabeled (D_U). The ground-truth
+# outcome of the bag summaries is used for this split only.
+demo_fraction: 0.0625
+# Floor for small datasets: 1/16 of a few dozen successes is 0 or 1.
+min_demos: 6
+split_seed: 0
+
+# --- training (rosrun oril_learning train) ---
+# Comma-separated agents: ORIL_P (= ORIL), BC_all, BC_pos, ORIL_R, ORIL_T, FR, CRR_GT.
+agents: ORIL_P,BC_all,BC_pos
+# Updates per agent [steps]; ORIL_P runs ~35-50 updates/s here, BC ~200.
+steps: 10000
+# Checkpoint period [steps]: an interrupted run resumes from the last one.
+checkpoint_every: 1000
+# Learner seed (initialisation, sampling, the D_U split).
+train_seed: 0
+# Network preset: cpu (width 256, 2 blocks) or paper (width 1024, 4 blocks).
+network: cpu
+
+# --- evaluation (evaluate.launch) ---
+# Seeded evaluation episodes per agent [count]; seeds eval_base_seed + i,
+# apart from the dataset's seeds.
+eval_episodes: 20
+eval_base_seed: 100000
+# Deterministic policy (mode of the most likely mixture component).
+deterministic: true
+# Reference row acted by a scripted agent on the same seeds ("" = none).
+reference: scripted/expert

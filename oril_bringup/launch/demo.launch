@@ -1,0 +1,43 @@
+<!-- The data-generation stage of the demo (scripts/run_demo): the recorder,
+     the simulator with its scripted agent, and the episode runner with the
+     dataset mix of sim_runner.yaml. The runner waits for the recorder to
+     subscribe before the first episode and shuts the launch down after the
+     last END (giving the recorder time to close the last bag).
+       roslaunch oril_bringup demo.launch dir:=/tmp/oril_demo/data/bags episodes:=40
+     Every episode becomes <dir>/<episode_id>.bag + .yaml (oril_recorder). -->
+<launch>
+  <arg name="dir"/>
+  <arg name="task" default="lift"/>
+  <arg name="episodes" default="40"/>
+  <!-- Episode i uses seed base_seed + i. -->
+  <arg name="base_seed" default="0"/>
+  <!-- Control steps per episode (0.05 s each). -->
+  <arg name="episode_length" default="150"/>
+  <!-- Recorded topics; the demo learns from state, so no camera by default. -->
+  <arg name="topics" default="[joint_states, object_poses, command, task_status, /tf, /tf_static, /clock]"/>
+  <!-- Optional evaluation report of the generated episodes (ground truth per source). -->
+  <arg name="report_dir" default=""/>
+  <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml"/>
+  <arg name="output" default="screen"/>
+
+  <include file="$(find oril_bringup)/launch/record.launch">
+    <arg name="dir" value="$(arg dir)"/>
+    <arg name="topics" value="$(arg topics)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <include file="$(find oril_bringup)/launch/sim.launch">
+    <arg name="task" value="$(arg task)"/>
+    <arg name="mode" value="lockstep"/>
+    <arg name="runner" value="true"/>
+    <arg name="episodes" value="$(arg episodes)"/>
+    <arg name="base_seed" value="$(arg base_seed)"/>
+    <arg name="episode_length" value="$(arg episode_length)"/>
+    <arg name="runner_config" value="$(arg runner_config)"/>
+  </include>
+  <!-- After the include: these override the runner's preset. -->
+  <rosparam param="/episode_runner/wait_for_nodes">[/recorder, /scripted_agent]</rosparam>
+  <!-- [s, wall]: the recorder's subscriptions connect; its postroll (0.5 s) passes. -->
+  <param name="/episode_runner/start_delay" value="1.0"/>
+  <param name="/episode_runner/shutdown_delay" value="1.5"/>
+  <param name="/episode_runner/report_dir" value="$(arg report_dir)"/>
+</launch>

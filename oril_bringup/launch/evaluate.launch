@@ -1,0 +1,66 @@
+<!-- Evaluates a policy in simulation: the simulator in lockstep, the policy
+     node on its topics (answering every observation), and the episode runner
+     for `episodes` seeded episodes; writes <report_dir>/episodes.csv and
+     summary.json (ground-truth return, success, length per episode; mean
+     +/- std) and exits when done.
+       roslaunch oril_bringup evaluate.launch policy:=/tmp/run/policy name:=oril report_dir:=/tmp/run/eval
+     Dry run without a learned policy (the scripted agent acts instead):
+       roslaunch oril_bringup evaluate.launch policy_node:=false source:=scripted/expert report_dir:=/tmp/eval_expert -->
+<launch>
+  <!-- Policy artifact folder (<train output>/policy). -->
+  <arg name="policy" default=""/>
+  <!-- Name of the policy in EpisodeEvent.source (policy/<name>) and the report. -->
+  <arg name="name" default="policy"/>
+  <!-- Who acts: policy/<name> (the policy node); scripted/* lets the scripted agent act. -->
+  <arg name="source" default="policy/$(arg name)"/>
+  <!-- Start the policy node (false: another node answers `command`). -->
+  <arg name="policy_node" default="$(eval arg('source').startswith('policy/'))"/>
+  <!-- reach, lift, slide, box, insertion, stack -->
+  <arg name="task" default="lift"/>
+  <arg name="episodes" default="10"/>
+  <!-- Episode i uses seed base_seed + i; keep it apart from the training seeds. -->
+  <arg name="base_seed" default="100000"/>
+  <!-- Control steps per episode (0.05 s each). -->
+  <arg name="episode_length" default="150"/>
+  <!-- Folder of the report; "" = log only. -->
+  <arg name="report_dir" default=""/>
+  <!-- Mode of the most likely mixture component (false: sample actions). -->
+  <arg name="deterministic" default="true"/>
+  <!-- Give up on an episode after this long [s, wall]. -->
+  <arg name="episode_timeout" default="120"/>
+  <arg name="bridge_config" default="$(find oril_bringup)/config/sim.yaml"/>
+  <arg name="runner_config" default="$(find oril_bringup)/config/evaluate.yaml"/>
+  <arg name="output" default="screen"/>
+
+  <include file="$(find oril_sim_bridge)/launch/sim_bridge.launch">
+    <arg name="task" value="$(arg task)"/>
+    <arg name="mode" value="lockstep"/>
+    <arg name="use_sim_time" value="true"/>
+    <!-- The scripted agent stays silent for policy/* sources. -->
+    <arg name="agent" value="$(eval not arg('policy_node'))"/>
+    <arg name="source" value="$(arg source)"/>
+    <arg name="runner" value="true"/>
+    <arg name="episodes" value="$(arg episodes)"/>
+    <arg name="base_seed" value="$(arg base_seed)"/>
+    <arg name="episode_length" value="$(arg episode_length)"/>
+    <arg name="bridge_config" value="$(arg bridge_config)"/>
+    <arg name="runner_config" value="$(arg runner_config)"/>
+  </include>
+  <!-- After the include: these override the runner's preset. -->
+  <rosparam param="/episode_runner/mix" subst_value="true">[{source: "$(arg source)", fraction: 1.0}]</rosparam>
+  <param name="/episode_runner/report_dir" value="$(arg report_dir)"/>
+  <param name="/episode_runner/report_label" value="$(arg source)"/>
+  <param name="/episode_runner/episode_timeout" value="$(arg episode_timeout)"/>
+  <!-- The first episode starts once the acting node subscribes to joint_states. -->
+  <rosparam if="$(arg policy_node)" param="/episode_runner/wait_for_nodes">[/policy_node]</rosparam>
+  <rosparam unless="$(arg policy_node)" param="/episode_runner/wait_for_nodes">[/scripted_agent]</rosparam>
+
+  <!-- The policy node (deploy.launch, config/deploy.yaml) answers each
+       joint_states of the lockstep simulator with a command stamped like it. -->
+  <include if="$(arg policy_node)" file="$(find oril_bringup)/launch/deploy.launch">
+    <arg name="policy" value="$(arg policy)"/>
+    <arg name="trigger" value="observation"/>
+    <arg name="deterministic" value="$(arg deterministic)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+</launch>

@@ -1,0 +1,28 @@
+<!-- Trains an agent offline from episode bags (no robot needed):
+       roslaunch oril_bringup train.launch config:=/path/train.yaml \
+         demonstrations:='/data/demos/*.bag' unlabeled:='/data/all/*.bag' output_dir:=/tmp/run
+     Progress on /learner/progress, each metric on /learner/metrics/<name>
+     (rqt_plot /learner/metrics/critic_loss/data). Ctrl-C checkpoints;
+     launching again resumes. The same run without a master:
+       rosrun oril_learning train -(-)config ... -d ... -u ... -o ... -->
+<launch>
+  <!-- Training config YAML (dataset, agent, training); see oril_learning/README.md. -->
+  <arg name="config" default="$(find oril_bringup)/config/train_sim.yaml" />
+  <!-- Space-separated bag globs overriding the dataset's selection ("" = keep). -->
+  <arg name="demonstrations" default="" />
+  <arg name="unlabeled" default="" />
+  <!-- Run folder overriding training.output_dir ("" = keep). -->
+  <arg name="output_dir" default="" />
+  <!-- Total updates overriding training.steps (0 = keep). -->
+  <arg name="steps" default="0" />
+  <arg name="output" default="screen" />
+
+  <node pkg="oril_learning" type="learner_node" name="learner" output="$(arg output)"
+        required="true">
+    <param name="config" value="$(arg config)" />
+    <param name="demonstrations" value="$(arg demonstrations)" />
+    <param name="unlabeled" value="$(arg unlabeled)" />
+    <param name="output_dir" value="$(arg output_dir)" />
+    <param name="steps" value="$(arg steps)" />
+  </node>
+</launch>

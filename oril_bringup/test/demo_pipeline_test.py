@@ -1,0 +1,118 @@
+#!/usr/bin/env python3
+"""Runs the demo pipeline at a tiny size and checks each stage's output:
+complete bags, the demonstration split, a policy artifact per agent, and an
+evaluation report of N episodes per agent; then that a second run skips
+every stage."""
+
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import rospkg
+import rostest
+
+EPISODES = 8
+EPISODE_LENGTH = 100
+STEPS = 200
+EVAL_EPISODES = 2
+AGENTS = ["ORIL_P", "BC_all", "BC_pos"]
+
+
+def run_demo(run_dir):
+    script = os.path.join(rospkg.RosPack().get_path("oril_bringup"),
+                          "scripts", "run_demo")
+    command = ["/usr/bin/python3", script, "--run-dir", run_dir,
+               "--task", "reach",
+               "--episodes", str(EPISODES),
+               "--episode-length", str(EPISODE_LENGTH),
+               "--min-demos", "1", "--steps", str(STEPS),
+               "--checkpoint-every", "100",
+               "--eval-episodes", str(EVAL_EPISODES),
+               "--agents", ",".join(AGENTS)]
+    return subprocess.run(command, stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, text=True, timeout=200)
+
+
+class DemoPipeline(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.run_dir = tempfile.mkdtemp(prefix="oril_demo_test_")
+        cls.first = run_demo(cls.run_dir)
+        print(cls.first.stdout)
+
+    @classmethod
+    def tearDownClass(cls):
+        if cls.first.returncode == 0:
+            shutil.rmtree(cls.run_dir, ignore_errors=True)
+
+    def path(self, *parts):
+        return os.path.join(self.run_dir, *parts)
+
+    def test_1_pipeline_succeeds(self):
+        self.assertEqual(self.first.returncode, 0, self.first.stdout[-3000:])
+
+    def test_2_bags(self):
+        bags = self.path("data", "bags")
+        names = sorted(os.listdir(bags))
+        self.assertEqual(len([n for n in names if n.endswith(".bag")]),
+                         EPISODES, names)
+        for name in names:
+            if name.endswith(".yaml"):
+                with open(os.path.join(bags, name)) as f:
+                    self.assertIn("status: complete", f.read(), name)
+
+    def test_3_split(self):
+        with open(self.path("split", "split.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), EPISODES)
+        demos = [r for r in rows if r["label"] == "demonstration"]
+        self.assertGreaterEqual(len(demos), 1)
+        self.assertTrue(all(r["outcome"] == "success" for r in demos))
+        self.assertEqual(len(os.listdir(self.path("split", "demos"))) -
+                         (1 if os.path.isdir(self.path(
+                             "split", "demos", ".oril_cache")) else 0),
+                         len(demos))
+
+    def test_4_policies(self):
+        for agent in AGENTS:
+            policy = self.path("train", agent, "policy")
+            for name in ("policy.json", "policy.pt", "dataset.yaml"):
+                self.assertTrue(os.path.isfile(os.path.join(policy, name)),
+                                os.path.join(policy, name))
+            with open(self.path("train", agent, "checkpoint",
+                                "checkpoint.json")) as f:
+                self.assertEqual(json.load(f)["step"], STEPS)
+
+    def test_5_reports(self):
+        for name in AGENTS + ["reference_expert"]:
+            with open(self.path("eval", name, "summary.json")) as f:
+                summary = json.load(f)
+            self.assertEqual(summary["episodes"], EVAL_EPISODES, name)
+            self.assertEqual(summary["length_mean"], EPISODE_LENGTH, name)
+            with open(self.path("eval", name, "episodes.csv")) as f:
+                self.assertEqual(len(list(csv.DictReader(f))), EVAL_EPISODES)
+        # The scripted expert lifts the cube on these seeds.
+        with open(self.path("eval", "reference_expert", "summary.json")) as f:
+            self.assertEqual(json.load(f)["success_rate"], 1.0)
+        with open(self.path("results.md")) as f:
+            table = f.read()
+        for agent in AGENTS:
+            self.assertIn("| " + agent, table)
+
+    def test_6_rerun_skips_every_stage(self):
+        second = run_demo(self.run_dir)
+        self.assertEqual(second.returncode, 0, second.stdout[-3000:])
+        self.assertIn("generate: ", second.stdout)
+        for stage in ["generate"] + ["train " + a for a in AGENTS] + [
+                "evaluate " + a for a in AGENTS]:
+            self.assertRegex(second.stdout, r"\[run_demo\] %s: [0-9.]+ s "
+                             r"\(skipped" % stage)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("oril_bringup", "demo_pipeline", DemoPipeline, sys.argv)

@@ -1,0 +1,192 @@
+// Deployment sees what training saw: the observations the assembler builds
+// from a bag's messages, fed one by one as the policy node gets them, equal
+// the steps the bag converter makes of the same bag.
+#include "oril_learning/observation_assembler.h"
+
+#include <geometry_msgs/PoseArray.h>
+#include <gtest/gtest.h>
+#include <rosbag/view.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <limits>
+
+#include "oril_learning/bag_converter.h"
+#include "synthetic_bags.h"
+
+namespace oril_learning {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace testing_bags;  // NOLINT: test helpers
+
+constexpr int kPoses = 2;  // objects in the appended object_poses
+
+int64_t Ns(const ros::Time& t) { return static_cast<int64_t>(t.toNSec()); }
+
+// Adds object_poses (2 poses, 20 Hz, 3 ms after each step) to a bag.
+void AppendPoses(const std::string& path) {
+  rosbag::Bag bag(path, rosbag::bagmode::Append);
+  for (int k = 0; k < kSteps; ++k) {
+    geometry_msgs::PoseArray poses;
+    poses.header.stamp = At(kStart + k * kControl + 0.003);
+    for (int p = 0; p < kPoses; ++p) {
+      geometry_msgs::Pose pose;
+      pose.position.x = k + 0.1 * p;
+      pose.orientation.w = 1.0;
+      poses.poses.push_back(pose);
+    }
+    bag.write("/object_poses", poses.header.stamp, poses);
+  }
+}
+
+class ObservationAssemblerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/oril_assembler_XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+    bag_ = dir_ + "/demo_0.bag";
+    WriteBag(bag_, {"d0"});
+    AppendPoses(bag_);
+    config_ = Config(dir_);
+    // Poses 3 ms after the step stamp fall outside [t - tol, t]: the
+    // previous step's message is chosen, by both sides alike.
+    config_.vectors.push_back(
+        {"object_poses", "object_poses", "geometry_msgs/PoseArray", 0});
+    config_.alignment_tolerance = 0.06;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Feeds every message of the bag, in bag order, as the node would.
+  void Feed(ObservationAssembler* assembler) const {
+    rosbag::Bag bag(bag_, rosbag::bagmode::Read);
+    for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+      const int64_t receipt = Ns(m.getTime());
+      if (m.getTopic() == "/joint_states") {
+        assembler->AddJointState(*m.instantiate<sensor_msgs::JointState>(),
+                                 receipt);
+      } else if (m.getTopic() == "/camera/image_raw") {
+        assembler->AddImage(*m.instantiate<sensor_msgs::Image>(), receipt);
+      } else if (m.getTopic() == "/object_poses") {
+        assembler->AddPoseArray(0, *m.instantiate<geometry_msgs::PoseArray>(),
+                                receipt);
+      } else if (m.getTopic() == "/tf") {
+        assembler->AddTf(*m.instantiate<tf2_msgs::TFMessage>(), false);
+      }
+    }
+  }
+
+  std::string dir_, bag_;
+  DatasetConfig config_;
+};
+
+TEST_F(ObservationAssemblerTest, EqualsTheBagConverterOnTheSameMessages) {
+  std::vector<int64_t> sizes;
+  const std::vector<ConvertedEpisode> episodes =
+      ConvertBag(bag_, config_, &sizes);
+  ASSERT_EQ(episodes.size(), 1u);
+  ASSERT_EQ(sizes, (std::vector<int64_t>{kPoses * 7}));
+  const ObservationSpec spec = SpecFor(config_, sizes);
+  ObservationAssembler assembler(config_, spec, 1000);
+  Feed(&assembler);
+  int compared = 0;
+  for (const ConvertedStep& step : episodes[0].steps) {
+    AssemblyFailure failure;
+    std::string detail;
+    const auto live = assembler.Assemble(step.stamp, &failure, &detail);
+    ASSERT_TRUE(live) << "step at " << step.stamp << ": " << detail;
+    EXPECT_EQ(live->observation.vectors, step.observation.vectors);
+    EXPECT_EQ(live->observation.image, step.observation.image);
+    EXPECT_EQ(live->observation.image.size(), 64u * 48u * 3u);
+    EXPECT_LE(live->oldest_stamp, step.stamp);
+    ++compared;
+  }
+  // The first step has no earlier object_poses within [t - tol, t].
+  EXPECT_GE(compared, kSteps - 1);
+}
+
+TEST_F(ObservationAssemblerTest, NothingWithinTheToleranceIsMissing) {
+  std::vector<int64_t> sizes;
+  ConvertBag(bag_, config_, &sizes);
+  ObservationAssembler assembler(config_, SpecFor(config_, sizes));
+  Feed(&assembler);
+  AssemblyFailure failure;
+  std::string detail;
+  EXPECT_FALSE(assembler.Assemble(Ns(At(kStart - 1.0)), &failure, &detail));
+  EXPECT_EQ(failure, AssemblyFailure::kMissing);
+  EXPECT_NE(detail.find("joint_states"), std::string::npos) << detail;
+}
+
+TEST_F(ObservationAssemblerTest, WrongJointNamesAreASpecMismatch) {
+  ObservationAssembler assembler(config_, SpecFor(config_, {kPoses * 7}));
+  sensor_msgs::JointState js;
+  js.header.stamp = At(kStart);
+  js.name = {"j1", "other"};
+  js.position = {0.0, 0.0};
+  js.velocity = {0.0, 0.0};
+  try {
+    assembler.AddJointState(js, 0);
+    FAIL() << "no mismatch";
+  } catch (const SpecMismatch& e) {
+    EXPECT_EQ(e.topic(), "joint_states");
+    const std::string what = e.what();
+    EXPECT_NE(what.find("missing [j2]"), std::string::npos) << what;
+    EXPECT_NE(what.find("expected joints [j1, j2]"), std::string::npos) << what;
+  }
+}
+
+TEST_F(ObservationAssemblerTest, OtherObjectCountIsASpecMismatch) {
+  ObservationAssembler assembler(config_, SpecFor(config_, {kPoses * 7}));
+  geometry_msgs::PoseArray poses;
+  poses.poses.resize(3);
+  try {
+    assembler.AddPoseArray(0, poses, 0);
+    FAIL() << "no mismatch";
+  } catch (const SpecMismatch& e) {
+    EXPECT_EQ(e.topic(), "object_poses");
+    EXPECT_NE(std::string(e.what()).find("expected 2 poses"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(ObservationAssemblerTest, UnconvertibleImageIsASpecMismatch) {
+  ObservationAssembler assembler(config_, SpecFor(config_, {kPoses * 7}));
+  sensor_msgs::Image image;
+  image.encoding = "16UC1";
+  image.width = image.height = 4;
+  image.step = 8;
+  image.data.resize(32);
+  EXPECT_THROW(assembler.AddImage(image, 0), SpecMismatch);
+}
+
+TEST_F(ObservationAssemblerTest, NonFiniteJointStateFailsThatStepOnly) {
+  config_.vectors.clear();
+  config_.transforms.clear();
+  config_.image.topic.clear();
+  ObservationAssembler assembler(config_, SpecFor(config_, {}));
+  sensor_msgs::JointState js;
+  js.name = {"j1", "j2"};
+  js.position = {0.0, std::numeric_limits<double>::quiet_NaN()};
+  js.velocity = {0.0, 0.0};
+  js.header.stamp = At(kStart);
+  assembler.AddJointState(js, 0);
+  js.position[1] = 1.0;
+  js.header.stamp = At(kStart + kControl);
+  assembler.AddJointState(js, 0);
+  AssemblyFailure failure;
+  std::string detail;
+  EXPECT_FALSE(assembler.Assemble(Ns(At(kStart)), &failure, &detail));
+  EXPECT_EQ(failure, AssemblyFailure::kNonFinite);
+  EXPECT_TRUE(assembler.Assemble(Ns(At(kStart + kControl)), &failure, &detail));
+  EXPECT_EQ(assembler.ProprioStamps().size(), 2u);
+}
+
+TEST_F(ObservationAssemblerTest, ConfigThatDisagreesWithTheSpecIsRefused) {
+  ObservationSpec spec = SpecFor(config_, {kPoses * 7});
+  spec.vector_keys[0].second = 5;
+  EXPECT_THROW(ObservationAssembler(config_, spec), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace oril_learning
