@@ -87,6 +87,21 @@ class DemoPipeline(unittest.TestCase):
             with open(self.path("train", agent, "checkpoint",
                                 "checkpoint.json")) as f:
                 self.assertEqual(json.load(f)["step"], STEPS)
+            with open(self.path("train", agent, "metrics.csv")) as f:
+                rows = list(csv.DictReader(f))
+            self.assertEqual(max(int(r["step"]) for r in rows), STEPS, agent)
+
+    def test_4_learned_reward_annotations(self):
+        # From simulator bags, the reward agent annotates every episode with
+        # its learned rewards (the demo skips the annotated bag copies).
+        summary = self.path("train", "ORIL_P", "annotations", "summary.csv")
+        with open(summary) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), EPISODES)
+        for row in rows:
+            self.assertTrue(0.0 <= float(row["mean_reward"]) <= 1.0, row)
+            self.assertTrue(os.path.isfile(self.path(
+                "train", "ORIL_P", "annotations", row["episode"] + ".csv")))
 
     def test_5_reports(self):
         for name in AGENTS + ["reference_expert"]:
