@@ -39,4 +39,14 @@ std::optional<HeaderPrefix> ParseHeaderPrefix(const uint8_t* data,
   return prefix;
 }
 
+std::optional<int64_t> ParseTfMessageStamp(const uint8_t* data, size_t size) {
+  constexpr size_t kCountBytes = 4;  // uint32 length of `transforms`
+  if (data == nullptr || size < kCountBytes || ReadU32(data) == 0) {
+    return std::nullopt;
+  }
+  const auto prefix = ParseHeaderPrefix(data + kCountBytes, size - kCountBytes);
+  if (!prefix) return std::nullopt;
+  return prefix->stamp_ns;
+}
+
 }  // namespace oril_recorder

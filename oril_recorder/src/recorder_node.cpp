@@ -17,6 +17,7 @@ namespace {
 constexpr double kBytesPerMegabyte = 1024.0 * 1024.0;
 constexpr double kNsPerSecond = 1e9;
 constexpr double kDropWarnPeriodS = 2.0;
+constexpr char kTfMessageType[] = "tf2_msgs/TFMessage";
 // How often the writer wakes up to close episodes in post-roll [s].
 constexpr double kWriterTickS = 0.05;
 constexpr uint32_t kMinChunkSize = 1024;  // [bytes]
@@ -200,6 +201,10 @@ void RecorderNode::OnMessage(
       info.seq_missing_before =
           seq_tracker_.Observe(topic, info.publisher, prefix->seq);
     }
+  } else if (raw->datatype == kTfMessageType) {
+    // Cut tf by its transforms' stamp, like every stamped topic.
+    const auto stamp = ParseTfMessageStamp(raw->data.data(), raw->data.size());
+    if (stamp) info.stamp_ns = *stamp;
   }
   if (info.seq_missing_before > 0) {
     ROS_WARN_STREAM_THROTTLE(

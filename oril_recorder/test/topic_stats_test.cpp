@@ -77,5 +77,19 @@ TEST(HeaderPrefix, ReadsSeqAndStampLittleEndian) {
   EXPECT_FALSE(ParseHeaderPrefix(nullptr, 20).has_value());
 }
 
+TEST(ParseTfMessageStamp, ReadsTheFirstTransformsStamp) {
+  const std::vector<uint8_t> tf = {0x01, 0x00, 0x00, 0x00,  // 1 transform
+                                   0x07, 0x00, 0x00, 0x00,  // header.seq
+                                   0x03, 0x00, 0x00, 0x00,  // sec 3
+                                   0x20, 0x00, 0x00, 0x00,  // nsec 32
+                                   0x00};
+  const auto stamp = ParseTfMessageStamp(tf.data(), tf.size());
+  ASSERT_TRUE(stamp.has_value());
+  EXPECT_EQ(*stamp, 3000000032);
+  const std::vector<uint8_t> empty = {0, 0, 0, 0};
+  EXPECT_FALSE(ParseTfMessageStamp(empty.data(), empty.size()).has_value());
+  EXPECT_FALSE(ParseTfMessageStamp(tf.data(), 10).has_value());
+}
+
 }  // namespace
 }  // namespace oril_recorder

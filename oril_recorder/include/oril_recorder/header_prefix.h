@@ -27,6 +27,13 @@ bool DefinitionStartsWithHeader(const std::string& definition);
 // buffer is shorter.
 std::optional<HeaderPrefix> ParseHeaderPrefix(const uint8_t* data, size_t size);
 
+// header.stamp of the first transform of a serialized tf2_msgs/TFMessage
+// (uint32 count, then TransformStamped with its Header first): tf has no
+// header of its own, and its receive time can lag a step behind the stamp,
+// which would file a step's transforms into the previous episode. nullopt
+// for an empty or short message.
+std::optional<int64_t> ParseTfMessageStamp(const uint8_t* data, size_t size);
+
 }  // namespace oril_recorder
 
 #endif  // ORIL_RECORDER_HEADER_PREFIX_H_
