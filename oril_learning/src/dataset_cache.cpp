@@ -101,10 +101,6 @@ at::Tensor MapTensor(const std::string& path, std::vector<int64_t> sizes,
       file->data(), sizes, [file](void*) {}, at::TensorOptions().dtype(type));
 }
 
-const char* LabelName(EpisodeLabel label) {
-  return label == EpisodeLabel::kDemonstration ? "demonstration" : "unlabeled";
-}
-
 void WriteAll(std::FILE* file, const void* data, size_t bytes,
               const std::string& path) {
   if (bytes > 0 && std::fwrite(data, 1, bytes, file) != bytes) {
@@ -114,6 +110,10 @@ void WriteAll(std::FILE* file, const void* data, size_t bytes,
 }
 
 }  // namespace
+
+const char* EpisodeLabelName(EpisodeLabel label) {
+  return label == EpisodeLabel::kDemonstration ? "demonstration" : "unlabeled";
+}
 
 uint64_t HashString(const std::string& text, uint64_t seed) {
   return Fnv(reinterpret_cast<const uint8_t*>(text.data()), text.size(),
@@ -292,7 +292,7 @@ std::string DatasetCacheWriter::Commit() {
     out << YAML::Key << "bag" << YAML::Value << e.bag;
     out << YAML::Key << "source" << YAML::Value << e.source;
     out << YAML::Key << "task" << YAML::Value << e.task;
-    out << YAML::Key << "label" << YAML::Value << LabelName(e.label);
+    out << YAML::Key << "label" << YAML::Value << EpisodeLabelName(e.label);
     out << YAML::Key << "outcome" << YAML::Value << e.outcome;
     out << YAML::Key << "complete" << YAML::Value << e.complete;
     out << YAML::Key << "begin" << YAML::Value << e.begin;
@@ -357,7 +357,8 @@ std::optional<CachedDataset> LoadDatasetCache(const std::string& cache_dir,
       r.bag = e["bag"].as<std::string>();
       r.source = e["source"].as<std::string>();
       r.task = e["task"].as<std::string>();
-      r.label = e["label"].as<std::string>() == "demonstration"
+      r.label = e["label"].as<std::string>() ==
+                        EpisodeLabelName(EpisodeLabel::kDemonstration)
                     ? EpisodeLabel::kDemonstration
                     : EpisodeLabel::kUnlabeled;
       r.outcome = e["outcome"].as<int>();

@@ -15,6 +15,17 @@ float Finite(double value, const std::string& what) {
   return static_cast<float>(value);
 }
 
+// The values as floats; throws naming the first non-finite one.
+template <typename T>
+std::vector<float> FiniteValues(const std::vector<T>& values) {
+  std::vector<float> out;
+  out.reserve(values.size());
+  for (size_t i = 0; i < values.size(); ++i) {
+    out.push_back(Finite(values[i], "data[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
 // Index of each wanted name in `names`, or throws naming the missing one.
 std::vector<size_t> IndicesOf(const std::vector<std::string>& names,
                               const std::vector<std::string>& wanted,
@@ -151,22 +162,12 @@ std::vector<float> TransformToVector(
 
 std::vector<float> MultiArrayToVector(
     const std_msgs::Float64MultiArray& array) {
-  std::vector<float> out;
-  out.reserve(array.data.size());
-  for (size_t i = 0; i < array.data.size(); ++i) {
-    out.push_back(Finite(array.data[i], "data[" + std::to_string(i) + "]"));
-  }
-  return out;
+  return FiniteValues(array.data);
 }
 
 std::vector<float> MultiArrayToVector(
     const std_msgs::Float32MultiArray& array) {
-  std::vector<float> out;
-  out.reserve(array.data.size());
-  for (size_t i = 0; i < array.data.size(); ++i) {
-    out.push_back(Finite(array.data[i], "data[" + std::to_string(i) + "]"));
-  }
-  return out;
+  return FiniteValues(array.data);
 }
 
 std::vector<float> ActionFromCommand(const oril_msgs::ActionCommand& command,

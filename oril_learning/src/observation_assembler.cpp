@@ -177,6 +177,18 @@ void CheckArraySize(const Array& message, int64_t expected,
   }
 }
 
+// The array's values, or empty with *finite false when one is NaN/inf (the
+// step then goes out as a zero command, not an exception).
+template <typename Array>
+std::vector<float> FiniteOrEmpty(const Array& message, bool* finite) {
+  try {
+    return MultiArrayToVector(message);
+  } catch (const std::invalid_argument&) {
+    *finite = false;
+    return {};
+  }
+}
+
 }  // namespace
 
 void ObservationAssembler::AddMultiArray(
@@ -184,13 +196,8 @@ void ObservationAssembler::AddMultiArray(
     int64_t receipt) {
   CheckArraySize(message, vector_size(vector),
                  config_.vectors.at(vector).topic);
-  std::vector<float> values;
   bool finite = true;
-  try {
-    values = MultiArrayToVector(message);
-  } catch (const std::invalid_argument&) {
-    finite = false;
-  }
+  std::vector<float> values = FiniteOrEmpty(message, &finite);
   AddVector(vector, std::move(values), finite, receipt);
 }
 
@@ -199,13 +206,8 @@ void ObservationAssembler::AddMultiArray(
     int64_t receipt) {
   CheckArraySize(message, vector_size(vector),
                  config_.vectors.at(vector).topic);
-  std::vector<float> values;
   bool finite = true;
-  try {
-    values = MultiArrayToVector(message);
-  } catch (const std::invalid_argument&) {
-    finite = false;
-  }
+  std::vector<float> values = FiniteOrEmpty(message, &finite);
   AddVector(vector, std::move(values), finite, receipt);
 }
 

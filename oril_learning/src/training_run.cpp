@@ -20,10 +20,6 @@ constexpr char kCheckpointOld[] = "checkpoint.old";
 constexpr char kMetricsFile[] = "metrics.csv";
 constexpr char kMetricsHeader[] = "step,metric,value";
 
-const char* LabelName(EpisodeLabel label) {
-  return label == EpisodeLabel::kDemonstration ? "demonstration" : "unlabeled";
-}
-
 void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream file(path);
   file << text;
@@ -57,7 +53,7 @@ std::string DatasetReport(const CachedDataset& data) {
   for (const EpisodeRecord& e : data.episodes) {
     out << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "id" << YAML::Value << e.id;
-    out << YAML::Key << "label" << YAML::Value << LabelName(e.label);
+    out << YAML::Key << "label" << YAML::Value << EpisodeLabelName(e.label);
     out << YAML::Key << "source" << YAML::Value << e.source;
     out << YAML::Key << "length" << YAML::Value << e.length;
     out << YAML::Key << "bag" << YAML::Value << e.bag;
@@ -209,8 +205,8 @@ void TrainingRun::WriteAnnotations(const AnnotationCallback& on_annotation) {
       csv << '\n';
     }
     WriteText(dir / (e.id + ".csv"), csv.str());
-    summary << e.id << ',' << LabelName(e.label) << ',' << e.source << ','
-            << e.outcome << ',' << e.length << ','
+    summary << e.id << ',' << EpisodeLabelName(e.label) << ',' << e.source
+            << ',' << e.outcome << ',' << e.length << ','
             << (e.length > 1 ? sum / (e.length - 1) : 0.0) << '\n';
     if (on_annotation) on_annotation(annotation);
   }

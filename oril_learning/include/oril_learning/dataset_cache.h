@@ -31,6 +31,9 @@ struct EpisodeRecord {
   std::string drop_reason;
 };
 
+// "demonstration" or "unlabeled", as written in meta.yaml and run reports.
+const char* EpisodeLabelName(EpisodeLabel label);
+
 struct SkippedBag {
   std::string bag, reason;
 };
