@@ -20,7 +20,7 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_render
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_render ${PROJECT_NAME}_msgs
   CATKIN_DEPENDS geometry_msgs oril_msgs rosgraph_msgs roscpp sensor_msgs tf2_ros
 )
 
@@ -49,15 +49,24 @@ target_include_directories(${PROJECT_NAME}_render PUBLIC include)
 target_compile_options(${PROJECT_NAME}_render PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_render PUBLIC mujoco::mujoco OpenGL::EGL)
 
+# Simulator state <-> ROS messages (no roscpp node): the bridge's topics,
+# also built in-process by oril_study's evaluator.
+add_library(${PROJECT_NAME}_msgs src/msg_conversion.cpp)
+target_include_directories(${PROJECT_NAME}_msgs PUBLIC include)
+target_include_directories(${PROJECT_NAME}_msgs SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_compile_options(${PROJECT_NAME}_msgs PRIVATE ${ORIL_WARNINGS})
+target_link_libraries(${PROJECT_NAME}_msgs PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_msgs ${catkin_EXPORTED_TARGETS})
+
 # Thin ROS nodes.
 set(node_targets sim_bridge_node episode_runner_node scripted_agent_node)
-add_executable(sim_bridge_node src/sim_bridge_node.cpp src/msg_conversion.cpp)
-target_link_libraries(sim_bridge_node ${PROJECT_NAME}_core ${PROJECT_NAME}_render
+add_executable(sim_bridge_node src/sim_bridge_node.cpp)
+target_link_libraries(sim_bridge_node ${PROJECT_NAME}_msgs ${PROJECT_NAME}_render
   ${catkin_LIBRARIES})
 add_executable(episode_runner_node src/episode_runner_node.cpp)
 target_link_libraries(episode_runner_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_executable(scripted_agent_node src/scripted_agent_node.cpp src/msg_conversion.cpp)
-target_link_libraries(scripted_agent_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_executable(scripted_agent_node src/scripted_agent_node.cpp)
+target_link_libraries(scripted_agent_node ${PROJECT_NAME}_msgs ${catkin_LIBRARIES})
 # Benchmark (prints figures; not a test).
 add_executable(sim_benchmark src/sim_benchmark.cpp)
 target_link_libraries(sim_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_render)
@@ -67,7 +76,7 @@ foreach(target ${node_targets} sim_benchmark)
   add_dependencies(${target} ${catkin_EXPORTED_TARGETS})
 endforeach()
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_render
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_render ${PROJECT_NAME}_msgs
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
 )

@@ -27,7 +27,7 @@ PACKAGES=(
   # configs, specs, command lines
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   # tests, benchmarks, plots, tooling
-  libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib
+  libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-yaml
   cmake g++ make clang-format
 )
 

@@ -15,6 +15,10 @@ episodes: 60
 episode_length: 200
 # Episode i of the dataset uses seed base_seed + i.
 base_seed: 0
+# Episode runner preset with the dataset's source mix ("" = sim_runner.yaml).
+runner_config: ""
+# Recorded topics as a YAML list ("" = demo.launch's state topics).
+topics: ""
 
 # --- demonstrations (the paper: each success picked with chance 1/16) ---
 # D_E = min(successes, max(min_demos, round(demo_fraction * successes)))

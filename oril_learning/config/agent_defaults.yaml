@@ -29,7 +29,7 @@ batch:                   # Algorithm 1: batch = B_E + B_U^1 + B_U^2
 
 reward:                  # ORIL_R, ORIL_P, ORIL_T
   eta: 0.5               # ORIL_P positive class prior
-  non_negative: false    # ORIL_P: clamp the negative-class risk at 0 (nnPU)
+  non_negative: true     # ORIL_P: clamp the negative-class risk at 0 (nnPU; false = the unbounded uPU risk)
   learning_rate: 0.0001  # Adam
   gradient_clip: 40.0    # global gradient norm
   split_unlabeled: true  # reward model sees only D_U^1 (policy and critic see all)

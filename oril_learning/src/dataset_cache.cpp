@@ -2,12 +2,14 @@
 
 #include <ATen/ATen.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -155,6 +157,27 @@ struct DatasetCacheWriter::Files {
   }
 };
 
+namespace {
+
+// Removes <key>.partial.<pid> folders of processes that no longer run (a
+// conversion killed before its commit).
+void RemoveAbandonedPartials(const std::string& cache_dir,
+                             const std::string& key) {
+  std::error_code error;
+  const std::string prefix = key + ".partial.";
+  for (const auto& entry : fs::directory_iterator(cache_dir, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const pid_t pid = static_cast<pid_t>(
+        std::strtol(name.c_str() + prefix.size(), nullptr, 10));
+    if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) {
+      fs::remove_all(entry.path(), error);
+    }
+  }
+}
+
+}  // namespace
+
 DatasetCacheWriter::DatasetCacheWriter(const std::string& cache_dir,
                                        const std::string& key,
                                        ObservationSpec spec,
@@ -162,13 +185,16 @@ DatasetCacheWriter::DatasetCacheWriter(const std::string& cache_dir,
                                        bool has_rewards)
     : cache_dir_(cache_dir),
       key_(key),
-      partial_(cache_dir + "/" + key + ".partial"),
+      // Per process: two runs converting the same bags at once (the
+      // study's parallel jobs) must not write into one folder.
+      partial_(cache_dir + "/" + key + ".partial." +
+               std::to_string(::getpid())),
       spec_(std::move(spec)),
       action_names_(std::move(action_names)),
       has_rewards_(has_rewards),
       files_(std::make_unique<Files>()) {
   std::error_code error;
-  fs::remove_all(partial_, error);  // a conversion killed earlier
+  RemoveAbandonedPartials(cache_dir, key);
   fs::create_directories(partial_, error);
   if (error) {
     throw std::runtime_error("cannot create cache folder '" + partial_ +
@@ -318,8 +344,20 @@ std::string DatasetCacheWriter::Commit() {
   }
   const std::string final_dir = cache_dir_ + "/" + key_;
   std::error_code error;
-  fs::remove_all(final_dir, error);
+  if (fs::exists(final_dir / fs::path(kMetaFile))) {
+    // Another process committed the same key (same content) meanwhile;
+    // it may be mapping it: keep that one.
+    files_.reset();
+    fs::remove_all(partial_, error);
+    return final_dir;
+  }
+  fs::remove_all(final_dir, error);  // a commit without meta: not a cache
   fs::rename(partial_, final_dir, error);
+  if (error && fs::exists(final_dir / fs::path(kMetaFile))) {
+    files_.reset();
+    fs::remove_all(partial_, error);
+    return final_dir;
+  }
   if (error) {
     throw std::runtime_error("cannot commit cache '" + final_dir +
                              "': " + error.message());

@@ -30,7 +30,10 @@ bool RunLearner(const TrainingJobConfig& job, const LearnerHooks& hooks,
                 const std::atomic<bool>* stop) {
   auto data =
       std::make_shared<CachedDataset>(LoadBagDataset(job.dataset, hooks.log));
-  TrainingRun run(job.training, job.agent, data);
+  TrainingOptions options = job.training;
+  // The policy node reads how observations were built from topics.
+  options.artifact_dataset_yaml = DatasetConfigToYaml(job.dataset);
+  TrainingRun run(options, job.agent, data);
   if (run.resumed_from() > 0) {
     hooks.log("learner: resuming " + job.agent.agent + " from step " +
               std::to_string(run.resumed_from()) + " in " + run.output_dir());
@@ -50,12 +53,6 @@ bool RunLearner(const TrainingJobConfig& job, const LearnerHooks& hooks,
     }
   };
   const bool finished = run.Run(hooks.on_progress, annotate, stop);
-  if (finished) {
-    // The policy node reads how observations were built from topics.
-    std::ofstream(std::filesystem::path(run.output_dir()) / "policy" /
-                  kPolicyDatasetFile)
-        << DatasetConfigToYaml(job.dataset);
-  }
   hooks.log(finished
                 ? "learner: done; policy in " + run.output_dir() + "/policy"
                 : "learner: interrupted at step " +

@@ -67,6 +67,7 @@ TrainingJobConfig LoadTrainingJobConfig(const std::string& path) {
   training.Read("steps", &job.training.steps);
   training.Read("log_every", &job.training.log_every);
   training.Read("checkpoint_every", &job.training.checkpoint_every);
+  training.Read("snapshot_every", &job.training.snapshot_every);
   training.Read("resume", &job.training.resume);
   training.Finish();
   job.training.output_dir = Resolve(base, job.training.output_dir);

@@ -4,10 +4,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "oril_learning/dataset_config.h"
 
 namespace oril_learning {
 namespace {
@@ -75,6 +78,13 @@ std::string DatasetReport(const CachedDataset& data) {
 
 }  // namespace
 
+std::string SnapshotDir(const std::string& output_dir, int64_t step) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "step_%08lld",
+                static_cast<long long>(step));
+  return (fs::path(output_dir) / "snapshots" / name).string();
+}
+
 TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
                          std::shared_ptr<const CachedDataset> data)
     : options_(std::move(options)), config_(config), data_(std::move(data)) {
@@ -86,6 +96,10 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
     throw std::invalid_argument(
         "training options 'steps', 'log_every' and 'checkpoint_every' must "
         "be >= 1");
+  }
+  if (options_.snapshot_every < 0) {
+    throw std::invalid_argument(
+        "training option 'snapshot_every' must be >= 0 (0 = no snapshots)");
   }
   const fs::path out(options_.output_dir);
   std::error_code error;
@@ -108,13 +122,23 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
   } else {
     WriteText(out / kMetricsFile, std::string(kMetricsHeader) + "\n");
   }
-  WriteText(out / "resolved_config.yaml",
-            AgentConfigToYaml(config_) +
-                "\ntraining:\n  steps: " + std::to_string(options_.steps) +
-                "\n  log_every: " + std::to_string(options_.log_every) +
-                "\n  checkpoint_every: " +
-                std::to_string(options_.checkpoint_every) + "\n");
+  WriteText(
+      out / "resolved_config.yaml",
+      AgentConfigToYaml(config_) +
+          "\ntraining:\n  steps: " + std::to_string(options_.steps) +
+          "\n  log_every: " + std::to_string(options_.log_every) +
+          "\n  checkpoint_every: " + std::to_string(options_.checkpoint_every) +
+          "\n  snapshot_every: " + std::to_string(options_.snapshot_every) +
+          "\n");
   WriteText(out / "dataset_report.yaml", DatasetReport(*data_));
+}
+
+void TrainingRun::ExportPolicy(const std::string& dir) const {
+  agent_->ExportPolicy(dir);
+  if (!options_.artifact_dataset_yaml.empty()) {
+    WriteText(fs::path(dir) / kPolicyDatasetFile,
+              options_.artifact_dataset_yaml);
+  }
 }
 
 void TrainingRun::SaveCheckpoint() {
@@ -166,10 +190,15 @@ bool TrainingRun::Run(const ProgressCallback& on_progress,
       window_start = Clock::now();
       window_steps = 0;
     }
+    // Snapshot before the checkpoint: a run resumed from this checkpoint
+    // never misses the snapshot of its step.
+    if (options_.snapshot_every > 0 && step % options_.snapshot_every == 0) {
+      ExportPolicy(SnapshotDir(options_.output_dir, step));
+    }
     if (step % options_.checkpoint_every == 0) SaveCheckpoint();
   }
   SaveCheckpoint();
-  agent_->ExportPolicy((out / "policy").string());
+  ExportPolicy((out / "policy").string());
   if (agent_->has_reward_model()) WriteAnnotations(on_annotation);
   return true;
 }

@@ -88,9 +88,9 @@ INSTANTIATE_TEST_SUITE_P(All, EveryAgent,
                          ::testing::Values("FR", "ORIL_R", "ORIL_P", "ORIL_T",
                                            "CRR_GT", "BC_pos", "BC_all"));
 
-TEST(CrrOptions, ExpWeightsMaxBaselineNonNegativeAndTwoPhase) {
+TEST(CrrOptions, ExpWeightsMaxBaselineUnboundedPuAndTwoPhase) {
   AgentConfig config = TinyConfig("ORIL_P");
-  config.reward.non_negative = true;
+  config.reward.non_negative = false;  // the default is true
   config.crr.weights = WeightMode::kExp;
   config.crr.baseline = AdvantageBaseline::kMax;
   config.crr.schedule = Schedule::kTwoPhase;

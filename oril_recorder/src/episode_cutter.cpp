@@ -86,16 +86,25 @@ void EpisodeCutter::Start(const EpisodeEventInfo& event,
   s.compression = options_.compression;
   s.chunk_size = options_.chunk_size;
   for (const std::string& topic : options_.expected_topics) s.topics[topic];
-  const int64_t lag_ns = message.info.receive_ns - event.stamp_ns;
-  if (event.stamp_ns < options_.recording_since_ns ||
-      lag_ns > options_.preroll_ns) {
-    // E.g. a latched START delivered when the recorder connected.
-    s.problems.push_back(
-        "joined late: START is stamped " +
-        std::to_string(static_cast<double>(lag_ns) / 1e9) +
-        " s before it reached the recorder; the beginning may be missing");
-    log_(LogLevel::kWarn, "episode '" + event.episode_id +
-                              "': " + s.problems.back() +
+  // Delivery lag alone loses nothing (the pre-roll holds what came first);
+  // flag only a real gap: a START older than the subscriptions (e.g. a
+  // latched START delivered when the recorder connected), or messages of
+  // the episode the full pre-roll had to evict.
+  std::string gap;
+  if (event.stamp_ns < options_.recording_since_ns) {
+    gap = "joined late: START is stamped " +
+          std::to_string(static_cast<double>(options_.recording_since_ns -
+                                             event.stamp_ns) /
+                         1e9) +
+          " s before the recorder subscribed; the beginning is missing";
+  } else if (preroll_evicted_ns_ >= event.stamp_ns) {
+    gap =
+        "pre-roll overflow: messages of the episode that arrived before "
+        "its START exceeded preroll_max_bytes and the oldest were lost";
+  }
+  if (!gap.empty()) {
+    s.problems.push_back(gap);
+    log_(LogLevel::kWarn, "episode '" + event.episode_id + "': " + gap +
                               "; it will be marked incomplete");
   }
   try {
@@ -148,6 +157,7 @@ void EpisodeCutter::End(const EpisodeEventInfo& event,
   }
   EpisodeSummary& s = recording->summary;
   s.end_ns = std::max(event.stamp_ns, s.start_ns);
+  last_end_ns_ = std::max(last_end_ns_, s.end_ns);
   s.outcome = event.outcome;
   if (!event.source.empty()) s.source = event.source;
   if (!event.task.empty()) s.task = event.task;
@@ -163,6 +173,8 @@ void EpisodeCutter::OnMessage(const QueuedMessage& message, int64_t wall_ns) {
   if (message.info.latched) {
     latched_[{message.info.topic, message.info.publisher}] = message;
   }
+  // Also kept when written: if the running episode's END is still on its
+  // way, this message may belong to the next episode instead.
   Remember(message);
   Tick(wall_ns);
 }
@@ -221,9 +233,17 @@ void EpisodeCutter::Remember(const QueuedMessage& message) {
   preroll_.push_back(message);
   preroll_bytes_ += message.info.bytes;
   const int64_t newest = TimeOf(message.info);
-  while (!preroll_.empty() &&
-         (preroll_bytes_ > options_.preroll_max_bytes ||
-          TimeOf(preroll_.front().info) < newest - options_.preroll_ns)) {
+  while (!preroll_.empty()) {
+    const int64_t oldest = TimeOf(preroll_.front().info);
+    // Strictly before the END: the next START may share its instant.
+    const bool stale = oldest < newest - options_.preroll_ns &&
+                       (oldest < last_end_ns_ ||
+                        last_end_ns_ == std::numeric_limits<int64_t>::min());
+    if (preroll_bytes_ > options_.preroll_max_bytes) {
+      preroll_evicted_ns_ = std::max(preroll_evicted_ns_, oldest);
+    } else if (!stale) {
+      break;
+    }
     preroll_bytes_ -= preroll_.front().info.bytes;
     preroll_.pop_front();
   }

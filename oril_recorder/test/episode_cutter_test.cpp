@@ -255,19 +255,69 @@ TEST_F(Fixture, LatchedStateIsRepeatedAtEveryEpisodeStart) {
   EXPECT_EQ(Count("l1", "img"), 0u);
 }
 
-TEST_F(Fixture, LateStartIsNeverComplete) {
-  // A latched START received long after its stamp: the beginning is gone.
+TEST(EpisodeCutterJoinedLate, StartOlderThanTheSubscriptionsIsNeverComplete) {
+  // A latched START received long after its stamp, by a recorder that
+  // subscribed at 10 s: the beginning is gone.
+  CutterOptions o = Fixture::Options();
+  o.recording_since_ns = 10 * kSecond;
+  RecordingSink sink;
+  EpisodeCutter cutter(o, &sink, [](LogLevel, const std::string&) {});
   EpisodeEventInfo e;
   e.episode_id = "late";
+  e.start = true;
   e.stamp_ns = kSecond;
-  cutter.OnEvent(e, Msg("episode", kSecond, 10 * kSecond), 0);
+  cutter.OnEvent(e, Fixture::Msg("episode", kSecond, 10 * kSecond), 0);
   e.start = false;
   e.stamp_ns = 11 * kSecond;
-  cutter.OnEvent(e, Msg("episode", 11 * kSecond, 11 * kSecond), 0);
+  cutter.OnEvent(e, Fixture::Msg("episode", 11 * kSecond, 11 * kSecond), 0);
   cutter.Tick(kPostroll);
   ASSERT_EQ(sink.closed.size(), 1u);
   EXPECT_EQ(sink.closed[0].status, EpisodeStatus::kIncomplete);
   EXPECT_NE(sink.closed[0].problems.at(0).find("joined late"),
+            std::string::npos);
+}
+
+TEST_F(Fixture, StartDelayedBySecondsOfMessageTimeLosesNothing) {
+  // A lockstep simulator 50x faster than real time: the START of episode
+  // e2 reaches the recorder after 3 s (message time) of its observations.
+  // As the lockstep bridge stamps them, e1's END and e2's START share an
+  // instant, and so does e2's first observation.
+  Event(true, "e1", 1 * kSecond, 0);
+  Event(false, "e1", 2 * kSecond, 0);
+  for (int64_t i = 0; i < 60; ++i) {
+    const int64_t t = 2 * kSecond + i * (kSecond / 20);  // 20 Hz
+    cutter.OnMessage(Msg("joint_states", t, t), 0);
+  }
+  Event(true, "e2", 2 * kSecond, 0);
+  Event(false, "e2", 6 * kSecond, 0);
+  cutter.Tick(kPostroll);
+  ASSERT_EQ(sink.closed.size(), 2u);
+  EXPECT_EQ(Count("e2", "joint_states"), 60u);
+  EXPECT_EQ(sink.closed[1].status, EpisodeStatus::kComplete);
+}
+
+TEST(EpisodeCutterPreroll, OverflowBeforeStartIsNeverComplete) {
+  CutterOptions o = Fixture::Options();
+  o.preroll_max_bytes = 3 * 100;  // three messages of 100 bytes
+  RecordingSink sink;
+  EpisodeCutter cutter(o, &sink, [](LogLevel, const std::string&) {});
+  for (int i = 0; i < 5; ++i) {
+    QueuedMessage m = Fixture::Msg("joint_states", kSecond + i, kSecond + i);
+    m.info.bytes = 100;
+    cutter.OnMessage(m, 0);
+  }
+  EpisodeEventInfo e;
+  e.episode_id = "overflow";
+  e.start = true;
+  e.stamp_ns = kSecond;
+  cutter.OnEvent(e, Fixture::Msg("episode", kSecond, kSecond), 0);
+  e.start = false;
+  e.stamp_ns = 2 * kSecond;
+  cutter.OnEvent(e, Fixture::Msg("episode", 2 * kSecond, 2 * kSecond), 0);
+  cutter.Tick(kPostroll);
+  ASSERT_EQ(sink.closed.size(), 1u);
+  EXPECT_EQ(sink.closed[0].status, EpisodeStatus::kIncomplete);
+  EXPECT_NE(sink.closed[0].problems.at(0).find("pre-roll overflow"),
             std::string::npos);
 }
 

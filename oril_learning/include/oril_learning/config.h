@@ -25,8 +25,11 @@ struct AugmentationConfig {
 
 // Reward models (ORIL_R, ORIL_P, ORIL_T).
 struct RewardConfig {
-  double eta = 0.5;             // ORIL_P class prior of D_E in D_U
-  bool non_negative = false;    // ORIL_P: clamp negative-class risk at 0
+  double eta = 0.5;  // ORIL_P class prior of D_E in D_U
+  // ORIL_P: clamp the negative-class risk at 0 (nnPU). Without it the PU
+  // risk is unbounded below and the reward model memorises D_E (measured:
+  // loss -> -200, R ~ 1e-4 on every unlabeled success).
+  bool non_negative = true;
   double learning_rate = 1e-4;  // Adam
   double gradient_clip = 40.0;  // global norm
   bool split_unlabeled = true;  // reward model sees only D_U^1

@@ -33,7 +33,17 @@ struct TrainingOptions {
   int64_t log_every = 100;          // [updates] metrics row + progress callback
   int64_t checkpoint_every = 2000;  // [updates]
   bool resume = true;  // continue from <output_dir>/checkpoint if present
+  // [updates] also export the policy as <output_dir>/snapshots/step_<N>
+  // every N updates (evaluations during training); 0 = only at the end.
+  int64_t snapshot_every = 0;
+  // Written as dataset.yaml into every exported policy artifact (final and
+  // snapshots): how the policy node builds observations from topics. Empty
+  // = none.
+  std::string artifact_dataset_yaml;
 };
+
+// <output_dir>/snapshots/step_<step> (step zero-padded to 8 digits).
+std::string SnapshotDir(const std::string& output_dir, int64_t step);
 
 struct TrainingProgress {
   int64_t step = 0, total = 0;
@@ -74,6 +84,8 @@ class TrainingRun {
 
  private:
   void SaveCheckpoint();
+  // The agent's artifact plus options_.artifact_dataset_yaml.
+  void ExportPolicy(const std::string& dir) const;
   void WriteAnnotations(const AnnotationCallback& on_annotation);
 
   TrainingOptions options_;

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -66,7 +67,11 @@ struct CutterOptions {
   std::string episode_topic = "episode";
   // Place messages by header.stamp (true) or by receive time only.
   bool use_header_stamps = true;
-  // Messages kept for a late START, by message time [ns].
+  // Messages no episode claims yet are kept for a START still on its way:
+  // all of them since the latest END (a lockstep simulator runs far ahead
+  // of real time, so a START delayed 50 ms of wall time can be seconds of
+  // message time late), and before any END the last preroll_ns of message
+  // time [ns].
   int64_t preroll_ns = 1000000000;
   // Upper bound of the pre-roll buffer [bytes].
   uint64_t preroll_max_bytes = 64ull << 20;
@@ -139,6 +144,12 @@ class EpisodeCutter {
   // Last message per latched (topic, publisher).
   std::map<std::pair<std::string, std::string>, QueuedMessage> latched_;
   uint64_t preroll_bytes_ = 0;
+  // Newest END stamp seen [ns]: unclaimed messages before it belong to no
+  // future episode (one at it may: a START can share the END's instant).
+  int64_t last_end_ns_ = std::numeric_limits<int64_t>::min();
+  // Newest stamp of an unclaimed message the byte bound evicted [ns]: an
+  // episode starting at or before it lost messages.
+  int64_t preroll_evicted_ns_ = std::numeric_limits<int64_t>::min();
   std::vector<EpisodeSummary> closed_;
 };
 

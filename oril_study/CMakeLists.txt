@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.10)
+project(oril_study)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(catkin REQUIRED COMPONENTS
+  geometry_msgs oril_learning oril_sim_bridge sensor_msgs tf2_msgs)
+find_package(Torch REQUIRED)
+set(OpenGL_GL_PREFERENCE GLVND)
+find_package(mujoco REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_sim_evaluation
+  CATKIN_DEPENDS geometry_msgs oril_learning oril_sim_bridge sensor_msgs tf2_msgs
+)
+
+# Warnings are errors in our own targets only.
+set(ORIL_WARNINGS -Wall -Wextra -Werror)
+
+# Policy artifact in the simulator, in-process (no roscpp, no master).
+add_library(${PROJECT_NAME}_sim_evaluation src/sim_evaluation.cpp)
+target_include_directories(${PROJECT_NAME}_sim_evaluation PUBLIC include)
+target_include_directories(${PROJECT_NAME}_sim_evaluation SYSTEM PUBLIC
+  ${catkin_INCLUDE_DIRS} ${TORCH_INCLUDE_DIRS})
+target_compile_options(${PROJECT_NAME}_sim_evaluation PRIVATE ${ORIL_WARNINGS})
+target_link_libraries(${PROJECT_NAME}_sim_evaluation PUBLIC ${catkin_LIBRARIES}
+  ${TORCH_LIBRARIES} mujoco::mujoco OpenGL::EGL yaml-cpp)
+add_dependencies(${PROJECT_NAME}_sim_evaluation ${catkin_EXPORTED_TARGETS})
+
+add_executable(evaluate_in_sim src/evaluate_in_sim.cpp)
+target_compile_options(evaluate_in_sim PRIVATE ${ORIL_WARNINGS})
+target_link_libraries(evaluate_in_sim ${PROJECT_NAME}_sim_evaluation CLI11::CLI11)
+
+catkin_install_python(PROGRAMS scripts/run_study
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The report module run_study imports from its own folder.
+install(FILES scripts/study_report.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS ${PROJECT_NAME}_sim_evaluation
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS evaluate_in_sim
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # evaluate_in_sim gives evaluate.launch's returns, episode by episode.
+  add_rostest(test/evaluation_matches_ros.test)
+  # Tables and the claims check from synthetic run records.
+  add_rostest(test/study_report.test)
+endif()

@@ -1,0 +1,302 @@
+"""Tables, plots and the claims check of the study (run_study), written
+again after every finished run from the runs' result.json records."""
+
+import csv
+import os
+import statistics
+
+PAPER_CLAIMS = [
+    ("beats_bc", "ORIL beats both BC baselines (Table 2)"),
+    ("close_to_crr_gt", "ORIL comes close to CRR with the true reward "
+                        "(Table 2)"),
+    ("robust_low_quality", "ORIL is more robust than BC_all to low-quality "
+                           "data (Table 3)"),
+    ("more_unlabeled", "ORIL improves with more unlabeled data (Figure 1)"),
+    ("few_demos", "ORIL beats BC_pos with few demonstrations (ablation)"),
+]
+
+
+def cell(scores):
+    """'mean +/- std (n)' over seeds; std is the sample std."""
+    if not scores:
+        return "-"
+    mean = statistics.mean(scores)
+    std = statistics.stdev(scores) if len(scores) > 1 else 0.0
+    return "%.1f +/- %.1f (%d)" % (mean, std, len(scores))
+
+
+def mean_or_none(scores):
+    return statistics.mean(scores) if scores else None
+
+
+def scores(results, **match):
+    return [r["score"] for r in results
+            if all(r.get(k) == v for k, v in match.items())]
+
+
+def markdown_table(header, rows):
+    lines = ["| " + " | ".join(header) + " |",
+             "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+def write_runs_csv(path, results):
+    with open(path + ".tmp", "w", newline="") as out:
+        writer = csv.writer(out)
+        writer.writerow(["experiment", "task", "kind", "variant", "agent",
+                         "seed", "demos", "unlabeled", "steps", "score",
+                         "evaluations", "train_seconds"])
+        for r in sorted(results, key=lambda r: (r["experiment"], r["task"],
+                                                r["variant"], r["agent"],
+                                                r["seed"])):
+            evals = " ".join("%d:%.1f" % (e["step"], e["return_mean"])
+                             for e in r["evaluations"])
+            writer.writerow([r["experiment"], r["task"], r["kind"],
+                             r["variant"], r["agent"], r["seed"], r["demos"],
+                             r["unlabeled"], r["steps"],
+                             "%.2f" % r["score"], evals, r["train_seconds"]])
+    os.rename(path + ".tmp", path)
+
+
+def table2(config, results, references):
+    tasks = config["tasks"]
+    header = ["agent"] + tasks
+    rows = [["scripted expert (reference)"] +
+            ["%.1f" % references[t] if t in references else "-"
+             for t in tasks]]
+    for agent in config["agents"]:
+        rows.append([agent] + [cell(scores(results, experiment="table2",
+                                           task=t, agent=agent))
+                               for t in tasks])
+    return markdown_table(header, rows)
+
+
+def table3(config, results):
+    header = ["task", "agent", "original D_U", "D_U + low-quality",
+              "change"]
+    rows = []
+    for task in config["table3_tasks"]:
+        for agent in config["table3_agents"]:
+            # Table 2 runs are the "original" column when they exist.
+            original = scores(results, experiment="table3", task=task,
+                              agent=agent, variant="original") or scores(
+                results, experiment="table2", task=task, agent=agent)
+            amended = scores(results, experiment="table3", task=task,
+                             agent=agent, variant="amended")
+            change = "-"
+            if original and amended:
+                change = "%+.1f" % (statistics.mean(amended) -
+                                    statistics.mean(original))
+            rows.append([task, agent, cell(original), cell(amended), change])
+    return markdown_table(header, rows)
+
+
+def figure1_points(config, results):
+    task = config["figure1_task"]
+    points = {}
+    for agent in config["figure1_agents"]:
+        for r in results:
+            if r["task"] == task and r["agent"] == agent and \
+                    r["kind"] == "state" and r["experiment"] in (
+                        "figure1", "table2") and \
+                    r["demos"] == table2_demos(results, task):
+                points.setdefault(agent, {}).setdefault(
+                    r["unlabeled"], []).append(r["score"])
+    return points
+
+
+def table2_demos(results, task):
+    for r in results:
+        if r["experiment"] == "table2" and r["task"] == task:
+            return r["demos"]
+    return None
+
+
+def figure1(config, results, png_path):
+    points = figure1_points(config, results)
+    sizes = sorted({u for p in points.values() for u in p})
+    header = ["|D_U| episodes"] + config["figure1_agents"]
+    rows = [[u] + [cell(points.get(a, {}).get(u, []))
+                   for a in config["figure1_agents"]] for u in sizes]
+    text = markdown_table(header, rows)
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return text + "\n(matplotlib missing: no plot)\n"
+    fig, ax = plt.subplots(figsize=(5, 3.5), dpi=100)
+    for agent in config["figure1_agents"]:
+        xs = sorted(points.get(agent, {}))
+        if not xs:
+            continue
+        means = [statistics.mean(points[agent][x]) for x in xs]
+        stds = [statistics.stdev(points[agent][x])
+                if len(points[agent][x]) > 1 else 0.0 for x in xs]
+        ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3,
+                    label=agent)
+    if not ax.lines:
+        plt.close(fig)
+        return text  # nothing measured yet: no plot
+    ax.set_xlabel("unlabeled episodes |D_U| (D_E fixed)")
+    ax.set_ylabel("evaluation return")
+    ax.set_title("%s: ORIL vs BC_all as D_U grows" % config["figure1_task"])
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(png_path + ".tmp.png")
+    plt.close(fig)
+    os.rename(png_path + ".tmp.png", png_path)
+    return text
+
+
+def ablation(config, results):
+    task = config["ablation_task"]
+    counts = sorted({r["demos"] for r in results if r["task"] == task and
+                     r["kind"] == "state" and r["experiment"] in (
+                         "ablation", "table2") and
+                     r["unlabeled"] + r["demos"] == dataset_size(results,
+                                                                  task)})
+    header = ["|D_E| episodes"] + config["ablation_agents"]
+    rows = []
+    for count in counts:
+        row = [count]
+        for agent in config["ablation_agents"]:
+            row.append(cell([r["score"] for r in results
+                             if r["task"] == task and r["agent"] == agent and
+                             r["demos"] == count and r["kind"] == "state" and
+                             r["experiment"] in ("ablation", "table2") and
+                             r["unlabeled"] + r["demos"] ==
+                             dataset_size(results, task)]))
+        rows.append(row)
+    return markdown_table(header, rows)
+
+
+def dataset_size(results, task):
+    for r in results:
+        if r["experiment"] == "table2" and r["task"] == task:
+            return r["demos"] + r["unlabeled"]
+    return None
+
+
+def pixels(config, results):
+    header = ["agent", config["pixel_task"] + " (pixels)"]
+    rows = [[a, cell(scores(results, experiment="pixels", agent=a))]
+            for a in config["pixel_agents"]]
+    return markdown_table(header, rows)
+
+
+def claims(config, results):
+    """One line per claim: holds / does not hold / not measured, and by how
+    much. Means over seeds per task, then over tasks."""
+    lines = {}
+    tasks = config["tasks"]
+    per_task = lambda agent: {
+        t: mean_or_none(scores(results, experiment="table2", task=t,
+                               agent=agent)) for t in tasks}
+    oril, bc_all, bc_pos, gt = (per_task(a) for a in
+                                ("ORIL_P", "BC_all", "BC_pos", "CRR_GT"))
+    both = [t for t in tasks if None not in (oril[t], bc_all[t], bc_pos[t])]
+    if both:
+        wins = [t for t in both if oril[t] > max(bc_all[t], bc_pos[t])]
+        margin = statistics.mean(oril[t] - max(bc_all[t], bc_pos[t])
+                                 for t in both)
+        lines["beats_bc"] = (
+            "%s: ORIL beats the better BC baseline on %d of %d tasks; mean "
+            "margin %+.1f return" % ("holds" if len(wins) == len(both) else
+                                     "partly" if wins else "does not hold",
+                                     len(wins), len(both), margin))
+    ratio_tasks = [t for t in tasks if None not in (oril[t], gt[t])]
+    if ratio_tasks:
+        o = statistics.mean(oril[t] for t in ratio_tasks)
+        g = statistics.mean(gt[t] for t in ratio_tasks)
+        verdict = ("holds" if g > 0 and o >= 0.8 * g else "does not hold")
+        lines["close_to_crr_gt"] = (
+            "%s: ORIL %.1f vs CRR_GT %.1f mean return over %d tasks (%s of "
+            "CRR_GT; 'close' taken as >= 80%%)" % (
+                verdict, o, g, len(ratio_tasks),
+                "%.0f%%" % (100 * o / g) if g > 0 else "n/a"))
+    drops = {}
+    for agent in ("ORIL_P", "BC_all"):
+        changes = []
+        for t in config["table3_tasks"]:
+            original = scores(results, experiment="table3", task=t,
+                              agent=agent, variant="original") or scores(
+                results, experiment="table2", task=t, agent=agent)
+            amended = scores(results, experiment="table3", task=t,
+                             agent=agent, variant="amended")
+            if original and amended:
+                changes.append(statistics.mean(amended) -
+                               statistics.mean(original))
+        if changes:
+            drops[agent] = (statistics.mean(changes), len(changes))
+    if len(drops) == 2:
+        lines["robust_low_quality"] = (
+            "%s: adding low-quality episodes changes ORIL by %+.1f and "
+            "BC_all by %+.1f mean return (%d tasks)" % (
+                "holds" if drops["ORIL_P"][0] > drops["BC_all"][0] else
+                "does not hold", drops["ORIL_P"][0], drops["BC_all"][0],
+                drops["ORIL_P"][1]))
+    points = figure1_points(config, results).get("ORIL_P", {})
+    if len(points) >= 2:
+        small, large = min(points), max(points)
+        a, b = statistics.mean(points[small]), statistics.mean(points[large])
+        lines["more_unlabeled"] = (
+            "%s: ORIL %.1f with %d unlabeled episodes, %.1f with %d" % (
+                "holds" if b > a else "does not hold", a, small, b, large))
+    task = config["ablation_task"]
+    fewest = min(config["ablation_demos"])
+    o = scores(results, task=task, agent="ORIL_P", demos=fewest, kind="state")
+    p = scores(results, task=task, agent="BC_pos", demos=fewest, kind="state")
+    if o and p:
+        lines["few_demos"] = (
+            "%s: with %d demonstrations ORIL %.1f vs BC_pos %.1f mean return" %
+            ("holds" if statistics.mean(o) > statistics.mean(p) else
+             "does not hold", fewest, statistics.mean(o), statistics.mean(p)))
+    return "\n".join("- **%s** — %s" % (text, lines.get(
+        key, "not measured yet (runs missing)")) for key, text in
+        PAPER_CLAIMS) + "\n"
+
+
+def write(folder, config, results, references, datasets, seconds, runs_done,
+          final):
+    os.makedirs(folder, exist_ok=True)
+    write_runs_csv(os.path.join(folder, "runs.csv"), results)
+    parts = ["# Study results (written by `rosrun oril_study run_study`)\n",
+             "Score of a run: mean evaluation return over the policy "
+             "snapshots of the second half of training (%d evaluation "
+             "episodes each, seeds %d..); cells: mean +/- std over seeds "
+             "(number of seeds). Returns count rewarded steps of %d-step "
+             "episodes. Settings: oril_study/config/study.yaml.\n" % (
+                 config["eval_episodes"], config["eval_base_seed"],
+                 config["episode_length"])]
+    if datasets:
+        parts.append("## Datasets\n\n" + markdown_table(
+            ["task", "episodes", "successful", "D_E"],
+            [[t, d["episodes"], "%d (%.0f%%)" % (
+                d["successes"], 100.0 * d["successes"] / d["episodes"]),
+              d["demos"]] for t, d in sorted(datasets.items())]))
+    parts.append("## Table 2: agents (state, %d updates)\n\n" %
+                 config["steps"] + table2(config, results, references))
+    parts.append("## Table 3: D_U doubled with low-quality episodes\n\n" +
+                 table3(config, results))
+    parts.append("## Figure 1: more unlabeled data (%s)\n\n" %
+                 config["figure1_task"] + "![figure1](figure1.png)\n\n" +
+                 figure1(config, results, os.path.join(folder,
+                                                       "figure1.png")))
+    parts.append("## Demonstration-count ablation (%s)\n\n" %
+                 config["ablation_task"] + ablation(config, results))
+    parts.append("## Pixels (%s, %d updates)\n\n" % (
+        config["pixel_task"], config["pixel_steps"]) +
+        pixels(config, results))
+    parts.append("## The paper's claims here\n\n" + claims(config, results))
+    parts.append("## Wall time\n\nThis invocation: %.0f s, %d new runs%s. "
+                 "Runs recorded in total: %d (runs.csv).\n" % (
+                     seconds, runs_done, " (finished)" if final else
+                     " (in progress)", len(results)))
+    text = "\n".join(parts)
+    path = os.path.join(folder, "README.md")
+    with open(path + ".tmp", "w") as out:
+        out.write(text)
+    os.rename(path + ".tmp", path)

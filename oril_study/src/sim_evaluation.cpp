@@ -1,0 +1,279 @@
+#include "oril_study/sim_evaluation.h"
+
+#include <tf2_msgs/TFMessage.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include "oril_learning/dataset_config.h"
+#include "oril_learning/observation_assembler.h"
+#include "oril_learning/policy.h"
+#include "oril_learning/torch_runtime.h"
+#include "oril_sim_bridge/agents.h"
+#include "oril_sim_bridge/command.h"
+#include "oril_sim_bridge/episode_plan.h"
+#include "oril_sim_bridge/msg_conversion.h"
+#include "oril_sim_bridge/renderer.h"
+
+namespace oril_study {
+namespace {
+
+namespace sim = oril_sim_bridge;
+namespace ol = oril_learning;
+
+// The simulator's topics (sim_bridge_node), as a policy's dataset config
+// names them.
+constexpr char kJointStatesTopic[] = "joint_states";
+constexpr char kObjectPosesTopic[] = "object_poses";
+// The bridge's clock starts at 1 s and advances one control period a step.
+constexpr double kClockStart = 1.0;
+
+template <typename T>
+void ReadKey(const YAML::Node& root, const std::string& path,
+             const std::string& key, T* value) {
+  const YAML::Node node = root[key];
+  if (!node) return;
+  try {
+    *value = node.as<T>();
+  } catch (const YAML::Exception& error) {
+    throw std::runtime_error(path + ": key '" + key + "': " + error.what());
+  }
+}
+
+YAML::Node LoadYaml(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::Exception& error) {
+    throw std::runtime_error("cannot read '" + path + "': " + error.what());
+  }
+}
+
+std::string Basename(const std::string& topic) {
+  const size_t slash = topic.find_last_of('/');
+  return slash == std::string::npos ? topic : topic.substr(slash + 1);
+}
+
+// Which simulator topic each observation entry of the policy reads;
+// refuses what the simulator does not publish.
+void CheckTopics(const ol::DatasetConfig& config, const std::string& origin) {
+  if (Basename(config.proprio.topic) != kJointStatesTopic) {
+    throw std::invalid_argument(origin + ": proprio topic '" +
+                                config.proprio.topic +
+                                "' is not the simulator's joint_states");
+  }
+  for (const auto& v : config.vectors) {
+    if (Basename(v.topic) != kObjectPosesTopic ||
+        v.type != "geometry_msgs/PoseArray") {
+      throw std::invalid_argument(origin + ": vector '" + v.key + "' (" +
+                                  v.topic + ", " + v.type +
+                                  ") is not the simulator's object_poses");
+    }
+  }
+  if (!config.image.topic.empty() &&
+      config.image.topic.find("image") == std::string::npos) {
+    throw std::invalid_argument(origin + ": image topic '" +
+                                config.image.topic +
+                                "' is not the simulator's camera image");
+  }
+}
+
+std::string EpisodeId(const SimEvaluationOptions& options, int index) {
+  return sim::MakeEpisodeId(
+      options.task, "inproc", index,
+      static_cast<std::uint32_t>(options.base_seed + index));
+}
+
+sim::EpisodeResult Result(const SimEvaluationOptions& options, int index,
+                          const std::string& source, int length,
+                          double episode_return, bool success) {
+  sim::EpisodeResult r;
+  r.index = index;
+  r.episode_id = EpisodeId(options, index);
+  r.task = options.task;
+  r.source = source;
+  r.seed = static_cast<std::uint32_t>(options.base_seed + index);
+  r.length = length;
+  r.episode_return = episode_return;
+  r.success = success;
+  return r;
+}
+
+// The policy node of one evaluation: observation assembly, inference and
+// the safety filter, fed the bridge's messages of each step.
+class InProcessPolicyNode {
+ public:
+  InProcessPolicyNode(const std::string& dir,
+                      const SimEvaluationOptions& options)
+      : deterministic_(options.deterministic) {
+    ol::ConfigureRuntime({options.device, 1, 1});
+    policy_ =
+        std::make_unique<ol::Policy>(dir, options.device, options.policy_seed);
+    const std::string yaml =
+        (std::filesystem::path(dir) / ol::kPolicyDatasetFile).string();
+    config_ = ol::LoadDatasetConfig(yaml);
+    CheckTopics(config_, yaml);
+    const ol::PolicySpec& spec = policy_->spec();
+    if (config_.action.joints != spec.action_names) {
+      throw std::invalid_argument(yaml +
+                                  ": action.joints differ from the policy's "
+                                  "action names in policy.json");
+    }
+    ol::SafetyOptions safety = options.safety;
+    safety.action_low.assign(spec.action_low.begin(), spec.action_low.end());
+    safety.action_high.assign(spec.action_high.begin(), spec.action_high.end());
+    // One filter for the whole run, as the deployed node keeps one: the
+    // change limit carries over from one episode's last command.
+    safety_ =
+        std::make_unique<ol::CommandSafety>(safety, spec.action_names.size());
+  }
+
+  const ol::PolicySpec& spec() const { return policy_->spec(); }
+  bool needs_image() const { return spec().observation.has_image(); }
+
+  // A fresh observation history per episode (the clock never goes back).
+  void StartEpisode() {
+    assembler_ =
+        std::make_unique<ol::ObservationAssembler>(config_, spec().observation);
+  }
+
+  // The command answering the step stamped `stamp` [ns].
+  std::vector<double> Answer(const sensor_msgs::JointState& joints,
+                             const geometry_msgs::PoseArray& poses,
+                             const tf2_msgs::TFMessage& tf,
+                             const sensor_msgs::Image* image, int64_t stamp) {
+    if (!config_.transforms.empty()) assembler_->AddTf(tf, false);
+    for (size_t i = 0; i < config_.vectors.size(); ++i) {
+      assembler_->AddPoseArray(i, poses, stamp);
+    }
+    if (image != nullptr) assembler_->AddImage(*image, stamp);
+    assembler_->AddJointState(joints, stamp);
+    ol::AssemblyFailure failure = ol::AssemblyFailure::kNone;
+    std::string detail;
+    const auto observation = assembler_->Assemble(stamp, &failure, &detail);
+    std::optional<std::vector<float>> action;
+    ol::ZeroReason why = ol::ZeroReason::kNone;
+    if (!observation) {
+      why = failure == ol::AssemblyFailure::kNonFinite
+                ? ol::ZeroReason::kNonFinite
+                : ol::ZeroReason::kNoObservation;
+    } else {
+      action = policy_->Act(observation->observation, deterministic_);
+    }
+    return safety_->Filter(action, why, 0.0, true).velocity;
+  }
+
+ private:
+  bool deterministic_;
+  std::unique_ptr<ol::Policy> policy_;
+  ol::DatasetConfig config_;
+  std::unique_ptr<ol::CommandSafety> safety_;
+  std::unique_ptr<ol::ObservationAssembler> assembler_;
+};
+
+}  // namespace
+
+void ReadSimConfig(const std::string& path, SimEvaluationOptions* options) {
+  const YAML::Node root = LoadYaml(path);
+  sim::SimOptions& s = options->sim;
+  ReadKey(root, path, "control_period", &s.control_period);
+  ReadKey(root, path, "timestep", &s.scene.timestep);
+  ReadKey(root, path, "success_fraction", &s.success_fraction);
+  ReadKey(root, path, "image_width", &s.scene.image_width);
+  ReadKey(root, path, "image_height", &s.scene.image_height);
+  ReadKey(root, path, "fast_render", &s.scene.fast_render);
+}
+
+void ReadDeployConfig(const std::string& path, SimEvaluationOptions* options) {
+  const YAML::Node root = LoadYaml(path);
+  ReadKey(root, path, "max_velocity", &options->safety.max_velocity);
+  ReadKey(root, path, "max_delta", &options->safety.max_delta);
+}
+
+std::vector<sim::EpisodeResult> EvaluatePolicyInSim(
+    const std::string& policy_dir, const std::string& name,
+    const SimEvaluationOptions& options, const EpisodeCallback& on_episode) {
+  InProcessPolicyNode node(policy_dir, options);
+  const sim::Task task = sim::ParseTask(options.task);
+  sim::SimOptions sim_options = options.sim;
+  sim_options.episode_length = options.episode_length;
+  sim::Simulator simulator(sim_options);
+  std::unique_ptr<sim::Renderer> renderer;
+  if (node.needs_image()) {
+    renderer = std::make_unique<sim::Renderer>(sim_options.scene.image_width,
+                                               sim_options.scene.image_height);
+  }
+  const std::string source = "policy/" + name;
+  std::vector<sim::EpisodeResult> results;
+  std::vector<std::uint8_t> rgb;
+  int64_t clock_steps = 0;
+  for (int index = 0; index < options.episodes; ++index) {
+    simulator.Reset(task,
+                    static_cast<std::uint32_t>(options.base_seed + index));
+    node.StartEpisode();
+    double episode_return = 0.0;
+    int length = 0;
+    while (!simulator.Done()) {
+      const ros::Time stamp(kClockStart +
+                            clock_steps * sim_options.control_period);
+      const sim::AgentObservation obs = simulator.Observe();
+      tf2_msgs::TFMessage tf;
+      tf.transforms =
+          sim::ArmTransforms(simulator.model(), simulator.data(), stamp);
+      std::optional<sensor_msgs::Image> image;
+      if (renderer) {
+        renderer->Render(simulator.model(), simulator.mujoco().data(), &rgb);
+        image = sim::ToImage(rgb, renderer->width(), renderer->height(), stamp);
+      }
+      episode_return += simulator.Reward();
+      ++length;
+      const std::vector<double> command = node.Answer(
+          sim::ToJointState(obs, stamp), sim::ToPoseArray(obs.objects, stamp),
+          tf, image ? &*image : nullptr, static_cast<int64_t>(stamp.toNSec()));
+      sim::JointVector velocity{};
+      const std::string problem =
+          sim::ParseCommand(node.spec().action_names, command, &velocity);
+      if (!problem.empty()) {
+        throw std::invalid_argument(policy_dir + ": command rejected (" +
+                                    problem + ")");
+      }
+      simulator.Step(velocity);
+      ++clock_steps;
+    }
+    results.push_back(Result(options, index, source, length, episode_return,
+                             simulator.Succeeded()));
+    if (on_episode) on_episode(results.back());
+  }
+  return results;
+}
+
+std::vector<sim::EpisodeResult> EvaluateScriptedInSim(
+    const std::string& source, const SimEvaluationOptions& options,
+    const EpisodeCallback& on_episode) {
+  const sim::Task task = sim::ParseTask(options.task);
+  sim::SimOptions sim_options = options.sim;
+  sim_options.episode_length = options.episode_length;
+  sim::Simulator simulator(sim_options);
+  std::vector<sim::EpisodeResult> results;
+  for (int index = 0; index < options.episodes; ++index) {
+    const auto seed = static_cast<std::uint32_t>(options.base_seed + index);
+    std::unique_ptr<sim::Agent> agent = sim::MakeAgent(source);
+    simulator.Reset(task, seed);
+    agent->Reset(task, seed);
+    double episode_return = 0.0;
+    int length = 0;
+    while (!simulator.Done()) {
+      episode_return += simulator.Reward();
+      ++length;
+      simulator.Step(agent->Act(simulator.Observe()));
+    }
+    results.push_back(Result(options, index, source, length, episode_return,
+                             simulator.Succeeded()));
+    if (on_episode) on_episode(results.back());
+  }
+  return results;
+}
+
+}  // namespace oril_study

@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""study_report: cells are mean +/- std over seeds, each claim line says
+holds / does not hold with the numbers, missing runs say so."""
+
+import os
+import sys
+import tempfile
+import unittest
+
+import rospkg
+import rostest
+
+sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("oril_study"),
+                                "scripts"))
+import study_report  # noqa: E402
+
+CONFIG = {
+    "tasks": ["box", "slide"], "agents": ["BC_all", "BC_pos", "ORIL_P",
+                                          "CRR_GT"],
+    "steps": 100, "eval_episodes": 2, "eval_base_seed": 100000,
+    "episode_length": 50, "table3_tasks": ["box"],
+    "table3_agents": ["ORIL_P", "BC_all"], "figure1_task": "box",
+    "figure1_agents": ["ORIL_P", "BC_all"], "ablation_task": "box",
+    "ablation_agents": ["ORIL_P", "BC_pos"], "ablation_demos": [4, 12],
+    "pixel_task": "box", "pixel_agents": ["ORIL_P"], "pixel_steps": 10,
+}
+
+
+def run(experiment, task, agent, seed, score, demos=12, unlabeled=100,
+        variant="original", kind="state"):
+    return {"experiment": experiment, "task": task, "agent": agent,
+            "seed": seed, "score": score, "demos": demos,
+            "unlabeled": unlabeled, "variant": variant, "kind": kind,
+            "steps": 100, "train_seconds": 1.0,
+            "evaluations": [{"step": 100, "return_mean": score}]}
+
+
+class StudyReport(unittest.TestCase):
+    def test_cell_is_mean_and_sample_std_over_seeds(self):
+        self.assertEqual(study_report.cell([10.0, 20.0, 30.0]),
+                         "20.0 +/- 10.0 (3)")
+        self.assertEqual(study_report.cell([]), "-")
+
+    def test_claims_hold_and_fail_with_numbers(self):
+        results = []
+        for seed in (0, 1):
+            for task in ("box", "slide"):
+                results += [run("table2", task, "BC_all", seed, 10.0),
+                            run("table2", task, "BC_pos", seed, 20.0),
+                            run("table2", task, "ORIL_P", seed, 30.0),
+                            run("table2", task, "CRR_GT", seed, 60.0)]
+        lines = study_report.claims(CONFIG, results).splitlines()
+        self.assertIn("holds: ORIL beats the better BC baseline on 2 of 2 "
+                      "tasks; mean margin +10.0", lines[0])
+        self.assertIn("does not hold: ORIL 30.0 vs CRR_GT 60.0", lines[1])
+        self.assertIn("50%", lines[1])
+        for line in lines[2:]:
+            self.assertIn("not measured yet", line)
+
+    def test_robustness_and_data_claims(self):
+        results = [run("table2", "box", "ORIL_P", 0, 30.0),
+                   run("table2", "box", "BC_all", 0, 20.0),
+                   run("table3", "box", "ORIL_P", 0, 28.0, unlabeled=200,
+                       variant="amended"),
+                   run("table3", "box", "BC_all", 0, 5.0, unlabeled=200,
+                       variant="amended"),
+                   run("figure1", "box", "ORIL_P", 0, 12.0, unlabeled=25),
+                   run("ablation", "box", "ORIL_P", 0, 9.0, demos=4,
+                       unlabeled=108),
+                   run("ablation", "box", "BC_pos", 0, 11.0, demos=4,
+                       unlabeled=108)]
+        lines = study_report.claims(CONFIG, results).splitlines()
+        self.assertIn("holds: adding low-quality episodes changes ORIL by "
+                      "-2.0 and BC_all by -15.0", lines[2])
+        self.assertIn("holds: ORIL 12.0 with 25 unlabeled episodes, 30.0 "
+                      "with 100", lines[3])
+        self.assertIn("does not hold: with 4 demonstrations ORIL 9.0 vs "
+                      "BC_pos 11.0", lines[4])
+
+    def test_write_makes_every_file(self):
+        folder = tempfile.mkdtemp(prefix="oril_study_report_")
+        results = [run("table2", "box", "ORIL_P", 0, 30.0),
+                   run("figure1", "box", "ORIL_P", 0, 12.0, unlabeled=25)]
+        study_report.write(folder, CONFIG, results, {"box": 90.0},
+                           {"box": {"episodes": 112, "successes": 30,
+                                    "demos": 12}}, 5.0, 2, True)
+        for name in ("README.md", "runs.csv", "figure1.png"):
+            self.assertTrue(os.path.isfile(os.path.join(folder, name)), name)
+        with open(os.path.join(folder, "README.md")) as f:
+            text = f.read()
+        self.assertIn("| ORIL_P | 30.0 +/- 0.0 (1) | - |", text)
+        self.assertIn("| box | 112 | 30 (27%) | 12 |", text)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("oril_study", "study_report", StudyReport, sys.argv)
