@@ -180,6 +180,26 @@ def dataset_size(results, task):
     return None
 
 
+def reward_quality(config, results):
+    """Diagnostic: AUC of the learned reward, D_U successes vs failures."""
+    agents = [a for a in config["agents"] if a in ("ORIL_P", "ORIL_T",
+                                                   "ORIL_R")]
+    header = ["agent"] + config["tasks"]
+    rows = []
+    for agent in agents:
+        row = [agent]
+        for task in config["tasks"]:
+            aucs = [r["reward_auc"] for r in results
+                    if r["experiment"] == "table2" and r["task"] == task and
+                    r["agent"] == agent and r.get("reward_auc") is not None]
+            row.append("%.2f +/- %.2f (%d)" % (
+                statistics.mean(aucs),
+                statistics.stdev(aucs) if len(aucs) > 1 else 0.0,
+                len(aucs)) if aucs else "-")
+        rows.append(row)
+    return markdown_table(header, rows)
+
+
 def pixels(config, results):
     header = ["agent", config["pixel_task"] + " (pixels)"]
     rows = [[a, cell(scores(results, experiment="pixels", agent=a))]
@@ -279,6 +299,11 @@ def write(folder, config, results, references, datasets, seconds, runs_done,
               d["demos"]] for t, d in sorted(datasets.items())]))
     parts.append("## Table 2: agents (state, %d updates)\n\n" %
                  config["steps"] + table2(config, results, references))
+    parts.append("## Learned reward quality (diagnostic)\n\nArea under the "
+                 "ROC curve of each D_U episode's mean learned reward, "
+                 "successful vs failed episodes (ground truth used for this "
+                 "check only; 0.5 = chance, 1 = perfect ranking).\n\n" +
+                 reward_quality(config, results))
     parts.append("## Table 3: D_U doubled with low-quality episodes\n\n" +
                  table3(config, results))
     parts.append("## Figure 1: more unlabeled data (%s)\n\n" %
