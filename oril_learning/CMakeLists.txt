@@ -34,10 +34,12 @@ add_library(${PROJECT_NAME}_core
   src/dataset.cpp
   src/dataset_cache.cpp
   src/dataset_config.cpp
+  src/distributed.cpp
   src/losses.cpp
   src/networks.cpp
   src/policy.cpp
   src/reward_model.cpp
+  src/sharding.cpp
   src/step_alignment.cpp
   src/torch_runtime.cpp
   src/training_config.cpp
@@ -45,6 +47,10 @@ add_library(${PROJECT_NAME}_core
 )
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${ORIL_WARNINGS})
+# c10d's Gloo process group (in libtorch_cpu) compiles only with this set;
+# one file uses it.
+set_source_files_properties(src/distributed.cpp PROPERTIES
+  COMPILE_DEFINITIONS USE_C10D_GLOO)
 target_link_libraries(${PROJECT_NAME}_core
   PUBLIC ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS}
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json
@@ -88,6 +94,12 @@ target_link_libraries(${PROJECT_NAME}_benchmark
   ${PROJECT_NAME}_core CLI11::CLI11
 )
 
+# Prints data-parallel cost: gradient bytes and all-reduce time per update,
+# 1 rank vs 2 ranks over loopback (not a test).
+add_executable(distributed_benchmark benchmark/distributed_benchmark.cpp)
+target_compile_options(distributed_benchmark PRIVATE ${ORIL_WARNINGS})
+target_link_libraries(distributed_benchmark ${PROJECT_NAME}_core CLI11::CLI11)
+
 # Policy node safety core (clip, per-step change, stale/disabled/NaN -> zero)
 # and latency percentiles: ROS-free, no LibTorch.
 add_library(${PROJECT_NAME}_safety
@@ -115,7 +127,7 @@ target_link_libraries(policy_latency_benchmark ${PROJECT_NAME}_deploy
   ${PROJECT_NAME}_safety CLI11::CLI11)
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_benchmark
-    train learner_node bag_conversion_benchmark ${PROJECT_NAME}_safety
+    distributed_benchmark train learner_node bag_conversion_benchmark ${PROJECT_NAME}_safety
     ${PROJECT_NAME}_deploy policy_node policy_latency_benchmark
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -149,6 +161,14 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(${PROJECT_NAME}_core_test PRIVATE
     ORIL_LEARNING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core GTest::gtest_main)
+
+  # Data-parallel training: two ranks as threads over loopback (c10d Gloo).
+  catkin_add_gtest(${PROJECT_NAME}_distributed_test test/distributed_test.cpp
+    TIMEOUT 120)
+  target_compile_options(${PROJECT_NAME}_distributed_test PRIVATE
+    ${ORIL_WARNINGS})
+  target_link_libraries(${PROJECT_NAME}_distributed_test ${PROJECT_NAME}_core
+    GTest::gtest_main)
 
   # Bags written by the tests with the rosbag API; no master.
   catkin_add_gtest(${PROJECT_NAME}_ros_test

@@ -12,8 +12,10 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
-  <!-- LibTorch 1.13 (Debian: libtorch-dev) on OpenBLAS -->
+  <!-- LibTorch 1.13 (Debian: libtorch-dev) on OpenBLAS; c10d's Gloo
+       process group header includes Gloo's (data-parallel training) -->
   <build_depend>libtorch-dev</build_depend>
+  <build_depend>libgloo-dev</build_depend>
   <exec_depend>libopenblas0-pthread</exec_depend>
   <!-- configs (YAML), checkpoint and policy specs (JSON), benchmark CLI -->
   <depend>yaml-cpp</depend>

@@ -1,7 +1,10 @@
 // Wires a training run to ROS: parameter ~config (training YAML), progress
 // on ~progress (oril_msgs/TrainingProgress) and each metric on
 // ~metrics/<name> (std_msgs/Float64, for rqt_plot). Shutdown saves a
-// checkpoint; restarting resumes.
+// checkpoint; restarting resumes. Data-parallel: ~rank, ~world_size,
+// ~master_addr, ~master_port, ~backend, ~dist_timeout (override the
+// environment's RANK, WORLD_SIZE, MASTER_ADDR, MASTER_PORT and the config's
+// distributed: keys); give each rank its own node name.
 #include <oril_msgs/TrainingProgress.h>
 #include <ros/ros.h>
 #include <std_msgs/Float64.h>
@@ -12,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "oril_learning/distributed.h"
 #include "oril_learning/learner.h"
 
 int main(int argc, char** argv) {
@@ -43,6 +47,16 @@ int main(int argc, char** argv) {
         bags->assign(std::istream_iterator<std::string>(words), {});
       }
     }
+    // Config file < environment < parameters.
+    oril_learning::DistributedOptions& dist = job.distributed;
+    dist = oril_learning::ApplyDistributedEnvironment(dist);
+    private_nh.getParam("rank", dist.rank);
+    private_nh.getParam("world_size", dist.world_size);
+    private_nh.getParam("master_addr", dist.master_addr);
+    private_nh.getParam("master_port", dist.master_port);
+    private_nh.getParam("backend", dist.backend);
+    private_nh.getParam("dist_timeout", dist.timeout);
+    oril_learning::ValidateDistributedOptions(dist, "~");
   } catch (const std::exception& error) {
     ROS_FATAL("learner: %s", error.what());
     return 1;

@@ -1,9 +1,12 @@
 // `rosrun oril_learning train --config train.yaml`: trains from bags with no
-// master. Ctrl-C saves a checkpoint; the same command resumes.
+// master. Ctrl-C saves a checkpoint; the same command resumes. One rank of
+// a data-parallel job with --world-size N --rank R (or RANK, WORLD_SIZE,
+// MASTER_ADDR, MASTER_PORT in the environment; flags win).
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <iostream>
 
+#include "oril_learning/distributed.h"
 #include "oril_learning/learner.h"
 
 namespace {
@@ -34,6 +37,23 @@ int main(int argc, char** argv) {
                  "unlabeled bag globs (override dataset unlabeled.bags)");
   app.add_flag("--fresh", fresh,
                "ignore an existing checkpoint and start over");
+  oril_learning::DistributedOptions dist;
+  CLI::Option* rank = app.add_option(
+      "--rank", dist.rank, "data-parallel rank of this process (env RANK)");
+  CLI::Option* world_size =
+      app.add_option("--world-size", dist.world_size,
+                     "data-parallel processes in the job (env WORLD_SIZE)");
+  CLI::Option* master_addr =
+      app.add_option("--master-addr", dist.master_addr,
+                     "host of rank 0's rendezvous store (env MASTER_ADDR)");
+  CLI::Option* master_port =
+      app.add_option("--master-port", dist.master_port,
+                     "port of rank 0's rendezvous store (env MASTER_PORT)");
+  CLI::Option* backend = app.add_option("--backend", dist.backend,
+                                        "auto | gloo | nccl (default auto)");
+  CLI::Option* timeout = app.add_option(
+      "--dist-timeout", dist.timeout,
+      "[s] a rank that dies or hangs fails the others after this long");
   CLI11_PARSE(app, argc, argv);
 
   std::signal(SIGINT, OnSignal);
@@ -47,6 +67,15 @@ int main(int argc, char** argv) {
     if (!demonstrations.empty())
       job.dataset.demonstrations.bags = demonstrations;
     if (!unlabeled.empty()) job.dataset.unlabeled.bags = unlabeled;
+    // Config file < environment < flags.
+    job.distributed =
+        oril_learning::ApplyDistributedEnvironment(job.distributed);
+    if (rank->count()) job.distributed.rank = dist.rank;
+    if (world_size->count()) job.distributed.world_size = dist.world_size;
+    if (master_addr->count()) job.distributed.master_addr = dist.master_addr;
+    if (master_port->count()) job.distributed.master_port = dist.master_port;
+    if (backend->count()) job.distributed.backend = dist.backend;
+    if (timeout->count()) job.distributed.timeout = dist.timeout;
     oril_learning::LearnerHooks hooks;
     hooks.log = [](const std::string& line) { std::cout << line << std::endl; };
     hooks.on_progress = [](const oril_learning::TrainingProgress& progress) {

@@ -9,11 +9,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "oril_learning/distributed.h"
 #include "oril_learning/policy.h"
+#include "oril_learning/sharding.h"
 #include "oril_learning/torch_runtime.h"
 
 namespace oril_learning {
@@ -28,28 +31,51 @@ std::vector<float> ToVector(const at::Tensor& tensor) {
                             host.data_ptr<float>() + host.numel());
 }
 
+// splitmix64: a well-mixed seed from a few integers.
+uint64_t MixSeed(uint64_t seed, uint64_t rank, uint64_t step) {
+  uint64_t z = seed ^ (rank * 0x9e3779b97f4a7c15ULL) ^ (step << 32);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
 }  // namespace
 
 AgentBase::AgentBase(const AgentConfig& config,
-                     std::shared_ptr<const Dataset> dataset)
+                     std::shared_ptr<const Dataset> dataset,
+                     std::shared_ptr<DataParallel> parallel)
     : name_(CanonicalAgentName(config.agent)),
-      config_(config),
+      parallel_(std::move(parallel)),
+      rank_(parallel_ ? parallel_->rank() : 0),
+      world_size_(parallel_ ? parallel_->world_size() : 1),
+      config_(PerRankBatch(config, world_size_)),
       dataset_(std::move(dataset)),
       device_(ConfigureRuntime(config.runtime)) {
   if (!dataset_) throw std::invalid_argument("agent: no dataset");
+  if (world_size_ > 1 && !device_.is_cpu()) {
+    throw std::invalid_argument(
+        "agent " + name_ +
+        ": data-parallel training runs on device cpu only "
+        "(Gloo; this build has no NCCL), not '" +
+        config.runtime.device + "'");
+  }
   const Normalization stats = Normalization::Compute(*dataset_);
   normalization_.state_mean = stats.state_mean.to(device_);
   normalization_.state_std = stats.state_std.to(device_);
   normalization_.action_mean = stats.action_mean.to(device_);
   normalization_.action_std = stats.action_std.to(device_);
+  // Same split on every rank (config.seed); each rank samples its own shard
+  // with its own stream (seed + rank; rank 0 = a single-process run).
   split_ = SplitUnlabeled(*dataset_, config.seed);
-  pools_ = MakePools(*dataset_, split_, config.reward.early_steps);
-  host_generator_ = at::detail::createCPUGenerator(config.seed);
+  pools_ = ShardPools(*dataset_,
+                      MakePools(*dataset_, split_, config.reward.early_steps),
+                      rank_, world_size_, &shard_notes_);
+  host_generator_ = at::detail::createCPUGenerator(config.seed + rank_);
   if (device_.is_cpu()) {
     generator_ = host_generator_;
   } else {
     generator_ = at::globalContext().defaultGenerator(device_);
-    generator_.set_current_seed(config.seed);
+    generator_.set_current_seed(config.seed + rank_);
   }
   // Parameter initialisation draws from the global generator: seed it.
   torch::manual_seed(config.seed);
@@ -58,6 +84,37 @@ AgentBase::AgentBase(const AgentConfig& config,
                       config.network);
   encoder_->to(device_);
   policy_->to(device_);
+}
+
+void AgentBase::BroadcastInitialState() {
+  if (!parallel_) return;
+  std::vector<at::Tensor> state;
+  for (const auto& [key, module] : modules_) {
+    for (const at::Tensor& p : module->parameters()) state.push_back(p);
+    for (const at::Tensor& b : module->buffers()) state.push_back(b);
+  }
+  parallel_->Broadcast(state);
+}
+
+void AgentBase::GatherRankStates() {
+  if (!parallel_) return;
+  std::vector<at::Tensor> states =
+      parallel_->AllGather(host_generator_.get_state());
+  if (rank_ == 0) {
+    rank_rng_states_ = std::move(states);
+    gathered_step_ = step_;
+  }
+}
+
+void AgentBase::SyncGradients(const std::vector<at::Tensor>& parameters) {
+  if (parallel_) parallel_->AverageGradients(parameters);
+}
+
+std::function<void(const std::vector<at::Tensor>&)> AgentBase::GradientHook() {
+  if (!parallel_) return {};
+  return [parallel = parallel_](const std::vector<at::Tensor>& parameters) {
+    parallel->AverageGradients(parameters);
+  };
 }
 
 void AgentBase::RegisterModule(const std::string& key,
@@ -114,6 +171,11 @@ void AgentBase::SaveCheckpoint(const std::string& dir) const {
   }
   archive.write("step", at::tensor(step_));
   archive.write("rng/host", host_generator_.get_state());
+  if (gathered_step_ == step_) {
+    for (size_t r = 1; r < rank_rng_states_.size(); ++r) {
+      archive.write("rng/host/rank" + std::to_string(r), rank_rng_states_[r]);
+    }
+  }
   if (!device_.is_cpu()) archive.write("rng/device", generator_.get_state());
   // Write to temporary names, then rename: a crash mid-write never leaves a
   // half-written checkpoint under the real name.
@@ -193,6 +255,19 @@ void AgentBase::LoadCheckpoint(const std::string& dir) {
       generator_.set_state(device_state);
     }
     step_ = step.item<int64_t>();
+    if (rank_ > 0) {
+      at::Tensor rank_state;
+      if (archive.try_read("rng/host/rank" + std::to_string(rank_),
+                           rank_state)) {
+        host_generator_.set_state(rank_state);
+      } else {
+        // A checkpoint of fewer ranks (or without gathered states): this
+        // rank continues on a stream fixed by seed, rank and step.
+        const uint64_t seed = MixSeed(config_.seed, rank_, step_);
+        host_generator_.set_current_seed(seed);
+        if (!device_.is_cpu()) generator_.set_current_seed(seed);
+      }
+    }
   } catch (const c10::Error& error) {
     throw std::runtime_error("checkpoint '" + weights +
                              "' is corrupt or does not fit this agent (" +
@@ -265,13 +340,23 @@ at::Tensor AnnotateEpisode(Agent& agent, const Dataset& dataset,
 }
 
 std::unique_ptr<Agent> MakeAgent(const AgentConfig& config,
-                                 std::shared_ptr<const Dataset> dataset) {
+                                 std::shared_ptr<const Dataset> dataset,
+                                 std::shared_ptr<DataParallel> parallel) {
   ValidateAgentConfig(config);
+  if (parallel && parallel->world_size() == 1) parallel.reset();
   const std::string name = CanonicalAgentName(config.agent);
-  if (name == "BC_pos" || name == "BC_all") {
-    return MakeBcAgent(config, std::move(dataset));
+  std::unique_ptr<AgentBase> agent;
+  {
+    // Initialisation seeds LibTorch's global generator and draws from it:
+    // agents built at once (e.g. ranks as threads) must not interleave.
+    static std::mutex init_mutex;
+    std::lock_guard<std::mutex> lock(init_mutex);
+    agent = name == "BC_pos" || name == "BC_all"
+                ? MakeBcAgent(config, std::move(dataset), parallel)
+                : MakeCrrAgent(config, std::move(dataset), parallel);
   }
-  return MakeCrrAgent(config, std::move(dataset));
+  agent->BroadcastInitialState();
+  return agent;
 }
 
 }  // namespace oril_learning

@@ -9,6 +9,7 @@
 #include <c10/core/Device.h>
 #include <torch/optim/optimizer.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -26,12 +27,20 @@ class AgentBase : public Agent {
   const std::string& name() const override { return name_; }
   void SaveCheckpoint(const std::string& dir) const override;
   void LoadCheckpoint(const std::string& dir) override;
+  void GatherRankStates() override;
   void ExportPolicy(const std::string& dir) const override;
   bool has_reward_model() const override { return false; }
   at::Tensor RewardOf(const ObservationBatch& observations) override;
+  std::vector<std::string> ShardNotes() const override { return shard_notes_; }
+
+  // Data-parallel: copies rank 0's parameters and buffers of every
+  // registered module into this rank's (a collective; MakeAgent calls it).
+  void BroadcastInitialState();
 
  protected:
-  AgentBase(const AgentConfig& config, std::shared_ptr<const Dataset> dataset);
+  // `parallel`: null or world_size 1 for a single-process agent.
+  AgentBase(const AgentConfig& config, std::shared_ptr<const Dataset> dataset,
+            std::shared_ptr<DataParallel> parallel);
 
   // State that checkpoints hold besides step and RNGs. Register after the
   // objects are built; they must outlive the agent's use of checkpoints.
@@ -48,9 +57,16 @@ class AgentBase : public Agent {
   void CheckObservations(const ObservationBatch& observations) const;
   // Throws std::runtime_error naming the step unless finite.
   void CheckFinite(double value, const std::string& what) const;
+  // Between backward() and gradient clipping: averages the gradients of
+  // `parameters` over the ranks (no-op in a single-process run).
+  void SyncGradients(const std::vector<at::Tensor>& parameters);
+  // The hook for parts that step their own optimiser (the reward model).
+  std::function<void(const std::vector<at::Tensor>&)> GradientHook();
 
   std::string name_;
-  AgentConfig config_;
+  std::shared_ptr<DataParallel> parallel_;  // null: single process
+  int rank_ = 0, world_size_ = 1;
+  AgentConfig config_;  // batch sizes per rank
   std::shared_ptr<const Dataset> dataset_;
   c10::Device device_;
   Normalization normalization_;  // on device_
@@ -68,13 +84,20 @@ class AgentBase : public Agent {
   std::vector<std::pair<std::string, torch::nn::Module*>> modules_;
   std::vector<std::pair<std::string, torch::optim::Optimizer*>> optimizers_;
   std::vector<std::pair<std::string, at::Tensor*>> tensors_;
+  std::vector<std::string> shard_notes_;
+  // Rank 0 of a data-parallel run: every rank's host RNG state, gathered
+  // at update `gathered_step_` (saved only by a checkpoint of that update).
+  std::vector<at::Tensor> rank_rng_states_;
+  int64_t gathered_step_ = -1;
 };
 
 // Builders of the concrete agents (crr_agent.cpp, bc_agent.cpp).
-std::unique_ptr<Agent> MakeCrrAgent(const AgentConfig& config,
-                                    std::shared_ptr<const Dataset> dataset);
-std::unique_ptr<Agent> MakeBcAgent(const AgentConfig& config,
-                                   std::shared_ptr<const Dataset> dataset);
+std::unique_ptr<AgentBase> MakeCrrAgent(const AgentConfig& config,
+                                        std::shared_ptr<const Dataset> dataset,
+                                        std::shared_ptr<DataParallel> parallel);
+std::unique_ptr<AgentBase> MakeBcAgent(const AgentConfig& config,
+                                       std::shared_ptr<const Dataset> dataset,
+                                       std::shared_ptr<DataParallel> parallel);
 
 }  // namespace oril_learning
 

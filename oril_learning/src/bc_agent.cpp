@@ -17,8 +17,9 @@ namespace {
 
 class BcAgent : public AgentBase {
  public:
-  BcAgent(const AgentConfig& config, std::shared_ptr<const Dataset> dataset)
-      : AgentBase(config, std::move(dataset)) {
+  BcAgent(const AgentConfig& config, std::shared_ptr<const Dataset> dataset,
+          std::shared_ptr<DataParallel> parallel)
+      : AgentBase(config, std::move(dataset), std::move(parallel)) {
     if (name_ == "BC_pos") {
       if (pools_.expert.numel() == 0) {
         throw std::invalid_argument(
@@ -53,6 +54,7 @@ class BcAgent : public AgentBase {
     CheckFinite(value, "bc loss");
     optimizer_->zero_grad();
     loss.backward();
+    SyncGradients(optimizer_->param_groups()[0].params());
     torch::nn::utils::clip_grad_norm_(optimizer_->param_groups()[0].params(),
                                       config_.bc.gradient_clip);
     optimizer_->step();
@@ -71,9 +73,11 @@ class BcAgent : public AgentBase {
 
 }  // namespace
 
-std::unique_ptr<Agent> MakeBcAgent(const AgentConfig& config,
-                                   std::shared_ptr<const Dataset> dataset) {
-  return std::make_unique<BcAgent>(config, std::move(dataset));
+std::unique_ptr<AgentBase> MakeBcAgent(const AgentConfig& config,
+                                       std::shared_ptr<const Dataset> dataset,
+                                       std::shared_ptr<DataParallel> parallel) {
+  return std::make_unique<BcAgent>(config, std::move(dataset),
+                                   std::move(parallel));
 }
 
 }  // namespace oril_learning

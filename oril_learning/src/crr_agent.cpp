@@ -23,8 +23,9 @@ constexpr int64_t kAnnotationBatch = 256;
 
 class CrrAgent : public AgentBase {
  public:
-  CrrAgent(const AgentConfig& config, std::shared_ptr<const Dataset> dataset)
-      : AgentBase(config, std::move(dataset)) {
+  CrrAgent(const AgentConfig& config, std::shared_ptr<const Dataset> dataset,
+           std::shared_ptr<DataParallel> parallel)
+      : AgentBase(config, std::move(dataset), std::move(parallel)) {
     const int64_t action_size = dataset_->action_size();
     const int64_t features = encoder_->output_size();
     if (name_ == "FR") {
@@ -71,7 +72,7 @@ class CrrAgent : public AgentBase {
                                   ? RewardLoss::kTrail
                                   : RewardLoss::kPositiveUnlabeled;
       reward_.emplace(loss, config.reward, dataset_->spec(), config.network,
-                      device_);
+                      device_, GradientHook());
       if (loss == RewardLoss::kTrail) {
         early_expert_.emplace(pools_.early_expert, "early D_E'");
         early_unlabeled_.emplace(pools_.early_unlabeled_1, "early D_U'");
@@ -102,6 +103,11 @@ class CrrAgent : public AgentBase {
     policy_optimizer_ = std::make_unique<torch::optim::Adam>(
         policy_->parameters(),
         torch::optim::AdamOptions(config.crr.learning_rate));
+    // Critic, encoder and policy gradients: one all-reduce per update.
+    synced_parameters_ = critic_parameters;
+    for (const torch::Tensor& p : policy_->parameters()) {
+      synced_parameters_.push_back(p);
+    }
 
     RegisterModule("encoder", encoder_.get());
     RegisterModule("policy", policy_.get());
@@ -336,6 +342,7 @@ class CrrAgent : public AgentBase {
     critic_optimizer_->zero_grad();
     policy_optimizer_->zero_grad();
     (critic_loss + policy_loss).backward();
+    SyncGradients(synced_parameters_);
     torch::nn::utils::clip_grad_norm_(
         critic_optimizer_->param_groups()[0].params(), crr.gradient_clip);
     torch::nn::utils::clip_grad_norm_(policy_->parameters(), crr.gradient_clip);
@@ -363,13 +370,16 @@ class CrrAgent : public AgentBase {
   at::Tensor support_;
   at::Tensor annotations_;  // two-phase: R(s_{t+1}) per step t
   std::unique_ptr<torch::optim::Adam> critic_optimizer_, policy_optimizer_;
+  std::vector<at::Tensor> synced_parameters_;  // critic + encoder + policy
 };
 
 }  // namespace
 
-std::unique_ptr<Agent> MakeCrrAgent(const AgentConfig& config,
-                                    std::shared_ptr<const Dataset> dataset) {
-  return std::make_unique<CrrAgent>(config, std::move(dataset));
+std::unique_ptr<AgentBase> MakeCrrAgent(
+    const AgentConfig& config, std::shared_ptr<const Dataset> dataset,
+    std::shared_ptr<DataParallel> parallel) {
+  return std::make_unique<CrrAgent>(config, std::move(dataset),
+                                    std::move(parallel));
 }
 
 }  // namespace oril_learning

@@ -1,10 +1,14 @@
 #include "oril_learning/learner.h"
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 #include "oril_learning/annotated_bag.h"
+#include "oril_learning/distributed.h"
+#include "oril_learning/sharding.h"
 
 namespace oril_learning {
 
@@ -28,14 +32,44 @@ std::string FormatProgress(const TrainingProgress& p) {
 
 bool RunLearner(const TrainingJobConfig& job, const LearnerHooks& hooks,
                 const std::atomic<bool>* stop) {
-  auto data =
-      std::make_shared<CachedDataset>(LoadBagDataset(job.dataset, hooks.log));
-  TrainingRun run(job.training, job.agent, data);
+  const DistributedOptions& dist = job.distributed;
+  ValidateDistributedOptions(dist);
+  // Fails before joining the group or loading data: each batch size must
+  // divide by the number of ranks.
+  PerRankBatch(job.agent, dist.world_size);
+  std::shared_ptr<DataParallel> parallel;
+  std::string who = "learner";
+  if (dist.world_size > 1) {
+    who += "[rank " + std::to_string(dist.rank) + "/" +
+           std::to_string(dist.world_size) + "]";
+    hooks.log(who + ": joining the group at " + dist.master_addr + ":" +
+              std::to_string(dist.master_port) + " (timeout " +
+              std::to_string(static_cast<int>(dist.timeout)) + " s)");
+    parallel = std::make_shared<DataParallel>(dist);
+  }
+  // Rank 0 converts the bags (or maps the cache) first; the others then
+  // map the cache it wrote instead of converting into the same folder at
+  // once. Converting takes long; a rank 0 that dies is noticed at once.
+  constexpr std::chrono::hours kDatasetTimeout{2};
+  std::shared_ptr<CachedDataset> data;
+  if (!parallel || parallel->is_primary()) {
+    data =
+        std::make_shared<CachedDataset>(LoadBagDataset(job.dataset, hooks.log));
+  }
+  if (parallel) parallel->Barrier(kDatasetTimeout);
+  if (!data) {
+    data =
+        std::make_shared<CachedDataset>(LoadBagDataset(job.dataset, hooks.log));
+  }
+  TrainingRun run(job.training, job.agent, data, parallel);
+  for (const std::string& note : run.agent().ShardNotes()) {
+    hooks.log(who + ": shard " + note);
+  }
   if (run.resumed_from() > 0) {
-    hooks.log("learner: resuming " + job.agent.agent + " from step " +
+    hooks.log(who + ": resuming " + job.agent.agent + " from step " +
               std::to_string(run.resumed_from()) + " in " + run.output_dir());
   } else {
-    hooks.log("learner: training " + job.agent.agent + " for " +
+    hooks.log(who + ": training " + job.agent.agent + " for " +
               std::to_string(job.training.steps) + " steps into " +
               run.output_dir());
   }
@@ -46,21 +80,26 @@ bool RunLearner(const TrainingJobConfig& job, const LearnerHooks& hooks,
     try {
       WriteAnnotatedBag(annotation, annotated_dir);
     } catch (const std::exception& error) {
-      hooks.log(std::string("learner: no annotated bag: ") + error.what());
+      hooks.log(who + ": no annotated bag: " + error.what());
     }
   };
   const bool finished = run.Run(hooks.on_progress, annotate, stop);
-  if (finished) {
+  if (finished && run.is_primary()) {
     // The policy node reads how observations were built from topics.
     std::ofstream(std::filesystem::path(run.output_dir()) / "policy" /
                   kPolicyDatasetFile)
         << DatasetConfigToYaml(job.dataset);
   }
-  hooks.log(finished
-                ? "learner: done; policy in " + run.output_dir() + "/policy"
-                : "learner: interrupted at step " +
-                      std::to_string(run.agent().step()) +
-                      "; checkpoint saved, run again to resume");
+  if (!run.is_primary()) {
+    hooks.log(who + (finished ? ": done (rank 0 writes the run folder)"
+                              : ": interrupted at step " +
+                                    std::to_string(run.agent().step())));
+    return finished;
+  }
+  hooks.log(finished ? who + ": done; policy in " + run.output_dir() + "/policy"
+                     : who + ": interrupted at step " +
+                           std::to_string(run.agent().step()) +
+                           "; checkpoint saved, run again to resume");
   return finished;
 }
 

@@ -4,14 +4,15 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace oril_learning {
 
 RewardModel::RewardModel(RewardLoss loss, const RewardConfig& config,
                          const ObservationSpec& spec,
                          const NetworkConfig& network,
-                         const c10::Device& device)
-    : loss_(loss), config_(config) {
+                         const c10::Device& device, GradientHook sync_gradients)
+    : loss_(loss), config_(config), sync_gradients_(std::move(sync_gradients)) {
   net_ = RewardNet(spec, network);
   target_ = RewardNet(spec, network);
   net_->to(device);
@@ -70,6 +71,7 @@ std::map<std::string, double> RewardModel::Update(
   }
   optimizer_->zero_grad();
   loss.backward();
+  if (sync_gradients_) sync_gradients_(net_->parameters());
   torch::nn::utils::clip_grad_norm_(net_->parameters(), config_.gradient_clip);
   optimizer_->step();
   std::map<std::string, double> metrics;

@@ -71,6 +71,15 @@ TrainingJobConfig LoadTrainingJobConfig(const std::string& path) {
   training.Finish();
   job.training.output_dir = Resolve(base, job.training.output_dir);
   top.Read("annotate_bags", &job.annotate_bags);
+  YamlMapReader distributed = top.Child("distributed");
+  distributed.Read("world_size", &job.distributed.world_size);
+  distributed.Read("rank", &job.distributed.rank);
+  distributed.Read("master_addr", &job.distributed.master_addr);
+  distributed.Read("master_port", &job.distributed.master_port);
+  distributed.Read("backend", &job.distributed.backend);
+  distributed.Read("timeout", &job.distributed.timeout);
+  distributed.Finish();
+  ValidateDistributedOptions(job.distributed, path + ": distributed.");
   top.Finish();
   return job;
 }

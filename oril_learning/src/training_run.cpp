@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "oril_learning/distributed.h"
+
 namespace oril_learning {
 namespace {
 
@@ -76,8 +78,14 @@ std::string DatasetReport(const CachedDataset& data) {
 }  // namespace
 
 TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
-                         std::shared_ptr<const CachedDataset> data)
-    : options_(std::move(options)), config_(config), data_(std::move(data)) {
+                         std::shared_ptr<const CachedDataset> data,
+                         std::shared_ptr<DataParallel> parallel)
+    : options_(std::move(options)),
+      config_(config),
+      data_(std::move(data)),
+      parallel_(std::move(parallel)) {
+  if (parallel_ && parallel_->world_size() == 1) parallel_.reset();
+  primary_ = !parallel_ || parallel_->is_primary();
   if (options_.output_dir.empty()) {
     throw std::invalid_argument("training option 'output_dir' must be set");
   }
@@ -88,32 +96,61 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
         "be >= 1");
   }
   const fs::path out(options_.output_dir);
-  std::error_code error;
-  fs::create_directories(out, error);
-  if (error) {
-    throw std::invalid_argument("cannot create output_dir '" + out.string() +
-                                "': " + error.message());
+  if (primary_) {
+    std::error_code error;
+    fs::create_directories(out, error);
+    if (error) {
+      throw std::invalid_argument("cannot create output_dir '" + out.string() +
+                                  "': " + error.message());
+    }
   }
-  agent_ = MakeAgent(config_,
-                     std::shared_ptr<const Dataset>(data_, &data_->dataset));
+  agent_ =
+      MakeAgent(config_, std::shared_ptr<const Dataset>(data_, &data_->dataset),
+                parallel_);
 
   // A crash between the renames of SaveCheckpoint leaves only .old.
-  if (!fs::exists(out / kCheckpointDir) && fs::exists(out / kCheckpointOld)) {
+  if (primary_ && !fs::exists(out / kCheckpointDir) &&
+      fs::exists(out / kCheckpointOld)) {
     fs::rename(out / kCheckpointOld, out / kCheckpointDir);
   }
+  if (parallel_) parallel_->Barrier();  // rank 0 has repaired the folder
   if (options_.resume && fs::exists(out / kCheckpointDir / kCheckpointFile)) {
     agent_->LoadCheckpoint((out / kCheckpointDir).string());
     resumed_from_ = agent_->step();
+  }
+  if (parallel_) {
+    // -min = max of -x: one collective tells whether all ranks agree.
+    const int64_t most = parallel_->Max(resumed_from_);
+    const int64_t least = -parallel_->Max(-resumed_from_);
+    if (most != least) {
+      throw std::runtime_error(
+          "distributed: rank " + std::to_string(parallel_->rank()) +
+          " resumes from step " + std::to_string(resumed_from_) +
+          " but the ranks range over steps " + std::to_string(least) + ".." +
+          std::to_string(most) +
+          ": every rank must see rank 0's checkpoint "
+          "in '" +
+          out.string() + "' (a shared folder, or a copy)");
+    }
+  }
+  if (!primary_) return;  // rank 0 alone writes the run folder
+  if (resumed_from_ > 0) {
     TruncateMetrics(out / kMetricsFile, resumed_from_);
   } else {
     WriteText(out / kMetricsFile, std::string(kMetricsHeader) + "\n");
   }
-  WriteText(out / "resolved_config.yaml",
-            AgentConfigToYaml(config_) +
-                "\ntraining:\n  steps: " + std::to_string(options_.steps) +
-                "\n  log_every: " + std::to_string(options_.log_every) +
-                "\n  checkpoint_every: " +
-                std::to_string(options_.checkpoint_every) + "\n");
+  std::string resolved =
+      AgentConfigToYaml(config_) +
+      "\ntraining:\n  steps: " + std::to_string(options_.steps) +
+      "\n  log_every: " + std::to_string(options_.log_every) +
+      "\n  checkpoint_every: " + std::to_string(options_.checkpoint_every) +
+      "\n";
+  if (parallel_) {
+    // Batch sizes above are global; each rank draws 1/world_size of them.
+    resolved += "distributed:\n  world_size: " +
+                std::to_string(parallel_->world_size()) + "\n";
+  }
+  WriteText(out / "resolved_config.yaml", resolved);
   WriteText(out / "dataset_report.yaml", DatasetReport(*data_));
 }
 
@@ -133,24 +170,39 @@ bool TrainingRun::Run(const ProgressCallback& on_progress,
                       const AnnotationCallback& on_annotation,
                       const std::atomic<bool>* stop) {
   const fs::path out(options_.output_dir);
-  std::ofstream metrics(out / kMetricsFile, std::ios::app);
+  std::ofstream metrics;
+  if (primary_) metrics.open(out / kMetricsFile, std::ios::app);
   using Clock = std::chrono::steady_clock;
   Clock::time_point window_start = Clock::now();
   int64_t window_steps = 0;
   while (agent_->step() < options_.steps) {
-    if (stop && stop->load()) {
-      SaveCheckpoint();
+    bool stopping = stop && stop->load();
+    // Any rank's Ctrl-C stops every rank after the same update.
+    if (parallel_) stopping = parallel_->Max(stopping ? 1 : 0) != 0;
+    if (stopping) {
+      agent_->GatherRankStates();
+      if (primary_) SaveCheckpoint();
       return false;
     }
-    const Metrics step_metrics = agent_->Step();
+    Metrics step_metrics = agent_->Step();
     ++window_steps;
     const int64_t step = agent_->step();
     if (step % options_.log_every == 0 || step == options_.steps) {
-      for (const auto& [name, value] : step_metrics) {
-        if (name != "step")
-          metrics << step << ',' << name << ',' << value << '\n';
+      if (parallel_) {
+        // Same keys on every rank (same code path), in map order.
+        std::vector<double> values;
+        for (const auto& item : step_metrics) values.push_back(item.second);
+        values = parallel_->Mean(values);
+        size_t i = 0;
+        for (auto& item : step_metrics) item.second = values[i++];
       }
-      metrics.flush();
+      if (primary_) {
+        for (const auto& [name, value] : step_metrics) {
+          if (name != "step")
+            metrics << step << ',' << name << ',' << value << '\n';
+        }
+        metrics.flush();
+      }
       const double seconds =
           std::chrono::duration<double>(Clock::now() - window_start).count();
       TrainingProgress progress;
@@ -162,12 +214,17 @@ bool TrainingRun::Run(const ProgressCallback& on_progress,
               ? (options_.steps - step) / progress.steps_per_second
               : 0.0;
       progress.metrics = step_metrics;
-      if (on_progress) on_progress(progress);
+      if (on_progress && primary_) on_progress(progress);
       window_start = Clock::now();
       window_steps = 0;
     }
-    if (step % options_.checkpoint_every == 0) SaveCheckpoint();
+    if (step % options_.checkpoint_every == 0) {
+      agent_->GatherRankStates();
+      if (primary_) SaveCheckpoint();
+    }
   }
+  agent_->GatherRankStates();
+  if (!primary_) return true;
   SaveCheckpoint();
   agent_->ExportPolicy((out / "policy").string());
   if (agent_->has_reward_model()) WriteAnnotations(on_annotation);

@@ -19,11 +19,14 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "oril_learning/config.h"
 #include "oril_learning/dataset.h"
 
 namespace oril_learning {
+
+class DataParallel;
 
 using Metrics = std::map<std::string, double>;
 
@@ -54,6 +57,10 @@ class Agent {
   // file; the agent is then unchanged or must be discarded.
   virtual void SaveCheckpoint(const std::string& dir) const = 0;
   virtual void LoadCheckpoint(const std::string& dir) = 0;
+  // Data-parallel: a collective every rank calls right before rank 0
+  // saves a checkpoint; rank 0 then saves every rank's random streams too,
+  // so the checkpoint resumes every rank exactly. No-op in one process.
+  virtual void GatherRankStates() = 0;
 
   // Writes the policy artifact (policy.h) into `dir`.
   virtual void ExportPolicy(const std::string& dir) const = 0;
@@ -69,6 +76,10 @@ class Agent {
   // Estimated floating-point operations of one Step() (Linear and Conv
   // layers; backward = 2x forward), for the benchmark.
   virtual double FlopsPerStep() const = 0;
+
+  // Data-parallel runs: how this rank's sampling pools were sharded, one
+  // line per pool; empty in a single-process run.
+  virtual std::vector<std::string> ShardNotes() const = 0;
 };
 
 // The learned reward R_target(s_{t+1}) of every transition t of one episode
@@ -81,8 +92,16 @@ at::Tensor AnnotateEpisode(Agent& agent, const Dataset& dataset,
 // Applies config.runtime (device, threads), checks the config against the
 // dataset (e.g. an empty D_E for an agent that needs it) and builds the
 // agent. Throws std::invalid_argument with the reason.
-std::unique_ptr<Agent> MakeAgent(const AgentConfig& config,
-                                 std::shared_ptr<const Dataset> dataset);
+//
+// With `parallel` (world_size > 1; distributed.h) the agent is one rank of
+// a data-parallel job: it samples config's batch / world_size from its own
+// shard of the episodes (sharding.h) with seed + rank, starts from rank 0's
+// parameters (broadcast here: every rank must call MakeAgent), and
+// averages every network's gradients over the ranks before clipping and
+// each optimiser step. Every rank must then call Step() equally often.
+std::unique_ptr<Agent> MakeAgent(
+    const AgentConfig& config, std::shared_ptr<const Dataset> dataset,
+    std::shared_ptr<DataParallel> parallel = nullptr);
 
 }  // namespace oril_learning
 

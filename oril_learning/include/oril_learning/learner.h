@@ -23,7 +23,10 @@ std::string FormatProgress(const TrainingProgress& progress);
 
 // Runs the job; returns true when training finished, false when *stop
 // interrupted it (a checkpoint was saved: run again to resume). Throws on
-// bad config or data, before any training.
+// bad config or data, before any training. With job.distributed.world_size
+// > 1 this process is one rank of a data-parallel job (distributed.h):
+// it joins the group, rank 0 loads the dataset first (building the cache),
+// then the others; rank 0 alone writes the run folder.
 bool RunLearner(const TrainingJobConfig& job, const LearnerHooks& hooks,
                 const std::atomic<bool>* stop);
 

@@ -9,9 +9,11 @@
 #include <c10/core/Device.h>
 #include <torch/optim/adam.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "oril_learning/augmentation.h"
 #include "oril_learning/config.h"
@@ -21,11 +23,15 @@ namespace oril_learning {
 
 enum class RewardLoss { kClassifier, kPositiveUnlabeled, kTrail };
 
+// Called with the network's parameters between backward() and clipping
+// (data-parallel: averages their gradients over the ranks).
+using GradientHook = std::function<void(const std::vector<torch::Tensor>&)>;
+
 class RewardModel {
  public:
   RewardModel(RewardLoss loss, const RewardConfig& config,
               const ObservationSpec& spec, const NetworkConfig& network,
-              const c10::Device& device);
+              const c10::Device& device, GradientHook sync_gradients = {});
 
   // The loss on (augmented) expert vs unlabeled states; `early_*` are used
   // by ORIL_T only (may be empty otherwise).
@@ -55,6 +61,7 @@ class RewardModel {
  private:
   RewardLoss loss_;
   RewardConfig config_;
+  GradientHook sync_gradients_;
   RewardNet net_{nullptr};
   RewardNet target_{nullptr};
   std::unique_ptr<torch::optim::Adam> optimizer_;

@@ -4,6 +4,8 @@
 //   agent:   { ...agent config keys (config.h)... }
 //   training: { output_dir, steps, log_every, checkpoint_every, resume }
 //   annotate_bags: true   # write a copy of each bag with a `reward` topic
+//   distributed: { world_size, rank, master_addr, master_port, backend,
+//                  timeout }  # data-parallel (distributed.h); optional
 //
 // Relative paths (dataset file, bag globs, cache_dir, output_dir) are taken
 // relative to the folder of this file. Unknown keys are errors. ROS-free.
@@ -14,6 +16,7 @@
 
 #include "oril_learning/config.h"
 #include "oril_learning/dataset_config.h"
+#include "oril_learning/distributed.h"
 #include "oril_learning/training_run.h"
 
 namespace oril_learning {
@@ -23,6 +26,9 @@ struct TrainingJobConfig {
   AgentConfig agent;
   TrainingOptions training;
   bool annotate_bags = true;
+  // As in the file; the tools then apply the environment (RANK,
+  // WORLD_SIZE, MASTER_ADDR, MASTER_PORT) and their flags/parameters.
+  DistributedOptions distributed;
 };
 
 // Throws std::invalid_argument naming the file and key.

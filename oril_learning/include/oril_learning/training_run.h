@@ -27,6 +27,8 @@
 
 namespace oril_learning {
 
+class DataParallel;
+
 struct TrainingOptions {
   std::string output_dir;           // created if missing
   int64_t steps = 20000;            // total updates of the run
@@ -57,12 +59,22 @@ class TrainingRun {
 
   // Throws std::invalid_argument on bad options or an agent that cannot
   // train on this dataset (e.g. no demonstrations).
+  //
+  // Data-parallel (`parallel` with world_size > 1; every rank constructs
+  // and runs its TrainingRun on the same output_dir): rank 0 alone writes
+  // the folder; every rank resumes from rank 0's checkpoint, so the folder
+  // must be shared (or copied to every machine). Throws std::runtime_error
+  // when the ranks would resume from different steps.
   TrainingRun(TrainingOptions options, const AgentConfig& config,
-              std::shared_ptr<const CachedDataset> data);
+              std::shared_ptr<const CachedDataset> data,
+              std::shared_ptr<DataParallel> parallel = nullptr);
 
   // Trains until options.steps or until *stop turns true (then saves a
   // checkpoint and returns false: run again to resume). At the end exports
-  // the policy and annotations and returns true.
+  // the policy and annotations and returns true. Data-parallel: the ranks
+  // agree every update on whether any of them was asked to stop, so all
+  // stop after the same update; logged metrics are the mean over ranks and
+  // only rank 0 calls the callbacks.
   bool Run(const ProgressCallback& on_progress,
            const AnnotationCallback& on_annotation = {},
            const std::atomic<bool>* stop = nullptr);
@@ -71,6 +83,8 @@ class TrainingRun {
   int64_t resumed_from() const { return resumed_from_; }
   Agent& agent() { return *agent_; }
   const std::string& output_dir() const { return options_.output_dir; }
+  // True unless this is a rank > 0 of a data-parallel run.
+  bool is_primary() const { return primary_; }
 
  private:
   void SaveCheckpoint();
@@ -79,6 +93,8 @@ class TrainingRun {
   TrainingOptions options_;
   AgentConfig config_;
   std::shared_ptr<const CachedDataset> data_;
+  std::shared_ptr<DataParallel> parallel_;  // null: single process
+  bool primary_ = true;
   std::unique_ptr<Agent> agent_;
   int64_t resumed_from_ = 0;
 };
