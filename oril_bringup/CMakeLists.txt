@@ -41,6 +41,9 @@ if(CATKIN_ENABLE_TESTING)
   # record.launch + sim.launch: N episodes -> N complete bags, exact counts
   # (checked by oril_recorder's record_episodes_test).
   add_rostest(test/record_sim.test)
+  # record_multi_robot.launch: 2 robots, one recorder, one dataset; the
+  # learner loads both robots' episodes.
+  add_rostest(test/record_multi_robot.test)
   # The demo pipeline end to end at a tiny size.
   add_rostest(test/demo_pipeline.test)
 endif()

@@ -21,5 +21,8 @@
   <test_depend>roscpp</test_depend>
   <test_depend>oril_recorder</test_depend>
   <test_depend>python3-rospkg</test_depend>
+  <test_depend>python3-yaml</test_depend>
+  <test_depend>rosbag</test_depend>
+  <test_depend>rospy</test_depend>
   <test_depend>rostest</test_depend>
 </package>

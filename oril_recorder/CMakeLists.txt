@@ -30,6 +30,7 @@ add_library(${PROJECT_NAME}_core
   src/episode_operator.cpp
   src/episode_summary.cpp
   src/header_prefix.cpp
+  src/robot_router.cpp
   src/topic_stats.cpp
 )
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
@@ -102,6 +103,7 @@ if(CATKIN_ENABLE_TESTING)
     test/episode_operator_test.cpp
     test/episode_files_test.cpp
     test/episode_summary_test.cpp
+    test/robot_router_test.cpp
     test/topic_stats_test.cpp
   )
   target_include_directories(${PROJECT_NAME}_core_test SYSTEM PRIVATE

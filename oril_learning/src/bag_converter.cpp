@@ -79,6 +79,27 @@ std::string ResolveTopic(const std::map<std::string, std::string>& types,
                            "the name is ambiguous in this bag:" + all);
 }
 
+// The namespace a configured name was found in: "robot_1" for
+// "/robot_1/joint_states" found as "joint_states"; "" when it matched
+// as it is.
+std::string NamespaceOf(const std::string& resolved,
+                        const std::string& wanted) {
+  const std::string found = StripSlash(resolved);
+  const std::string name = StripSlash(wanted);
+  if (found.size() <= name.size() + 1) return "";
+  return found.substr(0, found.size() - name.size() - 1);
+}
+
+// A configured frame as this bag names it: "<ns>/<frame>" when the bag's tf
+// holds it (a robot recorded in namespace ns with tf_prefix-style frames,
+// e.g. "robot_1/base_link"), else the frame as configured.
+std::string ResolveFrame(const tf2::BufferCore& buffer, const std::string& ns,
+                         const std::string& frame) {
+  if (ns.empty()) return frame;
+  const std::string prefixed = ns + "/" + StripSlash(frame);
+  return buffer._frameExists(prefixed) ? prefixed : frame;
+}
+
 void CheckType(const std::map<std::string, std::string>& types,
                const std::string& bag, const std::string& topic,
                const std::string& expected) {
@@ -364,6 +385,15 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
       throw BagConversionError(path, action_topic, "holds no messages");
     }
 
+    // Frames of a namespaced robot carry its namespace as prefix.
+    const std::string robot_ns =
+        NamespaceOf(proprio_topic, config.proprio.topic);
+    std::vector<std::pair<std::string, std::string>> frames;
+    for (const TransformConfig& tc : config.transforms) {
+      frames.emplace_back(ResolveFrame(tf_buffer, robot_ns, tc.parent),
+                          ResolveFrame(tf_buffer, robot_ns, tc.child));
+    }
+
     const int64_t tolerance =
         static_cast<int64_t>(config.alignment_tolerance * 1e9);
     std::vector<ConvertedEpisode> episodes;
@@ -402,14 +432,15 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
           }
         }
         for (size_t i = 0; i < config.transforms.size() && ok; ++i) {
-          const TransformConfig& tc = config.transforms[i];
+          const auto& [parent, child] = frames[i];
           try {
             ros::Time stamp;
             stamp.fromNSec(static_cast<uint64_t>(t));
-            step.observation.vectors[tc.key] = TransformToVector(
-                tf_buffer.lookupTransform(tc.parent, tc.child, stamp));
+            step.observation.vectors[config.transforms[i].key] =
+                TransformToVector(
+                    tf_buffer.lookupTransform(parent, child, stamp));
           } catch (const tf2::TransformException& error) {
-            drop("tf " + tc.parent + " -> " + tc.child + ": " + error.what());
+            drop("tf " + parent + " -> " + child + ": " + error.what());
             ok = false;
           }
         }

@@ -85,6 +85,40 @@ TEST_F(BagDatasetTest, ConvertsExactlyTheAlignedSteps) {
   }
 }
 
+TEST_F(BagDatasetTest, NamespacedRobotWithPrefixedFramesGivesTheSameSteps) {
+  // Multi-robot recording: /robot_2/... topics, robot_2/... frames on /tf.
+  WriteBag(Bag("plain"), {});
+  BagOptions robot;
+  robot.ns = "/robot_2";
+  robot.frame_prefix = "robot_2";
+  WriteBag(Bag("robot_2"), robot);
+  // A namespaced robot whose frames are not prefixed (one robot per tf).
+  BagOptions shared_frames;
+  shared_frames.ns = "/robot_3";
+  WriteBag(Bag("robot_3"), shared_frames);
+  std::vector<int64_t> sizes;
+  const auto plain = ConvertBag(Bag("plain"), Config(dir_), &sizes);
+  for (const char* name : {"robot_2", "robot_3"}) {
+    const auto episodes = ConvertBag(Bag(name), Config(dir_), &sizes);
+    ASSERT_EQ(episodes.size(), 1u) << name;
+    ASSERT_EQ(episodes[0].steps.size(), plain[0].steps.size()) << name;
+    EXPECT_EQ(episodes[0].dropped_steps, 0) << episodes[0].drop_reason;
+    for (size_t k = 0; k < plain[0].steps.size(); ++k) {
+      EXPECT_EQ(episodes[0].steps[k].observation.vectors,
+                plain[0].steps[k].observation.vectors)
+          << name << " step " << k;
+      EXPECT_EQ(episodes[0].steps[k].action, plain[0].steps[k].action);
+    }
+  }
+  // Frames of another robot do not stand in for this robot's.
+  BagOptions other;
+  other.ns = "/robot_4";
+  other.frame_prefix = "robot_5";
+  WriteBag(Bag("robot_4"), other);
+  const auto episodes = ConvertBag(Bag("robot_4"), Config(dir_), &sizes);
+  EXPECT_TRUE(episodes.empty() || episodes[0].steps.empty());
+}
+
 TEST_F(BagDatasetTest,
        StepsWithoutObservationWithinToleranceAreDroppedAndCounted) {
   WriteBag(Bag("demo_0"), {});

@@ -44,10 +44,18 @@ struct BagOptions {
   bool skip_camera = false;
   int steps = kSteps;                         // commands in the episode
   int image_width = 640, image_height = 480;  // [px]
+  // A robot recorded in its namespace ("/robot_2": /robot_2/joint_states,
+  // ...), and the prefix of its tf frames ("robot_2" -> robot_2/base_link).
+  std::string ns{};
+  std::string frame_prefix{};
 };
 
 inline void WriteBag(const std::string& path, const BagOptions& o) {
   rosbag::Bag bag(path, rosbag::bagmode::Write);
+  const auto topic = [&o](const std::string& name) { return o.ns + name; };
+  const auto frame = [&o](const std::string& name) {
+    return o.frame_prefix.empty() ? name : o.frame_prefix + "/" + name;
+  };
   oril_msgs::EpisodeEvent event;
   event.header.stamp = At(kStart);
   event.event = oril_msgs::EpisodeEvent::START;
@@ -55,7 +63,7 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
   event.task = "reach";
   event.source = o.source;
   event.outcome = oril_msgs::EpisodeEvent::OUTCOME_UNKNOWN;
-  bag.write("/episode", event.header.stamp, event);
+  bag.write(topic("/episode"), event.header.stamp, event);
   const double end = kStart + o.steps * kControl;
   for (int i = 0; JointStamp(i) < end; ++i) {
     sensor_msgs::JointState js;
@@ -65,14 +73,14 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
     js.velocity = {-1.0, -i * 0.001, 0.0};
     if (o.nan_joint && i == 7)
       js.position[1] = std::numeric_limits<double>::quiet_NaN();
-    bag.write("/joint_states", js.header.stamp, js);
+    bag.write(topic("/joint_states"), js.header.stamp, js);
   }
   for (int k = 0; k * 0.02 < o.steps * kControl; ++k) {
     tf2_msgs::TFMessage tf;
     geometry_msgs::TransformStamped t;
     t.header.stamp = At(kStart + k * 0.02);
-    t.header.frame_id = "base_link";
-    t.child_frame_id = "tool_frame";
+    t.header.frame_id = frame("base_link");
+    t.child_frame_id = frame("tool_frame");
     t.transform.translation.x = k * 0.02;  // x = time since START [m]
     t.transform.rotation.w = 1.0;
     tf.transforms.push_back(t);
@@ -93,23 +101,23 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
         image.data[p + 1] = 100;
         image.data[p + 2] = 200;  // red
       }
-      bag.write("/camera/image_raw", stamp, image);
+      bag.write(topic("/camera/image_raw"), stamp, image);
     }
     oril_msgs::TaskStatus status;
     status.header.stamp = stamp;
     status.reward = k >= 5 ? 1.0f : 0.0f;
-    bag.write("/task_status", stamp, status);
+    bag.write(topic("/task_status"), stamp, status);
     oril_msgs::ActionCommand command;
     command.header.stamp = stamp;  // answers the observation of step k
     command.name = {"j1", o.command_joint};
     command.velocity = {k * 0.1, k * 0.1 + 0.01};
-    bag.write("/command", stamp + ros::Duration(0.003), command);
+    bag.write(topic("/command"), stamp + ros::Duration(0.003), command);
   }
   if (o.with_end) {
     event.header.stamp = At(end);
     event.event = oril_msgs::EpisodeEvent::END;
     event.outcome = oril_msgs::EpisodeEvent::OUTCOME_SUCCESS;
-    bag.write("/episode", event.header.stamp, event);
+    bag.write(topic("/episode"), event.header.stamp, event);
   }
   bag.close();
 }

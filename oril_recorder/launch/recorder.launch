@@ -13,6 +13,9 @@
   <arg name="preroll" default="1.0" />
   <arg name="postroll" default="0.5" />
   <arg name="use_header_stamps" default="true" />
+  <!-- Multi-robot: YAML list of robot namespaces ([] = one robot, this
+       namespace); relative topics are recorded per robot. -->
+  <arg name="robots" default="[]" />
   <arg name="name" default="recorder" />
   <arg name="output" default="screen" />
 
@@ -27,5 +30,6 @@
     <param name="preroll" value="$(arg preroll)" />
     <param name="postroll" value="$(arg postroll)" />
     <param name="use_header_stamps" value="$(arg use_header_stamps)" />
+    <rosparam param="robots" subst_value="true">$(arg robots)</rosparam>
   </node>
 </launch>

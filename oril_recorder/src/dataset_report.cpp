@@ -26,6 +26,11 @@ DatasetReport BuildReport(const std::vector<EpisodeSummary>& episodes,
     if (s.complete()) ++r.complete;
     ++r.by_source_outcome[{s.source.empty() ? "(none)" : s.source,
                            OutcomeName(s.outcome)}];
+    if (!s.robot.empty()) {
+      auto& [n, complete] = r.by_robot[s.robot];
+      ++n;
+      if (s.complete()) ++complete;
+    }
     if (s.end_ns > s.start_ns) r.duration_s.Add(s.DurationS());
     r.messages.Add(static_cast<double>(s.TotalMessages()));
     for (const auto& [topic, t] : s.topics) {
@@ -53,6 +58,13 @@ std::string FormatReport(const DatasetReport& r, const std::string& dir) {
   for (const auto& [key, n] : r.by_source_outcome) {
     out << "  " << std::left << std::setw(28) << key.first << std::setw(10)
         << key.second << std::right << n << "\n";
+  }
+  if (!r.by_robot.empty()) {
+    out << "episodes by robot (complete / all):\n";
+    for (const auto& [robot, counts] : r.by_robot) {
+      out << "  " << std::left << std::setw(28) << robot << std::right
+          << counts.second << " / " << counts.first << "\n";
+    }
   }
   out << "length: duration [s] min " << r.duration_s.min << " mean "
       << r.duration_s.mean << " max " << r.duration_s.max << " (over "

@@ -1,15 +1,41 @@
 #include "oril_recorder/episode_cutter.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
+#include <set>
 
 #include "oril_recorder/episode_files.h"
 
 namespace oril_recorder {
+namespace {
+
+// Evicted pre-roll messages remembered for counting a late START's loss.
+constexpr size_t kMaxEvictionsKept = 20000;
+
+std::string Seconds(int64_t ns) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3f", static_cast<double>(ns) / 1e9);
+  return text;
+}
+
+}  // namespace
 
 EpisodeCutter::EpisodeCutter(const CutterOptions& options, EpisodeSink* sink,
                              LogFn log)
-    : options_(options), sink_(sink), log_(std::move(log)) {}
+    : options_(options),
+      sink_(sink),
+      log_(std::move(log)),
+      recording_since_ns_(options.recording_since_ns) {}
+
+void EpisodeCutter::NoteReceipt(const MessageInfo& info) {
+  // Unknown start (sim time before the first /clock): the first message
+  // received on a running clock, at the earlier of its receive and message
+  // time, so that delivery lag never makes a fresh START look old.
+  if (recording_since_ns_ == 0 && info.receive_ns > 0) {
+    recording_since_ns_ = std::min(info.receive_ns, TimeOf(info));
+  }
+}
 
 int64_t EpisodeCutter::TimeOf(const MessageInfo& info) const {
   return MessageTimeNs(info, options_.use_header_stamps);
@@ -28,6 +54,7 @@ EpisodeCutter::Episode* EpisodeCutter::Find(int64_t time_ns) {
 
 void EpisodeCutter::OnEvent(const EpisodeEventInfo& event,
                             const QueuedMessage& message, int64_t wall_ns) {
+  NoteReceipt(message.info);
   if (event.start) {
     Start(event, message, wall_ns);
   } else {
@@ -86,17 +113,20 @@ void EpisodeCutter::Start(const EpisodeEventInfo& event,
   s.compression = options_.compression;
   s.chunk_size = options_.chunk_size;
   for (const std::string& topic : options_.expected_topics) s.topics[topic];
+  s.robot = options_.robot;
   const int64_t lag_ns = message.info.receive_ns - event.stamp_ns;
-  if (event.stamp_ns < options_.recording_since_ns ||
-      lag_ns > options_.preroll_ns) {
-    // E.g. a latched START delivered when the recorder connected.
-    s.problems.push_back(
-        "joined late: START is stamped " +
-        std::to_string(static_cast<double>(lag_ns) / 1e9) +
-        " s before it reached the recorder; the beginning may be missing");
-    log_(LogLevel::kWarn, "episode '" + event.episode_id +
-                              "': " + s.problems.back() +
+  const std::string lost = LostBeginning(event, lag_ns);
+  if (!lost.empty()) {
+    s.problems.push_back(lost);
+    log_(LogLevel::kWarn, "episode '" + event.episode_id + "': " + lost +
                               "; it will be marked incomplete");
+  } else if (lag_ns > options_.preroll_ns) {
+    // Late but lossless (e.g. a loaded machine and a simulator far faster
+    // than real time): worth knowing, not a defect of the episode.
+    log_(LogLevel::kInfo, "episode '" + event.episode_id + "': START reached " +
+                              "the recorder " + Seconds(lag_ns) +
+                              " s (message time) after its stamp; nothing " +
+                              "of the episode left the pre-roll meanwhile");
   }
   try {
     sink_->Open(s);
@@ -115,8 +145,9 @@ void EpisodeCutter::Start(const EpisodeEventInfo& event,
     if (TimeOf(held.info) < s.start_ns) WriteTo(e, held, TimeOf(held.info));
   }
   // Messages that arrived before the START but belong to the episode.
-  for (const QueuedMessage& held : preroll_) {
-    if (Find(TimeOf(held.info)) == e) WriteTo(e, held, TimeOf(held.info));
+  for (const Held& held : preroll_) {
+    const int64_t time_ns = TimeOf(held.message.info);
+    if (Find(time_ns) == e) WriteTo(e, held.message, time_ns);
   }
   for (auto it = preroll_drops_.begin(); it != preroll_drops_.end();) {
     if (Find(TimeOf(*it)) == e) {
@@ -126,6 +157,39 @@ void EpisodeCutter::Start(const EpisodeEventInfo& event,
       ++it;
     }
   }
+}
+
+std::string EpisodeCutter::LostBeginning(const EpisodeEventInfo& event,
+                                         int64_t lag_ns) {
+  if (event.stamp_ns < recording_since_ns_) {
+    // E.g. a latched START delivered when the recorder connected.
+    return "joined late: START is stamped " +
+           Seconds(recording_since_ns_ - event.stamp_ns) +
+           " s before the recorder started recording; the beginning of the " +
+           "episode was never received";
+  }
+  if (evicted_newest_ns_ < event.stamp_ns) return "";
+  uint64_t count = 0;
+  std::set<std::string> topics;
+  for (const auto& [time_ns, topic] : evicted_) {
+    if (time_ns < event.stamp_ns) continue;
+    ++count;
+    topics.insert(topic);
+  }
+  std::string names;
+  for (const std::string& topic : topics) {
+    names += (names.empty() ? "" : ", ") + topic;
+  }
+  return "lost its beginning: " +
+         (count > 0 ? std::to_string(count) : std::string("some")) +
+         " messages stamped after START" +
+         (names.empty() ? "" : " (" + names + ")") +
+         " left the pre-roll buffer before START reached the recorder, " +
+         Seconds(lag_ns) +
+         " s after its stamp (pre-roll: " + Seconds(options_.preroll_ns) +
+         " s of message time and " + Seconds(options_.preroll_wall_ns) +
+         " s wall, at most " + std::to_string(options_.preroll_max_bytes) +
+         " bytes)";
 }
 
 void EpisodeCutter::End(const EpisodeEventInfo& event,
@@ -151,23 +215,45 @@ void EpisodeCutter::End(const EpisodeEventInfo& event,
   s.outcome = event.outcome;
   if (!event.source.empty()) s.source = event.source;
   if (!event.task.empty()) s.task = event.task;
+  uint64_t after_end = 0;
+  int64_t latest = s.end_ns;
+  for (const int64_t t : recording->times_before_end) {
+    if (t <= s.end_ns) continue;
+    ++after_end;
+    latest = std::max(latest, t);
+  }
+  recording->times_before_end.clear();
+  if (after_end > 0) {
+    // Nothing of the episode is lost, but its bag also holds messages of
+    // the next one (the converter cuts by the events and ignores them).
+    s.warnings.push_back(
+        "END arrived late: " + std::to_string(after_end) +
+        " messages stamped after END (up to " + Seconds(latest - s.end_ns) +
+        " s after it, of the next episode) had already been written into " +
+        "this bag; the recorder fell behind its topics (slow the source " +
+        "down, e.g. the simulator's ~max_step_rate)");
+    log_(LogLevel::kWarn,
+         "episode '" + s.episode_id + "': " + s.warnings.back());
+  }
   WriteTo(recording, message, s.end_ns);
   recording->ended = true;
   recording->close_at_wall_ns = wall_ns + options_.postroll_wall_ns;
 }
 
 void EpisodeCutter::OnMessage(const QueuedMessage& message, int64_t wall_ns) {
+  NoteReceipt(message.info);
   const int64_t time_ns = TimeOf(message.info);
   Episode* episode = Find(time_ns);
   if (episode != nullptr) WriteTo(episode, message, time_ns);
   if (message.info.latched) {
     latched_[{message.info.topic, message.info.publisher}] = message;
   }
-  Remember(message);
+  Remember(message, wall_ns);
   Tick(wall_ns);
 }
 
 void EpisodeCutter::OnDropped(const MessageInfo& info) {
+  NoteReceipt(info);
   const int64_t time_ns = TimeOf(info);
   Episode* episode = Find(time_ns);
   if (episode != nullptr) {
@@ -204,6 +290,7 @@ void EpisodeCutter::WriteTo(Episode* episode, const QueuedMessage& message,
   try {
     sink_->Write(episode->summary.episode_id, message);
     stats.AddRecorded(message.info, time_ns);
+    if (!episode->ended) episode->times_before_end.push_back(time_ns);
   } catch (const std::exception& e) {
     episode->failed = true;
     if (stats.datatype.empty()) stats.datatype = message.info.datatype;
@@ -217,16 +304,33 @@ void EpisodeCutter::WriteTo(Episode* episode, const QueuedMessage& message,
   }
 }
 
-void EpisodeCutter::Remember(const QueuedMessage& message) {
-  preroll_.push_back(message);
+void EpisodeCutter::Remember(const QueuedMessage& message, int64_t wall_ns) {
+  preroll_.push_back({message, wall_ns});
   preroll_bytes_ += message.info.bytes;
   const int64_t newest = TimeOf(message.info);
-  while (!preroll_.empty() &&
-         (preroll_bytes_ > options_.preroll_max_bytes ||
-          TimeOf(preroll_.front().info) < newest - options_.preroll_ns)) {
-    preroll_bytes_ -= preroll_.front().info.bytes;
-    preroll_.pop_front();
+  while (!preroll_.empty()) {
+    const Held& oldest = preroll_.front();
+    const bool old_in_message_time =
+        TimeOf(oldest.message.info) < newest - options_.preroll_ns;
+    const bool old_in_wall_time =
+        options_.preroll_wall_ns <= 0 ||
+        oldest.wall_ns < wall_ns - options_.preroll_wall_ns;
+    if (preroll_bytes_ <= options_.preroll_max_bytes &&
+        !(old_in_message_time && old_in_wall_time)) {
+      break;
+    }
+    Evict();
   }
+}
+
+void EpisodeCutter::Evict() {
+  const MessageInfo& info = preroll_.front().message.info;
+  const int64_t time_ns = TimeOf(info);
+  evicted_newest_ns_ = std::max(evicted_newest_ns_, time_ns);
+  evicted_.emplace_back(time_ns, info.topic);
+  if (evicted_.size() > kMaxEvictionsKept) evicted_.pop_front();
+  preroll_bytes_ -= info.bytes;
+  preroll_.pop_front();
 }
 
 void EpisodeCutter::Tick(int64_t wall_ns) {

@@ -94,11 +94,15 @@ std::string SummaryToYaml(const EpisodeSummary& s) {
   out << YAML::Key << "episode_id" << YAML::Value << s.episode_id;
   out << YAML::Key << "task" << YAML::Value << s.task;
   out << YAML::Key << "source" << YAML::Value << s.source;
+  out << YAML::Key << "robot" << YAML::Value << s.robot;
   out << YAML::Key << "outcome" << YAML::Value << OutcomeName(s.outcome);
   out << YAML::Key << "status" << YAML::Value << StatusName(s.status);
   out << YAML::Key << "complete" << YAML::Value << s.complete();
   out << YAML::Key << "problems" << YAML::Value << YAML::BeginSeq;
   for (const std::string& problem : s.problems) out << problem;
+  out << YAML::EndSeq;
+  out << YAML::Key << "warnings" << YAML::Value << YAML::BeginSeq;
+  for (const std::string& warning : s.warnings) out << warning;
   out << YAML::EndSeq;
   out << YAML::Key << "start_stamp" << YAML::Value << ToSeconds(s.start_ns);
   out << YAML::Key << "end_stamp" << YAML::Value << ToSeconds(s.end_ns);
@@ -138,11 +142,17 @@ EpisodeSummary SummaryFromYaml(const std::string& text,
     s.episode_id = root["episode_id"].as<std::string>();
     s.task = root["task"].as<std::string>("");
     s.source = root["source"].as<std::string>("");
+    s.robot = root["robot"].as<std::string>("");
     s.outcome = OutcomeFromName(root["outcome"].as<std::string>("unknown"));
     s.status = StatusFromName(root["status"].as<std::string>());
     if (root["problems"]) {
       for (const auto& p : root["problems"]) {
         s.problems.push_back(p.as<std::string>());
+      }
+    }
+    if (root["warnings"]) {
+      for (const auto& w : root["warnings"]) {
+        s.warnings.push_back(w.as<std::string>());
       }
     }
     s.start_ns = FromSeconds(root["start_stamp"].as<double>(0.0));
@@ -209,8 +219,9 @@ EpisodeSummary ReadSummaryFile(const std::string& path) {
 std::string FormatSummary(const EpisodeSummary& s) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(2);
-  out << "episode '" << s.episode_id << "' " << StatusName(s.status)
-      << ": task '" << s.task << "', source '" << s.source << "', outcome "
+  out << "episode '" << s.episode_id << "' " << StatusName(s.status) << ": "
+      << (s.robot.empty() ? "" : "robot '" + s.robot + "', ") << "task '"
+      << s.task << "', source '" << s.source << "', outcome "
       << OutcomeName(s.outcome) << ", " << s.DurationS() << " s, "
       << s.TotalMessages() << " messages, " << s.TotalDropped() << " dropped, "
       << s.TotalSeqMissing() << " missing by header.seq";
@@ -225,6 +236,8 @@ std::string FormatSummary(const EpisodeSummary& s) {
   }
   for (const std::string& problem : s.problems)
     out << "\n  problem: " << problem;
+  for (const std::string& warning : s.warnings)
+    out << "\n  warning: " << warning;
   return out.str();
 }
 

@@ -49,4 +49,39 @@ std::optional<int64_t> ParseTfMessageStamp(const uint8_t* data, size_t size) {
   return prefix->stamp_ns;
 }
 
+std::optional<std::vector<std::string>> ParseTfChildFrames(const uint8_t* data,
+                                                           size_t size) {
+  // TransformStamped: Header (seq, stamp, string frame_id), string
+  // child_frame_id, Transform (7 float64); strings are uint32 length + bytes.
+  constexpr size_t kU32 = 4;
+  constexpr size_t kTransformBytes = 7 * 8;
+  if (data == nullptr || size < kU32) return std::nullopt;
+  size_t at = 0;
+  const auto read_u32 = [&](uint32_t* value) {
+    if (size - at < kU32) return false;
+    *value = ReadU32(data + at);
+    at += kU32;
+    return true;
+  };
+  const auto skip = [&](size_t bytes) {
+    if (size - at < bytes) return false;
+    at += bytes;
+    return true;
+  };
+  uint32_t count = 0;
+  if (!read_u32(&count)) return std::nullopt;
+  std::vector<std::string> frames;
+  for (uint32_t i = 0; i < count; ++i) {
+    uint32_t length = 0;
+    if (!skip(kHeaderPrefixBytes) || !read_u32(&length) || !skip(length) ||
+        !read_u32(&length) || size - at < length) {
+      return std::nullopt;
+    }
+    frames.emplace_back(reinterpret_cast<const char*>(data + at), length);
+    at += length;
+    if (!skip(kTransformBytes)) return std::nullopt;
+  }
+  return frames;
+}
+
 }  // namespace oril_recorder

@@ -8,6 +8,7 @@
 
 #include "oril_recorder/bag_recovery.h"
 #include "oril_recorder/episode_files.h"
+#include "oril_recorder/episode_summary.h"
 #include "oril_recorder/header_prefix.h"
 #include "oril_recorder/raw_message.h"
 
@@ -71,47 +72,95 @@ RecorderOptions LoadRecorderOptions(const ros::NodeHandle& pnh) {
   pnh.param("type_timeout", o.type_timeout_s, o.type_timeout_s);
   pnh.param("callback_threads", o.callback_threads, o.callback_threads);
   if (o.callback_threads < 1) o.callback_threads = 1;
+  if (pnh.hasParam("robots") && !pnh.getParam("robots", o.robots)) {
+    throw std::invalid_argument("parameter " + pnh.resolveName("robots") +
+                                " must be a list of robot namespaces");
+  }
   return o;
 }
 
 RecorderNode::RecorderNode(const RecorderOptions& options, ros::NodeHandle nh)
     : options_(options), nh_(std::move(nh)) {
   CheckWritableDirectory(options_.dir);
-  episode_topic_ = nh_.resolveName(options_.episode_topic);
+  if (!options_.robots.empty()) {
+    std::vector<std::string> namespaces;
+    for (const std::string& robot : options_.robots) {
+      namespaces.push_back(nh_.resolveName(robot, /*remap=*/false));
+    }
+    try {
+      router_ = std::make_unique<RobotRouter>(namespaces);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("parameter ~robots: " +
+                                  std::string(e.what()));
+    }
+  }
+  const size_t robots = router_ ? router_->size() : 1;
+  // A topic as robot `i` names it (relative names in its namespace).
+  const auto resolve = [this](size_t i, const std::string& topic) {
+    return router_ ? ros::names::resolve(router_->Namespace(i), topic)
+                   : nh_.resolveName(topic);
+  };
+  for (size_t i = 0; i < robots; ++i) {
+    episode_topics_.push_back(resolve(i, options_.episode_topic));
+  }
   RecoverLeftovers();
 
   BagSinkOptions sink_options;
   sink_options.dir = options_.dir;
   sink_options.lz4 = options_.lz4;
   sink_options.chunk_size = options_.chunk_size;
-  sink_ = std::make_unique<BagSink>(sink_options);
-
-  CutterOptions cutter_options;
-  cutter_options.episode_topic = episode_topic_;
-  cutter_options.use_header_stamps = options_.use_header_stamps;
-  cutter_options.preroll_ns = ToNs(options_.preroll_s);
-  cutter_options.postroll_wall_ns = ToNs(options_.postroll_s);
-  cutter_options.compression = options_.lz4 ? "lz4" : "none";
-  cutter_options.chunk_size = options_.chunk_size;
-  cutter_options.recording_since_ns =
-      static_cast<int64_t>(ros::Time::now().toNSec());
-  cutter_options.expected_topics.push_back(episode_topic_);
-  for (const std::string& topic : options_.topics) {
-    cutter_options.expected_topics.push_back(nh_.resolveName(topic));
+  const int64_t since = static_cast<int64_t>(ros::Time::now().toNSec());
+  for (size_t i = 0; i < robots; ++i) {
+    CutterOptions cutter_options;
+    cutter_options.episode_topic = episode_topics_[i];
+    cutter_options.use_header_stamps = options_.use_header_stamps;
+    cutter_options.preroll_ns = ToNs(options_.preroll_s);
+    cutter_options.preroll_wall_ns = ToNs(options_.preroll_s);
+    cutter_options.postroll_wall_ns = ToNs(options_.postroll_s);
+    cutter_options.compression = options_.lz4 ? "lz4" : "none";
+    cutter_options.chunk_size = options_.chunk_size;
+    cutter_options.recording_since_ns = since;
+    cutter_options.expected_topics.push_back(episode_topics_[i]);
+    for (const std::string& topic : options_.topics) {
+      cutter_options.expected_topics.push_back(resolve(i, topic));
+    }
+    std::string tag;
+    if (router_) {
+      cutter_options.robot = router_->Id(i);
+      tag = "robot " + router_->Id(i) + ": ";
+    }
+    sinks_.push_back(std::make_unique<BagSink>(sink_options));
+    cutters_.push_back(std::make_unique<EpisodeCutter>(
+        cutter_options, sinks_.back().get(),
+        [this, tag](LogLevel level, const std::string& text) {
+          Log(level, tag + text);
+        }));
   }
-  cutter_ = std::make_unique<EpisodeCutter>(
-      cutter_options, sink_.get(),
-      [this](LogLevel level, const std::string& text) { Log(level, text); });
   writer_ = std::thread(&RecorderNode::WriterLoop, this);
 
   nh_.setCallbackQueue(&callback_queue_);
   std::set<std::string> subscribed;
-  Subscribe(episode_topic_);
-  subscribed.insert(episode_topic_);
-  for (const std::string& topic : options_.topics) {
-    const std::string resolved = nh_.resolveName(topic);
-    if (!subscribed.insert(resolved).second) continue;
-    Subscribe(resolved);
+  for (size_t i = 0; i < robots; ++i) {
+    Route route;
+    route.robot = static_cast<int>(i);
+    route.episode = true;
+    if (subscribed.insert(episode_topics_[i]).second) {
+      Subscribe(episode_topics_[i], route);
+    }
+  }
+  for (size_t i = 0; i < robots; ++i) {
+    for (const std::string& topic : options_.topics) {
+      const std::string resolved = resolve(i, topic);
+      if (!subscribed.insert(resolved).second) continue;
+      Route route;
+      if (router_) {
+        const auto robot = router_->RobotOfTopic(resolved);
+        route.robot = robot ? static_cast<int>(*robot) : -1;
+      } else {
+        route.robot = 0;
+      }
+      Subscribe(resolved, route);
+    }
   }
   started_ = ros::WallTime::now();
   topic_check_timer_ = nh_.createWallTimer(
@@ -120,19 +169,40 @@ RecorderNode::RecorderNode(const RecorderOptions& options, ros::NodeHandle nh)
   spinner_ = std::make_unique<ros::AsyncSpinner>(options_.callback_threads,
                                                  &callback_queue_);
   spinner_->start();
-  ROS_INFO_STREAM("recording " << subscribed.size() << " topics into '"
-                               << options_.dir << "' ("
-                               << (options_.lz4 ? "lz4" : "uncompressed")
-                               << ", chunks of " << options_.chunk_size
-                               << " bytes), cutting at " << episode_topic_);
+  std::string cutting_at;
+  for (const std::string& topic : episode_topics_) {
+    cutting_at += (cutting_at.empty() ? "" : ", ") + topic;
+  }
+  ROS_INFO_STREAM("recording "
+                  << subscribed.size() << " topics into '" << options_.dir
+                  << "' (" << (options_.lz4 ? "lz4" : "uncompressed")
+                  << ", chunks of " << options_.chunk_size
+                  << " bytes), cutting at " << cutting_at
+                  << (router_ ? " (one episode stream per robot)" : ""));
 }
 
 RecorderNode::~RecorderNode() { Shutdown("recorder shut down"); }
 
 void RecorderNode::RecoverLeftovers() {
   for (const std::string& active : FindActiveBags(options_.dir)) {
+    // A multi-robot recording: the provisional summary names the robot,
+    // hence the episode topic whose events the bag holds.
+    std::string episode_topic = episode_topics_.front();
+    if (router_) {
+      try {
+        const EpisodeSummary provisional = ReadSummaryFile(
+            EpisodeSummaryPath(options_.dir, EpisodeIdOfBag(active)));
+        for (size_t i = 0; i < router_->size(); ++i) {
+          if (router_->Id(i) == provisional.robot) {
+            episode_topic = episode_topics_[i];
+          }
+        }
+      } catch (const std::exception&) {
+        // No readable summary: recovery reports what it finds.
+      }
+    }
     try {
-      const RecoveryReport report = RecoverActiveBag(active, episode_topic_);
+      const RecoveryReport report = RecoverActiveBag(active, episode_topic);
       ROS_WARN_STREAM("recovered '"
                       << active << "' (left by a recorder that died) as '"
                       << report.bag_path << "': " << report.messages
@@ -146,7 +216,7 @@ void RecorderNode::RecoverLeftovers() {
   }
 }
 
-void RecorderNode::Subscribe(const std::string& topic) {
+void RecorderNode::Subscribe(const std::string& topic, const Route& route) {
   ros::SubscribeOptions ops;
   ops.topic = topic;
   ops.queue_size = static_cast<uint32_t>(options_.subscriber_queue);
@@ -154,9 +224,9 @@ void RecorderNode::Subscribe(const std::string& topic) {
   ops.datatype = ros::message_traits::datatype<topic_tools::ShapeShifter>();
   ops.helper = boost::make_shared<ros::SubscriptionCallbackHelperT<
       const ros::MessageEvent<topic_tools::ShapeShifter const>&>>(
-      [this,
-       topic](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
-        OnMessage(ev, topic);
+      [this, topic,
+       route](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
+        OnMessage(ev, topic, route);
       });
   ops.transport_hints = ros::TransportHints().tcpNoDelay();
   subscribers_.push_back(nh_.subscribe(ops));
@@ -164,7 +234,7 @@ void RecorderNode::Subscribe(const std::string& topic) {
 
 void RecorderNode::OnMessage(
     const ros::MessageEvent<topic_tools::ShapeShifter const>& ev,
-    const std::string& topic) {
+    const std::string& topic, const Route& route) {
   const auto& msg = ev.getConstMessage();
   auto raw = std::make_shared<RawMessage>();
   raw->datatype = msg->getDataType();
@@ -213,9 +283,25 @@ void RecorderNode::OnMessage(
                                 << info.publisher
                                 << " never reached the recorder");
   }
+  if (route.robot >= 0) {
+    item.cutters.push_back(static_cast<size_t>(route.robot));
+  } else if (raw->datatype == kTfMessageType) {
+    // Shared /tf, /tf_static: the robot whose prefix the frames carry;
+    // frames of no robot (a common world) go to every robot.
+    const auto frames = ParseTfChildFrames(raw->data.data(), raw->data.size());
+    if (frames) item.cutters = router_->RobotsOfFrames(*frames);
+    if (item.cutters.size() > 1) {
+      ROS_WARN_STREAM_THROTTLE(
+          kDropWarnPeriodS,
+          topic << ": a message from " << info.publisher
+                << " holds frames of several robots; it is recorded into "
+                << "each of their episodes (publish one robot's frames per "
+                << "message to keep the bags apart)");
+    }
+  }
   item.message.payload = raw;
 
-  if (topic == episode_topic_) {
+  if (route.episode) {
     const auto event = msg->instantiate<oril_msgs::EpisodeEvent>();
     if (!event) {
       ROS_ERROR_STREAM_THROTTLE(kDropWarnPeriodS,
@@ -279,7 +365,8 @@ void RecorderNode::WriterLoop() {
     if (queue_.empty()) {
       if (stopping_) return;
       lock.unlock();
-      cutter_->Tick(WallNowNs());
+      const int64_t now = WallNowNs();
+      for (auto& cutter : cutters_) cutter->Tick(now);
       lock.lock();
       continue;
     }
@@ -288,16 +375,23 @@ void RecorderNode::WriterLoop() {
     queued_bytes_ -= item.message.info.bytes;
     lock.unlock();
     const int64_t now = WallNowNs();
-    switch (item.kind) {
-      case Item::kEvent:
-        cutter_->OnEvent(item.event, item.message, now);
-        break;
-      case Item::kMessage:
-        cutter_->OnMessage(item.message, now);
-        break;
-      case Item::kDrop:
-        cutter_->OnDropped(item.message.info);
-        break;
+    const auto deliver = [&](EpisodeCutter* cutter) {
+      switch (item.kind) {
+        case Item::kEvent:
+          cutter->OnEvent(item.event, item.message, now);
+          break;
+        case Item::kMessage:
+          cutter->OnMessage(item.message, now);
+          break;
+        case Item::kDrop:
+          cutter->OnDropped(item.message.info);
+          break;
+      }
+    };
+    if (item.cutters.empty()) {
+      for (auto& cutter : cutters_) deliver(cutter.get());
+    } else {
+      for (const size_t i : item.cutters) deliver(cutters_.at(i).get());
     }
     lock.lock();
   }
@@ -348,7 +442,7 @@ void RecorderNode::Shutdown(const std::string& reason) {
   }
   cv_.notify_one();
   if (writer_.joinable()) writer_.join();  // drains the queue first
-  if (cutter_) cutter_->Shutdown(reason);
+  for (auto& cutter : cutters_) cutter->Shutdown(reason);
 }
 
 }  // namespace oril_recorder

@@ -59,6 +59,27 @@ TEST(DatasetReport, CountsBySourceAndOutcomeWithLengthsAndRates) {
   EXPECT_NE(text.find("x.bag.active"), std::string::npos);
 }
 
+TEST(DatasetReport, CountsEpisodesPerRobot) {
+  std::vector<EpisodeSummary> episodes = {
+      Episode("r1_a", "teleop", kOutcomeSuccess, EpisodeStatus::kComplete, 2.0,
+              11),
+      Episode("r1_b", "teleop", kOutcomeSuccess, EpisodeStatus::kRecovered, 2.0,
+              11),
+      Episode("r2_a", "teleop", kOutcomeFailure, EpisodeStatus::kComplete, 2.0,
+              11),
+  };
+  episodes[0].robot = episodes[1].robot = "robot_1";
+  episodes[2].robot = "robot_2";
+  const DatasetReport r = BuildReport(episodes, {});
+  EXPECT_EQ(r.by_robot.at("robot_1"), std::make_pair(2, 1));
+  EXPECT_EQ(r.by_robot.at("robot_2"), std::make_pair(1, 1));
+  EXPECT_NE(FormatReport(r, "/d").find("episodes by robot"), std::string::npos);
+  // Single-robot folders print no robot table.
+  episodes[0].robot = episodes[1].robot = episodes[2].robot = "";
+  EXPECT_EQ(FormatReport(BuildReport(episodes, {}), "/d").find("by robot"),
+            std::string::npos);
+}
+
 TEST(DatasetReport, EmptyFolderIsAnEmptyReport) {
   const DatasetReport r = BuildReport({}, {});
   EXPECT_EQ(r.episodes, 0);

@@ -255,20 +255,200 @@ TEST_F(Fixture, LatchedStateIsRepeatedAtEveryEpisodeStart) {
   EXPECT_EQ(Count("l1", "img"), 0u);
 }
 
-TEST_F(Fixture, LateStartIsNeverComplete) {
-  // A latched START received long after its stamp: the beginning is gone.
+TEST_F(Fixture, LateStartWithNothingEvictedIsComplete) {
+  // A loaded machine, a simulator 50x faster than real time: START reaches
+  // the recorder 10 s (message time) after its stamp, but behind every
+  // observation of the episode, all of which the pre-roll still holds.
+  cutter.OnMessage(Msg("img", kSecond, 10 * kSecond), 0);
+  cutter.OnMessage(Msg("img", kSecond + kSecond / 2, 10 * kSecond), 0);
   EpisodeEventInfo e;
   e.episode_id = "late";
   e.stamp_ns = kSecond;
   cutter.OnEvent(e, Msg("episode", kSecond, 10 * kSecond), 0);
   e.start = false;
-  e.stamp_ns = 11 * kSecond;
-  cutter.OnEvent(e, Msg("episode", 11 * kSecond, 11 * kSecond), 0);
+  e.stamp_ns = 2 * kSecond;
+  cutter.OnEvent(e, Msg("episode", 2 * kSecond, 11 * kSecond), 0);
   cutter.Tick(kPostroll);
   ASSERT_EQ(sink.closed.size(), 1u);
-  EXPECT_EQ(sink.closed[0].status, EpisodeStatus::kIncomplete);
+  EXPECT_EQ(sink.closed[0].status, EpisodeStatus::kComplete);
+  EXPECT_TRUE(sink.closed[0].problems.empty());
+  EXPECT_EQ(Count("late", "img"), 2u);
+  EXPECT_TRUE(problems.empty()) << problems.front();
+}
+
+TEST_F(Fixture, LateStartAfterEvictionsIsIncompleteAndSaysWhat) {
+  // 2.5 s of the episode arrive before its START; the 1 s pre-roll keeps
+  // only the last second of them.
+  for (int i = 0; i <= 25; ++i) {
+    const int64_t t = kSecond + i * kSecond / 10;
+    cutter.OnMessage(Msg("img", t, t), 0);
+  }
+  EpisodeEventInfo e;
+  e.episode_id = "late";
+  e.stamp_ns = kSecond;
+  cutter.OnEvent(e, Msg("episode", kSecond, 4 * kSecond), 0);
+  e.start = false;
+  e.stamp_ns = 4 * kSecond;
+  cutter.OnEvent(e, Msg("episode", 4 * kSecond, 4 * kSecond), 0);
+  cutter.Tick(kPostroll);
+  ASSERT_EQ(sink.closed.size(), 1u);
+  const EpisodeSummary& s = sink.closed[0];
+  EXPECT_EQ(s.status, EpisodeStatus::kIncomplete);
+  ASSERT_EQ(s.problems.size(), 1u);
+  // Stamps 1.0 .. 2.4 s left the buffer (older than 3.5 - 1 s): 15.
+  EXPECT_NE(s.problems[0].find("lost its beginning: 15 messages"),
+            std::string::npos)
+      << s.problems[0];
+  EXPECT_NE(s.problems[0].find("(img)"), std::string::npos) << s.problems[0];
+  EXPECT_NE(s.problems[0].find("pre-roll"), std::string::npos);
+  EXPECT_EQ(Count("late", "img"), 11u);
+}
+
+TEST_F(Fixture, PrerollHoldsAWallSecondOfAFastSimulator) {
+  // 50x real time: 5 s of message time arrive within 0.1 s wall, then the
+  // START (stamped at the first of them). With the wall bound nothing is
+  // evicted and the episode is whole.
+  CutterOptions o = Options();
+  o.preroll_wall_ns = kSecond;
+  RecordingSink s2;
+  EpisodeCutter c2(o, &s2, [](LogLevel, const std::string&) {});
+  for (int i = 0; i <= 50; ++i) {
+    const int64_t t = kSecond + i * kSecond / 10;
+    c2.OnMessage(Msg("img", t, t), i * kSecond / 500);
+  }
+  EpisodeEventInfo e;
+  e.episode_id = "fast";
+  e.stamp_ns = kSecond;
+  c2.OnEvent(e, Msg("episode", kSecond, 6 * kSecond), kSecond / 10);
+  e.start = false;
+  e.stamp_ns = 6 * kSecond;
+  c2.OnEvent(e, Msg("episode", 6 * kSecond, 6 * kSecond), kSecond / 10);
+  c2.Tick(kSecond);
+  ASSERT_EQ(s2.closed.size(), 1u);
+  EXPECT_EQ(s2.closed[0].status, EpisodeStatus::kComplete)
+      << s2.closed[0].problems.at(0);
+  EXPECT_EQ(s2.closed[0].topics.at("img").count, 51u);
+  // More than a wall second late: now they are gone, and it says so.
+  RecordingSink s3;
+  EpisodeCutter c3(o, &s3, [](LogLevel, const std::string&) {});
+  for (int i = 0; i <= 50; ++i) {
+    const int64_t t = kSecond + i * kSecond / 10;
+    c3.OnMessage(Msg("img", t, t), i * kSecond / 10);  // real time
+  }
+  e.start = true;
+  e.stamp_ns = kSecond;
+  c3.OnEvent(e, Msg("episode", kSecond, 6 * kSecond), 5 * kSecond);
+  c3.Shutdown("stop");
+  ASSERT_EQ(s3.closed.size(), 1u);
+  EXPECT_NE(s3.closed[0].problems.at(0).find("lost its beginning: 40"),
+            std::string::npos)
+      << s3.closed[0].problems.at(0);
+}
+
+TEST_F(Fixture, LateEndAfterLaterMessagesIsAWarningInTheSummary) {
+  Event(true, "slow", kSecond, 0);
+  cutter.OnMessage(Msg("img", kSecond + 10, kSecond + 10), 0);
+  // The next episode's messages are processed before this END.
+  cutter.OnMessage(Msg("img", 2 * kSecond + 10, 2 * kSecond + 10), 0);
+  cutter.OnMessage(Msg("img", 2 * kSecond + 20, 2 * kSecond + 20), 0);
+  Event(false, "slow", 2 * kSecond, 0);
+  // At END's own stamp is inside (the next START shares it).
+  Event(true, "next", 2 * kSecond, 0);
+  Event(false, "next", 3 * kSecond, 0);
+  cutter.Tick(kPostroll);
+  ASSERT_EQ(sink.closed.size(), 2u);
+  const EpisodeSummary& s = sink.closed[0];
+  // Nothing of it is lost: complete, with a warning.
+  EXPECT_EQ(s.status, EpisodeStatus::kComplete);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("END arrived late: 2 messages stamped after"),
+            std::string::npos)
+      << s.warnings[0];
+  EXPECT_EQ(sink.closed[1].status, EpisodeStatus::kComplete);
+  EXPECT_TRUE(sink.closed[1].warnings.empty());
+  EXPECT_EQ(Count("next", "img"), 2u);  // from the pre-roll
+}
+
+TEST_F(Fixture, EvictionsOfAnEarlierTimeDoNotCountAgainstALateStart) {
+  for (int i = 0; i <= 30; ++i) {  // 0 .. 3 s, before the episode
+    const int64_t t = i * kSecond / 10;
+    cutter.OnMessage(Msg("img", t, t), 0);
+  }
+  EpisodeEventInfo e;
+  e.episode_id = "ok";
+  e.stamp_ns = 3 * kSecond;
+  cutter.OnEvent(e, Msg("episode", 3 * kSecond, 20 * kSecond), 0);
+  cutter.Shutdown("stop");
+  ASSERT_EQ(sink.closed.size(), 1u);
+  ASSERT_EQ(sink.closed[0].problems.size(), 1u);
+  EXPECT_EQ(sink.closed[0].problems[0], "stop");
+}
+
+TEST_F(Fixture, StartStampedBeforeTheRecorderStartedIsIncomplete) {
+  // A latched START replayed to a recorder that joined after it.
+  CutterOptions o = Options();
+  o.recording_since_ns = 5 * kSecond;
+  RecordingSink s2;
+  EpisodeCutter c2(o, &s2, [](LogLevel, const std::string&) {});
+  EpisodeEventInfo e;
+  e.episode_id = "old";
+  e.stamp_ns = kSecond;
+  c2.OnEvent(e, Msg("episode", kSecond, 5 * kSecond), 0);
+  e.start = false;
+  e.stamp_ns = 6 * kSecond;
+  c2.OnEvent(e, Msg("episode", 6 * kSecond, 6 * kSecond), 0);
+  c2.Tick(kPostroll);
+  ASSERT_EQ(s2.closed.size(), 1u);
+  EXPECT_EQ(s2.closed[0].status, EpisodeStatus::kIncomplete);
+  EXPECT_NE(s2.closed[0].problems.at(0).find(
+                "joined late: START is stamped 4.000 s before the recorder "
+                "started recording"),
+            std::string::npos)
+      << s2.closed[0].problems.at(0);
+}
+
+TEST_F(Fixture, UnknownRecordingStartIsTheFirstReceiveTime) {
+  // Sim time before the first /clock: ros::Time::now() was 0 at start-up.
+  // Messages received at clock 0 do not count; the first received at 5 s
+  // does, so a latched START of 1 s replayed after it joined late.
+  cutter.OnMessage(Msg("img", kSecond / 2, 0), 0);
+  cutter.OnMessage(Msg("img", 5 * kSecond, 5 * kSecond), 0);
+  EpisodeEventInfo e;
+  e.episode_id = "replayed";
+  e.stamp_ns = kSecond;
+  cutter.OnEvent(e, Msg("episode", kSecond, 5 * kSecond), 0);
+  cutter.Shutdown("stop");
+  ASSERT_EQ(sink.closed.size(), 1u);
   EXPECT_NE(sink.closed[0].problems.at(0).find("joined late"),
             std::string::npos);
+  // A START that is itself the first message, received on a clock that has
+  // not reached its stamp yet (the simulator publishes /clock after it).
+  RecordingSink s2;
+  EpisodeCutter c2(Options(), &s2, [](LogLevel, const std::string&) {});
+  e.episode_id = "first";
+  e.stamp_ns = 2 * kSecond;
+  c2.OnEvent(e, Msg("episode", 2 * kSecond, 2 * kSecond - 50), 0);
+  e.start = false;
+  e.stamp_ns = 3 * kSecond;
+  c2.OnEvent(e, Msg("episode", 3 * kSecond, 3 * kSecond), 0);
+  c2.Tick(kPostroll);
+  ASSERT_EQ(s2.closed.size(), 1u);
+  EXPECT_EQ(s2.closed[0].status, EpisodeStatus::kComplete);
+}
+
+TEST_F(Fixture, SummariesNameTheRobot) {
+  CutterOptions o = Options();
+  o.robot = "robot_1";
+  RecordingSink s2;
+  EpisodeCutter c2(o, &s2, [](LogLevel, const std::string&) {});
+  EpisodeEventInfo e;
+  e.episode_id = "r";
+  e.stamp_ns = kSecond;
+  c2.OnEvent(e, Msg("episode", kSecond, kSecond), 0);
+  c2.Shutdown("stop");
+  ASSERT_EQ(s2.closed.size(), 1u);
+  EXPECT_EQ(s2.closed[0].robot, "robot_1");
+  EXPECT_EQ(sink.closed.size(), 0u);
 }
 
 TEST_F(Fixture, SilentTopicsAppearWithZeroCounts) {

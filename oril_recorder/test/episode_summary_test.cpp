@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace oril_recorder {
 namespace {
@@ -15,9 +16,11 @@ EpisodeSummary Example() {
   s.episode_id = "ep_1";
   s.task = "insertion";
   s.source = "scripted/noisy_0.5";
+  s.robot = "robot_2";
   s.outcome = kOutcomeSuccess;
   s.status = EpisodeStatus::kIncomplete;
   s.problems = {"write failed: disk full"};
+  s.warnings = {"END arrived late"};
   s.start_ns = 10500000000;
   s.end_ns = 12500000000;
   s.bag = "ep_1.bag";
@@ -41,10 +44,12 @@ TEST(EpisodeSummary, YamlRoundTripKeepsEveryField) {
   EXPECT_EQ(back.episode_id, "ep_1");
   EXPECT_EQ(back.task, "insertion");
   EXPECT_EQ(back.source, "scripted/noisy_0.5");
+  EXPECT_EQ(back.robot, "robot_2");
   EXPECT_EQ(back.outcome, kOutcomeSuccess);
   EXPECT_EQ(back.status, EpisodeStatus::kIncomplete);
   EXPECT_FALSE(back.complete());
   ASSERT_EQ(back.problems.size(), 1u);
+  EXPECT_EQ(back.warnings, std::vector<std::string>{"END arrived late"});
   EXPECT_EQ(back.start_ns, s.start_ns);
   EXPECT_EQ(back.end_ns, s.end_ns);
   EXPECT_DOUBLE_EQ(back.DurationS(), 2.0);
@@ -58,6 +63,17 @@ TEST(EpisodeSummary, YamlRoundTripKeepsEveryField) {
   EXPECT_EQ(back.TotalMessages(), 103u);
   EXPECT_EQ(back.TotalDropped(), 2u);
   EXPECT_NEAR(image.RateHz(), 50.0, 1e-9);
+}
+
+TEST(EpisodeSummary, SummaryWithoutRobotReadsAsSingleRobot) {
+  EpisodeSummary s = Example();
+  s.robot.clear();
+  std::string yaml = SummaryToYaml(s);
+  // Summaries written before the field existed have no `robot` key.
+  const size_t at = yaml.find("robot: \"\"\n");
+  ASSERT_NE(at, std::string::npos) << yaml;
+  yaml.erase(at, std::string("robot: \"\"\n").size());
+  EXPECT_EQ(SummaryFromYaml(yaml, "test").robot, "");
 }
 
 TEST(EpisodeSummary, YamlSaysCompleteOnlyForCompleteEpisodes) {

@@ -42,6 +42,9 @@ struct RunnerOptions {
   double wait_timeout = 60.0;   // [s, wall]
   double start_delay = 0.0;     // [s, wall]
   double shutdown_delay = 0.0;  // [s, wall] after the last END
+  // [s, wall] between an END and the next reset, so that a recorder which
+  // is behind files the END before the next episode's first messages.
+  double reset_delay = 0.0;
 };
 
 RunnerOptions LoadOptions(ros::NodeHandle& pnh) {
@@ -60,6 +63,7 @@ RunnerOptions LoadOptions(ros::NodeHandle& pnh) {
   pnh.param("wait_timeout", o.wait_timeout, o.wait_timeout);
   pnh.param("start_delay", o.start_delay, o.start_delay);
   pnh.param("shutdown_delay", o.shutdown_delay, o.shutdown_delay);
+  pnh.param("reset_delay", o.reset_delay, o.reset_delay);
   // ~mix: a list of {source: <string>, fraction: <number>} (sources hold
   // '/', which a parameter map key cannot).
   XmlRpc::XmlRpcValue mix;
@@ -240,8 +244,12 @@ int main(int argc, char** argv) {
   std::map<std::string, std::pair<int, int>> successes;  // source -> (k, n)
   std::vector<oril_sim_bridge::EpisodeResult> results;
   for (int i = 0; i < options.episodes && ros::ok(); ++i) {
+    if (i > 0 && options.reset_delay > 0) {
+      ros::WallDuration(options.reset_delay).sleep();
+    }
     if (options.episode_length > 0) {
-      nh.setParam("/" + options.bridge + "/episode_length",
+      // Relative to the runner's namespace (a robot's, e.g. /robot_1).
+      nh.setParam(ros::names::resolve(options.bridge) + "/episode_length",
                   options.episode_length);
     }
     oril_msgs::ResetEpisode srv;

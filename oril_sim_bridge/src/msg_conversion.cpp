@@ -53,11 +53,19 @@ geometry_msgs::TransformStamped Relative(const Frame& parent,
 
 }  // namespace
 
+std::string PrefixedFrame(const std::string& prefix, const std::string& frame) {
+  const size_t begin = prefix.find_first_not_of('/');
+  if (begin == std::string::npos) return frame;
+  const size_t end = prefix.find_last_not_of('/');
+  return prefix.substr(begin, end - begin + 1) + "/" + frame;
+}
+
 sensor_msgs::JointState ToJointState(const AgentObservation& obs,
-                                     const ros::Time& stamp) {
+                                     const ros::Time& stamp,
+                                     const std::string& frame_prefix) {
   sensor_msgs::JointState msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = kBaseFrame;
+  msg.header.frame_id = PrefixedFrame(frame_prefix, kBaseFrame);
   msg.name.assign(kJointNames.begin(), kJointNames.end());
   msg.position.assign(obs.position.begin(), obs.position.end());
   msg.velocity.assign(obs.velocity.begin(), obs.velocity.end());
@@ -65,10 +73,11 @@ sensor_msgs::JointState ToJointState(const AgentObservation& obs,
 }
 
 geometry_msgs::PoseArray ToPoseArray(const std::vector<Pose>& objects,
-                                     const ros::Time& stamp) {
+                                     const ros::Time& stamp,
+                                     const std::string& frame_prefix) {
   geometry_msgs::PoseArray msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = kWorldFrame;
+  msg.header.frame_id = PrefixedFrame(frame_prefix, kWorldFrame);
   for (const Pose& p : objects) {
     geometry_msgs::Pose pose;
     pose.position.x = p.position[0];
@@ -113,10 +122,11 @@ std::string FromMessages(Task task, const sensor_msgs::JointState& joints,
 }
 
 sensor_msgs::Image ToImage(const std::vector<std::uint8_t>& rgb, int width,
-                           int height, const ros::Time& stamp) {
+                           int height, const ros::Time& stamp,
+                           const std::string& frame_prefix) {
   sensor_msgs::Image msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = kCameraFrame;
+  msg.header.frame_id = PrefixedFrame(frame_prefix, kCameraFrame);
   msg.width = width;
   msg.height = height;
   msg.encoding = "rgb8";
@@ -127,10 +137,11 @@ sensor_msgs::Image ToImage(const std::vector<std::uint8_t>& rgb, int width,
 }
 
 sensor_msgs::CameraInfo ToCameraInfo(double fovy_deg, int width, int height,
-                                     const ros::Time& stamp) {
+                                     const ros::Time& stamp,
+                                     const std::string& frame_prefix) {
   sensor_msgs::CameraInfo msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = kCameraFrame;
+  msg.header.frame_id = PrefixedFrame(frame_prefix, kCameraFrame);
   msg.width = width;
   msg.height = height;
   msg.distortion_model = "plumb_bob";
@@ -144,7 +155,8 @@ sensor_msgs::CameraInfo ToCameraInfo(double fovy_deg, int width, int height,
 }
 
 std::vector<geometry_msgs::TransformStamped> ArmTransforms(
-    const mjModel* m, const mjData* d, const ros::Time& stamp) {
+    const mjModel* m, const mjData* d, const ros::Time& stamp,
+    const std::string& frame_prefix) {
   std::vector<geometry_msgs::TransformStamped> out;
   Frame world{kWorldFrame, {0, 0, 0}, {1, 0, 0, 0, 1, 0, 0, 0, 1}};
   static const char* const kChain[] = {"base_link",       "j2n6s300_link_1",
@@ -173,6 +185,12 @@ std::vector<geometry_msgs::TransformStamped> ArmTransforms(
     camera.mat[3 * r + 2] = -d->cam_xmat[9 * cam + 3 * r + 2];
   }
   out.push_back(Relative(world, camera, stamp));
+  if (!frame_prefix.empty()) {
+    for (geometry_msgs::TransformStamped& t : out) {
+      t.header.frame_id = PrefixedFrame(frame_prefix, t.header.frame_id);
+      t.child_frame_id = PrefixedFrame(frame_prefix, t.child_frame_id);
+    }
+  }
   return out;
 }
 

@@ -34,8 +34,17 @@ struct BridgeOptions {
   bool start_on_launch = true;
   bool auto_reset = false;
   bool publish_tf = true;
+  // tf_prefix-style prefix of every frame ("robot_1" -> "robot_1/base_link")
+  // for several robots on one /tf; empty = the plain names.
+  std::string frame_prefix;
+  // Prepended to every episode id ("robot_1" -> "robot_1_reach_..."), so
+  // several robots recording into one dataset never share an id.
+  std::string episode_id_prefix;
   double republish_period = 0.5;  // lockstep: re-send an unanswered step [s]
-  double command_timeout = 0.5;   // real time: stale commands -> zero [s]
+  // lockstep: at most this many control steps per wall second (0 = as fast
+  // as the agent answers), so the recorder keeps up with several robots.
+  double max_step_rate = 0.0;    // [steps/s]
+  double command_timeout = 0.5;  // real time: stale commands -> zero [s]
   SimOptions sim;
 };
 
@@ -51,6 +60,18 @@ class SimBridge {
              renderer_->platform().c_str(), options_.sim.scene.image_width,
              options_.sim.scene.image_height, sim_.substeps(),
              options_.sim.scene.timestep);
+    if (!options_.frame_prefix.empty()) {
+      ROS_INFO("sim_bridge: frames prefixed by ~frame_prefix: %s",
+               PrefixedFrame(options_.frame_prefix, kBaseFrame).c_str());
+      if (use_sim_time_) {
+        ROS_WARN(
+            "sim_bridge: /use_sim_time is true with ~frame_prefix '%s': with "
+            "several simulated robots each bridge publishes /clock and the "
+            "clocks conflict; multi-robot runs use /use_sim_time false "
+            "(oril_bringup record_multi_robot.launch)",
+            options_.frame_prefix.c_str());
+      }
+    }
     image_pub_ = nh_.advertise<sensor_msgs::Image>(kImageTopic, 10);
     info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>(kCameraInfoTopic, 10);
     joints_pub_ = nh_.advertise<sensor_msgs::JointState>(kJointStatesTopic, 10);
@@ -102,7 +123,13 @@ class SimBridge {
     pnh.param("start_on_launch", o.start_on_launch, o.start_on_launch);
     pnh.param("auto_reset", o.auto_reset, o.auto_reset);
     pnh.param("publish_tf", o.publish_tf, o.publish_tf);
+    pnh.param("frame_prefix", o.frame_prefix, o.frame_prefix);
+    pnh.param("episode_id_prefix", o.episode_id_prefix, o.episode_id_prefix);
     pnh.param("republish_period", o.republish_period, o.republish_period);
+    pnh.param("max_step_rate", o.max_step_rate, o.max_step_rate);
+    if (o.max_step_rate < 0.0) {
+      throw std::invalid_argument("~max_step_rate must be >= 0 [steps/s]");
+    }
     pnh.param("command_timeout", o.command_timeout, o.command_timeout);
     pnh.param("control_period", o.sim.control_period, o.sim.control_period);
     pnh.param("timestep", o.sim.scene.timestep, o.sim.scene.timestep);
@@ -148,6 +175,9 @@ class SimBridge {
     sim_.Reset(task, static_cast<std::uint32_t>(seed));
     episode_id_ = MakeEpisodeId(task_name, run_, episode_index_++,
                                 static_cast<std::uint32_t>(seed));
+    if (!options_.episode_id_prefix.empty()) {
+      episode_id_ = options_.episode_id_prefix + "_" + episode_id_;
+    }
     source_ = source;
     seed_ = seed;
     active_ = true;
@@ -194,18 +224,19 @@ class SimBridge {
     }
     const AgentObservation obs = sim_.Observe();
     if (options_.publish_tf)
-      tf_.sendTransform(ArmTransforms(sim_.model(), sim_.data(), stamp_));
+      tf_.sendTransform(ArmTransforms(sim_.model(), sim_.data(), stamp_,
+                                      options_.frame_prefix));
     if (image_pub_.getNumSubscribers() > 0 ||
         info_pub_.getNumSubscribers() > 0) {
       renderer_->Render(sim_.model(), sim_.mujoco().data(), &rgb_);
       const int camera = mj_name2id(sim_.model(), mjOBJ_CAMERA, "front");
       info_pub_.publish(ToCameraInfo(sim_.model()->cam_fovy[camera],
                                      renderer_->width(), renderer_->height(),
-                                     stamp_));
-      image_pub_.publish(
-          ToImage(rgb_, renderer_->width(), renderer_->height(), stamp_));
+                                     stamp_, options_.frame_prefix));
+      image_pub_.publish(ToImage(rgb_, renderer_->width(), renderer_->height(),
+                                 stamp_, options_.frame_prefix));
     }
-    poses_pub_.publish(ToPoseArray(obs.objects, stamp_));
+    poses_pub_.publish(ToPoseArray(obs.objects, stamp_, options_.frame_prefix));
     oril_msgs::TaskStatus status;
     status.header.stamp = stamp_;
     status.task = TaskName(sim_.task());
@@ -213,7 +244,7 @@ class SimBridge {
     status.reward = status.success ? 1.0f : 0.0f;
     status_pub_.publish(status);
     // Last: an agent acts once it has joint_states (and object_poses).
-    joints_pub_.publish(ToJointState(obs, stamp_));
+    joints_pub_.publish(ToJointState(obs, stamp_, options_.frame_prefix));
     published_ = true;
     published_wall_ = ros::WallTime::now();
   }
@@ -238,7 +269,10 @@ class SimBridge {
   void RunLockstep() {
     ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
     while (ros::ok()) {
-      if (active_ && !published_) PublishObservation();
+      if (active_ && !published_) {
+        ThrottleStep();
+        PublishObservation();
+      }
       queue->callAvailable(ros::WallDuration(active_ ? 0.01 : 0.1));
       if (!active_) continue;
       if (have_command_) {
@@ -249,6 +283,18 @@ class SimBridge {
         // Nobody answered (yet): send the same step again, same stamp.
         PublishObservation();
       }
+    }
+  }
+
+  // Lockstep with ~max_step_rate: waits until the next step is due.
+  void ThrottleStep() {
+    if (options_.max_step_rate <= 0.0) return;
+    const ros::WallTime now = ros::WallTime::now();
+    if (now < next_step_wall_) {
+      (next_step_wall_ - now).sleep();
+      next_step_wall_ += ros::WallDuration(1.0 / options_.max_step_rate);
+    } else {
+      next_step_wall_ = now + ros::WallDuration(1.0 / options_.max_step_rate);
     }
   }
 
@@ -331,7 +377,7 @@ class SimBridge {
   long clock_steps_ = 0;
   ros::Time stamp_;
   bool published_ = false;
-  ros::WallTime published_wall_, episode_wall_start_;
+  ros::WallTime published_wall_, episode_wall_start_, next_step_wall_;
   bool have_command_ = false;
   JointVector command_{};
   bool have_latest_ = false;

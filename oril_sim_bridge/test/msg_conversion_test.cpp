@@ -43,6 +43,33 @@ TEST(MsgConversion, ImageAndCameraInfo) {
   EXPECT_NEAR(info.K[2], 32.0, 1e-9);
 }
 
+TEST(MsgConversion, FramePrefixNamesEveryFrameOfOneRobot) {
+  EXPECT_EQ(PrefixedFrame("", "base_link"), "base_link");
+  EXPECT_EQ(PrefixedFrame("robot_1", "base_link"), "robot_1/base_link");
+  EXPECT_EQ(PrefixedFrame("/robot_1/", "base_link"), "robot_1/base_link");
+  EXPECT_EQ(PrefixedFrame("/", "base_link"), "base_link");
+  Simulator sim;
+  sim.Reset(Task::kReach, 0);
+  const auto plain = ArmTransforms(sim.model(), sim.data(), ros::Time(3));
+  const auto tfs =
+      ArmTransforms(sim.model(), sim.data(), ros::Time(3), "robot_2");
+  ASSERT_EQ(tfs.size(), plain.size());
+  for (size_t i = 0; i < tfs.size(); ++i) {
+    EXPECT_EQ(tfs[i].header.frame_id, "robot_2/" + plain[i].header.frame_id);
+    EXPECT_EQ(tfs[i].child_frame_id, "robot_2/" + plain[i].child_frame_id);
+    EXPECT_EQ(tfs[i].transform.translation.x, plain[i].transform.translation.x);
+  }
+  EXPECT_EQ(ToImage({0, 0, 0}, 1, 1, ros::Time(1), "robot_2").header.frame_id,
+            "robot_2/camera_optical_frame");
+  EXPECT_EQ(ToCameraInfo(45.0, 1, 1, ros::Time(1), "robot_2").header.frame_id,
+            "robot_2/camera_optical_frame");
+  EXPECT_EQ(ToPoseArray({}, ros::Time(1), "robot_2").header.frame_id,
+            "robot_2/world");
+  EXPECT_EQ(
+      ToJointState(sim.Observe(), ros::Time(1), "robot_2").header.frame_id,
+      "robot_2/base_link");
+}
+
 TEST(MsgConversion, TfChainEndsAtTheToolFrame) {
   Simulator sim;
   sim.Reset(Task::kReach, 0);

@@ -27,6 +27,8 @@ struct DatasetReport {
   int complete = 0;
   // (source, outcome name) -> episodes.
   std::map<std::pair<std::string, std::string>, int> by_source_outcome;
+  // robot id -> (episodes, complete); only summaries naming a robot.
+  std::map<std::string, std::pair<int, int>> by_robot;
   Spread duration_s;  // [s], episodes with an END only
   Spread messages;
   // topic -> rate over episodes [Hz].

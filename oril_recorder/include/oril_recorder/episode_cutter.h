@@ -11,15 +11,27 @@
 // messages still on the way. The last message of every latched connection
 // (/tf_static, ...) is written at the start of every episode, so each bag
 // stands alone.
+//
+// A START that arrives late is fine as long as nothing of its episode was
+// lost meanwhile: an episode is marked incomplete only for real loss, i.e.
+// messages stamped inside it that left the pre-roll buffer (time or byte
+// bound, see CutterOptions::preroll_wall_ns) before START arrived, or a
+// START older than the recorder itself. An END that arrives after messages
+// stamped later than it (a recorder that cannot keep up) leaves those in
+// the bag: the summary warns about it (EpisodeSummary::warnings).
+// Delivery lag alone (a loaded machine, a simulator far faster than real
+// time) does not count.
 #ifndef ORIL_RECORDER_EPISODE_CUTTER_H_
 #define ORIL_RECORDER_EPISODE_CUTTER_H_
 
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "oril_recorder/episode_summary.h"
@@ -68,6 +80,11 @@ struct CutterOptions {
   bool use_header_stamps = true;
   // Messages kept for a late START, by message time [ns].
   int64_t preroll_ns = 1000000000;
+  // ... and by wall-clock receive time [ns]: a message leaves the pre-roll
+  // only once it is older than both (or the byte bound is hit). Delivery
+  // delays are wall-clock delays; a simulator 50x faster than real time
+  // puts 50 s of message time into one wall second. 0 = message time only.
+  int64_t preroll_wall_ns = 0;
   // Upper bound of the pre-roll buffer [bytes].
   uint64_t preroll_max_bytes = 64ull << 20;
   // Time an episode stays open after its END [ns, wall clock].
@@ -77,8 +94,13 @@ struct CutterOptions {
   std::vector<std::string> expected_topics;
   // ROS time since which the recorder is subscribed [ns]: an episode whose
   // START is older (a latched START replayed to a recorder that joined
-  // late) is missing its beginning and is never complete.
+  // late) is missing its beginning and is never complete. 0 = unknown (sim
+  // time before the first /clock): the first message received on a running
+  // clock stands in for it (the earlier of its receive and message time).
   int64_t recording_since_ns = 0;
+  // Robot id (namespace without slashes) written into every summary; empty
+  // for a single-robot recorder.
+  std::string robot;
   // Written into summaries.
   std::string compression = "none";
   uint64_t chunk_size = 0;
@@ -115,6 +137,9 @@ class EpisodeCutter {
     bool ended = false;
     bool failed = false;
     int64_t close_at_wall_ns = 0;
+    // Message times written before END arrived, to find those stamped after
+    // it (a recorder falling behind: END arriving late).
+    std::vector<int64_t> times_before_end;
   };
 
   int64_t TimeOf(const MessageInfo& info) const;
@@ -125,7 +150,11 @@ class EpisodeCutter {
            int64_t wall_ns);
   void WriteTo(Episode* episode, const QueuedMessage& message, int64_t time_ns);
   void CloseEpisode(Episode* episode);
-  void Remember(const QueuedMessage& message);
+  void Remember(const QueuedMessage& message, int64_t wall_ns);
+  void Evict();
+  void NoteReceipt(const MessageInfo& info);
+  // Why an episode starting at `start_ns` misses messages; empty if none.
+  std::string LostBeginning(const EpisodeEventInfo& event, int64_t lag_ns);
   void CountDrop(Episode* episode, const MessageInfo& info);
 
   CutterOptions options_;
@@ -133,12 +162,23 @@ class EpisodeCutter {
   LogFn log_;
   // Oldest first.
   std::vector<std::unique_ptr<Episode>> open_;
-  std::deque<QueuedMessage> preroll_;
+  struct Held {
+    QueuedMessage message;
+    int64_t wall_ns = 0;  // when it reached the cutter
+  };
+  std::deque<Held> preroll_;
   // Drops not yet attributed to an episode, for a START that comes later.
   std::deque<MessageInfo> preroll_drops_;
   // Last message per latched (topic, publisher).
   std::map<std::pair<std::string, std::string>, QueuedMessage> latched_;
   uint64_t preroll_bytes_ = 0;
+  // options_.recording_since_ns, or as NoteReceipt finds it when unknown.
+  int64_t recording_since_ns_ = 0;
+  // Message times and topics of messages evicted from the pre-roll buffer,
+  // oldest first, at most kMaxEvictionsKept (episode_cutter.cpp);
+  // evicted_newest_ns_ still covers what the cap forgot.
+  std::deque<std::pair<int64_t, std::string>> evicted_;
+  int64_t evicted_newest_ns_ = std::numeric_limits<int64_t>::min();
   std::vector<EpisodeSummary> closed_;
 };
 

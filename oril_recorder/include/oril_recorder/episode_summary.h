@@ -44,10 +44,16 @@ struct EpisodeSummary {
   std::string episode_id;
   std::string task;
   std::string source;
+  // Robot id (its namespace, e.g. "robot_1") in a multi-robot recording;
+  // empty for a single robot.
+  std::string robot;
   int outcome = kOutcomeUnknown;
   EpisodeStatus status = EpisodeStatus::kRecording;
   // Why the episode is not complete (empty when complete).
   std::vector<std::string> problems;
+  // What is odd about a complete episode (e.g. later messages written into
+  // it because its END arrived late); they do not make it incomplete.
+  std::vector<std::string> warnings;
   // START and END stamps [ns]; end_ns 0 when no END was recorded.
   int64_t start_ns = 0;
   int64_t end_ns = 0;

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace oril_recorder {
 
@@ -33,6 +34,12 @@ std::optional<HeaderPrefix> ParseHeaderPrefix(const uint8_t* data, size_t size);
 // which would file a step's transforms into the previous episode. nullopt
 // for an empty or short message.
 std::optional<int64_t> ParseTfMessageStamp(const uint8_t* data, size_t size);
+
+// child_frame_id of every transform of a serialized tf2_msgs/TFMessage, in
+// order (a multi-robot recorder files tf by its frames' robot prefix).
+// nullopt for a truncated or malformed message.
+std::optional<std::vector<std::string>> ParseTfChildFrames(const uint8_t* data,
+                                                           size_t size);
 
 }  // namespace oril_recorder
 

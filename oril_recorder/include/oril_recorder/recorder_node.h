@@ -21,6 +21,7 @@
 
 #include "oril_recorder/bag_sink.h"
 #include "oril_recorder/episode_cutter.h"
+#include "oril_recorder/robot_router.h"
 #include "oril_recorder/topic_stats.h"
 
 namespace oril_recorder {
@@ -45,6 +46,14 @@ struct RecorderOptions {
   // Warn about topics with no publisher after this long [s].
   double type_timeout_s = 5.0;
   int callback_threads = 2;
+  // Multi-robot recording: robot namespaces (relative names resolve in the
+  // node's namespace). Empty = one robot, the node's own namespace. With
+  // robots, every relative entry of `topics` (and the episode topic) is
+  // recorded once per robot, in its namespace, and each robot's episodes
+  // are cut at its own EpisodeEvents; absolute topics are shared: tf goes
+  // to the robot its child frames' prefix names ("robot_1/..."), anything
+  // else (and tf of no robot's frames) into every robot's open episode.
+  std::vector<std::string> robots;
 };
 
 // Reads ~parameters; throws std::invalid_argument naming the parameter.
@@ -60,16 +69,24 @@ class RecorderNode {
   void Shutdown(const std::string& reason);
 
  private:
+  // Where a subscribed topic's messages go: one robot's cutter, or
+  // (robot < 0) every cutter, tf by its frames.
+  struct Route {
+    int robot = -1;
+    bool episode = false;  // the robot's EpisodeEvents
+  };
   struct Item {
     enum Kind { kMessage, kEvent, kDrop } kind = kMessage;
     QueuedMessage message;
     EpisodeEventInfo event;
+    // Cutters it goes to; empty = every cutter.
+    std::vector<size_t> cutters;
   };
 
   void RecoverLeftovers();
-  void Subscribe(const std::string& topic);
+  void Subscribe(const std::string& topic, const Route& route);
   void OnMessage(const ros::MessageEvent<topic_tools::ShapeShifter const>& ev,
-                 const std::string& topic);
+                 const std::string& topic, const Route& route);
   void Push(Item item, bool droppable);
   void WriterLoop();
   void CheckTopics(const ros::WallTimerEvent&);
@@ -81,7 +98,9 @@ class RecorderNode {
   std::unique_ptr<ros::AsyncSpinner> spinner_;
   std::vector<ros::Subscriber> subscribers_;
   ros::WallTimer topic_check_timer_;
-  std::string episode_topic_;  // resolved
+  // Resolved episode topic per cutter (one cutter per robot).
+  std::vector<std::string> episode_topics_;
+  std::unique_ptr<RobotRouter> router_;  // null: one robot
 
   SeqTracker seq_tracker_;
   std::mutex mutex_;
@@ -94,8 +113,9 @@ class RecorderNode {
   std::set<std::string> warned_topics_;
   ros::WallTime started_;
 
-  std::unique_ptr<BagSink> sink_;
-  std::unique_ptr<EpisodeCutter> cutter_;
+  // One sink and cutter per robot (index = router_ robot), or one.
+  std::vector<std::unique_ptr<BagSink>> sinks_;
+  std::vector<std::unique_ptr<EpisodeCutter>> cutters_;
   std::thread writer_;
   bool shut_down_ = false;
 };

@@ -32,12 +32,21 @@ constexpr char kBaseFrame[] = "base_link";
 constexpr char kToolFrame[] = "tool_frame";
 constexpr char kCameraFrame[] = "camera_optical_frame";
 
+// tf_prefix-style frame name for several robots on one /tf: "robot_1" (or
+// "/robot_1/") and "base_link" give "robot_1/base_link"; an empty prefix
+// leaves the frame as it is.
+std::string PrefixedFrame(const std::string& prefix, const std::string& frame);
+
+// Every frame_id below is PrefixedFrame(frame_prefix, <default name>).
+
 // All 9 joints: position [rad], velocity [rad/s]; effort empty.
 sensor_msgs::JointState ToJointState(const AgentObservation& obs,
-                                     const ros::Time& stamp);
+                                     const ros::Time& stamp,
+                                     const std::string& frame_prefix = "");
 // Task objects in frame `world`, in ObjectNames(task) order.
 geometry_msgs::PoseArray ToPoseArray(const std::vector<Pose>& objects,
-                                     const ros::Time& stamp);
+                                     const ros::Time& stamp,
+                                     const std::string& frame_prefix = "");
 // Back to an AgentObservation; joints matched by name. Returns "" or the
 // problem (a joint missing).
 std::string FromMessages(Task task, const sensor_msgs::JointState& joints,
@@ -45,15 +54,20 @@ std::string FromMessages(Task task, const sensor_msgs::JointState& joints,
                          AgentObservation* obs);
 
 sensor_msgs::Image ToImage(const std::vector<std::uint8_t>& rgb, int width,
-                           int height, const ros::Time& stamp);
+                           int height, const ros::Time& stamp,
+                           const std::string& frame_prefix = "");
 // Pinhole model of a MuJoCo camera with vertical field of view `fovy_deg`.
 sensor_msgs::CameraInfo ToCameraInfo(double fovy_deg, int width, int height,
-                                     const ros::Time& stamp);
+                                     const ros::Time& stamp,
+                                     const std::string& frame_prefix = "");
 
 // tf of the arm: world -> base_link -> j2n6s300_link_1 .. _6 -> tool_frame,
-// and world -> camera_optical_frame (z forward, x right, y down).
+// and world -> camera_optical_frame (z forward, x right, y down). With a
+// prefix every frame is prefixed, `world` too: each simulation is a world
+// of its own.
 std::vector<geometry_msgs::TransformStamped> ArmTransforms(
-    const mjModel* model, const mjData* data, const ros::Time& stamp);
+    const mjModel* model, const mjData* data, const ros::Time& stamp,
+    const std::string& frame_prefix = "");
 
 }  // namespace oril_sim_bridge
 
