@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
                  "(oril_bringup/config/deploy.yaml)");
   app.add_option("--report-dir", report_dir,
                  "write episodes.csv and summary.json here");
+  app.add_option("--trace", options.trace_path,
+                 "write a per-step CSV (reward, tool, object, command)");
   bool quiet = false;
   app.add_flag("--quiet", quiet, "no line per episode");
   CLI11_PARSE(app, argc, argv);

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -131,6 +132,8 @@ class InProcessPolicyNode {
   }
 
   const ol::PolicySpec& spec() const { return policy_->spec(); }
+  // The state vector of the last observation acted on (for the trace).
+  const std::vector<float>& last_state() const { return last_state_; }
   bool needs_image() const { return spec().observation.has_image(); }
 
   // A fresh observation history per episode (the clock never goes back).
@@ -161,6 +164,11 @@ class InProcessPolicyNode {
                 : ol::ZeroReason::kNoObservation;
     } else {
       action = policy_->Act(observation->observation, deterministic_);
+      last_state_.clear();
+      for (const auto& [key, size] : spec().observation.vector_keys) {
+        const auto& values = observation->observation.vectors.at(key);
+        last_state_.insert(last_state_.end(), values.begin(), values.end());
+      }
     }
     return safety_->Filter(action, why, 0.0, true).velocity;
   }
@@ -171,6 +179,7 @@ class InProcessPolicyNode {
   ol::DatasetConfig config_;
   std::unique_ptr<ol::CommandSafety> safety_;
   std::unique_ptr<ol::ObservationAssembler> assembler_;
+  std::vector<float> last_state_;
 };
 
 }  // namespace
@@ -206,6 +215,23 @@ std::vector<sim::EpisodeResult> EvaluatePolicyInSim(
                                                sim_options.scene.image_height);
   }
   const std::string source = "policy/" + name;
+  std::ofstream trace;
+  if (!options.trace_path.empty()) {
+    trace.open(options.trace_path);
+    if (!trace) {
+      throw std::runtime_error("cannot write trace '" + options.trace_path +
+                               "'");
+    }
+    trace << "episode,step,reward,tool_x,tool_y,tool_z,object_x,object_y,"
+             "object_z";
+    for (const std::string& joint : node.spec().action_names) {
+      trace << ",cmd_" << joint;
+    }
+    for (const auto& [key, size] : node.spec().observation.vector_keys) {
+      for (int64_t i = 0; i < size; ++i) trace << ",obs_" << key << i;
+    }
+    trace << "\n";
+  }
   std::vector<sim::EpisodeResult> results;
   std::vector<std::uint8_t> rgb;
   int64_t clock_steps = 0;
@@ -232,6 +258,18 @@ std::vector<sim::EpisodeResult> EvaluatePolicyInSim(
       const std::vector<double> command = node.Answer(
           sim::ToJointState(obs, stamp), sim::ToPoseArray(obs.objects, stamp),
           tf, image ? &*image : nullptr, static_cast<int64_t>(stamp.toNSec()));
+      if (trace.is_open()) {
+        const sim::Pose tool = simulator.ToolPose();
+        trace << index << ',' << length - 1 << ',' << simulator.Reward();
+        for (double v : tool.position) trace << ',' << v;
+        for (int i = 0; i < 3; ++i) {
+          trace << ','
+                << (obs.objects.empty() ? 0.0 : obs.objects[0].position[i]);
+        }
+        for (double v : command) trace << ',' << v;
+        for (float v : node.last_state()) trace << ',' << v;
+        trace << '\n';
+      }
       sim::JointVector velocity{};
       const std::string problem =
           sim::ParseCommand(node.spec().action_names, command, &velocity);

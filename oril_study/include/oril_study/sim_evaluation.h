@@ -36,6 +36,9 @@ struct SimEvaluationOptions {
   // Velocity limit and per-step change limit (deploy.yaml keys); the
   // policy's recorded action range is added from its artifact.
   oril_learning::SafetyOptions safety;
+  // Per-step CSV of the policy's episodes (reward, tool and first object
+  // position, the command sent) for debugging; empty = none.
+  std::string trace_path;
 };
 
 // Reads the sim keys (control_period, timestep, success_fraction,
