@@ -108,6 +108,26 @@ TEST_F(TrainingRunTest, WritesMetricsCheckpointArtifactAndAnnotations) {
   EXPECT_GT(all.size(), rewards.size());  // the original topics are kept
 }
 
+TEST_F(TrainingRunTest, SnapshotsArePolicyArtifactsWithTheirDatasetConfig) {
+  TrainingOptions options = Options(6);
+  options.snapshot_every = 2;
+  options.artifact_dataset_yaml = DatasetConfigToYaml(Config(dir_));
+  TrainingRun run(options, AgentConfigFromYaml(kTinyAgent), data_);
+  ASSERT_TRUE(run.Run(nullptr, nullptr));
+  for (int64_t step : {2, 4, 6}) {
+    const fs::path snapshot = SnapshotDir(options.output_dir, step);
+    EXPECT_EQ(snapshot.filename(), "step_0000000" + std::to_string(step));
+    Policy policy(snapshot.string());  // loads: a whole artifact
+    EXPECT_EQ(policy.spec().step, step);
+    EXPECT_EQ(ReadAll(snapshot / kPolicyDatasetFile),
+              options.artifact_dataset_yaml);
+  }
+  EXPECT_FALSE(fs::exists(SnapshotDir(options.output_dir, 1)));
+  EXPECT_EQ(
+      ReadAll(fs::path(options.output_dir) / "policy" / kPolicyDatasetFile),
+      options.artifact_dataset_yaml);
+}
+
 TEST_F(TrainingRunTest, InterruptedRunResumesToTheSameWeights) {
   const AgentConfig config = AgentConfigFromYaml(kTinyAgent);
   {  // Uninterrupted reference in its own folder.

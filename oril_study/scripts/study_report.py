@@ -207,6 +207,21 @@ def pixels(config, results):
     return markdown_table(header, rows)
 
 
+def standard_error(xs):
+    return statistics.stdev(xs) / len(xs) ** 0.5 if len(xs) > 1 else 0.0
+
+
+def noise_note(difference, groups):
+    """'' when |difference| exceeds two standard errors of the difference
+    (the seed means of `groups` combined), else a note saying it does not:
+    with 3 seeds a verdict inside the noise is not evidence either way."""
+    se = sum(standard_error(g) ** 2 for g in groups) ** 0.5
+    if se > 0 and abs(difference) <= 2 * se:
+        return (" — within noise (|difference| %.1f <= 2 standard errors, "
+                "%.1f)" % (abs(difference), 2 * se))
+    return ""
+
+
 def claims(config, results):
     """One line per claim: holds / does not hold / not measured, and by how
     much. Means over seeds per task, then over tasks."""
@@ -222,11 +237,18 @@ def claims(config, results):
         wins = [t for t in both if oril[t] > max(bc_all[t], bc_pos[t])]
         margin = statistics.mean(oril[t] - max(bc_all[t], bc_pos[t])
                                  for t in both)
+        better_bc = [scores(results, experiment="table2", task=t,
+                            agent="BC_all" if bc_all[t] >= bc_pos[t]
+                            else "BC_pos") for t in both]
+        oril_runs = [scores(results, experiment="table2", task=t,
+                            agent="ORIL_P") for t in both]
         lines["beats_bc"] = (
             "%s: ORIL beats the better BC baseline on %d of %d tasks; mean "
-            "margin %+.1f return" % ("holds" if len(wins) == len(both) else
-                                     "partly" if wins else "does not hold",
-                                     len(wins), len(both), margin))
+            "margin %+.1f return%s" % (
+                "holds" if len(wins) == len(both) else
+                "partly" if wins else "does not hold",
+                len(wins), len(both), margin,
+                noise_note(margin, oril_runs + better_bc)))
     ratio_tasks = [t for t in tasks if None not in (oril[t], gt[t])]
     if ratio_tasks:
         o = statistics.mean(oril[t] for t in ratio_tasks)
@@ -234,10 +256,15 @@ def claims(config, results):
         verdict = ("holds" if g > 0 and o >= 0.8 * g else "does not hold")
         lines["close_to_crr_gt"] = (
             "%s: ORIL %.1f vs CRR_GT %.1f mean return over %d tasks (%s of "
-            "CRR_GT; 'close' taken as >= 80%%)" % (
+            "CRR_GT; 'close' taken as >= 80%%)%s" % (
                 verdict, o, g, len(ratio_tasks),
-                "%.0f%%" % (100 * o / g) if g > 0 else "n/a"))
+                "%.0f%%" % (100 * o / g) if g > 0 else "n/a",
+                noise_note(o - g, [scores(results, experiment="table2",
+                                          task=t, agent=a)
+                                   for t in ratio_tasks
+                                   for a in ("ORIL_P", "CRR_GT")])))
     drops = {}
+    groups = []
     for agent in ("ORIL_P", "BC_all"):
         changes = []
         for t in config["table3_tasks"]:
@@ -249,38 +276,63 @@ def claims(config, results):
             if original and amended:
                 changes.append(statistics.mean(amended) -
                                statistics.mean(original))
+                groups += [original, amended]
         if changes:
             drops[agent] = (statistics.mean(changes), len(changes))
     if len(drops) == 2:
         lines["robust_low_quality"] = (
             "%s: adding low-quality episodes changes ORIL by %+.1f and "
-            "BC_all by %+.1f mean return (%d tasks)" % (
+            "BC_all by %+.1f mean return (%d tasks)%s" % (
                 "holds" if drops["ORIL_P"][0] > drops["BC_all"][0] else
                 "does not hold", drops["ORIL_P"][0], drops["BC_all"][0],
-                drops["ORIL_P"][1]))
+                drops["ORIL_P"][1],
+                noise_note(drops["ORIL_P"][0] - drops["BC_all"][0], groups)))
     points = figure1_points(config, results).get("ORIL_P", {})
     if len(points) >= 2:
         small, large = min(points), max(points)
         a, b = statistics.mean(points[small]), statistics.mean(points[large])
         lines["more_unlabeled"] = (
-            "%s: ORIL %.1f with %d unlabeled episodes, %.1f with %d" % (
-                "holds" if b > a else "does not hold", a, small, b, large))
+            "%s: ORIL %.1f with %d unlabeled episodes, %.1f with %d%s" % (
+                "holds" if b > a else "does not hold", a, small, b, large,
+                noise_note(b - a, [points[small], points[large]])))
     task = config["ablation_task"]
     fewest = min(config["ablation_demos"])
     o = scores(results, task=task, agent="ORIL_P", demos=fewest, kind="state")
     p = scores(results, task=task, agent="BC_pos", demos=fewest, kind="state")
     if o and p:
         lines["few_demos"] = (
-            "%s: with %d demonstrations ORIL %.1f vs BC_pos %.1f mean return" %
-            ("holds" if statistics.mean(o) > statistics.mean(p) else
-             "does not hold", fewest, statistics.mean(o), statistics.mean(p)))
+            "%s: with %d demonstrations ORIL %.1f vs BC_pos %.1f mean "
+            "return%s" % (
+                "holds" if statistics.mean(o) > statistics.mean(p) else
+                "does not hold", fewest, statistics.mean(o),
+                statistics.mean(p),
+                noise_note(statistics.mean(o) - statistics.mean(p), [o, p])))
     return "\n".join("- **%s** — %s" % (text, lines.get(
         key, "not measured yet (runs missing)")) for key, text in
         PAPER_CLAIMS) + "\n"
 
 
+def record_invocation(folder, started, seconds, runs_done):
+    """Keeps one row per run_study invocation (start time, wall seconds, new
+    runs) in invocations.csv; returns the total seconds and row count."""
+    path = os.path.join(folder, "invocations.csv")
+    rows = []
+    if os.path.isfile(path):
+        with open(path) as f:
+            rows = [r for r in csv.DictReader(f)
+                    if r["started"] != "%.0f" % started]
+    rows.append({"started": "%.0f" % started, "seconds": "%.0f" % seconds,
+                 "new_runs": str(runs_done)})
+    with open(path + ".tmp", "w", newline="") as out:
+        writer = csv.DictWriter(out, ["started", "seconds", "new_runs"])
+        writer.writeheader()
+        writer.writerows(rows)
+    os.rename(path + ".tmp", path)
+    return sum(float(r["seconds"]) for r in rows), len(rows)
+
+
 def write(folder, config, results, references, datasets, seconds, runs_done,
-          final):
+          final, started=0.0):
     os.makedirs(folder, exist_ok=True)
     write_runs_csv(os.path.join(folder, "runs.csv"), results)
     parts = ["# Study results (written by `rosrun oril_study run_study`)\n",
@@ -316,10 +368,12 @@ def write(folder, config, results, references, datasets, seconds, runs_done,
         config["pixel_task"], config["pixel_steps"]) +
         pixels(config, results))
     parts.append("## The paper's claims here\n\n" + claims(config, results))
+    total, count = record_invocation(folder, started, seconds, runs_done)
     parts.append("## Wall time\n\nThis invocation: %.0f s, %d new runs%s. "
-                 "Runs recorded in total: %d (runs.csv).\n" % (
+                 "All %d invocations so far (invocations.csv): %.0f s. Runs "
+                 "recorded in total: %d (runs.csv).\n" % (
                      seconds, runs_done, " (finished)" if final else
-                     " (in progress)", len(results)))
+                     " (in progress)", count, total, len(results)))
     text = "\n".join(parts)
     path = os.path.join(folder, "README.md")
     with open(path + ".tmp", "w") as out:

@@ -57,6 +57,19 @@ class StudyReport(unittest.TestCase):
         for line in lines[2:]:
             self.assertIn("not measured yet", line)
 
+    def test_a_difference_inside_the_seed_noise_says_so(self):
+        results = [run("table2", "box", "ORIL_P", 0, 10.0),
+                   run("table2", "box", "ORIL_P", 1, 30.0),
+                   run("table2", "box", "BC_all", 0, 5.0),
+                   run("table2", "box", "BC_all", 1, 25.0),
+                   run("table2", "box", "BC_pos", 0, 1.0),
+                   run("table2", "box", "BC_pos", 1, 3.0)]
+        config = dict(CONFIG, tasks=["box"])
+        line = study_report.claims(config, results).splitlines()[0]
+        self.assertIn("holds: ORIL beats the better BC baseline on 1 of 1",
+                      line)
+        self.assertIn("within noise", line)
+
     def test_robustness_and_data_claims(self):
         results = [run("table2", "box", "ORIL_P", 0, 30.0),
                    run("table2", "box", "BC_all", 0, 20.0),
