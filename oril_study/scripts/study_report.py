@@ -253,7 +253,8 @@ def claims(config, results):
     if ratio_tasks:
         o = statistics.mean(oril[t] for t in ratio_tasks)
         g = statistics.mean(gt[t] for t in ratio_tasks)
-        verdict = ("holds" if g > 0 and o >= 0.8 * g else "does not hold")
+        verdict = ("not shown (CRR_GT itself scores %.1f)" % g if g <= 0 else
+                   "holds" if o >= 0.8 * g else "does not hold")
         lines["close_to_crr_gt"] = (
             "%s: ORIL %.1f vs CRR_GT %.1f mean return over %d tasks (%s of "
             "CRR_GT; 'close' taken as >= 80%%)%s" % (
