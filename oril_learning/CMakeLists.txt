@@ -88,7 +88,8 @@ target_compile_options(bag_conversion_benchmark PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(bag_conversion_benchmark ${PROJECT_NAME}_ros CLI11::CLI11)
 
 # Prints update steps/s, GFLOP/s and peak RSS of every agent (not a test).
-add_executable(${PROJECT_NAME}_benchmark src/learning_benchmark.cpp)
+add_executable(${PROJECT_NAME}_benchmark src/learning_benchmark.cpp
+  benchmark/synthetic_dataset.cpp)
 target_compile_options(${PROJECT_NAME}_benchmark PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_benchmark
   ${PROJECT_NAME}_core CLI11::CLI11
@@ -96,7 +97,8 @@ target_link_libraries(${PROJECT_NAME}_benchmark
 
 # Prints data-parallel cost: gradient bytes and all-reduce time per update,
 # 1 rank vs 2 ranks over loopback (not a test).
-add_executable(distributed_benchmark benchmark/distributed_benchmark.cpp)
+add_executable(distributed_benchmark benchmark/distributed_benchmark.cpp
+  benchmark/synthetic_dataset.cpp)
 target_compile_options(distributed_benchmark PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(distributed_benchmark ${PROJECT_NAME}_core CLI11::CLI11)
 

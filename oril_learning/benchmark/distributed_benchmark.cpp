@@ -13,7 +13,6 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
-#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,11 +20,11 @@
 #include "oril_learning/agent.h"
 #include "oril_learning/distributed.h"
 #include "oril_learning/torch_runtime.h"
+#include "synthetic_dataset.h"
 
 namespace oril_learning {
 namespace {
 
-constexpr int64_t kActionSize = 9;  // Jaco: 6 arm joints + 3 fingers
 constexpr int kRanks = 2;
 
 using Clock = std::chrono::steady_clock;
@@ -34,38 +33,6 @@ double Median(std::vector<double> values) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
   return values[values.size() / 2];
-}
-
-// Random-walk 40-d states, every 5th episode a demonstration (as in
-// oril_learning_benchmark).
-std::shared_ptr<const Dataset> SyntheticDataset(int episodes, int length) {
-  ObservationSpec spec;
-  spec.vector_keys = {{"proprio", 18}, {"object_poses", 22}};
-  std::vector<std::string> names;
-  for (int64_t i = 0; i < kActionSize; ++i) {
-    names.push_back("a" + std::to_string(i));
-  }
-  std::mt19937_64 random(1);
-  std::normal_distribution<float> normal(0.0f, 1.0f);
-  DatasetBuilder builder(spec, names);
-  for (int e = 0; e < episodes; ++e) {
-    builder.BeginEpisode(
-        "episode_" + std::to_string(e),
-        e % 5 == 0 ? EpisodeLabel::kDemonstration : EpisodeLabel::kUnlabeled);
-    for (int t = 0; t < length; ++t) {
-      StepObservation observation;
-      for (const auto& key : spec.vector_keys) {
-        std::vector<float>& values = observation.vectors[key.first];
-        for (int64_t i = 0; i < key.second; ++i)
-          values.push_back(normal(random));
-      }
-      std::vector<float> action(kActionSize);
-      for (float& a : action) a = 0.3f * normal(random);
-      builder.AddStep(observation, action, 0.0f);
-    }
-    builder.EndEpisode();
-  }
-  return std::make_shared<Dataset>(builder.Build());
 }
 
 struct Timing {
@@ -131,7 +98,7 @@ int main(int argc, char** argv) {
     std::printf("%-6s %-7s %9s %8s %9s %11s %11s %11s %8s\n", "", "",
                 "(global)", "/update", "s/update", "ms (med)", "ms (med)",
                 "ms (med)", "");
-    const auto dataset = SyntheticDataset(20, 50);
+    const auto dataset = BenchmarkDataset(/*pixels=*/false, 20, 50);
     for (const std::string& preset : presets) {
       const int steps = preset == "paper" ? paper_steps : cpu_steps;
       for (const std::string& agent_name : agents) {

@@ -9,17 +9,16 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "../benchmark/synthetic_dataset.h"
 #include "oril_learning/agent.h"
 #include "oril_learning/torch_runtime.h"
 
 namespace oril_learning {
 namespace {
 
-constexpr int64_t kActionSize = 9;  // Jaco: 6 arm joints + 3 fingers
 constexpr int64_t kSgemmSize = 1024;
 constexpr int kSgemmRepeats = 20;
 
@@ -45,49 +44,6 @@ double SgemmGflops() {
   const double flops =
       2.0 * kSgemmSize * kSgemmSize * kSgemmSize * kSgemmRepeats;
   return flops / Seconds(start) / 1e9;
-}
-
-// Episodes of random-walk observations; a few labelled demonstrations.
-std::shared_ptr<const Dataset> SyntheticDataset(bool pixels, int episodes,
-                                                int length) {
-  ObservationSpec spec;
-  if (pixels) {
-    spec.vector_keys = {{"proprio", 18}};
-    spec.image_key = "camera";
-    spec.image_height = 64;
-    spec.image_width = 64;
-  } else {
-    spec.vector_keys = {{"proprio", 18}, {"object_poses", 22}};  // 40-d
-  }
-  std::vector<std::string> names;
-  for (int64_t i = 0; i < kActionSize; ++i) {
-    names.push_back("a" + std::to_string(i));
-  }
-  std::mt19937_64 random(1);
-  std::normal_distribution<float> normal(0.0f, 1.0f);
-  DatasetBuilder builder(spec, names);
-  for (int e = 0; e < episodes; ++e) {
-    builder.BeginEpisode(
-        "episode_" + std::to_string(e),
-        e % 5 == 0 ? EpisodeLabel::kDemonstration : EpisodeLabel::kUnlabeled);
-    for (int t = 0; t < length; ++t) {
-      StepObservation observation;
-      for (const auto& key : spec.vector_keys) {
-        std::vector<float>& values = observation.vectors[key.first];
-        for (int64_t i = 0; i < key.second; ++i)
-          values.push_back(normal(random));
-      }
-      if (pixels) {
-        observation.image.resize(64 * 64 * 3);
-        for (uint8_t& pixel : observation.image) pixel = random() & 0xff;
-      }
-      std::vector<float> action(kActionSize);
-      for (float& a : action) a = 0.3f * normal(random);
-      builder.AddStep(observation, action, (random() % 4 == 0) ? 1.0f : 0.0f);
-    }
-    builder.EndEpisode();
-  }
-  return std::make_shared<Dataset>(builder.Build());
 }
 
 }  // namespace
@@ -131,7 +87,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "--inputs: unknown input '%s'\n", input.c_str());
         return 2;
       }
-      const auto dataset = SyntheticDataset(pixels, 20, 50);
+      const auto dataset = BenchmarkDataset(pixels, 20, 50);
       const int steps = pixels ? pixel_steps : state_steps;
       for (const std::string& agent_name : agents) {
         AgentConfig config;

@@ -94,13 +94,13 @@ def table3(config, results):
 
 def figure1_points(config, results):
     task = config["figure1_task"]
+    demos = table2_demos(results, task)
     points = {}
     for agent in config["figure1_agents"]:
         for r in results:
             if r["task"] == task and r["agent"] == agent and \
                     r["kind"] == "state" and r["experiment"] in (
-                        "figure1", "table2") and \
-                    r["demos"] == table2_demos(results, task):
+                        "figure1", "table2") and r["demos"] == demos:
                 points.setdefault(agent, {}).setdefault(
                     r["unlabeled"], []).append(r["score"])
     return points
@@ -153,23 +153,18 @@ def figure1(config, results, png_path):
 
 def ablation(config, results):
     task = config["ablation_task"]
-    counts = sorted({r["demos"] for r in results if r["task"] == task and
-                     r["kind"] == "state" and r["experiment"] in (
-                         "ablation", "table2") and
-                     r["unlabeled"] + r["demos"] == dataset_size(results,
-                                                                  task)})
+    size = dataset_size(results, task)
+    # Runs on the whole dataset, with any D_E size.
+    runs = [r for r in results if r["task"] == task and r["kind"] == "state"
+            and r["experiment"] in ("ablation", "table2") and
+            r["unlabeled"] + r["demos"] == size]
     header = ["|D_E| episodes"] + config["ablation_agents"]
     rows = []
-    for count in counts:
-        row = [count]
-        for agent in config["ablation_agents"]:
-            row.append(cell([r["score"] for r in results
-                             if r["task"] == task and r["agent"] == agent and
-                             r["demos"] == count and r["kind"] == "state" and
-                             r["experiment"] in ("ablation", "table2") and
-                             r["unlabeled"] + r["demos"] ==
-                             dataset_size(results, task)]))
-        rows.append(row)
+    for count in sorted({r["demos"] for r in runs}):
+        rows.append([count] + [cell([r["score"] for r in runs
+                                     if r["agent"] == agent and
+                                     r["demos"] == count])
+                               for agent in config["ablation_agents"]])
     return markdown_table(header, rows)
 
 
