@@ -53,6 +53,15 @@ install(DIRECTORY config
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  # The scripted reference, with and without the deployed safety filter.
+  catkin_add_gtest(${PROJECT_NAME}_scripted_evaluation_test
+    test/scripted_evaluation_test.cpp)
+  target_compile_options(${PROJECT_NAME}_scripted_evaluation_test PRIVATE
+    ${ORIL_WARNINGS})
+  target_link_libraries(${PROJECT_NAME}_scripted_evaluation_test
+    ${PROJECT_NAME}_sim_evaluation GTest::gtest_main)
+  target_compile_definitions(${PROJECT_NAME}_scripted_evaluation_test PRIVATE
+    ORIL_DEPLOY_YAML="${CMAKE_CURRENT_SOURCE_DIR}/../oril_bringup/config/deploy.yaml")
   # evaluate_in_sim gives evaluate.launch's returns, episode by episode.
   add_rostest(test/evaluation_matches_ros.test)
   # Tables and the claims check from synthetic run records.

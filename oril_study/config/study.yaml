@@ -34,13 +34,18 @@ eval_episodes: 10
 eval_base_seed: 100000
 
 # --- Figure 1: ORIL vs BC_all as D_U grows (D_E fixed) ---
-figure1_task: box
+# On slide: at this budget it is the only block task on which any agent
+# scores above zero in Table 2 (every agent, CRR_GT included, scores 0 on
+# box, insertion and stack), so only there can a change be seen. Chosen
+# on that floor effect, not on which agent wins.
+figure1_task: slide
 figure1_agents: [ORIL_P, BC_all]
 # Fractions of D_U kept (1.0 = the Table 2 dataset; runs are shared).
 figure1_unlabeled_fractions: [0.25, 0.5, 1.0]
 
 # --- demonstration-count ablation: BC_pos vs ORIL ---
-ablation_task: box
+# On slide, for the reason given at figure1_task.
+ablation_task: slide
 ablation_agents: [ORIL_P, BC_pos]
 # |D_E| (12 = the Table 2 dataset; runs are shared).
 ablation_demos: [4, 12, 24]

@@ -1,7 +1,8 @@
-# The study on `reach`, the one task where the learned agents score above
-# zero at this machine's budget (on box, insertion, slide and stack every
-# agent, CRR with the true reward included, scores 0 after 4000 updates;
-# README.md, "Study"). Same settings as study.yaml otherwise; no pixel runs.
+# The study on `reach`, the task on which the learned agents score well
+# above zero at this machine's budget (after 4000 updates every agent, CRR
+# with the true reward included, scores 0 on box, insertion and stack, and
+# at most ~10 of 130 on slide; README.md, "Study"). Same settings as
+# study.yaml otherwise; no pixel runs.
 #   rosrun oril_study run_study --config $(rospack find oril_study)/config/study_reach.yaml \
 #       --results results/study_reach
 # The paper's experiments in simulation (oril_study/scripts/run_study).

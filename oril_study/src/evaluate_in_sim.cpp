@@ -51,11 +51,20 @@ int main(int argc, char** argv) {
                  "write episodes.csv and summary.json here");
   app.add_option("--trace", options.trace_path,
                  "write a per-step CSV (reward, tool, object, command)");
+  app.add_flag("--safety-filter", options.filter_scripted,
+               "with --source: pass the agent's commands through the "
+               "deployed safety filter (--deploy-config limits)");
   bool quiet = false;
   app.add_flag("--quiet", quiet, "no line per episode");
   CLI11_PARSE(app, argc, argv);
   if (policy.empty() && source.empty()) {
     std::fprintf(stderr, "evaluate_in_sim: give --policy or --source\n");
+    return 2;
+  }
+  if (options.filter_scripted && source.empty()) {
+    std::fprintf(stderr,
+                 "evaluate_in_sim: --safety-filter is for --source agents (a "
+                 "policy's commands always pass the filter)\n");
     return 2;
   }
   options.deterministic = !sampled;

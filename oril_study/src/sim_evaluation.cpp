@@ -3,6 +3,7 @@
 #include <tf2_msgs/TFMessage.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -294,6 +295,10 @@ std::vector<sim::EpisodeResult> EvaluateScriptedInSim(
   sim::SimOptions sim_options = options.sim;
   sim_options.episode_length = options.episode_length;
   sim::Simulator simulator(sim_options);
+  std::optional<ol::CommandSafety> safety;
+  if (options.filter_scripted) {
+    safety.emplace(options.safety, static_cast<size_t>(sim::kNumJoints));
+  }
   std::vector<sim::EpisodeResult> results;
   for (int index = 0; index < options.episodes; ++index) {
     const auto seed = static_cast<std::uint32_t>(options.base_seed + index);
@@ -305,7 +310,14 @@ std::vector<sim::EpisodeResult> EvaluateScriptedInSim(
     while (!simulator.Done()) {
       episode_return += simulator.Reward();
       ++length;
-      simulator.Step(agent->Act(simulator.Observe()));
+      sim::JointVector velocity = agent->Act(simulator.Observe());
+      if (safety) {
+        const std::vector<float> action(velocity.begin(), velocity.end());
+        const std::vector<double> command =
+            safety->Filter(action, ol::ZeroReason::kNone, 0.0, true).velocity;
+        std::copy(command.begin(), command.end(), velocity.begin());
+      }
+      simulator.Step(velocity);
     }
     results.push_back(Result(options, index, source, length, episode_return,
                              simulator.Succeeded()));

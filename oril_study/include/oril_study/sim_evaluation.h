@@ -36,6 +36,10 @@ struct SimEvaluationOptions {
   // Velocity limit and per-step change limit (deploy.yaml keys); the
   // policy's recorded action range is added from its artifact.
   oril_learning::SafetyOptions safety;
+  // Scripted agents only: pass their commands through the deployed safety
+  // filter (`safety`'s velocity and change limits), to see whether the
+  // filter alone keeps the task from being done.
+  bool filter_scripted = false;
   // Per-step CSV of the policy's episodes (reward, tool and first object
   // position, the command sent) for debugging; empty = none.
   std::string trace_path;
@@ -67,7 +71,9 @@ std::vector<oril_sim_bridge::EpisodeResult> EvaluatePolicyInSim(
     const EpisodeCallback& on_episode = nullptr);
 
 // The same episodes acted by a scripted agent ("scripted/expert", ...): the
-// reference row of a results table.
+// reference row of a results table. With `options.filter_scripted` its
+// commands go through CommandSafety first, one filter for the whole run as
+// for a policy.
 std::vector<oril_sim_bridge::EpisodeResult> EvaluateScriptedInSim(
     const std::string& source, const SimEvaluationOptions& options,
     const EpisodeCallback& on_episode = nullptr);
