@@ -48,3 +48,8 @@ observation_timeout: 0.25
 # when stamped in [t - tolerance, t]. < 0 = the value in the policy's
 # dataset.yaml (what training used). Default: -1.
 alignment_tolerance: -1.0
+# tf_prefix of this robot's frames when several robots share one /tf (the
+# bridge's ~frame_prefix, e.g. robot_1): the policy's transforms are looked
+# up between "<frame_prefix>/<frame>" frames. "" = the frames as trained.
+# Default: "".
+frame_prefix: ""

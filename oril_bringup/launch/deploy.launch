@@ -16,6 +16,10 @@
   <arg name="deterministic" default="true"/>
   <!-- Namespace of the robot's topics. -->
   <arg name="ns" default="/"/>
+  <!-- tf_prefix of the robot's frames on the shared /tf ("" = none), e.g.
+       ns:=robot_1 frame_prefix:=robot_1 for a robot of
+       record_multi_robot.launch. -->
+  <arg name="frame_prefix" default=""/>
   <!-- Topic the commands go to (relative to ns), e.g. policy_command when
        replaying a bag that holds the recorded command. -->
   <arg name="command" default="command"/>
@@ -29,6 +33,7 @@
       <param name="trigger" value="$(arg trigger)"/>
       <param name="rate" value="$(arg rate)"/>
       <param name="deterministic" value="$(arg deterministic)"/>
+      <param name="frame_prefix" value="$(arg frame_prefix)"/>
       <remap from="command" to="$(arg command)"/>
     </node>
   </group>

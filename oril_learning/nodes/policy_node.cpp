@@ -53,6 +53,7 @@ struct PolicyNodeOptions {
   std::string device = "cpu";       // ~device
   bool enabled = true;              // ~enabled: state at start
   double alignment_tolerance = -1;  // ~alignment_tolerance [s], < 0 = yaml
+  std::string frame_prefix;         // ~frame_prefix: tf_prefix of the robot
   SafetyOptions safety;             // ~max_velocity, ~max_delta,
                                     // ~observation_timeout
 };
@@ -98,6 +99,7 @@ PolicyNodeOptions LoadOptions(const ros::NodeHandle& pnh) {
   pnh.param("enabled", o.enabled, o.enabled);
   pnh.param("alignment_tolerance", o.alignment_tolerance,
             o.alignment_tolerance);
+  pnh.param("frame_prefix", o.frame_prefix, o.frame_prefix);
   o.safety.max_velocity =
       NumberList(pnh, "max_velocity", o.safety.max_velocity);
   pnh.param("max_delta", o.safety.max_delta, o.safety.max_delta);
@@ -136,6 +138,14 @@ class PolicyNode {
     DatasetConfig config = LoadDatasetConfig(yaml);
     if (options_.alignment_tolerance >= 0.0) {
       config.alignment_tolerance = options_.alignment_tolerance;
+    }
+    // One robot of several on the one /tf: look up its prefixed frames.
+    PrefixTransformFrames(options_.frame_prefix, &config);
+    for (const TransformConfig& t : config.transforms) {
+      if (!options_.frame_prefix.empty()) {
+        ROS_INFO("policy_node: %s = %s in %s (~frame_prefix)", t.key.c_str(),
+                 t.child.c_str(), t.parent.c_str());
+      }
     }
     const PolicySpec& spec = policy_->spec();
     if (config.action.joints != spec.action_names) {

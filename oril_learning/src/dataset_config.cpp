@@ -210,4 +210,19 @@ DatasetConfig LoadDatasetConfig(const std::string& path) {
   return ParseDatasetConfig(text.str(), path);
 }
 
+void PrefixTransformFrames(const std::string& prefix, DatasetConfig* config) {
+  const size_t begin = prefix.find_first_not_of('/');
+  if (begin == std::string::npos) return;
+  const size_t end = prefix.find_last_not_of('/');
+  const std::string stem = prefix.substr(begin, end - begin + 1) + "/";
+  auto prefixed = [&](const std::string& frame) {
+    const size_t first = frame.find_first_not_of('/');
+    return stem + (first == std::string::npos ? "" : frame.substr(first));
+  };
+  for (TransformConfig& t : config->transforms) {
+    t.parent = prefixed(t.parent);
+    t.child = prefixed(t.child);
+  }
+}
+
 }  // namespace oril_learning

@@ -46,6 +46,28 @@ TEST(ParseDatasetConfig, ReadsEveryKey) {
   EXPECT_EQ(c.action.type, "std_msgs/Float64MultiArray");
 }
 
+TEST(PrefixTransformFrames, PrefixesParentAndChildOfEveryTransform) {
+  DatasetConfig c = ParseDatasetConfig(kFull, "full.yaml");
+  c.transforms.push_back({"camera_pose", "/world", "camera_frame"});
+  PrefixTransformFrames("/robot_1/", &c);
+  ASSERT_EQ(c.transforms.size(), 2u);
+  EXPECT_EQ(c.transforms[0].parent, "robot_1/base_link");
+  EXPECT_EQ(c.transforms[0].child, "robot_1/tool_frame");
+  EXPECT_EQ(c.transforms[1].parent, "robot_1/world");
+  EXPECT_EQ(c.transforms[1].child, "robot_1/camera_frame");
+  // Keys and topics are untouched.
+  EXPECT_EQ(c.transforms[0].key, "tool_pose");
+  EXPECT_EQ(c.vectors[0].topic, "object_poses");
+}
+
+TEST(PrefixTransformFrames, EmptyPrefixChangesNothing) {
+  DatasetConfig c = ParseDatasetConfig(kFull, "full.yaml");
+  PrefixTransformFrames("", &c);
+  PrefixTransformFrames("/", &c);
+  EXPECT_EQ(c.transforms[0].parent, "base_link");
+  EXPECT_EQ(c.transforms[0].child, "tool_frame");
+}
+
 TEST(DatasetConfigToYaml, RoundTripsThroughTheParser) {
   const DatasetConfig c = ParseDatasetConfig(kFull, "full.yaml");
   const DatasetConfig back =

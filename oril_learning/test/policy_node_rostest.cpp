@@ -343,6 +343,33 @@ TEST_F(PolicyNodeTest, LockstepSpecMismatchIsRefusedClearlyWithZeros) {
   relay_ = nullptr;
 }
 
+TEST_F(PolicyNodeTest, LockstepFramePrefixLooksUpTheRobotsFrames) {
+  // The simulator's /tf as one robot of several publishes it (the bridge's
+  // ~frame_prefix): every frame named robot_1/<frame>.
+  ros::Publisher prefixed =
+      nh_.advertise<tf2_msgs::TFMessage>("/prefixed_tf", 100);
+  ros::Subscriber tf = nh_.subscribe<tf2_msgs::TFMessage>(
+      "/tf", 100, [&](const tf2_msgs::TFMessage::ConstPtr& m) {
+        tf2_msgs::TFMessage out = *m;
+        for (geometry_msgs::TransformStamped& t : out.transforms) {
+          t.header.frame_id = "robot_1/" + t.header.frame_id;
+          t.child_frame_id = "robot_1/" + t.child_frame_id;
+        }
+        prefixed.publish(out);
+      });
+  NodeProcess node({"_trigger:=observation", "_frame_prefix:=robot_1",
+                    "/tf:=/prefixed_tf"});
+  constexpr size_t kWanted = 30;
+  ASSERT_TRUE(SpinUntil([&] { return Count() >= kWanted; }, kStartupTimeout))
+      << "commands: " << Count() << " (the node found no robot_1/ frames?)";
+  bool moving = false;
+  for (const Received& r : Commands()) {
+    EXPECT_TRUE(joint_stamps_.count(r.command.header.stamp));
+    moving = moving || !AllZero(r.command);
+  }
+  EXPECT_TRUE(moving) << "only zeros: the prefixed transform was not found";
+}
+
 TEST_F(PolicyNodeTest, LockstepBadArtifactOrParameterExitsNonZero) {
   NodeProcess missing(std::vector<std::string>{}, g_dir + "/no_such_policy");
   EXPECT_EQ(missing.WaitExit(kStartupTimeout), 1);

@@ -47,8 +47,9 @@ figure1_unlabeled_fractions: [0.25, 0.5, 1.0]
 # On slide, for the reason given at figure1_task.
 ablation_task: slide
 ablation_agents: [ORIL_P, BC_pos]
-# |D_E| (12 = the Table 2 dataset; runs are shared).
-ablation_demos: [4, 12, 24]
+# |D_E| (12 = the Table 2 dataset; runs are shared); "all" = every
+# successful episode, the ceiling of imitating the successes.
+ablation_demos: [4, 12, 24, all]
 
 # --- Table 3: D_U doubled with low-quality episodes only ---
 table3_tasks: [box, insertion, slide, stack]

@@ -1,12 +1,13 @@
 # Update-budget probe (README.md, "Study"): at 4000 updates every agent,
 # CRR with the true reward included, scores 0 on box. Does 5x the budget
-# change that? Table 2's settings on box with 20000 updates, one seed.
+# change that? Table 2's settings on box with 20000 updates, one seed, and
+# BC on every successful episode (the ceiling of imitating the successes).
 # Its own work folder, so its runs never mix with study.yaml's (run keys do
 # not carry the budget); the datasets are the study's (symlinked, or made
 # again if absent):
 #   mkdir -p ~/.ros/oril_study_budget/datasets
 #   ln -s ~/.ros/oril_study/datasets/box_state ~/.ros/oril_study_budget/datasets/
-#   rosrun oril_study run_study --only table2 --jobs 1 \
+#   rosrun oril_study run_study --only table2,ablation --jobs 1 \
 #       --config $(rospack find oril_study)/config/study_budget.yaml \
 #       --work-dir ~/.ros/oril_study_budget --results results/study_budget
 
@@ -40,7 +41,7 @@ eval_episodes: 10
 eval_base_seed: 100000
 
 # --- Figure 1: ORIL vs BC_all as D_U grows (D_E fixed) ---
-# (Not run by this probe: it runs --only table2.)
+# (Not run by this probe.)
 figure1_task: box
 figure1_agents: [ORIL_P, BC_all]
 # Fractions of D_U kept (1.0 = the Table 2 dataset; runs are shared).
@@ -48,9 +49,9 @@ figure1_unlabeled_fractions: [0.25, 0.5, 1.0]
 
 # --- demonstration-count ablation: BC_pos vs ORIL ---
 ablation_task: box
-ablation_agents: [ORIL_P, BC_pos]
+ablation_agents: [BC_pos]
 # |D_E| (12 = the Table 2 dataset; runs are shared).
-ablation_demos: [4, 12, 24]
+ablation_demos: [all]
 
 # --- Table 3: D_U doubled with low-quality episodes only ---
 table3_tasks: [box]

@@ -292,10 +292,11 @@ def claims(config, results):
                 "holds" if b > a else "does not hold", a, small, b, large,
                 noise_note(b - a, [points[small], points[large]])))
     task = config["ablation_task"]
-    fewest = min(config["ablation_demos"])
+    fewest = min((d for d in config["ablation_demos"] if d != "all"),
+                 default=None)
     o = scores(results, task=task, agent="ORIL_P", demos=fewest, kind="state")
     p = scores(results, task=task, agent="BC_pos", demos=fewest, kind="state")
-    if o and p:
+    if fewest is not None and o and p:
         lines["few_demos"] = (
             "%s: with %d demonstrations ORIL %.1f vs BC_pos %.1f mean "
             "return%s" % (

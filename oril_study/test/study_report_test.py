@@ -21,7 +21,7 @@ CONFIG = {
     "episode_length": 50, "table3_tasks": ["box"],
     "table3_agents": ["ORIL_P", "BC_all"], "figure1_task": "box",
     "figure1_agents": ["ORIL_P", "BC_all"], "ablation_task": "box",
-    "ablation_agents": ["ORIL_P", "BC_pos"], "ablation_demos": [4, 12],
+    "ablation_agents": ["ORIL_P", "BC_pos"], "ablation_demos": [4, 12, "all"],
     "pixel_task": "box", "pixel_agents": ["ORIL_P"], "pixel_steps": 10,
 }
 

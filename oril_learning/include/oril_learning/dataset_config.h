@@ -103,6 +103,12 @@ DatasetConfig LoadDatasetConfig(const std::string& path);
 DatasetConfig ParseDatasetConfig(const std::string& yaml,
                                  const std::string& origin);
 
+// tf_prefix-style frames of one robot among several (the bridge's
+// ~frame_prefix): every transform's parent and child become
+// "<prefix>/<frame>". Slashes around `prefix` are ignored; an empty prefix
+// (or "/") changes nothing.
+void PrefixTransformFrames(const std::string& prefix, DatasetConfig* config);
+
 }  // namespace oril_learning
 
 #endif  // ORIL_LEARNING_DATASET_CONFIG_H_
