@@ -2,6 +2,7 @@
 again after every finished run from the runs' result.json records."""
 
 import csv
+import json
 import os
 import statistics
 
@@ -329,7 +330,7 @@ def record_invocation(folder, started, seconds, runs_done):
 
 
 def write(folder, config, results, references, datasets, seconds, runs_done,
-          final, started=0.0):
+          final, started=0.0, settings="oril_study/config/study.yaml"):
     os.makedirs(folder, exist_ok=True)
     write_runs_csv(os.path.join(folder, "runs.csv"), results)
     parts = ["# Study results (written by `rosrun oril_study run_study`)\n",
@@ -337,9 +338,13 @@ def write(folder, config, results, references, datasets, seconds, runs_done,
              "snapshots of the second half of training (%d evaluation "
              "episodes each, seeds %d..); cells: mean +/- std over seeds "
              "(number of seeds). Returns count rewarded steps of %d-step "
-             "episodes. Settings: oril_study/config/study.yaml.\n" % (
+             "episodes. Settings: %s.%s\n" % (
                  config["eval_episodes"], config["eval_base_seed"],
-                 config["episode_length"])]
+                 config["episode_length"], settings,
+                 (" Every agent here trains with these changes of the "
+                  "defaults: `%s`." % json.dumps(config["agent_overrides"],
+                                                sort_keys=True))
+                 if config.get("agent_overrides") else "")]
     if datasets:
         parts.append("## Datasets\n\n" + markdown_table(
             ["task", "episodes", "successful", "D_E"],
