@@ -357,8 +357,8 @@ TEST_F(PolicyNodeTest, LockstepFramePrefixLooksUpTheRobotsFrames) {
         }
         prefixed.publish(out);
       });
-  NodeProcess node({"_trigger:=observation", "_frame_prefix:=robot_1",
-                    "/tf:=/prefixed_tf"});
+  NodeProcess node(
+      {"_trigger:=observation", "_frame_prefix:=robot_1", "/tf:=/prefixed_tf"});
   constexpr size_t kWanted = 30;
   ASSERT_TRUE(SpinUntil([&] { return Count() >= kWanted; }, kStartupTimeout))
       << "commands: " << Count() << " (the node found no robot_1/ frames?)";
