@@ -141,8 +141,8 @@ class PolicyNode {
     }
     // One robot of several on the one /tf: look up its prefixed frames.
     PrefixTransformFrames(options_.frame_prefix, &config);
-    for (const TransformConfig& t : config.transforms) {
-      if (!options_.frame_prefix.empty()) {
+    if (!options_.frame_prefix.empty()) {
+      for (const TransformConfig& t : config.transforms) {
         ROS_INFO("policy_node: %s = %s in %s (~frame_prefix)", t.key.c_str(),
                  t.child.c_str(), t.parent.c_str());
       }
