@@ -1,16 +1,22 @@
 # Backup-depth probe (README.md, "Study"): at 4000 updates with the target
 # networks copied every 100 updates, the critic gets 40 rounds of Bellman
-# backup; a reward 100 control steps ahead cannot reach a state in 40, and
-# CRR_GT scores 0 on box. The same runs with a copy every 10 updates (400
-# rounds), for every CRR agent alike. Its own work folder (run keys do not
-# carry the setting); the datasets are the study's:
+# backup. In the expert's successful episodes the true reward starts at
+# control step 100 (box), 102 (insertion), 88 (slide), 101 (stack) but 18
+# on reach (medians): beyond 40 backups of the states where the arm must
+# reach and grasp, except on reach. CRR_GT scores 0 on every block task. The same runs with a copy
+# every 10 updates (400 rounds), for every CRR agent alike. Its own work
+# folder (run keys do not carry the setting); the datasets are the study's:
 #   mkdir -p ~/.ros/oril_study_target/datasets
-#   ln -s ~/.ros/oril_study/datasets/box_state ~/.ros/oril_study_target/datasets/
+#   for t in box insertion slide stack; do
+#     ln -s ~/.ros/oril_study/datasets/${t}_state ~/.ros/oril_study_target/datasets/; done
 #   rosrun oril_study run_study --only table2 --jobs 1 \
 #       --config $(rospack find oril_study)/config/study_target.yaml \
 #       --work-dir ~/.ros/oril_study_target --results results/study_target
 # --- datasets (like the paper's: mixed sources, ~25% successful) ---
-tasks: [box]
+# The study's four tasks, so each keeps its dataset seeds (base_seed +
+# 10000 k for the k-th); Table 2 runs on table2_tasks only.
+tasks: [box, insertion, slide, stack]
+table2_tasks: [box, slide]
 # Episodes per task, control steps per episode (0.05 s each). The paper:
 # 8000 episodes of 400 steps.
 episodes: 240

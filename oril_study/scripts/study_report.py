@@ -60,8 +60,13 @@ def write_runs_csv(path, results):
     os.rename(path + ".tmp", path)
 
 
+def table2_tasks(config):
+    """Tasks of Table 2: `table2_tasks`, or every dataset task."""
+    return config.get("table2_tasks") or config["tasks"]
+
+
 def table2(config, results, references):
-    tasks = config["tasks"]
+    tasks = table2_tasks(config)
     header = ["agent"] + tasks
     rows = [["scripted expert (reference)"] +
             ["%.1f" % references[t] if t in references else "-"
@@ -180,11 +185,11 @@ def reward_quality(config, results):
     """Diagnostic: AUC of the learned reward, D_U successes vs failures."""
     agents = [a for a in config["agents"] if a in ("ORIL_P", "ORIL_T",
                                                    "ORIL_R")]
-    header = ["agent"] + config["tasks"]
+    header = ["agent"] + table2_tasks(config)
     rows = []
     for agent in agents:
         row = [agent]
-        for task in config["tasks"]:
+        for task in table2_tasks(config):
             aucs = [r["reward_auc"] for r in results
                     if r["experiment"] == "table2" and r["task"] == task and
                     r["agent"] == agent and r.get("reward_auc") is not None]
@@ -222,7 +227,7 @@ def claims(config, results):
     """One line per claim: holds / does not hold / not measured, and by how
     much. Means over seeds per task, then over tasks."""
     lines = {}
-    tasks = config["tasks"]
+    tasks = table2_tasks(config)
     per_task = lambda agent: {
         t: mean_or_none(scores(results, experiment="table2", task=t,
                                agent=agent)) for t in tasks}
