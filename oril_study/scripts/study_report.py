@@ -310,6 +310,14 @@ def claims(config, results):
                 "does not hold", fewest, statistics.mean(o),
                 statistics.mean(p),
                 noise_note(statistics.mean(o) - statistics.mean(p), [o, p])))
+    for key, line in lines.items():
+        # A verdict inside the seed noise is a direction, not a finding.
+        if "within noise" in line:
+            for verdict in ("holds", "partly"):
+                if line.startswith(verdict + ":"):
+                    lines[key] = (verdict + " in direction only, not "
+                                  "significant" + line[len(verdict):])
+                    break
     return "\n".join("- **%s** — %s" % (text, lines.get(
         key, "not measured yet (runs missing)")) for key, text in
         PAPER_CLAIMS) + "\n"
