@@ -136,7 +136,10 @@ auto Converted(const std::string& bag, const std::string& topic, int64_t stamp,
 
 struct EpisodeSpan {
   oril_msgs::EpisodeEvent start;
-  int64_t begin = 0, end = 0;  // [ns], inclusive
+  // [ns], half-open [begin, end): a step stamped at END answers the next
+  // episode's first observation (a simulator's END and the next START share
+  // a stamp, and a bag closed late holds that step too).
+  int64_t begin = 0, end = 0;
   int outcome = -1;
   bool complete = false;
 };
@@ -166,7 +169,7 @@ std::vector<EpisodeSpan> EpisodeSpans(
   for (const oril_msgs::EpisodeEvent& event : events) {
     if (event.event == oril_msgs::EpisodeEvent::START) {
       if (open) {  // START while open: the earlier one was cut off
-        open->end = Nanoseconds(event.header.stamp) - 1;
+        open->end = Nanoseconds(event.header.stamp);
         spans.push_back(*open);
       }
       open = EpisodeSpan{event, Nanoseconds(event.header.stamp), INT64_MAX, -1,
@@ -403,6 +406,7 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
       episode.bag = path;
       episode.source = span.start.source;
       episode.task = span.start.task;
+      episode.robot = robot_ns;
       episode.outcome = span.outcome;
       episode.complete = span.complete;
       const auto drop = [&episode](const std::string& reason) {
@@ -410,7 +414,7 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
       };
       for (size_t a = 0; a < actions.stamps.size(); ++a) {
         const int64_t t = actions.stamps[a];
-        if (t < span.begin || t > span.end) continue;
+        if (t < span.begin || t >= span.end) continue;
         ConvertedStep step;
         step.stamp = t;
         step.action = actions.values[a];

@@ -28,6 +28,9 @@ bool Selected(const std::vector<std::string>& sources,
 // The conversion settings as text: every field that changes the arrays.
 std::string ConversionSettings(const DatasetConfig& c) {
   std::ostringstream out;
+  // How bags become steps; bump when that changes, so no cache converted by
+  // an older rule is mapped. 2: episodes are [START, END), END excluded.
+  out << "conversion 2;";
   const auto list = [&out](const std::vector<std::string>& items) {
     for (const std::string& item : items) out << item << ',';
     out << ';';

@@ -230,6 +230,7 @@ void DatasetCacheWriter::AddEpisode(const ConvertedEpisode& episode,
   record.bag = episode.bag;
   record.source = episode.source;
   record.task = episode.task;
+  record.robot = episode.robot;
   record.label = label;
   record.outcome = episode.outcome;
   record.complete = episode.complete;
@@ -318,6 +319,7 @@ std::string DatasetCacheWriter::Commit() {
     out << YAML::Key << "bag" << YAML::Value << e.bag;
     out << YAML::Key << "source" << YAML::Value << e.source;
     out << YAML::Key << "task" << YAML::Value << e.task;
+    out << YAML::Key << "robot" << YAML::Value << e.robot;
     out << YAML::Key << "label" << YAML::Value << EpisodeLabelName(e.label);
     out << YAML::Key << "outcome" << YAML::Value << e.outcome;
     out << YAML::Key << "complete" << YAML::Value << e.complete;
@@ -395,6 +397,7 @@ std::optional<CachedDataset> LoadDatasetCache(const std::string& cache_dir,
       r.bag = e["bag"].as<std::string>();
       r.source = e["source"].as<std::string>();
       r.task = e["task"].as<std::string>();
+      if (e["robot"]) r.robot = e["robot"].as<std::string>();
       r.label = e["label"].as<std::string>() ==
                         EpisodeLabelName(EpisodeLabel::kDemonstration)
                     ? EpisodeLabel::kDemonstration

@@ -59,6 +59,9 @@ std::string DatasetReport(const CachedDataset& data) {
     out << YAML::Key << "id" << YAML::Value << e.id;
     out << YAML::Key << "label" << YAML::Value << EpisodeLabelName(e.label);
     out << YAML::Key << "source" << YAML::Value << e.source;
+    if (!e.robot.empty()) {
+      out << YAML::Key << "robot" << YAML::Value << e.robot;
+    }
     out << YAML::Key << "length" << YAML::Value << e.length;
     out << YAML::Key << "bag" << YAML::Value << e.bag;
     if (e.dropped_steps > 0) {

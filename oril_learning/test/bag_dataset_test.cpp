@@ -98,9 +98,11 @@ TEST_F(BagDatasetTest, NamespacedRobotWithPrefixedFramesGivesTheSameSteps) {
   WriteBag(Bag("robot_3"), shared_frames);
   std::vector<int64_t> sizes;
   const auto plain = ConvertBag(Bag("plain"), Config(dir_), &sizes);
+  EXPECT_EQ(plain[0].robot, "");
   for (const char* name : {"robot_2", "robot_3"}) {
     const auto episodes = ConvertBag(Bag(name), Config(dir_), &sizes);
     ASSERT_EQ(episodes.size(), 1u) << name;
+    EXPECT_EQ(episodes[0].robot, name);
     ASSERT_EQ(episodes[0].steps.size(), plain[0].steps.size()) << name;
     EXPECT_EQ(episodes[0].dropped_steps, 0) << episodes[0].drop_reason;
     for (size_t k = 0; k < plain[0].steps.size(); ++k) {
@@ -168,6 +170,22 @@ TEST_F(BagDatasetTest, LabelsBuildsTheCacheAndMapsItOnRestart) {
   const CachedDataset third = LoadBagDataset(config, Log());
   EXPECT_NE(third.path, first.path);
   EXPECT_NE(log_.front().find("converting"), std::string::npos);
+}
+
+TEST_F(BagDatasetTest, RobotOfEachEpisodeSurvivesTheCache) {
+  BagOptions robot;
+  robot.episode_id = "r2";
+  robot.ns = "/robot_2";
+  robot.frame_prefix = "robot_2";
+  WriteBag(Bag("demo_0"), robot);
+  WriteBag(Bag("other_1"), {"plain"});
+  const DatasetConfig config = Config(dir_);
+  for (int pass = 0; pass < 2; ++pass) {  // converted, then mapped
+    const CachedDataset data = LoadBagDataset(config, Log());
+    ASSERT_EQ(data.episodes.size(), 2u);
+    EXPECT_EQ(data.episodes[0].robot, "robot_2") << "pass " << pass;
+    EXPECT_EQ(data.episodes[1].robot, "") << "pass " << pass;
+  }
 }
 
 TEST_F(BagDatasetTest, SelectsDemonstrationsBySource) {
@@ -271,6 +289,23 @@ TEST_F(BagDatasetTest, GlobMatchingNothingIsAClearError) {
                 Has(error.what(), "matches no bag"))
         << error.what();
   }
+}
+
+TEST_F(BagDatasetTest, StepsRecordedFromEndOnBelongToTheNextEpisode) {
+  // A bag closed late holds the next episode's first steps; the first of
+  // them shares its stamp with END. None of them is a step of this episode.
+  BagOptions options;
+  options.overrun_steps = 3;
+  WriteBag(Bag("demo_0"), options);
+  std::vector<int64_t> sizes;
+  const auto episodes = ConvertBag(Bag("demo_0"), Config(dir_), &sizes);
+  ASSERT_EQ(episodes.size(), 1u);
+  EXPECT_TRUE(episodes[0].complete);
+  ASSERT_EQ(episodes[0].steps.size(), static_cast<size_t>(kSteps));
+  const int64_t end_ns =
+      static_cast<int64_t>((kStart + kSteps * kControl) * 1e9 + 0.5);
+  EXPECT_LT(episodes[0].steps.back().stamp, end_ns);
+  EXPECT_FLOAT_EQ(episodes[0].steps.back().action[0], (kSteps - 1) * 0.1f);
 }
 
 TEST_F(BagDatasetTest, EpisodeCutOffWithoutEndIsKeptAndMarkedIncomplete) {

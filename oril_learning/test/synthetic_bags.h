@@ -42,7 +42,10 @@ struct BagOptions {
   bool nan_joint = false;
   std::string command_joint = "j2";  // second command joint's name
   bool skip_camera = false;
-  int steps = kSteps;                         // commands in the episode
+  int steps = kSteps;  // commands in the episode
+  // Steps of the next episode recorded after this one's END (stamped from
+  // END on), as a bag closed late holds them.
+  int overrun_steps = 0;
   int image_width = 640, image_height = 480;  // [px]
   // A robot recorded in its namespace ("/robot_2": /robot_2/joint_states,
   // ...), and the prefix of its tf frames ("robot_2" -> robot_2/base_link).
@@ -65,7 +68,8 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
   event.outcome = oril_msgs::EpisodeEvent::OUTCOME_UNKNOWN;
   bag.write(topic("/episode"), event.header.stamp, event);
   const double end = kStart + o.steps * kControl;
-  for (int i = 0; JointStamp(i) < end; ++i) {
+  const int recorded = o.steps + o.overrun_steps;
+  for (int i = 0; JointStamp(i) < kStart + recorded * kControl; ++i) {
     sensor_msgs::JointState js;
     js.header.stamp = At(JointStamp(i));
     js.name = {"j2", "j1", "finger"};  // another order than the config
@@ -75,7 +79,7 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
       js.position[1] = std::numeric_limits<double>::quiet_NaN();
     bag.write(topic("/joint_states"), js.header.stamp, js);
   }
-  for (int k = 0; k * 0.02 < o.steps * kControl; ++k) {
+  for (int k = 0; k * 0.02 < recorded * kControl; ++k) {
     tf2_msgs::TFMessage tf;
     geometry_msgs::TransformStamped t;
     t.header.stamp = At(kStart + k * 0.02);
@@ -86,7 +90,7 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
     tf.transforms.push_back(t);
     bag.write("/tf", t.header.stamp, tf);
   }
-  for (int k = 0; k < o.steps; ++k) {
+  for (int k = 0; k < recorded; ++k) {
     const ros::Time stamp = At(kStart + k * kControl);
     if (!o.skip_camera) {
       sensor_msgs::Image image;

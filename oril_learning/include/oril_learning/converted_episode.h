@@ -25,6 +25,9 @@ struct ConvertedEpisode {
   std::string bag;     // path of the bag it came from
   std::string source;  // EpisodeEvent.source ("" without events)
   std::string task;
+  // Namespace of a robot recorded among several ("robot_1" for
+  // /robot_1/joint_states); "" for topics as configured.
+  std::string robot;
   int outcome = -1;           // EpisodeEvent.outcome (-1 unknown)
   bool complete = true;       // false: START without END (cut-off recording)
   int64_t dropped_steps = 0;  // actions without a full observation

@@ -23,6 +23,7 @@ namespace oril_learning {
 // Everything known about one episode of a converted dataset.
 struct EpisodeRecord {
   std::string id, bag, source, task;
+  std::string robot;  // ConvertedEpisode::robot
   EpisodeLabel label = EpisodeLabel::kUnlabeled;
   int outcome = -1;  // EpisodeEvent outcome, -1 unknown
   bool complete = true;
