@@ -315,8 +315,8 @@ def claims(config, results):
         if "within noise" in line:
             for verdict in ("holds", "partly"):
                 if line.startswith(verdict + ":"):
-                    lines[key] = (verdict + " in direction only, not "
-                                  "significant" + line[len(verdict):])
+                    lines[key] = (verdict + " (in direction only, not "
+                                  "significant)" + line[len(verdict):])
                     break
     return "\n".join("- **%s** — %s" % (text, lines.get(
         key, "not measured yet (runs missing)")) for key, text in

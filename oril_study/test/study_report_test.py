@@ -66,7 +66,7 @@ class StudyReport(unittest.TestCase):
                    run("table2", "box", "BC_pos", 1, 3.0)]
         config = dict(CONFIG, tasks=["box"])
         line = study_report.claims(config, results).splitlines()[0]
-        self.assertIn("holds in direction only, not significant: ORIL "
+        self.assertIn("holds (in direction only, not significant): ORIL "
                       "beats the better BC baseline on 1 of 1", line)
         self.assertIn("within noise", line)
 
