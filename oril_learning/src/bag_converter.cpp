@@ -21,7 +21,7 @@ namespace {
 
 constexpr char kProprioKey[] = "proprio";
 constexpr int64_t kPoseSize = 7;         // x y z qx qy qz qw
-constexpr double kTfCacheMargin = 10.0;  // [s] beyond the bag's duration
+constexpr double kTfCacheMargin = 10.0;  // [s] beyond the transforms' span
 
 // Messages of one observation topic, in stamp order after Sort().
 template <typename Value>
@@ -279,10 +279,24 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
       }
     }
 
-    rosbag::View timeline(bag);
-    const double duration =
-        (timeline.getEndTime() - timeline.getBeginTime()).toSec();
-    tf2::BufferCore tf_buffer(ros::Duration(duration + kTfCacheMargin));
+    // The tf cache must hold every transform of the bag: its span comes from
+    // the transforms' stamps, not the bag's record times (a recorder may
+    // write a whole lockstep episode within one tick of its clock).
+    double tf_span = 0.0;
+    if (!tf_topics.empty()) {
+      ros::Time first = ros::TIME_MAX, last = ros::TIME_MIN;
+      for (const rosbag::MessageInstance& m :
+           rosbag::View(bag, rosbag::TopicQuery(tf_topics))) {
+        const auto msg = m.instantiate<tf2_msgs::TFMessage>();
+        if (!msg) continue;
+        for (const geometry_msgs::TransformStamped& t : msg->transforms) {
+          first = std::min(first, t.header.stamp);
+          last = std::max(last, t.header.stamp);
+        }
+      }
+      if (first <= last) tf_span = (last - first).toSec();
+    }
+    tf2::BufferCore tf_buffer(ros::Duration(tf_span + kTfCacheMargin));
 
     Stream<std::vector<float>> proprio, actions;
     Stream<float> rewards;

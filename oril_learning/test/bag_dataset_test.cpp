@@ -308,6 +308,25 @@ TEST_F(BagDatasetTest, StepsRecordedFromEndOnBelongToTheNextEpisode) {
   EXPECT_FLOAT_EQ(episodes[0].steps.back().action[0], (kSteps - 1) * 0.1f);
 }
 
+TEST_F(BagDatasetTest, TransformsOfALongEpisodeFiledAtOneInstantAllConvert) {
+  // 12 s of stamps, every message filed at the same record time: the tf
+  // cache is sized by the transforms' stamps, so none of the first steps
+  // loses its tool pose.
+  BagOptions options;
+  options.steps = 240;
+  options.record_time = 50.0;
+  options.image_width = 64;
+  options.image_height = 48;
+  WriteBag(Bag("demo_0"), options);
+  std::vector<int64_t> sizes;
+  const auto episodes = ConvertBag(Bag("demo_0"), Config(dir_), &sizes);
+  ASSERT_EQ(episodes.size(), 1u);
+  EXPECT_EQ(episodes[0].dropped_steps, 0) << episodes[0].drop_reason;
+  ASSERT_EQ(episodes[0].steps.size(), 240u);
+  EXPECT_NEAR(episodes[0].steps[0].observation.vectors.at("tool_pose")[0], 0.0,
+              1e-6);
+}
+
 TEST_F(BagDatasetTest, EpisodeCutOffWithoutEndIsKeptAndMarkedIncomplete) {
   BagOptions options;
   options.with_end = false;

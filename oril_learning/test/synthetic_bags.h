@@ -51,11 +51,17 @@ struct BagOptions {
   // ...), and the prefix of its tf frames ("robot_2" -> robot_2/base_link).
   std::string ns{};
   std::string frame_prefix{};
+  // >= 0: every message's bag record time [s] (a recorder that files a
+  // whole lockstep episode within one tick of its clock); else its stamp.
+  double record_time = -1.0;
 };
 
 inline void WriteBag(const std::string& path, const BagOptions& o) {
   rosbag::Bag bag(path, rosbag::bagmode::Write);
   const auto topic = [&o](const std::string& name) { return o.ns + name; };
+  const auto when = [&o](const ros::Time& stamp) {
+    return o.record_time >= 0.0 ? At(o.record_time) : stamp;
+  };
   const auto frame = [&o](const std::string& name) {
     return o.frame_prefix.empty() ? name : o.frame_prefix + "/" + name;
   };
@@ -66,7 +72,7 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
   event.task = "reach";
   event.source = o.source;
   event.outcome = oril_msgs::EpisodeEvent::OUTCOME_UNKNOWN;
-  bag.write(topic("/episode"), event.header.stamp, event);
+  bag.write(topic("/episode"), when(event.header.stamp), event);
   const double end = kStart + o.steps * kControl;
   const int recorded = o.steps + o.overrun_steps;
   for (int i = 0; JointStamp(i) < kStart + recorded * kControl; ++i) {
@@ -77,7 +83,7 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
     js.velocity = {-1.0, -i * 0.001, 0.0};
     if (o.nan_joint && i == 7)
       js.position[1] = std::numeric_limits<double>::quiet_NaN();
-    bag.write(topic("/joint_states"), js.header.stamp, js);
+    bag.write(topic("/joint_states"), when(js.header.stamp), js);
   }
   for (int k = 0; k * 0.02 < recorded * kControl; ++k) {
     tf2_msgs::TFMessage tf;
@@ -88,7 +94,7 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
     t.transform.translation.x = k * 0.02;  // x = time since START [m]
     t.transform.rotation.w = 1.0;
     tf.transforms.push_back(t);
-    bag.write("/tf", t.header.stamp, tf);
+    bag.write("/tf", when(t.header.stamp), tf);
   }
   for (int k = 0; k < recorded; ++k) {
     const ros::Time stamp = At(kStart + k * kControl);
@@ -105,23 +111,23 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
         image.data[p + 1] = 100;
         image.data[p + 2] = 200;  // red
       }
-      bag.write(topic("/camera/image_raw"), stamp, image);
+      bag.write(topic("/camera/image_raw"), when(stamp), image);
     }
     oril_msgs::TaskStatus status;
     status.header.stamp = stamp;
     status.reward = k >= 5 ? 1.0f : 0.0f;
-    bag.write(topic("/task_status"), stamp, status);
+    bag.write(topic("/task_status"), when(stamp), status);
     oril_msgs::ActionCommand command;
     command.header.stamp = stamp;  // answers the observation of step k
     command.name = {"j1", o.command_joint};
     command.velocity = {k * 0.1, k * 0.1 + 0.01};
-    bag.write(topic("/command"), stamp + ros::Duration(0.003), command);
+    bag.write(topic("/command"), when(stamp + ros::Duration(0.003)), command);
   }
   if (o.with_end) {
     event.header.stamp = At(end);
     event.event = oril_msgs::EpisodeEvent::END;
     event.outcome = oril_msgs::EpisodeEvent::OUTCOME_SUCCESS;
-    bag.write(topic("/episode"), event.header.stamp, event);
+    bag.write(topic("/episode"), when(event.header.stamp), event);
   }
   bag.close();
 }
