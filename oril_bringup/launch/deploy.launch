@@ -33,7 +33,7 @@
       <param name="trigger" value="$(arg trigger)"/>
       <param name="rate" value="$(arg rate)"/>
       <param name="deterministic" value="$(arg deterministic)"/>
-      <param name="frame_prefix" value="$(arg frame_prefix)"/>
+      <param name="frame_prefix" type="str" value="$(arg frame_prefix)"/>
       <remap from="command" to="$(arg command)"/>
     </node>
   </group>

@@ -141,7 +141,7 @@ class PolicyNode {
     }
     // One robot of several on the one /tf: look up its prefixed frames.
     PrefixTransformFrames(options_.frame_prefix, &config);
-    if (!options_.frame_prefix.empty()) {
+    if (options_.frame_prefix.find_first_not_of('/') != std::string::npos) {
       for (const TransformConfig& t : config.transforms) {
         ROS_INFO("policy_node: %s = %s in %s (~frame_prefix)", t.key.c_str(),
                  t.child.c_str(), t.parent.c_str());

@@ -280,13 +280,14 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
     }
 
     // The tf cache must hold every transform of the bag: its span comes from
-    // the transforms' stamps, not the bag's record times (a recorder may
-    // write a whole lockstep episode within one tick of its clock).
+    // the /tf stamps, not the bag's record times (a recorder may write a
+    // whole lockstep episode within one tick of its clock). /tf_static is
+    // never pruned, and its stamps (often 0) say nothing of the span.
     double tf_span = 0.0;
-    if (!tf_topics.empty()) {
+    if (types.count("/tf")) {
       ros::Time first = ros::TIME_MAX, last = ros::TIME_MIN;
       for (const rosbag::MessageInstance& m :
-           rosbag::View(bag, rosbag::TopicQuery(tf_topics))) {
+           rosbag::View(bag, rosbag::TopicQuery("/tf"))) {
         const auto msg = m.instantiate<tf2_msgs::TFMessage>();
         if (!msg) continue;
         for (const geometry_msgs::TransformStamped& t : msg->transforms) {

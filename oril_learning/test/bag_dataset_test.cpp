@@ -181,7 +181,12 @@ TEST_F(BagDatasetTest, RobotOfEachEpisodeSurvivesTheCache) {
   WriteBag(Bag("other_1"), {"plain"});
   const DatasetConfig config = Config(dir_);
   for (int pass = 0; pass < 2; ++pass) {  // converted, then mapped
+    log_.clear();
     const CachedDataset data = LoadBagDataset(config, Log());
+    ASSERT_FALSE(log_.empty());
+    EXPECT_NE(log_.front().find(pass == 0 ? "converting" : "mapped cache"),
+              std::string::npos)
+        << log_.front();
     ASSERT_EQ(data.episodes.size(), 2u);
     EXPECT_EQ(data.episodes[0].robot, "robot_2") << "pass " << pass;
     EXPECT_EQ(data.episodes[1].robot, "") << "pass " << pass;

@@ -6,7 +6,8 @@
 # not carry the budget); the datasets are the study's (symlinked, or made
 # again if absent):
 #   mkdir -p ~/.ros/oril_study_budget/datasets
-#   ln -s ~/.ros/oril_study/datasets/box_state ~/.ros/oril_study_budget/datasets/
+#   ln -s ~/.ros/oril_study/datasets/box_state \
+#       ~/.ros/oril_study_budget/datasets/
 #   rosrun oril_study run_study --only table2,ablation --jobs 1 \
 #       --config $(rospack find oril_study)/config/study_budget.yaml \
 #       --work-dir ~/.ros/oril_study_budget --results results/study_budget
@@ -50,7 +51,7 @@ figure1_unlabeled_fractions: [0.25, 0.5, 1.0]
 # --- demonstration-count ablation: BC_pos vs ORIL ---
 ablation_task: box
 ablation_agents: [BC_pos]
-# |D_E| (12 = the Table 2 dataset; runs are shared).
+# "all" = every successful episode, the ceiling of imitating the successes.
 ablation_demos: [all]
 
 # --- Table 3: D_U doubled with low-quality episodes only ---

@@ -3,12 +3,15 @@
 # backup. In the expert's successful episodes the true reward starts at
 # control step 100 (box), 102 (insertion), 88 (slide), 101 (stack) but 18
 # on reach (medians): beyond 40 backups of the states where the arm must
-# reach and grasp, except on reach. CRR_GT scores 0 on every block task. The same runs with a copy
-# every 10 updates (400 rounds), for every CRR agent alike. Its own work
+# reach and grasp, except on reach. CRR_GT scores 0 on every block task.
+# The same runs with a copy every 10 updates (400 rounds), for every CRR
+# agent alike. Its own work
 # folder (run keys do not carry the setting); the datasets are the study's:
 #   mkdir -p ~/.ros/oril_study_target/datasets
 #   for t in box insertion slide stack; do
-#     ln -s ~/.ros/oril_study/datasets/${t}_state ~/.ros/oril_study_target/datasets/; done
+#     ln -s ~/.ros/oril_study/datasets/${t}_state \
+#         ~/.ros/oril_study_target/datasets/
+#   done
 #   rosrun oril_study run_study --only table2 --jobs 1 \
 #       --config $(rospack find oril_study)/config/study_target.yaml \
 #       --work-dir ~/.ros/oril_study_target --results results/study_target
@@ -54,7 +57,7 @@ figure1_unlabeled_fractions: [0.25, 0.5, 1.0]
 # --- demonstration-count ablation: BC_pos vs ORIL ---
 ablation_task: box
 ablation_agents: [BC_pos]
-# |D_E| (12 = the Table 2 dataset; runs are shared).
+# "all" = every successful episode, the ceiling of imitating the successes.
 ablation_demos: [all]
 
 # --- Table 3: D_U doubled with low-quality episodes only ---

@@ -311,7 +311,9 @@ def claims(config, results):
                 statistics.mean(p),
                 noise_note(statistics.mean(o) - statistics.mean(p), [o, p])))
     for key, line in lines.items():
-        # A verdict inside the seed noise is a direction, not a finding.
+        # A verdict inside the seed noise is a direction, not a finding. A
+        # "does not hold" keeps its wording: its noise note already says
+        # the data cannot tell either way.
         if "within noise" in line:
             for verdict in ("holds", "partly"):
                 if line.startswith(verdict + ":"):

@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
                  "write a per-step CSV (reward, tool, object, command)");
   app.add_flag("--safety-filter", options.filter_scripted,
                "with --source: pass the agent's commands through the "
-               "deployed safety filter (--deploy-config limits)");
+               "deployed safety filter: the velocity and per-step change "
+               "limits of --deploy-config (required with it)");
   bool quiet = false;
   app.add_flag("--quiet", quiet, "no line per episode");
   CLI11_PARSE(app, argc, argv);
@@ -65,6 +66,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "evaluate_in_sim: --safety-filter is for --source agents (a "
                  "policy's commands always pass the filter)\n");
+    return 2;
+  }
+  if (options.filter_scripted && deploy_config.empty()) {
+    std::fprintf(stderr,
+                 "evaluate_in_sim: --safety-filter needs --deploy-config (the "
+                 "limits to filter with)\n");
     return 2;
   }
   options.deterministic = !sampled;

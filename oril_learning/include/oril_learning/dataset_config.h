@@ -106,7 +106,10 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
 // tf_prefix-style frames of one robot among several (the bridge's
 // ~frame_prefix): every transform's parent and child become
 // "<prefix>/<frame>". Slashes around `prefix` are ignored; an empty prefix
-// (or "/") changes nothing.
+// (or "/") changes nothing. Unlike the converter, which falls back frame by
+// frame to the unprefixed name when a bag lacks the prefixed one, this
+// prefixes every frame: a frame shared by all robots (an unprefixed
+// "world") must not be one of the policy's transform frames.
 void PrefixTransformFrames(const std::string& prefix, DatasetConfig* config);
 
 }  // namespace oril_learning
