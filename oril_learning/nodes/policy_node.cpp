@@ -140,8 +140,7 @@ class PolicyNode {
       config.alignment_tolerance = options_.alignment_tolerance;
     }
     // One robot of several on the one /tf: look up its prefixed frames.
-    PrefixTransformFrames(options_.frame_prefix, &config);
-    if (options_.frame_prefix.find_first_not_of('/') != std::string::npos) {
+    if (PrefixTransformFrames(options_.frame_prefix, &config)) {
       for (const TransformConfig& t : config.transforms) {
         ROS_INFO("policy_node: %s = %s in %s (~frame_prefix)", t.key.c_str(),
                  t.child.c_str(), t.parent.c_str());

@@ -20,8 +20,9 @@ namespace oril_learning {
 namespace {
 
 constexpr char kProprioKey[] = "proprio";
-constexpr int64_t kPoseSize = 7;         // x y z qx qy qz qw
-constexpr double kTfCacheMargin = 10.0;  // [s] beyond the transforms' span
+constexpr int64_t kPoseSize = 7;  // x y z qx qy qz qw
+// [s] longer than any recording: the tf cache never prunes.
+constexpr double kTfCacheSeconds = 1e6;
 
 // Messages of one observation topic, in stamp order after Sort().
 template <typename Value>
@@ -279,25 +280,10 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
       }
     }
 
-    // The tf cache must hold every transform of the bag: its span comes from
-    // the /tf stamps, not the bag's record times (a recorder may write a
-    // whole lockstep episode within one tick of its clock). /tf_static is
-    // never pruned, and its stamps (often 0) say nothing of the span.
-    double tf_span = 0.0;
-    if (types.count("/tf")) {
-      ros::Time first = ros::TIME_MAX, last = ros::TIME_MIN;
-      for (const rosbag::MessageInstance& m :
-           rosbag::View(bag, rosbag::TopicQuery("/tf"))) {
-        const auto msg = m.instantiate<tf2_msgs::TFMessage>();
-        if (!msg) continue;
-        for (const geometry_msgs::TransformStamped& t : msg->transforms) {
-          first = std::min(first, t.header.stamp);
-          last = std::max(last, t.header.stamp);
-        }
-      }
-      if (first <= last) tf_span = (last - first).toSec();
-    }
-    tf2::BufferCore tf_buffer(ros::Duration(tf_span + kTfCacheMargin));
+    // The tf cache keeps every transform of the bag. A cache sized by the
+    // bag's duration would not: its record times need not span its stamps
+    // (a recorder may write a whole lockstep episode within one clock tick).
+    tf2::BufferCore tf_buffer{ros::Duration(kTfCacheSeconds)};
 
     Stream<std::vector<float>> proprio, actions;
     Stream<float> rewards;

@@ -210,9 +210,9 @@ DatasetConfig LoadDatasetConfig(const std::string& path) {
   return ParseDatasetConfig(text.str(), path);
 }
 
-void PrefixTransformFrames(const std::string& prefix, DatasetConfig* config) {
+bool PrefixTransformFrames(const std::string& prefix, DatasetConfig* config) {
   const size_t begin = prefix.find_first_not_of('/');
-  if (begin == std::string::npos) return;
+  if (begin == std::string::npos) return false;
   const size_t end = prefix.find_last_not_of('/');
   const std::string stem = prefix.substr(begin, end - begin + 1) + "/";
   auto prefixed = [&](const std::string& frame) {
@@ -223,6 +223,7 @@ void PrefixTransformFrames(const std::string& prefix, DatasetConfig* config) {
     t.parent = prefixed(t.parent);
     t.child = prefixed(t.child);
   }
+  return !config->transforms.empty();
 }
 
 }  // namespace oril_learning

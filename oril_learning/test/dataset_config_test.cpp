@@ -49,7 +49,7 @@ TEST(ParseDatasetConfig, ReadsEveryKey) {
 TEST(PrefixTransformFrames, PrefixesParentAndChildOfEveryTransform) {
   DatasetConfig c = ParseDatasetConfig(kFull, "full.yaml");
   c.transforms.push_back({"camera_pose", "/world", "camera_frame"});
-  PrefixTransformFrames("/robot_1/", &c);
+  EXPECT_TRUE(PrefixTransformFrames("/robot_1/", &c));
   ASSERT_EQ(c.transforms.size(), 2u);
   EXPECT_EQ(c.transforms[0].parent, "robot_1/base_link");
   EXPECT_EQ(c.transforms[0].child, "robot_1/tool_frame");
@@ -62,8 +62,8 @@ TEST(PrefixTransformFrames, PrefixesParentAndChildOfEveryTransform) {
 
 TEST(PrefixTransformFrames, EmptyPrefixChangesNothing) {
   DatasetConfig c = ParseDatasetConfig(kFull, "full.yaml");
-  PrefixTransformFrames("", &c);
-  PrefixTransformFrames("/", &c);
+  EXPECT_FALSE(PrefixTransformFrames("", &c));
+  EXPECT_FALSE(PrefixTransformFrames("/", &c));
   EXPECT_EQ(c.transforms[0].parent, "base_link");
   EXPECT_EQ(c.transforms[0].child, "tool_frame");
 }

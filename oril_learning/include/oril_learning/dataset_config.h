@@ -109,8 +109,9 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
 // (or "/") changes nothing. Unlike the converter, which falls back frame by
 // frame to the unprefixed name when a bag lacks the prefixed one, this
 // prefixes every frame: a frame shared by all robots (an unprefixed
-// "world") must not be one of the policy's transform frames.
-void PrefixTransformFrames(const std::string& prefix, DatasetConfig* config);
+// "world") must not be one of the policy's transform frames. Returns
+// whether it prefixed anything.
+bool PrefixTransformFrames(const std::string& prefix, DatasetConfig* config);
 
 }  // namespace oril_learning
 
