@@ -212,13 +212,20 @@ TEST_F(RecordCrash, QueueOverflowIsCountedNeverSilent) {
   StopWith(pid, SIGINT);
   const EpisodeSummary s =
       ReadSummaryFile(EpisodeSummaryPath(dir, "overflow_ep"));
+  // Every image is larger than the queue, so none can be written. Whether a
+  // small joint_states message also meets a full queue depends on how fast
+  // the writer drains it on this machine: the promise is that every
+  // published message is either in the bag or counted as dropped.
   const TopicStats& images = s.topics.at("/camera/image_raw");
+  const TopicStats& joints = s.topics.at("/joint_states");
   EXPECT_EQ(images.count, 0u);
   EXPECT_EQ(images.dropped, static_cast<uint64_t>(kImages));
-  EXPECT_EQ(s.topics.at("/joint_states").count, static_cast<uint64_t>(kJoints));
-  EXPECT_EQ(s.TotalDropped(), static_cast<uint64_t>(kImages));
-  EXPECT_EQ(
-      CountByTopic(EpisodeBagPath(dir, "overflow_ep"))["/camera/image_raw"], 0);
+  EXPECT_EQ(joints.count + joints.dropped, static_cast<uint64_t>(kJoints));
+  EXPECT_EQ(s.TotalDropped(), images.dropped + joints.dropped);
+  auto counts = CountByTopic(EpisodeBagPath(dir, "overflow_ep"));
+  EXPECT_EQ(counts["/camera/image_raw"], 0);
+  EXPECT_EQ(static_cast<uint64_t>(counts["/joint_states"]), joints.count)
+      << "the summary counts what the bag holds";
   EXPECT_NE(ReadText(log).find("write queue full"), std::string::npos);
   std::filesystem::remove_all(dir);
   std::filesystem::remove(log);
