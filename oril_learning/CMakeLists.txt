@@ -38,6 +38,7 @@ add_library(${PROJECT_NAME}_core
   src/losses.cpp
   src/networks.cpp
   src/policy.cpp
+  src/reward_diagnostics.cpp
   src/reward_model.cpp
   src/sharding.cpp
   src/step_alignment.cpp
@@ -156,6 +157,7 @@ if(CATKIN_ENABLE_TESTING)
     test/learning_test.cpp
     test/losses_test.cpp
     test/networks_test.cpp
+    test/reward_diagnostics_test.cpp
     test/step_alignment_test.cpp
     test/torch_runtime_test.cpp
   )

@@ -17,6 +17,8 @@ network:
   torso_blocks: 2        # residual blocks
   mixture_components: 5  # GMM policy components
   min_scale: 0.001       # GMM scale floor [normalised action]
+  nll_beta: 0.0          # beta-NLL: weight each sample's log-likelihood by its variance^beta (no gradient); 0 = plain NLL
+  deterministic_action: mode  # mode (mean of the most likely component, the paper's) | mean (of the mixture)
   atoms: 51              # categorical critic atoms
   v_min: 0.0             # critic support [return]
   v_max: 100.0           # rewards in (0, 1), gamma 0.99 -> returns <= 100

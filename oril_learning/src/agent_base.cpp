@@ -145,7 +145,7 @@ std::string AgentBase::Signature() const {
                {"network",
                 {n.state_embedding, n.cnn_channels, n.image_embedding,
                  n.torso_width, n.torso_blocks, n.mixture_components,
-                 n.min_scale, n.atoms, n.v_min, n.v_max}},
+                 n.min_scale, n.nll_beta, n.atoms, n.v_min, n.v_max}},
                {"schedule", static_cast<int>(config_.crr.schedule)}})
       .dump();
 }

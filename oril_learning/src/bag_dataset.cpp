@@ -30,8 +30,9 @@ std::string ConversionSettings(const DatasetConfig& c) {
   std::ostringstream out;
   // How bags become steps; bump when that changes, so no cache converted by
   // an older rule is mapped. 2: episodes are [START, END), END excluded.
-  // 3: the tf cache keeps every transform of the bag.
-  out << "conversion 3;";
+  // 3: the tf cache keeps every transform of the bag. 4: quaternions with
+  // qw >= 0.
+  out << "conversion 4;";
   const auto list = [&out](const std::vector<std::string>& items) {
     for (const std::string& item : items) out << item << ',';
     out << ';';

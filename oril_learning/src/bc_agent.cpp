@@ -49,7 +49,10 @@ class BcAgent : public AgentBase {
         normalization_.NormalizeAction(batch.action.to(device_));
     const GaussianMixture mixture =
         policy_->forward(encoder_->forward(input.state, input.image));
-    const at::Tensor loss = -GmmLogProb(mixture, action).mean();
+    const at::Tensor loss =
+        -(GmmLogProb(mixture, action) *
+          GmmNllWeights(mixture, action, config_.network.nll_beta))
+             .mean();
     const double value = loss.item<double>();
     CheckFinite(value, "bc loss");
     optimizer_->zero_grad();

@@ -16,6 +16,7 @@ using MapReader = YamlMapReader;
 
 const std::vector<std::string> kBaselineNames{"mean", "max"};
 const std::vector<std::string> kWeightNames{"binary", "exp"};
+const std::vector<std::string> kDeterministicActionNames{"mode", "mean"};
 const std::vector<std::string> kScheduleNames{"joint", "two_phase"};
 
 void Require(bool ok, const std::string& key, const std::string& rule) {
@@ -66,6 +67,9 @@ AgentConfig AgentConfigFromYaml(const std::string& yaml,
   network.Read("torso_blocks", &n.torso_blocks);
   network.Read("mixture_components", &n.mixture_components);
   network.Read("min_scale", &n.min_scale);
+  network.Read("nll_beta", &n.nll_beta);
+  network.ReadChoice("deterministic_action", kDeterministicActionNames,
+                     &n.deterministic_action);
   network.Read("atoms", &n.atoms);
   network.Read("v_min", &n.v_min);
   network.Read("v_max", &n.v_max);
@@ -159,6 +163,9 @@ std::string AgentConfigToYaml(const AgentConfig& config) {
   out << YAML::Key << "mixture_components" << YAML::Value
       << n.mixture_components;
   out << YAML::Key << "min_scale" << YAML::Value << n.min_scale;
+  out << YAML::Key << "nll_beta" << YAML::Value << n.nll_beta;
+  out << YAML::Key << "deterministic_action" << YAML::Value
+      << kDeterministicActionNames[static_cast<size_t>(n.deterministic_action)];
   out << YAML::Key << "atoms" << YAML::Value << n.atoms;
   out << YAML::Key << "v_min" << YAML::Value << n.v_min;
   out << YAML::Key << "v_max" << YAML::Value << n.v_max;
@@ -225,6 +232,8 @@ void ValidateAgentConfig(const AgentConfig& config) {
   Require(n.torso_blocks >= 0, "network.torso_blocks", ">= 0");
   Require(n.mixture_components >= 1, "network.mixture_components", ">= 1");
   Require(n.min_scale > 0.0, "network.min_scale", "> 0");
+  Require(n.nll_beta >= 0.0 && n.nll_beta <= 1.0, "network.nll_beta",
+          "in [0, 1]");
   Require(n.atoms >= 2, "network.atoms", ">= 2");
   Require(n.v_max > n.v_min, "network.v_max", "> network.v_min");
   Require(config.batch.expert >= 1, "batch.expert", ">= 1");

@@ -333,7 +333,9 @@ class CrrAgent : public AgentBase {
       weights = CrrWeights(advantages, crr.weights, crr.beta, crr.weight_clip);
     }
     const at::Tensor policy_loss =
-        -(GmmLogProb(mixture, action) * weights).mean();
+        -(GmmLogProb(mixture, action) * weights *
+          GmmNllWeights(mixture, action, config_.network.nll_beta))
+             .mean();
     const double critic_value = critic_loss.item<double>();
     const double policy_value = policy_loss.item<double>();
     CheckFinite(critic_value, "critic loss");

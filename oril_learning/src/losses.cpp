@@ -39,15 +39,23 @@ at::Tensor CategoricalMean(const at::Tensor& logits,
   return (at::softmax(logits, -1) * support).sum(-1);
 }
 
-at::Tensor GmmLogProb(const GaussianMixture& mixture,
-                      const at::Tensor& actions) {
+namespace {
+
+// log w_k + log N(a; mu_k, sigma_k) per component: [..., A] -> [..., K].
+at::Tensor WeightedComponentLogProbs(const GaussianMixture& mixture,
+                                     const at::Tensor& actions) {
   constexpr double kHalfLogTwoPi = 0.91893853320467274178;
   const at::Tensor x = actions.unsqueeze(-2);  // [..., 1, A]
   const at::Tensor z = (x - mixture.means) / mixture.scales;
-  const at::Tensor component_log_prob =
-      (-0.5 * z * z - mixture.scales.log() - kHalfLogTwoPi).sum(-1);
-  return at::logsumexp(at::log_softmax(mixture.logits, -1) + component_log_prob,
-                       -1);
+  return at::log_softmax(mixture.logits, -1) +
+         (-0.5 * z * z - mixture.scales.log() - kHalfLogTwoPi).sum(-1);
+}
+
+}  // namespace
+
+at::Tensor GmmLogProb(const GaussianMixture& mixture,
+                      const at::Tensor& actions) {
+  return at::logsumexp(WeightedComponentLogProbs(mixture, actions), -1);
 }
 
 at::Tensor GmmSample(const GaussianMixture& mixture, int64_t count,
@@ -89,6 +97,22 @@ at::Tensor GmmMode(const GaussianMixture& mixture) {
   std::vector<int64_t> shape(index.sizes().begin(), index.sizes().end());
   shape.back() = action_size;
   return mixture.means.gather(-2, index.expand(shape)).squeeze(-2);
+}
+
+at::Tensor GmmMean(const GaussianMixture& mixture) {
+  return (at::softmax(mixture.logits, -1).unsqueeze(-1) * mixture.means)
+      .sum(-2);
+}
+
+at::Tensor GmmNllWeights(const GaussianMixture& mixture,
+                         const at::Tensor& actions, double beta) {
+  c10::NoGradGuard no_grad;
+  if (beta == 0.0) return at::ones_like(mixture.logits.select(-1, 0));
+  const at::Tensor responsibility =
+      at::softmax(WeightedComponentLogProbs(mixture, actions), -1);  // [..., K]
+  const at::Tensor variance =
+      (responsibility * (mixture.scales * mixture.scales).mean(-1)).sum(-1);
+  return variance.pow(beta);
 }
 
 at::Tensor ClassifierLoss(const at::Tensor& positive_logits,

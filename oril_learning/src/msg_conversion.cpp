@@ -72,6 +72,16 @@ Encoding EncodingOf(const std::string& encoding) {
                               "rgba8, bgra8 or mono8)");
 }
 
+void AppendPose(double x, double y, double z, double qx, double qy, double qz,
+                double qw, const std::string& what, std::vector<float>* out) {
+  // q and -q are one rotation: keep the one with qw >= 0, so the network
+  // never sees a sign flip of the same orientation.
+  const double sign = qw < 0.0 ? -1.0 : 1.0;
+  for (const double v : {x, y, z, sign * qx, sign * qy, sign * qz, sign * qw}) {
+    out->push_back(Finite(v, what));
+  }
+}
+
 }  // namespace
 
 std::vector<uint8_t> ImageToRgb(const sensor_msgs::Image& image, int width,
@@ -138,12 +148,9 @@ std::vector<float> PoseArrayToVector(const geometry_msgs::PoseArray& poses) {
   out.reserve(poses.poses.size() * 7);
   for (size_t i = 0; i < poses.poses.size(); ++i) {
     const geometry_msgs::Pose& p = poses.poses[i];
-    const std::string what = "pose " + std::to_string(i);
-    for (const double v :
-         {p.position.x, p.position.y, p.position.z, p.orientation.x,
-          p.orientation.y, p.orientation.z, p.orientation.w}) {
-      out.push_back(Finite(v, what));
-    }
+    AppendPose(p.position.x, p.position.y, p.position.z, p.orientation.x,
+               p.orientation.y, p.orientation.z, p.orientation.w,
+               "pose " + std::to_string(i), &out);
   }
   return out;
 }
@@ -153,10 +160,11 @@ std::vector<float> TransformToVector(
   const auto& t = transform.transform.translation;
   const auto& q = transform.transform.rotation;
   std::vector<float> out;
-  for (const double v : {t.x, t.y, t.z, q.x, q.y, q.z, q.w}) {
-    out.push_back(Finite(v, "transform " + transform.header.frame_id + " -> " +
-                                transform.child_frame_id));
-  }
+  out.reserve(7);
+  AppendPose(t.x, t.y, t.z, q.x, q.y, q.z, q.w,
+             "transform " + transform.header.frame_id + " -> " +
+                 transform.child_frame_id,
+             &out);
   return out;
 }
 

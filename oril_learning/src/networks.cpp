@@ -34,8 +34,9 @@ bool NetworkConfig::operator==(const NetworkConfig& other) const {
          torso_width == other.torso_width &&
          torso_blocks == other.torso_blocks &&
          mixture_components == other.mixture_components &&
-         min_scale == other.min_scale && atoms == other.atoms &&
-         v_min == other.v_min && v_max == other.v_max;
+         min_scale == other.min_scale && nll_beta == other.nll_beta &&
+         deterministic_action == other.deterministic_action &&
+         atoms == other.atoms && v_min == other.v_min && v_max == other.v_max;
 }
 
 NetworkConfig NetworkPreset(const std::string& name,

@@ -27,6 +27,9 @@ json NetworkToJson(const NetworkConfig& network) {
           {"torso_blocks", network.torso_blocks},
           {"mixture_components", network.mixture_components},
           {"min_scale", network.min_scale},
+          {"deterministic_action",
+           network.deterministic_action == DeterministicAction::kMean ? "mean"
+                                                                      : "mode"},
           {"atoms", network.atoms},
           {"v_min", network.v_min},
           {"v_max", network.v_max}};
@@ -41,6 +44,14 @@ NetworkConfig NetworkFromJson(const json& j) {
   network.torso_blocks = j.at("torso_blocks").get<int64_t>();
   network.mixture_components = j.at("mixture_components").get<int64_t>();
   network.min_scale = j.at("min_scale").get<double>();
+  // Artifacts written before the choice existed act by the mode.
+  const std::string action = j.value("deterministic_action", "mode");
+  if (action != "mode" && action != "mean") {
+    throw std::runtime_error("network.deterministic_action is '" + action +
+                             "', expected mode or mean");
+  }
+  network.deterministic_action = action == "mean" ? DeterministicAction::kMean
+                                                  : DeterministicAction::kMode;
   network.atoms = j.at("atoms").get<int64_t>();
   network.v_min = j.at("v_min").get<double>();
   network.v_max = j.at("v_max").get<double>();
@@ -251,7 +262,10 @@ std::vector<float> Policy::Act(const StepObservation& observation,
   const GaussianMixture mixture =
       policy_->forward(encoder_->forward(input.state, input.image));
   const at::Tensor normalised =
-      deterministic ? GmmMode(mixture) : GmmSample(mixture, 1, generator_)[0];
+      !deterministic ? GmmSample(mixture, 1, generator_)[0]
+      : spec_.network.deterministic_action == DeterministicAction::kMean
+          ? GmmMean(mixture)
+          : GmmMode(mixture);
   const at::Tensor action = at::max(
       at::min(normalization_.DenormalizeAction(normalised)[0], high_), low_);
   const at::Tensor host = action.to(at::kCPU).contiguous();

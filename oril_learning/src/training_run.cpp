@@ -12,6 +12,7 @@
 
 #include "oril_learning/dataset_config.h"
 #include "oril_learning/distributed.h"
+#include "oril_learning/reward_diagnostics.h"
 
 namespace oril_learning {
 namespace {
@@ -266,6 +267,8 @@ void TrainingRun::WriteAnnotations(const AnnotationCallback& on_annotation) {
   fs::create_directories(dir);
   std::ostringstream summary;
   summary << "episode,label,source,outcome,length,mean_reward\n";
+  std::vector<EpisodeRewards> diagnostic_input;
+  const Dataset& dataset = data_->dataset;
   for (size_t index = 0; index < data_->episodes.size(); ++index) {
     const EpisodeRecord& e = data_->episodes[index];
     EpisodeAnnotation annotation;
@@ -292,12 +295,29 @@ void TrainingRun::WriteAnnotations(const AnnotationCallback& on_annotation) {
       csv << '\n';
     }
     WriteText(dir / (e.id + ".csv"), csv.str());
+    EpisodeRewards rewards;
+    rewards.unlabeled = e.label == EpisodeLabel::kUnlabeled;
+    rewards.outcome = e.outcome;
+    rewards.learned = annotation.reward;
+    if (dataset.has_rewards() && e.length > 1) {
+      const at::Tensor truth = dataset.rewards()
+                                   .slice(0, e.begin, e.begin + e.length - 1)
+                                   .to(at::kFloat)
+                                   .contiguous();
+      rewards.truth.assign(truth.data_ptr<float>(),
+                           truth.data_ptr<float>() + truth.numel());
+    }
+    diagnostic_input.push_back(std::move(rewards));
     summary << e.id << ',' << EpisodeLabelName(e.label) << ',' << e.source
             << ',' << e.outcome << ',' << e.length << ','
             << (e.length > 1 ? sum / (e.length - 1) : 0.0) << '\n';
     if (on_annotation) on_annotation(annotation);
   }
   WriteText(dir / "summary.csv", summary.str());
+  WriteText(
+      dir / kRewardDiagnosticsFile,
+      RewardDiagnosticsToJson(ComputeRewardDiagnostics(diagnostic_input)) +
+          "\n");
 }
 
 }  // namespace oril_learning

@@ -140,6 +140,27 @@ TEST(GmmMode, MeanOfMostLikelyComponent) {
   ExpectNear(GmmMode(TwoComponents()), {2.0f});
 }
 
+TEST(GmmMean, WeightsTheComponentMeans) {
+  ExpectNear(GmmMean(TwoComponents()), {0.3f * 0.0f + 0.7f * 2.0f});
+}
+
+TEST(GmmNllWeights, ResponsibilityWeightedVarianceToThePowerBeta) {
+  const GaussianMixture mixture = TwoComponents();
+  const at::Tensor x = at::full({1, 1}, 1.0, at::kFloat);
+  ExpectNear(GmmNllWeights(mixture, x, 0.0), {1.0f});
+  // Responsibilities at x = 1 from the closed-form densities.
+  const double p0 = 0.3 * NormalDensity(1.0, 0.0, 1.0);
+  const double p1 = 0.7 * NormalDensity(1.0, 2.0, 0.5);
+  const double variance = (p0 * 1.0 + p1 * 0.25) / (p0 + p1);
+  ExpectNear(GmmNllWeights(mixture, x, 1.0), {static_cast<float>(variance)});
+  ExpectNear(GmmNllWeights(mixture, x, 0.5),
+             {static_cast<float>(std::sqrt(variance))});
+  // A weight, not a loss term: no gradient flows through it.
+  GaussianMixture trainable = mixture;
+  trainable.scales = mixture.scales.clone().requires_grad_(true);
+  EXPECT_FALSE(GmmNllWeights(trainable, x, 1.0).requires_grad());
+}
+
 TEST(ClassifierLoss, MatchesHandComputed) {
   // R = 0.5 on the positive, R = 0.75 on the negative: ln 2 + ln 4.
   const at::Tensor loss =

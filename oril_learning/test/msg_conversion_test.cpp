@@ -125,5 +125,31 @@ TEST(ToActionCommand, RoundTripsThroughActionFromCommand) {
   EXPECT_EQ(ActionFromCommand(ToActionCommand(values, joints), joints), values);
 }
 
+// q and -q are the same rotation; both give the qw >= 0 vector, in a pose
+// array and a transform alike (training and deployment share these).
+TEST(PoseVectors, QuaternionSignIsCanonical) {
+  geometry_msgs::PoseArray poses;
+  poses.poses.resize(2);
+  poses.poses[0].position.x = 1.0;
+  poses.poses[0].orientation.x = 0.5;
+  poses.poses[0].orientation.y = -0.5;
+  poses.poses[0].orientation.z = 0.5;
+  poses.poses[0].orientation.w = -0.5;
+  poses.poses[1] = poses.poses[0];
+  poses.poses[1].orientation.x = -0.5;
+  poses.poses[1].orientation.y = 0.5;
+  poses.poses[1].orientation.z = -0.5;
+  poses.poses[1].orientation.w = 0.5;
+  const std::vector<float> expected = {1.0f, 0, 0, -0.5f, 0.5f, -0.5f, 0.5f};
+  const std::vector<float> out = PoseArrayToVector(poses);
+  EXPECT_EQ(std::vector<float>(out.begin(), out.begin() + 7), expected);
+  EXPECT_EQ(std::vector<float>(out.begin() + 7, out.end()), expected);
+
+  geometry_msgs::TransformStamped transform;
+  transform.transform.translation.x = 1.0;
+  transform.transform.rotation = poses.poses[0].orientation;
+  EXPECT_EQ(TransformToVector(transform), expected);
+}
+
 }  // namespace
 }  // namespace oril_learning

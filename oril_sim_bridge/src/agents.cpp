@@ -128,6 +128,7 @@ void ExpertAgent::Reset(Task task, std::uint32_t seed) {
   stalled_steps_ = 0;
   last_error_ = 1e9;
   other_goal_ = {0, 0, -1};
+  start_yaw_known_ = false;
   KinematicsFor(task);
 }
 
@@ -209,7 +210,13 @@ JointVector ExpertAgent::Act(const AgentObservation& obs) {
   Kinematics& kin = KinematicsFor(obs.task);
   kin.SetJoints(obs.position);
   const double* tool = kin.ToolPosition();
-  if (obs.step == 0) start_yaw_ = kin.ToolYaw();
+  // The wrist yaw of the episode's first observation is held whenever no
+  // grasp asks for another. Taken on the first Act after Reset, not from
+  // obs.step, so the agent acts alike whatever builds its observations.
+  if (!start_yaw_known_) {
+    start_yaw_ = kin.ToolYaw();
+    start_yaw_known_ = true;
+  }
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   auto uniform = [&](double lo, double hi) {
     return lo + (hi - lo) * unit(rng_);

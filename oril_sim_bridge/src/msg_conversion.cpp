@@ -92,10 +92,12 @@ geometry_msgs::PoseArray ToPoseArray(const std::vector<Pose>& objects,
   return msg;
 }
 
-std::string FromMessages(Task task, const sensor_msgs::JointState& joints,
+std::string FromMessages(Task task, int step,
+                         const sensor_msgs::JointState& joints,
                          const geometry_msgs::PoseArray& objects,
                          AgentObservation* obs) {
   obs->task = task;
+  obs->step = step;
   for (int i = 0; i < kNumJoints; ++i) {
     std::size_t k = 0;
     while (k < joints.name.size() && joints.name[k] != kJointNames[i]) ++k;

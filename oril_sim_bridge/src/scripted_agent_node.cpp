@@ -61,6 +61,7 @@ class ScriptedAgentNode {
     agent_ = MakeAgent(event.source);
     agent_->Reset(task_, SeedOfEpisodeId(event.episode_id));
     start_ = event.header.stamp;
+    steps_answered_ = 0;
     active_ = true;
     TryAct();
   }
@@ -86,7 +87,8 @@ class ScriptedAgentNode {
       return;
     if (use_image_ && image_stamp_ != stamp) return;
     AgentObservation obs;
-    const std::string problem = FromMessages(task_, joints_, poses_, &obs);
+    const std::string problem =
+        FromMessages(task_, steps_answered_, joints_, poses_, &obs);
     if (!problem.empty()) {
       ROS_WARN_THROTTLE(1.0, "scripted agent: %s", problem.c_str());
       return;
@@ -98,6 +100,7 @@ class ScriptedAgentNode {
     command.velocity.assign(velocity.begin(), velocity.end());
     command_pub_.publish(command);
     answered_ = stamp;
+    ++steps_answered_;
   }
 
   ros::Publisher command_pub_;
@@ -109,6 +112,7 @@ class ScriptedAgentNode {
   std::string episode_id_;
   bool active_ = false;
   ros::Time start_, answered_;
+  int steps_answered_ = 0;  // observations answered since START
   sensor_msgs::JointState joints_;
   geometry_msgs::PoseArray poses_;
 };

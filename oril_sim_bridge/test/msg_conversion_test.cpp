@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "oril_sim_bridge/agents.h"
+
 namespace oril_sim_bridge {
 namespace {
 
@@ -18,7 +20,8 @@ TEST(MsgConversion, JointStatesAndPosesRoundTrip) {
   const auto poses = ToPoseArray(obs.objects, stamp);
   EXPECT_EQ(poses.header.frame_id, "world");
   AgentObservation back;
-  EXPECT_EQ(FromMessages(Task::kInsertion, joints, poses, &back), "");
+  EXPECT_EQ(FromMessages(Task::kInsertion, 7, joints, poses, &back), "");
+  EXPECT_EQ(back.step, 7);
   EXPECT_EQ(back.position, obs.position);
   ASSERT_EQ(back.objects.size(), obs.objects.size());
   EXPECT_EQ(back.objects[1].position, obs.objects[1].position);
@@ -26,10 +29,10 @@ TEST(MsgConversion, JointStatesAndPosesRoundTrip) {
   auto short_joints = joints;
   short_joints.name.pop_back();
   short_joints.position.pop_back();
-  EXPECT_NE(FromMessages(Task::kInsertion, short_joints, poses, &back)
+  EXPECT_NE(FromMessages(Task::kInsertion, 0, short_joints, poses, &back)
                 .find("j2n6s300_joint_finger_3"),
             std::string::npos);
-  EXPECT_NE(FromMessages(Task::kLift, joints, poses, &back), "");
+  EXPECT_NE(FromMessages(Task::kLift, 0, joints, poses, &back), "");
 }
 
 TEST(MsgConversion, ImageAndCameraInfo) {
@@ -96,6 +99,38 @@ TEST(MsgConversion, TfChainEndsAtTheToolFrame) {
   }
   const Pose tool = sim.ToolPose();
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(pos[i], tool.position[i], 1e-9);
+}
+
+// The scripted agent node builds the expert's observation from the bridge's
+// messages: it must act exactly as the in-process reference expert does,
+// or every recorded dataset comes from another controller than the one a
+// results table names (its grasp yaw once changed every step).
+TEST(MsgConversion, ExpertOnMessagesActsAsTheReferenceExpert) {
+  for (const Task task : {Task::kReach, Task::kLift, Task::kBox}) {
+    Simulator sim;
+    ExpertAgent reference, recorded;
+    const std::uint32_t seed = 3;
+    sim.Reset(task, seed);
+    reference.Reset(task, seed);
+    recorded.Reset(task, seed);
+    int step = 0;
+    while (!sim.Done()) {
+      const AgentObservation obs = sim.Observe();
+      const ros::Time stamp(10.0 + 0.05 * step);
+      AgentObservation from_messages;
+      ASSERT_EQ(FromMessages(task, step, ToJointState(obs, stamp),
+                             ToPoseArray(obs.objects, stamp), &from_messages),
+                "");
+      const JointVector expected = reference.Act(obs);
+      const JointVector actual = recorded.Act(from_messages);
+      for (int j = 0; j < kNumJoints; ++j) {
+        ASSERT_DOUBLE_EQ(actual[j], expected[j])
+            << TaskName(task) << " step " << step << " joint " << j;
+      }
+      sim.Step(expected);
+      ++step;
+    }
+  }
 }
 
 }  // namespace

@@ -47,7 +47,11 @@ def write_runs_csv(path, results):
         writer = csv.writer(out)
         writer.writerow(["experiment", "task", "kind", "variant", "agent",
                          "seed", "demos", "unlabeled", "steps", "score",
-                         "evaluations", "train_seconds"])
+                         "success", "score_sampled", "success_sampled",
+                         "reward_auc", "reward_correlation", "evaluations",
+                         "train_seconds"])
+        optional = lambda r, key: ("" if r.get(key) is None
+                                   else "%.4g" % r[key])
         for r in sorted(results, key=lambda r: (r["experiment"], r["task"],
                                                 r["variant"], r["agent"],
                                                 r["seed"])):
@@ -56,7 +60,12 @@ def write_runs_csv(path, results):
             writer.writerow([r["experiment"], r["task"], r["kind"],
                              r["variant"], r["agent"], r["seed"], r["demos"],
                              r["unlabeled"], r["steps"],
-                             "%.2f" % r["score"], evals, r["train_seconds"]])
+                             "%.2f" % r["score"], optional(r, "success"),
+                             optional(r, "score_sampled"),
+                             optional(r, "success_sampled"),
+                             optional(r, "reward_auc"),
+                             optional(r, "reward_correlation"), evals,
+                             r["train_seconds"]])
     os.rename(path + ".tmp", path)
 
 
@@ -181,22 +190,57 @@ def dataset_size(results, task):
     return None
 
 
+def diagnostic_cell(values):
+    values = [v for v in values if v is not None]
+    if not values:
+        return "-"
+    return "%.2f +/- %.2f (%d)" % (
+        statistics.mean(values),
+        statistics.stdev(values) if len(values) > 1 else 0.0, len(values))
+
+
 def reward_quality(config, results):
-    """Diagnostic: AUC of the learned reward, D_U successes vs failures."""
+    """Diagnostic: AUC of the learned reward (D_U successes vs failures)
+    and its correlation with the true reward inside episodes."""
     agents = [a for a in config["agents"] if a in ("ORIL_P", "ORIL_T",
                                                    "ORIL_R")]
-    header = ["agent"] + table2_tasks(config)
+    tasks = table2_tasks(config)
+    header = ["agent", "diagnostic"] + tasks
     rows = []
     for agent in agents:
-        row = [agent]
-        for task in table2_tasks(config):
-            aucs = [r["reward_auc"] for r in results
-                    if r["experiment"] == "table2" and r["task"] == task and
-                    r["agent"] == agent and r.get("reward_auc") is not None]
-            row.append("%.2f +/- %.2f (%d)" % (
-                statistics.mean(aucs),
-                statistics.stdev(aucs) if len(aucs) > 1 else 0.0,
-                len(aucs)) if aucs else "-")
+        for key, name in (("reward_auc", "AUC"),
+                          ("reward_correlation", "correlation")):
+            rows.append([agent, name] + [diagnostic_cell(
+                [r.get(key) for r in results
+                 if r["experiment"] == "table2" and r["task"] == task and
+                 r["agent"] == agent]) for task in tasks])
+    return markdown_table(header, rows)
+
+
+def success_cell(results, key):
+    values = [r[key] for r in results if r.get(key) is not None]
+    if not values:
+        return "-"
+    return "%.0f%%" % (100.0 * statistics.mean(values))
+
+
+def head_ablation(config, results):
+    """Policy head variants: return (success rate) of the deterministic
+    action, and of sampled actions when measured, per task."""
+    header = ["head variant"]
+    for task in config["head_tasks"]:
+        header += [task + " deterministic", task + " sampled"]
+    rows = []
+    for name in config["head_variants"]:
+        row = [name]
+        for task in config["head_tasks"]:
+            runs = [r for r in results if r["experiment"] == "head" and
+                    r["task"] == task and r["variant"] == name]
+            for score, success in (("score", "success"),
+                                   ("score_sampled", "success_sampled")):
+                values = [r[score] for r in runs if r.get(score) is not None]
+                row.append("%s, %s" % (cell(values), success_cell(
+                    runs, success)) if values else "-")
         rows.append(row)
     return markdown_table(header, rows)
 
@@ -366,25 +410,45 @@ def write(folder, config, results, references, datasets, seconds, runs_done,
             [[t, d["episodes"], "%d (%.0f%%)" % (
                 d["successes"], 100.0 * d["successes"] / d["episodes"]),
               d["demos"]] for t, d in sorted(datasets.items())]))
-    parts.append("## Table 2: agents (state, %d updates)\n\n" %
-                 config["steps"] + table2(config, results, references))
-    parts.append("## Learned reward quality (diagnostic)\n\nArea under the "
-                 "ROC curve of each D_U episode's mean learned reward, "
-                 "successful vs failed episodes (ground truth used for this "
-                 "check only; 0.5 = chance, 1 = perfect ranking).\n\n" +
-                 reward_quality(config, results))
-    parts.append("## Table 3: D_U doubled with low-quality episodes\n\n" +
-                 table3(config, results))
-    parts.append("## Figure 1: more unlabeled data (%s)\n\n" %
-                 config["figure1_task"] + "![figure1](figure1.png)\n\n" +
-                 figure1(config, results, os.path.join(folder,
-                                                       "figure1.png")))
-    parts.append("## Demonstration-count ablation (%s)\n\n" %
-                 config["ablation_task"] + ablation(config, results))
-    parts.append("## Pixels (%s, %d updates)\n\n" % (
-        config["pixel_task"], config["pixel_steps"]) +
-        pixels(config, results))
-    parts.append("## The paper's claims here\n\n" + claims(config, results))
+    # A settings file names the experiments it runs; the others have no
+    # section.
+    if config.get("agents"):
+        parts.append("## Table 2: agents (state, %d updates)\n\n" %
+                     config["steps"] + table2(config, results, references))
+        parts.append(
+            "## Learned reward quality (diagnostic)\n\nAUC: area under the "
+            "ROC curve of each D_U episode's mean learned reward, successful "
+            "vs failed episodes (0.5 = chance, 1 = perfect ranking). "
+            "Correlation: Pearson correlation of the learned and the true "
+            "reward of each transition inside an episode, averaged over "
+            "episodes. The ground truth is used for this check only.\n\n" +
+            reward_quality(config, results))
+    if config.get("table3_tasks"):
+        parts.append("## Table 3: D_U doubled with low-quality episodes\n\n" +
+                     table3(config, results))
+    if config.get("figure1_task"):
+        parts.append("## Figure 1: more unlabeled data (%s)\n\n" %
+                     config["figure1_task"] + "![figure1](figure1.png)\n\n" +
+                     figure1(config, results, os.path.join(folder,
+                                                           "figure1.png")))
+    if config.get("ablation_task"):
+        parts.append("## Demonstration-count ablation (%s)\n\n" %
+                     config["ablation_task"] + ablation(config, results))
+    if config.get("pixel_task"):
+        parts.append("## Pixels (%s, %d updates)\n\n" % (
+            config["pixel_task"], config["pixel_steps"]) +
+            pixels(config, results))
+    if config.get("head_variants"):
+        parts.append(
+            "## Policy head ablation (%s imitating every successful "
+            "episode, %d updates)\n\nReturn mean +/- std over seeds, then "
+            "the mean success rate. Deterministic: the head's deterministic "
+            "action; sampled: actions drawn from the policy.\n\n" % (
+                config["head_agent"], config["steps"]) +
+            head_ablation(config, results))
+    if config.get("agents"):
+        parts.append("## The paper's claims here\n\n" +
+                     claims(config, results))
     total, count = record_invocation(folder, started, seconds, runs_done)
     parts.append("## Wall time\n\nThis invocation: %.0f s, %d new runs%s. "
                  "All %d invocations so far (invocations.csv): %.0f s. Runs "

@@ -47,6 +47,18 @@ at::Tensor GmmSample(const GaussianMixture& mixture, int64_t count,
 
 // The deterministic action: the mean of the most likely component [..., A].
 at::Tensor GmmMode(const GaussianMixture& mixture);
+// The mean of the whole mixture, sum_k w_k mu_k [..., A].
+at::Tensor GmmMean(const GaussianMixture& mixture);
+
+// beta-NLL weights of `actions` [..., A] -> [...] without gradient: the
+// variance of the mixture at each sample (mean over action dimensions of
+// sum_k r_k sigma_k^2, r_k = the component's posterior responsibility) to
+// the power beta. Multiplying the log-likelihood by it stops the samples
+// the policy is most certain of (e.g. an arm at rest) from dominating the
+// gradient of the means (their gradient goes as 1 / sigma^2). All ones
+// for beta = 0.
+at::Tensor GmmNllWeights(const GaussianMixture& mixture,
+                         const at::Tensor& actions, double beta);
 
 // Binary classifier risk on logits l (R = sigmoid(l)):
 // E_pos[-log R] + E_neg[-log(1 - R)].

@@ -33,9 +33,11 @@ std::vector<float> JointStateToVector(const sensor_msgs::JointState& state,
                                       const std::vector<std::string>& joints,
                                       const std::vector<std::string>& fields);
 
-// 7 values per pose: x y z [m], qx qy qz qw.
+// 7 values per pose: x y z [m], qx qy qz qw. Quaternions are given with
+// qw >= 0 (q and -q are one rotation; the sign is canonical here, for
+// training and deployment alike).
 std::vector<float> PoseArrayToVector(const geometry_msgs::PoseArray& poses);
-// 7 values: translation x y z [m], rotation qx qy qz qw.
+// 7 values: translation x y z [m], rotation qx qy qz qw (qw >= 0).
 std::vector<float> TransformToVector(
     const geometry_msgs::TransformStamped& transform);
 

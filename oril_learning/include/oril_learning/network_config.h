@@ -9,7 +9,12 @@
 
 namespace oril_learning {
 
-// Sizes of all networks. Defaults = the `cpu` preset.
+// The policy's deterministic action: the mean of the most likely component
+// (the paper's) or the mean of the whole mixture.
+enum class DeterministicAction { kMode, kMean };
+
+// Sizes of all networks and the policy head's settings. Defaults = the
+// `cpu` preset.
 struct NetworkConfig {
   int64_t state_embedding = 64;  // proprio/state encoder output [units]
   std::vector<int64_t> cnn_channels{16, 32, 32};  // IMPALA stages
@@ -18,9 +23,14 @@ struct NetworkConfig {
   int64_t torso_blocks = 2;        // residual blocks
   int64_t mixture_components = 5;  // GMM policy components
   double min_scale = 1e-3;         // GMM scale floor [normalised action]
-  int64_t atoms = 51;              // categorical critic atoms
-  double v_min = 0.0;              // critic support lower bound [return]
-  double v_max = 100.0;            // critic support upper bound [return]
+  // beta-NLL (Seitzer et al. 2022): each sample's log-likelihood weighted
+  // by its variance under the mixture to the power beta, without gradient;
+  // 0 = plain maximum likelihood, 1 = the means learn as under squared error.
+  double nll_beta = 0.0;
+  DeterministicAction deterministic_action = DeterministicAction::kMode;
+  int64_t atoms = 51;    // categorical critic atoms
+  double v_min = 0.0;    // critic support lower bound [return]
+  double v_max = 100.0;  // critic support upper bound [return]
 
   bool operator==(const NetworkConfig& other) const;
 };

@@ -4,13 +4,16 @@
 // node both drive this class; it is ROS-free (ROS-side outputs such as the
 // annotated bags hang off the callbacks).
 //
+// clang-format off
 //   <output_dir>/
-//     resolved_config.yaml   agent config with every default filled in
-//     dataset_report.yaml    episodes used (label, source, length), bags
-//     skipped metrics.csv            step,metric,value (long format: agents
-//     differ) checkpoint/            latest checkpoint (networks, optimisers,
-//     RNG) policy/                policy artifact for the policy node
-//     annotations/           <episode_id>.csv and summary.csv (reward agents)
+//     resolved_config.yaml  agent config with every default filled in
+//     dataset_report.yaml   episodes used (label, source, length), bags skipped
+//     metrics.csv           step,metric,value (long format: agents differ)
+//     checkpoint/           latest checkpoint (networks, optimisers, RNG)
+//     policy/               policy artifact for the policy node
+//     annotations/          <episode_id>.csv, summary.csv and
+//                           reward_diagnostics.json (reward agents)
+// clang-format on
 #ifndef ORIL_LEARNING_TRAINING_RUN_H_
 #define ORIL_LEARNING_TRAINING_RUN_H_
 
@@ -43,6 +46,10 @@ struct TrainingOptions {
   // = none.
   std::string artifact_dataset_yaml;
 };
+
+// annotations/<this>: the learned reward's AUC and within-episode
+// correlation against the ground truth (reward_diagnostics.h).
+constexpr char kRewardDiagnosticsFile[] = "reward_diagnostics.json";
 
 // <output_dir>/snapshots/step_<step> (step zero-padded to 8 digits).
 std::string SnapshotDir(const std::string& output_dir, int64_t step);

@@ -60,8 +60,9 @@ class ExpertAgent : public Agent {
   int phase_steps_ = 0;
   int stalled_steps_ = 0;
   double last_error_ = 0;
-  double yaw_ = 0;  // yaw held during the grasp [rad]
-  double start_yaw_ = 0;
+  double yaw_ = 0;        // yaw held during the grasp [rad]
+  double start_yaw_ = 0;  // tool yaw at the episode's first Act [rad]
+  bool start_yaw_known_ = false;
   std::array<double, 3> other_goal_{};  // goal of the other task [m]
   std::mt19937 rng_;
 };

@@ -47,9 +47,11 @@ sensor_msgs::JointState ToJointState(const AgentObservation& obs,
 geometry_msgs::PoseArray ToPoseArray(const std::vector<Pose>& objects,
                                      const ros::Time& stamp,
                                      const std::string& frame_prefix = "");
-// Back to an AgentObservation; joints matched by name. Returns "" or the
-// problem (a joint missing).
-std::string FromMessages(Task task, const sensor_msgs::JointState& joints,
+// Back to an AgentObservation of control step `step` (counted from the
+// episode's START, as Simulator::Observe() counts); joints matched by name.
+// Returns "" or the problem (a joint missing).
+std::string FromMessages(Task task, int step,
+                         const sensor_msgs::JointState& joints,
                          const geometry_msgs::PoseArray& objects,
                          AgentObservation* obs);
 
