@@ -27,6 +27,7 @@ set(ORIL_WARNINGS -Wall -Wextra -Werror)
 # ROS-free learning core.
 add_library(${PROJECT_NAME}_core
   src/agent_base.cpp
+  src/artifact_manifest.cpp
   src/augmentation.cpp
   src/bc_agent.cpp
   src/config.cpp

@@ -66,4 +66,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/evaluation_matches_ros.test)
   # Tables and the claims check from synthetic run records.
   add_rostest(test/study_report.test)
+  # Policies trained from ROS-recorded bags do the task in closed loop.
+  add_rostest(test/closed_loop_learning.test)
 endif()

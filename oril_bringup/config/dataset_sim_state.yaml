@@ -27,6 +27,13 @@ observation:
   transforms:
     # Tool pose in the base frame from the recorded /tf [m, quat].
     - {key: tool_pose, parent: base_link, child: tool_frame}
+    # The task's progress (simulator frames `object` and `goal`): where the
+    # tool is in the object's frame and the object in the goal's [m]. Only
+    # the translation (rotation: false): relative positions say how far the
+    # task is, not which episode it is (the train configs give the reward
+    # model these two only; README "Reward model").
+    - {key: tool_in_object, parent: object, child: tool_frame, rotation: false}
+    - {key: object_in_goal, parent: goal, child: object, rotation: false}
 action:
   topic: command
   # oril_msgs/ActionCommand | std_msgs/Float64MultiArray | sensor_msgs/JointState

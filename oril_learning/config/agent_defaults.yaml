@@ -36,6 +36,7 @@ reward:                  # ORIL_R, ORIL_P, ORIL_T
   gradient_clip: 40.0    # global gradient norm
   split_unlabeled: true  # reward model sees only D_U^1 (policy and critic see all)
   early_steps: 10        # ORIL_T early states: t < early_steps
+  observation_keys: []   # observation keys the reward model sees (vector keys, image key); [] = all
   augmentation:
     enabled: true
     image_shift: 4       # random shift/crop up to +/- [px]

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "oril_learning/artifact_manifest.h"
 #include "oril_learning/distributed.h"
 #include "oril_learning/policy.h"
 #include "oril_learning/sharding.h"
@@ -146,7 +147,8 @@ std::string AgentBase::Signature() const {
                 {n.state_embedding, n.cnn_channels, n.image_embedding,
                  n.torso_width, n.torso_blocks, n.mixture_components,
                  n.min_scale, n.nll_beta, n.atoms, n.v_min, n.v_max}},
-               {"schedule", static_cast<int>(config_.crr.schedule)}})
+               {"schedule", static_cast<int>(config_.crr.schedule)},
+               {"reward_keys", config_.reward.observation_keys}})
       .dump();
 }
 
@@ -181,6 +183,7 @@ void AgentBase::SaveCheckpoint(const std::string& dir) const {
   // half-written checkpoint under the real name.
   const std::filesystem::path weights = base / kCheckpointFile;
   const std::filesystem::path meta = base / kCheckpointMetaFile;
+  RemoveManifest(dir);
   archive.save_to(weights.string() + ".tmp");
   {
     std::ofstream out(meta.string() + ".tmp");
@@ -193,12 +196,14 @@ void AgentBase::SaveCheckpoint(const std::string& dir) const {
   }
   std::filesystem::rename(weights.string() + ".tmp", weights);
   std::filesystem::rename(meta.string() + ".tmp", meta);
+  WriteManifest(dir, {kCheckpointFile, kCheckpointMetaFile});
 }
 
 void AgentBase::LoadCheckpoint(const std::string& dir) {
   const std::filesystem::path base(dir);
   const std::string weights = (base / kCheckpointFile).string();
   const std::string meta = (base / kCheckpointMetaFile).string();
+  VerifyManifest(dir, {kCheckpointFile, kCheckpointMetaFile}, "checkpoint");
   std::ifstream in(meta);
   if (!in) throw std::runtime_error("cannot read checkpoint '" + meta + "'");
   std::ostringstream text;
@@ -275,7 +280,8 @@ void AgentBase::LoadCheckpoint(const std::string& dir) {
   }
 }
 
-void AgentBase::ExportPolicy(const std::string& dir) const {
+void AgentBase::ExportPolicy(const std::string& dir,
+                             const std::string& dataset_yaml) const {
   PolicySpec spec;
   spec.agent = name_;
   spec.step = step_;
@@ -289,7 +295,7 @@ void AgentBase::ExportPolicy(const std::string& dir) const {
   spec.action_mean = ToVector(normalization_.action_mean);
   spec.action_std = ToVector(normalization_.action_std);
   spec.network = config_.network;
-  WritePolicyArtifact(dir, spec, encoder_, policy_);
+  WritePolicyArtifact(dir, spec, encoder_, policy_, dataset_yaml);
 }
 
 at::Tensor AgentBase::RewardOf(const ObservationBatch&) {

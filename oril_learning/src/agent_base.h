@@ -28,7 +28,8 @@ class AgentBase : public Agent {
   void SaveCheckpoint(const std::string& dir) const override;
   void LoadCheckpoint(const std::string& dir) override;
   void GatherRankStates() override;
-  void ExportPolicy(const std::string& dir) const override;
+  void ExportPolicy(const std::string& dir,
+                    const std::string& dataset_yaml = "") const override;
   bool has_reward_model() const override { return false; }
   at::Tensor RewardOf(const ObservationBatch& observations) override;
   std::vector<std::string> ShardNotes() const override { return shard_notes_; }

@@ -20,7 +20,6 @@ namespace oril_learning {
 namespace {
 
 constexpr char kProprioKey[] = "proprio";
-constexpr int64_t kPoseSize = 7;  // x y z qx qy qz qw
 // [s] longer than any recording: the tf cache never prunes.
 constexpr double kTfCacheSeconds = 1e6;
 
@@ -210,7 +209,7 @@ ObservationSpec SpecFor(const DatasetConfig& config,
     spec.vector_keys.emplace_back(config.vectors[i].key, vector_sizes.at(i));
   }
   for (const TransformConfig& transform : config.transforms) {
-    spec.vector_keys.emplace_back(transform.key, kPoseSize);
+    spec.vector_keys.emplace_back(transform.key, transform.size());
   }
   if (!config.image.topic.empty()) {
     spec.image_key = "image";
@@ -443,7 +442,8 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
             stamp.fromNSec(static_cast<uint64_t>(t));
             step.observation.vectors[config.transforms[i].key] =
                 TransformToVector(
-                    tf_buffer.lookupTransform(parent, child, stamp));
+                    tf_buffer.lookupTransform(parent, child, stamp),
+                    config.transforms[i].rotation);
           } catch (const tf2::TransformException& error) {
             drop("tf " + parent + " -> " + child + ": " + error.what());
             ok = false;

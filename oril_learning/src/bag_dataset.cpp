@@ -44,7 +44,8 @@ std::string ConversionSettings(const DatasetConfig& c) {
     out << v.key << ',' << v.topic << ',' << v.type << ',' << v.size << ';';
   }
   for (const TransformConfig& t : c.transforms) {
-    out << t.key << ',' << t.parent << ',' << t.child << ';';
+    out << t.key << ',' << t.parent << ',' << t.child << ',' << t.rotation
+        << ';';
   }
   out << c.image.topic << ',' << c.image.width << ',' << c.image.height << ';';
   out << c.action.topic << ',' << c.action.type << ','

@@ -90,6 +90,7 @@ AgentConfig AgentConfigFromYaml(const std::string& yaml,
   reward.Read("gradient_clip", &r.gradient_clip);
   reward.Read("split_unlabeled", &r.split_unlabeled);
   reward.Read("early_steps", &r.early_steps);
+  reward.Read("observation_keys", &r.observation_keys);
   MapReader augmentation = reward.Child("augmentation");
   augmentation.Read("enabled", &r.augmentation.enabled);
   augmentation.Read("image_shift", &r.augmentation.image_shift);
@@ -183,6 +184,8 @@ std::string AgentConfigToYaml(const AgentConfig& config) {
   out << YAML::Key << "gradient_clip" << YAML::Value << r.gradient_clip;
   out << YAML::Key << "split_unlabeled" << YAML::Value << r.split_unlabeled;
   out << YAML::Key << "early_steps" << YAML::Value << r.early_steps;
+  out << YAML::Key << "observation_keys" << YAML::Value << YAML::Flow
+      << r.observation_keys;
   out << YAML::Key << "augmentation" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "enabled" << YAML::Value << r.augmentation.enabled;
   out << YAML::Key << "image_shift" << YAML::Value

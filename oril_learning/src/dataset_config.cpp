@@ -90,6 +90,7 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
     item.Read("key", &transform.key);
     item.Read("parent", &transform.parent);
     item.Read("child", &transform.child);
+    item.Read("rotation", &transform.rotation);
     if (transform.key.empty() || transform.parent.empty() ||
         transform.child.empty()) {
       throw item.KeyError("key", "parent and child must all be set");
@@ -176,7 +177,8 @@ std::string DatasetConfigToYaml(const DatasetConfig& c) {
   for (const TransformConfig& t : c.transforms) {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "key" << YAML::Value
         << t.key << YAML::Key << "parent" << YAML::Value << t.parent
-        << YAML::Key << "child" << YAML::Value << t.child << YAML::EndMap;
+        << YAML::Key << "child" << YAML::Value << t.child << YAML::Key
+        << "rotation" << YAML::Value << t.rotation << YAML::EndMap;
   }
   out << YAML::EndSeq;
   out << YAML::Key << "image" << YAML::Value << YAML::Flow << YAML::BeginMap

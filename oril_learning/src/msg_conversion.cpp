@@ -156,7 +156,7 @@ std::vector<float> PoseArrayToVector(const geometry_msgs::PoseArray& poses) {
 }
 
 std::vector<float> TransformToVector(
-    const geometry_msgs::TransformStamped& transform) {
+    const geometry_msgs::TransformStamped& transform, bool rotation) {
   const auto& t = transform.transform.translation;
   const auto& q = transform.transform.rotation;
   std::vector<float> out;
@@ -165,6 +165,7 @@ std::vector<float> TransformToVector(
              "transform " + transform.header.frame_id + " -> " +
                  transform.child_frame_id,
              &out);
+  if (!rotation) out.resize(3);
   return out;
 }
 

@@ -281,8 +281,8 @@ std::optional<AssembledObservation> ObservationAssembler::Assemble(
     try {
       ros::Time stamp;
       stamp.fromNSec(static_cast<uint64_t>(t));
-      out.observation.vectors[tc.key] =
-          TransformToVector(tf_.lookupTransform(tc.parent, tc.child, stamp));
+      out.observation.vectors[tc.key] = TransformToVector(
+          tf_.lookupTransform(tc.parent, tc.child, stamp), tc.rotation);
     } catch (const tf2::TransformException& error) {
       *failure = AssemblyFailure::kMissing;
       *detail = "tf " + tc.parent + " -> " + tc.child + ": " + error.what();

@@ -5,13 +5,16 @@
 #include <torch/serialize/input-archive.h>
 #include <torch/serialize/output-archive.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "oril_learning/artifact_manifest.h"
 #include "oril_learning/augmentation.h"
+#include "oril_learning/dataset_config.h"
 #include "oril_learning/torch_runtime.h"
 
 namespace oril_learning {
@@ -58,6 +61,12 @@ NetworkConfig NetworkFromJson(const json& j) {
   return network;
 }
 
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+}
+
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read '" + path + "'");
@@ -70,12 +79,39 @@ at::Tensor FloatTensor(const std::vector<float>& values) {
   return at::tensor(values, at::kFloat);
 }
 
-void CheckSize(const std::vector<float>& values, size_t size,
-               const std::string& field, const std::string& source) {
+// A list of numbers; a null (how JSON writers store NaN) or another
+// non-number names the field.
+std::vector<float> Numbers(const json& parent, const char* key,
+                           const std::string& field) {
+  std::vector<float> out;
+  for (const json& value : parent.at(key)) {
+    if (!value.is_number()) {
+      throw std::runtime_error("field '" + field + "' entry " +
+                               std::to_string(out.size()) + " is " +
+                               value.dump() + ", expected a finite number");
+    }
+    out.push_back(value.get<float>());
+  }
+  return out;
+}
+
+// `size` finite entries (> 0 with `positive`): a NaN in the normalisation
+// would turn every action into NaN, a zero std into inf.
+void CheckValues(const std::vector<float>& values, size_t size,
+                 const std::string& field, const std::string& source,
+                 bool positive = false) {
   if (values.size() != size) {
     throw std::runtime_error(source + ": field '" + field + "' has " +
                              std::to_string(values.size()) +
                              " entries, expected " + std::to_string(size));
+  }
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i]) || (positive && !(values[i] > 0.0f))) {
+      throw std::runtime_error(source + ": field '" + field + "' entry " +
+                               std::to_string(i) + " is " +
+                               std::to_string(values[i]) + ", expected a " +
+                               (positive ? "positive" : "finite") + " value");
+    }
   }
 }
 
@@ -135,14 +171,17 @@ PolicySpec PolicySpecFromJson(const std::string& text,
     }
     const json& action = j.at("action");
     spec.action_names = action.at("names").get<std::vector<std::string>>();
-    spec.action_low = action.at("low").get<std::vector<float>>();
-    spec.action_high = action.at("high").get<std::vector<float>>();
+    spec.action_low = Numbers(action, "low", "action.low");
+    spec.action_high = Numbers(action, "high", "action.high");
     const json& normalization = j.at("normalization");
-    spec.state_mean = normalization.at("state_mean").get<std::vector<float>>();
-    spec.state_std = normalization.at("state_std").get<std::vector<float>>();
+    spec.state_mean =
+        Numbers(normalization, "state_mean", "normalization.state_mean");
+    spec.state_std =
+        Numbers(normalization, "state_std", "normalization.state_std");
     spec.action_mean =
-        normalization.at("action_mean").get<std::vector<float>>();
-    spec.action_std = normalization.at("action_std").get<std::vector<float>>();
+        Numbers(normalization, "action_mean", "normalization.action_mean");
+    spec.action_std =
+        Numbers(normalization, "action_std", "normalization.action_std");
     spec.network = NetworkFromJson(j.at("network"));
   } catch (const json::exception& error) {
     throw std::runtime_error(source + ": not a valid policy spec (" +
@@ -153,19 +192,25 @@ PolicySpec PolicySpecFromJson(const std::string& text,
   const size_t state_size = static_cast<size_t>(spec.observation.state_size());
   const size_t action_size = spec.action_names.size();
   if (action_size == 0) throw std::runtime_error(source + ": no actions");
-  CheckSize(spec.state_mean, state_size, "normalization.state_mean", source);
-  CheckSize(spec.state_std, state_size, "normalization.state_std", source);
-  CheckSize(spec.action_mean, action_size, "normalization.action_mean", source);
-  CheckSize(spec.action_std, action_size, "normalization.action_std", source);
-  CheckSize(spec.action_low, action_size, "action.low", source);
-  CheckSize(spec.action_high, action_size, "action.high", source);
+  CheckValues(spec.state_mean, state_size, "normalization.state_mean", source);
+  CheckValues(spec.state_std, state_size, "normalization.state_std", source,
+              true);
+  CheckValues(spec.action_mean, action_size, "normalization.action_mean",
+              source);
+  CheckValues(spec.action_std, action_size, "normalization.action_std", source,
+              true);
+  CheckValues(spec.action_low, action_size, "action.low", source);
+  CheckValues(spec.action_high, action_size, "action.high", source);
   return spec;
 }
 
 void WritePolicyArtifact(const std::string& dir, const PolicySpec& spec,
                          const ObservationEncoder& encoder,
-                         const PolicyNet& policy) {
+                         const PolicyNet& policy,
+                         const std::string& dataset_yaml) {
   std::filesystem::create_directories(dir);
+  // An export cut short leaves no manifest: it is refused, never trusted.
+  RemoveManifest(dir);
   torch::serialize::OutputArchive archive;
   torch::serialize::OutputArchive encoder_archive, policy_archive;
   encoder->save(encoder_archive);
@@ -174,16 +219,29 @@ void WritePolicyArtifact(const std::string& dir, const PolicySpec& spec,
   archive.write("policy", policy_archive);
   const std::filesystem::path base(dir);
   archive.save_to((base / kPolicyWeightsFile).string());
-  std::ofstream out(base / kPolicySpecFile);
-  out << PolicySpecToJson(spec);
-  if (!out) {
-    throw std::runtime_error("cannot write '" +
-                             (base / kPolicySpecFile).string() + "'");
+  std::vector<std::string> files = {kPolicyWeightsFile, kPolicySpecFile};
+  WriteFile((base / kPolicySpecFile).string(), PolicySpecToJson(spec));
+  if (!dataset_yaml.empty()) {
+    WriteFile((base / kPolicyDatasetFile).string(), dataset_yaml);
+    files.push_back(kPolicyDatasetFile);
+  } else {
+    std::filesystem::remove(base / kPolicyDatasetFile);
   }
+  WriteManifest(dir, files);
+}
+
+void VerifyPolicyArtifact(const std::string& dir) {
+  std::vector<std::string> required = {kPolicyWeightsFile, kPolicySpecFile};
+  if (std::filesystem::exists(std::filesystem::path(dir) /
+                              kPolicyDatasetFile)) {
+    required.push_back(kPolicyDatasetFile);
+  }
+  VerifyManifest(dir, required, "policy artifact");
 }
 
 Policy::Policy(const std::string& dir, const std::string& device, uint64_t seed)
     : device_(ParseDevice(device, "policy device")) {
+  VerifyPolicyArtifact(dir);
   const std::filesystem::path base(dir);
   const std::string spec_path = (base / kPolicySpecFile).string();
   const std::string weights_path = (base / kPolicyWeightsFile).string();

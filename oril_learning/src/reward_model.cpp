@@ -2,24 +2,80 @@
 
 #include <torch/nn/utils/clip_grad.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
 namespace oril_learning {
 
+ObservationSpec RewardObservationSpec(const ObservationSpec& spec,
+                                      const RewardConfig& config) {
+  const std::vector<std::string>& keys = config.observation_keys;
+  if (keys.empty()) return spec;
+  auto listed = [&keys](const std::string& key) {
+    return std::find(keys.begin(), keys.end(), key) != keys.end();
+  };
+  std::string known;
+  for (const auto& entry : spec.vector_keys) known += " " + entry.first;
+  if (spec.has_image()) known += " " + spec.image_key;
+  for (const std::string& key : keys) {
+    const bool is_vector =
+        std::any_of(spec.vector_keys.begin(), spec.vector_keys.end(),
+                    [&key](const auto& entry) { return entry.first == key; });
+    if (!is_vector && !(spec.has_image() && key == spec.image_key)) {
+      throw std::invalid_argument("reward.observation_keys: '" + key +
+                                  "' is not an observation key (the "
+                                  "dataset's keys:" +
+                                  known + ")");
+    }
+  }
+  ObservationSpec out;
+  for (const auto& entry : spec.vector_keys) {
+    if (listed(entry.first)) out.vector_keys.push_back(entry);
+  }
+  if (spec.has_image() && listed(spec.image_key)) {
+    out.image_key = spec.image_key;
+    out.image_height = spec.image_height;
+    out.image_width = spec.image_width;
+  }
+  return out;
+}
+
 RewardModel::RewardModel(RewardLoss loss, const RewardConfig& config,
                          const ObservationSpec& spec,
                          const NetworkConfig& network,
                          const c10::Device& device, GradientHook sync_gradients)
     : loss_(loss), config_(config), sync_gradients_(std::move(sync_gradients)) {
-  net_ = RewardNet(spec, network);
-  target_ = RewardNet(spec, network);
+  const ObservationSpec seen = RewardObservationSpec(spec, config);
+  if (seen != spec) {
+    std::vector<int64_t> columns;
+    int64_t offset = 0;
+    for (const auto& [key, size] : spec.vector_keys) {
+      const bool kept = std::any_of(
+          seen.vector_keys.begin(), seen.vector_keys.end(),
+          [&key = key](const auto& entry) { return entry.first == key; });
+      for (int64_t i = 0; kept && i < size; ++i) columns.push_back(offset + i);
+      offset += size;
+    }
+    columns_ = torch::tensor(columns, torch::kLong).to(device);
+    keep_image_ = seen.has_image();
+  }
+  net_ = RewardNet(seen, network);
+  target_ = RewardNet(seen, network);
   net_->to(device);
   target_->to(device);
   CopyParameters(*net_, *target_);
   optimizer_ = std::make_unique<torch::optim::Adam>(
       net_->parameters(), torch::optim::AdamOptions(config.learning_rate));
+}
+
+NetworkInput RewardModel::Select(const NetworkInput& input) const {
+  if (!columns_.defined()) return input;
+  NetworkInput out;
+  out.state = input.state.index_select(1, columns_);
+  if (keep_image_) out.image = input.image;
+  return out;
 }
 
 torch::Tensor RewardModel::Loss(const NetworkInput& expert,
@@ -50,17 +106,18 @@ std::map<std::string, double> RewardModel::Update(
     const NetworkInput& expert, const NetworkInput& unlabeled,
     const NetworkInput& early_expert, const NetworkInput& early_unlabeled,
     at::Generator host_generator, at::Generator generator) {
+  // Only what the model sees is augmented.
   const AugmentationConfig& augmentation = config_.augmentation;
   const NetworkInput aug_expert =
-      Augment(expert, augmentation, host_generator, generator);
+      Augment(Select(expert), augmentation, host_generator, generator);
   const NetworkInput aug_unlabeled =
-      Augment(unlabeled, augmentation, host_generator, generator);
+      Augment(Select(unlabeled), augmentation, host_generator, generator);
   NetworkInput aug_early_expert, aug_early_unlabeled;
   if (loss_ == RewardLoss::kTrail) {
     aug_early_expert =
-        Augment(early_expert, augmentation, host_generator, generator);
-    aug_early_unlabeled =
-        Augment(early_unlabeled, augmentation, host_generator, generator);
+        Augment(Select(early_expert), augmentation, host_generator, generator);
+    aug_early_unlabeled = Augment(Select(early_unlabeled), augmentation,
+                                  host_generator, generator);
   }
   const torch::Tensor loss =
       Loss(aug_expert, aug_unlabeled, aug_early_expert, aug_early_unlabeled);
@@ -87,7 +144,8 @@ std::map<std::string, double> RewardModel::Update(
 torch::Tensor RewardModel::Reward(const NetworkInput& input, bool use_target) {
   torch::NoGradGuard no_grad;
   RewardNet& net = use_target ? target_ : net_;
-  return torch::sigmoid(net->forward(input.state, input.image));
+  const NetworkInput selected = Select(input);
+  return torch::sigmoid(net->forward(selected.state, selected.image));
 }
 
 }  // namespace oril_learning

@@ -172,11 +172,7 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
 }
 
 void TrainingRun::ExportPolicy(const std::string& dir) const {
-  agent_->ExportPolicy(dir);
-  if (!options_.artifact_dataset_yaml.empty()) {
-    WriteText(fs::path(dir) / kPolicyDatasetFile,
-              options_.artifact_dataset_yaml);
-  }
+  agent_->ExportPolicy(dir, options_.artifact_dataset_yaml);
 }
 
 void TrainingRun::SaveCheckpoint() {

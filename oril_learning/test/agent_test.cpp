@@ -9,11 +9,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
 
+#include "oril_learning/artifact_manifest.h"
+#include "oril_learning/dataset_config.h"
 #include "oril_learning/networks.h"
 #include "oril_learning/policy.h"
 #include "test_data.h"
@@ -145,6 +148,44 @@ TEST(AnnotateEpisode, RewardOfEverySuccessorState) {
   EXPECT_THROW(AnnotateEpisode(*agent, *dataset, 99), std::out_of_range);
   auto bc = MakeAgent(TinyConfig("BC_pos"), dataset);
   EXPECT_THROW(AnnotateEpisode(*bc, *dataset, 0), std::logic_error);
+}
+
+// With reward.observation_keys the reward model sees only those keys: two
+// states that differ in the others get the same reward, and so do pixel
+// observations with different images when the image is left out.
+TEST(RewardObservationKeys, TheRewardIgnoresEveryOtherKey) {
+  const auto counting =
+      std::make_shared<Dataset>(testing::CountingDataset(2, 4, 8));
+  AgentConfig config = TinyConfig("ORIL_P");
+  config.reward.observation_keys = {"time"};
+  auto agent = MakeAgent(config, counting);
+  for (int i = 0; i < 3; ++i) agent->Step();
+  ObservationBatch batch;
+  batch.state = at::tensor({0.0f, 5.0f, 3.0f, 5.0f, 3.0f, 1.0f}).view({3, 2});
+  const at::Tensor reward = agent->RewardOf(batch);
+  EXPECT_EQ(reward[0].item<float>(), reward[1].item<float>());
+  EXPECT_NE(reward[0].item<float>(), reward[2].item<float>());
+
+  const auto pixels = PixelData();
+  AgentConfig pixel_config = TinyConfig("ORIL_R");
+  pixel_config.reward.observation_keys = {"proprio"};
+  auto pixel_agent = MakeAgent(pixel_config, pixels);
+  pixel_agent->Step();
+  ObservationBatch two = pixels->Observations(at::tensor({3, 3}, at::kLong));
+  two.image = two.image.clone();
+  two.image[1].fill_(0);
+  const at::Tensor pixel_reward = pixel_agent->RewardOf(two);
+  EXPECT_EQ(pixel_reward[0].item<float>(), pixel_reward[1].item<float>());
+
+  config.reward.observation_keys = {"time", "target_pose"};
+  try {
+    MakeAgent(config, counting);
+    FAIL() << "an unknown reward key was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_TRUE(Mentions(error, "reward.observation_keys")) << error.what();
+    EXPECT_TRUE(Mentions(error, "target_pose")) << error.what();
+    EXPECT_TRUE(Mentions(error, " id time")) << error.what();
+  }
 }
 
 // Exported policy parameters of an agent, by name.
@@ -305,6 +346,12 @@ TEST(PolicyArtifact, LoadsAndActsWithinLimits) {
   std::filesystem::remove_all(dir);
 }
 
+// Writes the artifact's manifest anew after a test changed its files on
+// purpose: the loader's own checks behind the manifest are under test.
+void Reseal(const std::string& dir) {
+  WriteManifest(dir, {kPolicyWeightsFile, kPolicySpecFile});
+}
+
 TEST(PolicyArtifact, RejectsCorruptOrMismatchedArtifacts) {
   const auto dataset = PointData();
   auto agent = MakeAgent(TinyConfig("BC_all"), dataset);
@@ -319,6 +366,7 @@ TEST(PolicyArtifact, RejectsCorruptOrMismatchedArtifacts) {
   PolicySpec spec = PolicySpecFromJson(good_spec, spec_path);
   spec.network.torso_width = 64;
   { std::ofstream(spec_path) << PolicySpecToJson(spec); }
+  Reseal(dir);
   try {
     Policy policy(dir);
     FAIL() << "expected std::runtime_error";
@@ -329,10 +377,13 @@ TEST(PolicyArtifact, RejectsCorruptOrMismatchedArtifacts) {
   spec = PolicySpecFromJson(good_spec, spec_path);
   spec.state_mean.push_back(0.0f);
   { std::ofstream(spec_path) << PolicySpecToJson(spec); }
+  Reseal(dir);
   EXPECT_THROW(Policy policy(dir), std::runtime_error);
   { std::ofstream(spec_path) << "{\"format_version\": 1}"; }
+  Reseal(dir);
   EXPECT_THROW(Policy policy(dir), std::runtime_error);
   { std::ofstream(spec_path) << "not json"; }
+  Reseal(dir);
   try {
     Policy policy(dir);
     FAIL() << "expected std::runtime_error";
@@ -342,9 +393,124 @@ TEST(PolicyArtifact, RejectsCorruptOrMismatchedArtifacts) {
   // Good spec, corrupt weights.
   { std::ofstream(spec_path) << good_spec; }
   { std::ofstream(dir + "/" + kPolicyWeightsFile) << "garbage"; }
+  Reseal(dir);
   EXPECT_THROW(Policy policy(dir), std::runtime_error);
   EXPECT_THROW(Policy policy(dir + "/missing"), std::runtime_error);
   std::filesystem::remove_all(dir);
+}
+
+// Overwrites one byte in the middle of `path`.
+void FlipByte(const std::string& path) {
+  std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
+  file.seekg(0, std::ios::end);
+  const std::streamoff middle = file.tellg() / 2;
+  file.seekg(middle);
+  const char byte = static_cast<char>(file.get());
+  file.seekp(middle);
+  file.put(static_cast<char>(byte ^ 0x5a));
+}
+
+std::string LoadError(const std::function<void()>& load) {
+  try {
+    load();
+  } catch (const std::runtime_error& error) {
+    return error.what();
+  }
+  return "";
+}
+
+// A corrupted artifact never reaches the arm: a flipped byte, a truncated
+// or a missing file, a non-finite statistic, an artifact without manifest
+// (its export did not finish) are refused, naming the file.
+TEST(Integrity, CorruptedPolicyArtifactsAreRefusedNamingTheFile) {
+  const auto dataset = PointData();
+  auto agent = MakeAgent(TinyConfig("BC_all"), dataset);
+  const std::string good = TempDir("integrity_good");
+  agent->ExportPolicy(good, "observation: {}\n");
+  EXPECT_NO_THROW(Policy policy(good));
+  const auto fresh_copy = [&](const std::string& name) {
+    const std::string dir = TempDir(name);
+    std::filesystem::copy(good, dir);
+    return dir;
+  };
+  const auto expect_refused = [&](const std::string& dir,
+                                  const std::string& file,
+                                  const std::string& what) {
+    const std::string error = LoadError([&] { Policy policy(dir); });
+    EXPECT_NE(error.find(file), std::string::npos) << error;
+    EXPECT_NE(error.find(what), std::string::npos) << error;
+    std::filesystem::remove_all(dir);
+  };
+  std::string dir = fresh_copy("integrity_flip");
+  FlipByte(dir + "/" + kPolicyWeightsFile);
+  expect_refused(dir, kPolicyWeightsFile, "SHA-256");
+  dir = fresh_copy("integrity_flip_dataset");
+  FlipByte(dir + "/" + kPolicyDatasetFile);
+  expect_refused(dir, kPolicyDatasetFile, "SHA-256");
+  dir = fresh_copy("integrity_truncated");
+  std::filesystem::resize_file(
+      dir + "/" + kPolicyWeightsFile,
+      std::filesystem::file_size(dir + "/" + kPolicyWeightsFile) / 2);
+  expect_refused(dir, kPolicyWeightsFile, "truncated");
+  dir = fresh_copy("integrity_missing");
+  std::filesystem::remove(dir + "/" + kPolicySpecFile);
+  expect_refused(dir, kPolicySpecFile, "missing");
+  dir = fresh_copy("integrity_no_manifest");
+  std::filesystem::remove(dir + "/" + kManifestFile);
+  expect_refused(dir, kManifestFile, "export");
+  // Non-finite normalisation, with a manifest that matches it: a NaN (JSON
+  // writers emit null) and a value beyond float's range (inf once read).
+  for (const char* value : {"null", "1e39"}) {
+    dir = fresh_copy("integrity_nan");
+    std::stringstream text;
+    text << std::ifstream(dir + "/" + kPolicySpecFile).rdbuf();
+    PolicySpec spec = PolicySpecFromJson(text.str(), "spec");
+    spec.state_std[0] = std::numeric_limits<float>::quiet_NaN();
+    std::string with_nan = PolicySpecToJson(spec);
+    const size_t null_at = with_nan.find("null");
+    ASSERT_NE(null_at, std::string::npos) << with_nan;
+    with_nan.replace(null_at, 4, value);
+    std::ofstream(dir + "/" + kPolicySpecFile) << with_nan;
+    WriteManifest(dir,
+                  {kPolicyWeightsFile, kPolicySpecFile, kPolicyDatasetFile});
+    expect_refused(dir, kPolicySpecFile, "state_std");
+  }
+  std::filesystem::remove_all(good);
+}
+
+TEST(Integrity, CorruptedCheckpointsAreRefusedBeforeResuming) {
+  const auto dataset = PointData();
+  auto agent = MakeAgent(TinyConfig("ORIL_P"), dataset);
+  agent->Step();
+  const std::string good = TempDir("integrity_checkpoint");
+  agent->SaveCheckpoint(good);
+  auto resumed = MakeAgent(TinyConfig("ORIL_P"), dataset);
+  EXPECT_NO_THROW(resumed->LoadCheckpoint(good));
+  for (const char* file : {kCheckpointFile, kCheckpointMetaFile}) {
+    const std::string dir = TempDir("integrity_checkpoint_flip");
+    std::filesystem::copy(good, dir);
+    FlipByte(dir + "/" + file);
+    auto other = MakeAgent(TinyConfig("ORIL_P"), dataset);
+    const std::string error = LoadError([&] { other->LoadCheckpoint(dir); });
+    EXPECT_NE(error.find(file), std::string::npos) << error;
+    EXPECT_NE(error.find("SHA-256"), std::string::npos) << error;
+    EXPECT_EQ(other->step(), 0) << "a corrupt checkpoint changed the agent";
+    std::filesystem::remove_all(dir);
+  }
+  std::filesystem::remove_all(good);
+}
+
+TEST(Integrity, Sha256MatchesTheStandardVectors) {
+  EXPECT_EQ(Sha256Hex(""),
+            "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(Sha256Hex("abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  // Two blocks (FIPS 180-4 example).
+  EXPECT_EQ(
+      Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+      "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(Sha256Hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
 TEST(BadInput, EmptyDemonstrationSet) {

@@ -196,4 +196,28 @@ std::vector<geometry_msgs::TransformStamped> ArmTransforms(
   return out;
 }
 
+std::vector<geometry_msgs::TransformStamped> SimulatorTransforms(
+    const Simulator& sim, const ros::Time& stamp,
+    const std::string& frame_prefix) {
+  std::vector<geometry_msgs::TransformStamped> out =
+      ArmTransforms(sim.model(), sim.data(), stamp, frame_prefix);
+  for (const auto& [frame, pose] :
+       {std::pair<const char*, Pose>{kObjectFrame, sim.ObjectPose()},
+        std::pair<const char*, Pose>{kGoalFrame, sim.GoalPose()}}) {
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = stamp;
+    t.header.frame_id = PrefixedFrame(frame_prefix, kWorldFrame);
+    t.child_frame_id = PrefixedFrame(frame_prefix, frame);
+    t.transform.translation.x = pose.position[0];
+    t.transform.translation.y = pose.position[1];
+    t.transform.translation.z = pose.position[2];
+    t.transform.rotation.w = pose.orientation[0];
+    t.transform.rotation.x = pose.orientation[1];
+    t.transform.rotation.y = pose.orientation[2];
+    t.transform.rotation.z = pose.orientation[3];
+    out.push_back(t);
+  }
+  return out;
+}
+
 }  // namespace oril_sim_bridge

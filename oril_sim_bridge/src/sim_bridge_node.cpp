@@ -224,8 +224,8 @@ class SimBridge {
     }
     const AgentObservation obs = sim_.Observe();
     if (options_.publish_tf)
-      tf_.sendTransform(ArmTransforms(sim_.model(), sim_.data(), stamp_,
-                                      options_.frame_prefix));
+      tf_.sendTransform(
+          SimulatorTransforms(sim_, stamp_, options_.frame_prefix));
     if (image_pub_.getNumSubscribers() > 0 ||
         info_pub_.getNumSubscribers() > 0) {
       renderer_->Render(sim_.model(), sim_.mujoco().data(), &rgb_);

@@ -161,9 +161,13 @@ void Simulator::PlaceObjects(std::uint32_t seed) {
                                       kBasketY + uniform(-0.08, 0.08),
                                       uniform(0.05, 0.2), 0));
       break;
-    case Task::kLift:
-      SetObjectPose("object", spot(kPlaceHalf, kBlockHalf));
+    case Task::kLift: {
+      const Pose object = spot(kPlaceHalf, kBlockHalf);
+      SetObjectPose("object", object);
+      lift_goal_ =
+          YawPose(object.position[0], object.position[1], kLiftHeight, 0.0);
       break;
+    }
     case Task::kSlide:
       // The block near the middle leaves room to push it from any side.
       pair(0.065, 0, kBlockHalf, 0.07, kSlideBlockHalf);
@@ -258,6 +262,14 @@ Pose Simulator::ToolPose() const {
   for (int i = 0; i < 3; ++i) p.position[i] = d->site_xpos[3 * id + i];
   mju_mat2Quat(p.orientation.data(), d->site_xmat + 9 * id);
   return p;
+}
+
+Pose Simulator::ObjectPose() const {
+  return BodyPose(task_ == Task::kReach ? "target" : "object");
+}
+
+Pose Simulator::GoalPose() const {
+  return task_ == Task::kLift ? lift_goal_ : BodyPose("target");
 }
 
 AgentObservation Simulator::Observe() const {

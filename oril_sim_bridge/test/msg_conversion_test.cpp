@@ -101,6 +101,38 @@ TEST(MsgConversion, TfChainEndsAtTheToolFrame) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(pos[i], tool.position[i], 1e-9);
 }
 
+// The task's object and goal frames: the reach target is both; lift's goal
+// lies kLiftHeight above the table over the object's start.
+TEST(MsgConversion, SimulatorTransformsAddTheObjectAndGoalFrames) {
+  Simulator sim;
+  for (const Task task : {Task::kReach, Task::kLift, Task::kBox}) {
+    sim.Reset(task, 4);
+    const auto tfs = SimulatorTransforms(sim, ros::Time(2), "robot_1");
+    ASSERT_EQ(tfs.size(), 11u);
+    const auto& object = tfs[9];
+    const auto& goal = tfs[10];
+    EXPECT_EQ(object.header.frame_id, "robot_1/world");
+    EXPECT_EQ(object.child_frame_id, "robot_1/object");
+    EXPECT_EQ(goal.child_frame_id, "robot_1/goal");
+    const Pose o = sim.ObjectPose(), g = sim.GoalPose();
+    EXPECT_EQ(object.transform.translation.x, o.position[0]);
+    EXPECT_EQ(goal.transform.translation.y, g.position[1]);
+    EXPECT_EQ(goal.transform.rotation.w, g.orientation[0]);
+    const AgentObservation obs = sim.Observe();
+    if (task == Task::kReach) {
+      EXPECT_EQ(o.position, g.position);
+      EXPECT_EQ(o.position, obs.objects[0].position);
+    } else if (task == Task::kLift) {
+      EXPECT_EQ(g.position[0], obs.objects[0].position[0]);
+      EXPECT_EQ(g.position[1], obs.objects[0].position[1]);
+      EXPECT_NEAR(g.position[2], 0.10, 1e-12);
+    } else {
+      EXPECT_EQ(o.position, obs.objects[0].position);
+      EXPECT_EQ(g.position, obs.objects[1].position);
+    }
+  }
+}
+
 // The scripted agent node builds the expert's observation from the bridge's
 // messages: it must act exactly as the in-process reference expert does,
 // or every recorded dataset comes from another controller than the one a

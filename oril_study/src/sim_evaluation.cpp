@@ -247,8 +247,7 @@ std::vector<sim::EpisodeResult> EvaluatePolicyInSim(
                             clock_steps * sim_options.control_period);
       const sim::AgentObservation obs = simulator.Observe();
       tf2_msgs::TFMessage tf;
-      tf.transforms =
-          sim::ArmTransforms(simulator.model(), simulator.data(), stamp);
+      tf.transforms = sim::SimulatorTransforms(simulator, stamp);
       std::optional<sensor_msgs::Image> image;
       if (renderer) {
         renderer->Render(simulator.model(), simulator.mujoco().data(), &rgb);

@@ -52,9 +52,11 @@ class Agent {
 
   // Writes/reads <dir>/checkpoint.pt (networks, target networks,
   // optimisers, RNG states, step, annotations) and <dir>/checkpoint.json
-  // (what made it). Loading a checkpoint of another agent, dataset spec or
-  // network config, or a corrupt file, throws std::runtime_error naming the
-  // file; the agent is then unchanged or must be discarded.
+  // (what made it) and <dir>/manifest.json (their sizes and SHA-256,
+  // artifact_manifest.h). Loading a checkpoint of another agent, dataset
+  // spec or network config, or a corrupt, truncated or missing file, throws
+  // std::runtime_error naming the file; the agent is then unchanged or must
+  // be discarded.
   virtual void SaveCheckpoint(const std::string& dir) const = 0;
   virtual void LoadCheckpoint(const std::string& dir) = 0;
   // Data-parallel: a collective every rank calls right before rank 0
@@ -62,8 +64,10 @@ class Agent {
   // so the checkpoint resumes every rank exactly. No-op in one process.
   virtual void GatherRankStates() = 0;
 
-  // Writes the policy artifact (policy.h) into `dir`.
-  virtual void ExportPolicy(const std::string& dir) const = 0;
+  // Writes the policy artifact (policy.h) into `dir`, with `dataset_yaml`
+  // as its dataset.yaml when not empty.
+  virtual void ExportPolicy(const std::string& dir,
+                            const std::string& dataset_yaml = "") const = 0;
 
   // True for ORIL_R, ORIL_P, ORIL_T.
   virtual bool has_reward_model() const = 0;

@@ -34,6 +34,11 @@ struct RewardConfig {
   double gradient_clip = 40.0;  // global norm
   bool split_unlabeled = true;  // reward model sees only D_U^1
   int64_t early_steps = 10;     // ORIL_T: early states are t < this
+  // Observation keys the reward model sees (vector keys and the image key);
+  // empty = all. Policy and critic always see every key. Leaving out what
+  // is constant within an episode (a target's pose) keeps a discriminator
+  // of a few demonstrations from telling them apart by it alone.
+  std::vector<std::string> observation_keys;
   AugmentationConfig augmentation;
 };
 

@@ -6,6 +6,7 @@
 #ifndef ORIL_LEARNING_DATASET_CONFIG_H_
 #define ORIL_LEARNING_DATASET_CONFIG_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -40,11 +41,15 @@ struct VectorTopicConfig {
 };
 
 // A transform observation looked up from the recorded /tf and /tf_static:
-// 7 values x y z [m], qx qy qz qw, of `child` in `parent`.
+// 7 values x y z [m], qx qy qz qw, of `child` in `parent` (3 without the
+// rotation).
 struct TransformConfig {
-  std::string key;     // e.g. "tool_pose"
-  std::string parent;  // e.g. "base_link"
-  std::string child;   // e.g. "tool_frame"
+  std::string key;       // e.g. "tool_pose"
+  std::string parent;    // e.g. "base_link"
+  std::string child;     // e.g. "tool_frame"
+  bool rotation = true;  // false: the translation only
+
+  int64_t size() const { return rotation ? 7 : 3; }
 };
 
 struct ImageConfig {

@@ -37,9 +37,10 @@ std::vector<float> JointStateToVector(const sensor_msgs::JointState& state,
 // qw >= 0 (q and -q are one rotation; the sign is canonical here, for
 // training and deployment alike).
 std::vector<float> PoseArrayToVector(const geometry_msgs::PoseArray& poses);
-// 7 values: translation x y z [m], rotation qx qy qz qw (qw >= 0).
+// 7 values: translation x y z [m], rotation qx qy qz qw (qw >= 0); the
+// translation alone without `rotation`.
 std::vector<float> TransformToVector(
-    const geometry_msgs::TransformStamped& transform);
+    const geometry_msgs::TransformStamped& transform, bool rotation = true);
 
 // Arrays as they are; every value must be finite.
 std::vector<float> MultiArrayToVector(const std_msgs::Float64MultiArray& array);

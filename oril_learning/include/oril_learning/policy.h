@@ -38,15 +38,25 @@ std::string PolicySpecToJson(const PolicySpec& spec);
 PolicySpec PolicySpecFromJson(const std::string& text,
                               const std::string& source);
 
-// Writes policy.json and policy.pt into `dir` (created if missing).
+// Writes policy.pt, policy.json and (when `dataset_yaml` is not empty) the
+// policy node's dataset.yaml into `dir` (created if missing), then, last,
+// manifest.json with their SHA-256 (artifact_manifest.h).
 void WritePolicyArtifact(const std::string& dir, const PolicySpec& spec,
                          const ObservationEncoder& encoder,
-                         const PolicyNet& policy);
+                         const PolicyNet& policy,
+                         const std::string& dataset_yaml = "");
+
+// Checks the artifact in `dir` against its manifest: every file it lists
+// (policy.json, policy.pt and dataset.yaml when present) intact. Throws
+// std::runtime_error naming the file. The Policy constructor calls it;
+// callers that read dataset.yaml first call it before.
+void VerifyPolicyArtifact(const std::string& dir);
 
 class Policy {
  public:
   // Loads an artifact directory. Throws std::runtime_error naming the file
-  // when it is missing, corrupt, or does not fit the architecture.
+  // when it is missing, corrupt (VerifyPolicyArtifact), holds a non-finite
+  // normalisation or limit, or does not fit the architecture.
   Policy(const std::string& dir, const std::string& device = "cpu",
          uint64_t seed = 0);
 

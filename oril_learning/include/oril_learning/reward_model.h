@@ -27,17 +27,21 @@ enum class RewardLoss { kClassifier, kPositiveUnlabeled, kTrail };
 // (data-parallel: averages their gradients over the ranks).
 using GradientHook = std::function<void(const std::vector<torch::Tensor>&)>;
 
+// The part of an observation the reward model sees: config.observation_keys
+// of `spec` (all of it when empty), in the spec's order. Throws
+// std::invalid_argument naming the key and the observation's keys when a
+// listed key is not in `spec`, or when nothing is left.
+ObservationSpec RewardObservationSpec(const ObservationSpec& spec,
+                                      const RewardConfig& config);
+
 class RewardModel {
  public:
+  // `spec`: the agent's whole observation; the model keeps the columns and
+  // image RewardObservationSpec selects. Every NetworkInput below is of the
+  // whole observation.
   RewardModel(RewardLoss loss, const RewardConfig& config,
               const ObservationSpec& spec, const NetworkConfig& network,
               const c10::Device& device, GradientHook sync_gradients = {});
-
-  // The loss on (augmented) expert vs unlabeled states; `early_*` are used
-  // by ORIL_T only (may be empty otherwise).
-  torch::Tensor Loss(const NetworkInput& expert, const NetworkInput& unlabeled,
-                     const NetworkInput& early_expert,
-                     const NetworkInput& early_unlabeled);
 
   // One Adam step on Loss over augmented inputs; returns metrics
   // (reward_loss, reward_expert, reward_unlabeled [mean R]). Throws
@@ -59,7 +63,17 @@ class RewardModel {
   double ForwardFlops() const { return net_->ForwardFlops(); }
 
  private:
+  // The selected columns of the state, and the image when kept.
+  NetworkInput Select(const NetworkInput& input) const;
+  // The loss on (augmented, selected) expert vs unlabeled states; `early_*`
+  // are used by ORIL_T only (may be empty otherwise).
+  torch::Tensor Loss(const NetworkInput& expert, const NetworkInput& unlabeled,
+                     const NetworkInput& early_expert,
+                     const NetworkInput& early_unlabeled);
+
   RewardLoss loss_;
+  torch::Tensor columns_;  // state columns kept; undefined = all
+  bool keep_image_ = true;
   RewardConfig config_;
   GradientHook sync_gradients_;
   RewardNet net_{nullptr};

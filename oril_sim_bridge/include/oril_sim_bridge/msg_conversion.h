@@ -31,6 +31,9 @@ constexpr char kWorldFrame[] = "world";
 constexpr char kBaseFrame[] = "base_link";
 constexpr char kToolFrame[] = "tool_frame";
 constexpr char kCameraFrame[] = "camera_optical_frame";
+// The task's frames of progress (Simulator::ObjectPose / GoalPose).
+constexpr char kObjectFrame[] = "object";
+constexpr char kGoalFrame[] = "goal";
 
 // tf_prefix-style frame name for several robots on one /tf: "robot_1" (or
 // "/robot_1/") and "base_link" give "robot_1/base_link"; an empty prefix
@@ -69,6 +72,12 @@ sensor_msgs::CameraInfo ToCameraInfo(double fovy_deg, int width, int height,
 // of its own.
 std::vector<geometry_msgs::TransformStamped> ArmTransforms(
     const mjModel* model, const mjData* data, const ros::Time& stamp,
+    const std::string& frame_prefix = "");
+
+// Everything the simulator puts on /tf each step: ArmTransforms plus
+// world -> object and world -> goal (Simulator::ObjectPose / GoalPose).
+std::vector<geometry_msgs::TransformStamped> SimulatorTransforms(
+    const Simulator& sim, const ros::Time& stamp,
     const std::string& frame_prefix = "");
 
 }  // namespace oril_sim_bridge

@@ -67,6 +67,14 @@ class Simulator {
   Pose ToolPose() const;
   // Pose of a body of the scene, in the world frame.
   Pose BodyPose(const std::string& body) const;
+  // The task's two frames of progress, in the world frame. Object: what the
+  // hand moves (the reach target on `reach`). Goal: where the task wants it
+  // (the zone, box, hole or lower block; the reach target; for `lift` the
+  // point kLiftHeight above the table over the object's start, axes of the
+  // world). The tool in the object's frame and the object in the goal's
+  // frame measure progress without naming the episode.
+  Pose ObjectPose() const;
+  Pose GoalPose() const;
   // The task condition on the current state (reward 1 iff true).
   bool TaskConditionHolds() const;
   double Reward() const { return TaskConditionHolds() ? 1.0 : 0.0; }
@@ -111,6 +119,7 @@ class Simulator {
   int rewarded_steps_ = 0;
   bool last_reward_ = false;
   JointVector home_{};
+  Pose lift_goal_;  // lift: above the object's start
   std::array<int, kNumJoints> qpos_adr_{};
   std::array<int, kNumJoints> dof_adr_{};
 };
