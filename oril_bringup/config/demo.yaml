@@ -41,6 +41,11 @@ checkpoint_every: 1000
 train_seed: 0
 # Network preset: cpu (width 256, 2 blocks) or paper (width 1024, 4 blocks).
 network: cpu
+# Observation keys the reward model sees, comma-separated ("" = all): the
+# tool's position in the task object's frame and the object's in the goal's
+# (dataset_sim_state.yaml). The whole state would let it tell the few
+# demonstrations apart by the target's pose instead of by progress.
+reward_keys: tool_in_object,object_in_goal
 
 # --- evaluation (evaluate.launch) ---
 # Seeded evaluation episodes per agent [count]; seeds eval_base_seed + i,

@@ -16,7 +16,7 @@ network:
   torso_width: 256       # residual LayerNorm MLP width [units]
   torso_blocks: 2        # residual blocks
   mixture_components: 5  # GMM policy components
-  min_scale: 0.001       # GMM scale floor [normalised action]
+  min_scale: 1.0         # GMM scale floor [normalised action, 1 = one std of the data's actions]; README "Policy head"
   nll_beta: 0.0          # beta-NLL: weight each sample's log-likelihood by its variance^beta (no gradient); 0 = plain NLL
   deterministic_action: mode  # mode (mean of the most likely component, the paper's) | mean (of the mixture)
   atoms: 51              # categorical critic atoms
@@ -32,7 +32,7 @@ batch:                   # Algorithm 1: batch = B_E + B_U^1 + B_U^2
 reward:                  # ORIL_R, ORIL_P, ORIL_T
   eta: 0.5               # ORIL_P positive class prior
   non_negative: true     # ORIL_P: clamp the negative-class risk at 0 (nnPU; false = the unbounded uPU risk)
-  learning_rate: 0.0001  # Adam
+  learning_rate: 0.0003  # Adam (every agent alike: 3e-4 for a budget of 1e4 updates; the paper's 1e-4 ran 1e6)
   gradient_clip: 40.0    # global gradient norm
   split_unlabeled: true  # reward model sees only D_U^1 (policy and critic see all)
   early_steps: 10        # ORIL_T early states: t < early_steps
@@ -52,12 +52,12 @@ crr:                     # FR, ORIL_*, CRR_GT
   weights: binary        # binary 1[A > 0] | exp min(exp(A / beta), weight_clip)
   beta: 1.0
   weight_clip: 20.0
-  learning_rate: 0.0001  # Adam, critic and policy
+  learning_rate: 0.0003  # Adam, critic and policy
   gradient_clip: 40.0    # global gradient norm per network
   schedule: joint        # joint (Algorithm 1) | two_phase (reward first, annotate, then CRR)
   reward_steps: 5000     # two_phase: reward-model updates before CRR
 
 bc:                      # BC_pos, BC_all
-  learning_rate: 0.0001
+  learning_rate: 0.0003  # Adam
   gradient_clip: 40.0
   batch_size: 96         # [transitions]

@@ -26,7 +26,10 @@ TEST(AgentConfig, EmptyDocumentGivesTheDocumentedDefaults) {
   EXPECT_EQ(config.agent, "ORIL_P");
   EXPECT_EQ(config.runtime.device, "cpu");
   EXPECT_EQ(config.network, NetworkPreset("cpu"));
-  EXPECT_DOUBLE_EQ(config.crr.learning_rate, 1e-4);
+  EXPECT_DOUBLE_EQ(config.crr.learning_rate, 3e-4);
+  EXPECT_DOUBLE_EQ(config.bc.learning_rate, 3e-4);
+  EXPECT_DOUBLE_EQ(config.reward.learning_rate, 3e-4);
+  EXPECT_DOUBLE_EQ(config.network.min_scale, 1.0);
   EXPECT_DOUBLE_EQ(config.crr.gradient_clip, 40.0);
   EXPECT_DOUBLE_EQ(config.crr.discount, 0.99);
   EXPECT_EQ(config.crr.target_update_period, 100);

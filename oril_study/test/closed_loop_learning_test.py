@@ -6,14 +6,15 @@ moving steps trained to a low loss and never reached the target).
 
 Two small reach datasets are recorded through ROS (oril_bringup's run_demo:
 simulator + scripted agents + recorder), trained with `rosrun oril_learning
-train` at a small network size, and evaluated with evaluate_in_sim on seeds
-apart from the dataset's:
-  (a) BC on expert episodes reaches the target in >= 12 of 20 episodes;
+train` with the default agent settings and few updates, and evaluated with
+evaluate_in_sim on seeds apart from the dataset's:
+  (a) BC on 30 expert demonstrations (half with action noise 0.3, all
+      successful) reaches the target in >= 12 of 20 episodes;
   (b) CRR with the ground-truth reward on the same data in >= 8 of 20;
-  (c) on a mixed dataset (mostly other-task and random episodes, some
-      expert and noisy ones; a few successes picked as demonstrations)
-      ORIL_P succeeds in at least 4 more episodes of 20 than BC_all, which
-      imitates everything.
+  (c) on the demo's mixed dataset (60 episodes of sim_runner.yaml's mix:
+      expert, noisy, other-task and random; 6 successes picked as
+      demonstrations) ORIL_P succeeds in at least 4 more episodes of 20 than
+      BC_all, which imitates everything.
 Thresholds leave margin below what the suite measures here (README of
 oril_learning, "Closed-loop tests"), so they hold across machines.
 """
@@ -33,14 +34,13 @@ TASK = "reach"
 EPISODE_LENGTH = 200
 EVAL_EPISODES = 20
 EVAL_BASE_SEED = 100000  # apart from every dataset seed
-# Small networks: the whole test runs in a few minutes on 2 cores.
-NETWORK = {"preset": "cpu", "state_embedding": 32, "torso_width": 128,
-           "torso_blocks": 1}
-EXPERT_EPISODES = 12
+# The default agent settings (cpu preset); only the budget is small.
+NETWORK = {"preset": "cpu"}
+EXPERT_EPISODES = 30
 EXPERT_STEPS = {"BC_all": 3000, "CRR_GT": 3000}
-MIXED_EPISODES = 40
+MIXED_EPISODES = 60
 MIXED_DEMOS = 6
-MIXED_STEPS = {"ORIL_P": 4000, "BC_all": 4000}
+MIXED_STEPS = {"ORIL_P": 5000, "BC_all": 5000}
 # The reward model of the simulator presets (oril_bringup/config).
 REWARD = {"observation_keys": ["tool_in_object", "object_in_goal"]}
 
@@ -118,9 +118,9 @@ class ClosedLoopLearning(unittest.TestCase):
         cls.expert_recording = record(
             cls.expert_dir, EXPERT_EPISODES,
             os.path.join(here, "expert_runner.yaml"), 1, 0)
-        cls.mixed_recording = record(
-            cls.mixed_dir, MIXED_EPISODES,
-            os.path.join(here, "mixed_runner.yaml"), MIXED_DEMOS, 1000)
+        # "": sim_runner.yaml, the demo's mix.
+        cls.mixed_recording = record(cls.mixed_dir, MIXED_EPISODES, "",
+                                     MIXED_DEMOS, 0)
 
     @classmethod
     def tearDownClass(cls):

@@ -30,7 +30,10 @@ struct RewardConfig {
   // risk is unbounded below and the reward model memorises D_E (measured:
   // loss -> -200, R ~ 1e-4 on every unlabeled success).
   bool non_negative = true;
-  double learning_rate = 1e-4;  // Adam
+  // Adam. Every learning rate is 3e-4, not the paper's 1e-4: our budget is
+  // 1e4 updates, not 1e6, and at 1e-4 every agent alike learned less in it
+  // (README "Training budget"). Changed for all agents together.
+  double learning_rate = 3e-4;
   double gradient_clip = 40.0;  // global norm
   bool split_unlabeled = true;  // reward model sees only D_U^1
   int64_t early_steps = 10;     // ORIL_T: early states are t < this
@@ -54,7 +57,7 @@ struct CrrConfig {
   WeightMode weights = WeightMode::kBinary;  // f(A): binary or exp
   double beta = 1.0;                         // exp weights: exp(A / beta)
   double weight_clip = 20.0;                 // exp weights: min(., clip)
-  double learning_rate = 1e-4;               // Adam, critic and policy
+  double learning_rate = 3e-4;               // Adam, critic and policy
   double gradient_clip = 40.0;               // global norm per network
   Schedule schedule = Schedule::kJoint;      // Algorithm 1, or two-phase
   int64_t reward_steps = 5000;               // two-phase: reward updates first
@@ -62,7 +65,7 @@ struct CrrConfig {
 
 // Behaviour cloning (BC_pos, BC_all).
 struct BcConfig {
-  double learning_rate = 1e-4;
+  double learning_rate = 3e-4;  // Adam
   double gradient_clip = 40.0;
   int64_t batch_size = 96;  // transitions per update
 };

@@ -22,7 +22,12 @@ struct NetworkConfig {
   int64_t torso_width = 256;       // residual MLP width [units]
   int64_t torso_blocks = 2;        // residual blocks
   int64_t mixture_components = 5;  // GMM policy components
-  double min_scale = 1e-3;         // GMM scale floor [normalised action]
+  // GMM scale floor [normalised action: 1 = one standard deviation of the
+  // data's actions]. 1e-3 let the likelihood fit the resting steps of a
+  // mostly resting arm with tiny scales (the means' gradient goes as
+  // 1 / sigma^2) and ignore the moving ones: no imitation in closed loop
+  // (oril_learning/README.md, "Policy head").
+  double min_scale = 1.0;
   // beta-NLL (Seitzer et al. 2022): each sample's log-likelihood weighted
   // by its variance under the mixture to the power beta, without gradient;
   // 0 = plain maximum likelihood, 1 = the means learn as under squared error.
