@@ -1,10 +1,11 @@
 # ORIL-ROS front door. `make demo` and `make test` are the two commands of
 # README.md: each installs missing Debian packages, builds, and runs.
-.PHONY: demo test study build deps lint format clean help
+.PHONY: demo test test-load study build deps lint format clean help
 
 help:
 	@echo "make demo   install deps, build, run the demo pipeline"
 	@echo "make test   install deps, build, run every gtest/rostest + lint"
+	@echo "make test-load  the same with two CPU hogs (stress-ng) running beside it"
 	@echo "make study  install deps, build, run the paper's experiments (hours; resumable)"
 	@echo "make build  install deps and build the catkin workspace (ws/)"
 	@echo "make lint   catkin_lint + clang-format check"
@@ -22,6 +23,9 @@ demo: build
 
 test: build
 	@scripts/test.sh
+
+test-load: build
+	@scripts/test_load.sh
 
 study: build
 	@scripts/study.sh

@@ -71,7 +71,7 @@ target_include_directories(${PROJECT_NAME}_ros SYSTEM PUBLIC
   ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_ros PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core
-  ${catkin_LIBRARIES} ${OpenCV_LIBS})
+  ${catkin_LIBRARIES} ${OpenCV_LIBS} PRIVATE yaml-cpp)
 add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 
 # `rosrun oril_learning train --config ...`: training without a master.

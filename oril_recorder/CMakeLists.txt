@@ -24,6 +24,7 @@ set(ORIL_WARNINGS -Wall -Wextra -Werror)
 
 # ROS-free recorder core: file naming, accounting, summaries, episode cutting.
 add_library(${PROJECT_NAME}_core
+  src/coverage.cpp
   src/dataset_report.cpp
   src/episode_cutter.cpp
   src/episode_files.cpp
@@ -98,6 +99,7 @@ install(DIRECTORY include/${PROJECT_NAME}/
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_core_test
+    test/coverage_test.cpp
     test/dataset_report_test.cpp
     test/episode_cutter_test.cpp
     test/episode_operator_test.cpp

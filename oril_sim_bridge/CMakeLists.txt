@@ -63,7 +63,8 @@ set(node_targets sim_bridge_node episode_runner_node scripted_agent_node)
 add_executable(sim_bridge_node src/sim_bridge_node.cpp)
 target_link_libraries(sim_bridge_node ${PROJECT_NAME}_msgs ${PROJECT_NAME}_render
   ${catkin_LIBRARIES})
-add_executable(episode_runner_node src/episode_runner_node.cpp)
+add_executable(episode_runner_node src/episode_runner_node.cpp
+  src/listener_wait.cpp)
 target_link_libraries(episode_runner_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_executable(scripted_agent_node src/scripted_agent_node.cpp)
 target_link_libraries(scripted_agent_node ${PROJECT_NAME}_msgs ${catkin_LIBRARIES})

@@ -29,6 +29,10 @@ PACKAGES=(
   # tests, benchmarks, plots, tooling
   libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-yaml
   cmake g++ make clang-format
+  # `make test-load`: CPU hogs beside the suite
+  stress-ng
+  # rosservice / rostopic echo of the suite's service and diagnostics
+  python3-std-srvs python3-diagnostic-msgs
 )
 
 die() { echo "install_deps: $*" >&2; exit 1; }

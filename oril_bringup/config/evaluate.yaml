@@ -9,7 +9,7 @@ bridge: sim_bridge
 # Give up when an episode takes longer than this [s, wall]: a policy node
 # that never answers shows up here instead of hanging the evaluation.
 episode_timeout: 120.0
-# Wait this long for the bridge's task_status (and wait_for_nodes) [s, wall].
+# Wait this long for the bridge's task_status (and wait_for_actors) [s, wall].
 wait_timeout: 60.0
 # Wall time before the first reset [s]; the policy node answers the first
 # observation whenever it is ready (lockstep re-publishes every 0.5 s).

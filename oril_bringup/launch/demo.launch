@@ -14,7 +14,7 @@
   <!-- Control steps per episode (0.05 s each). -->
   <arg name="episode_length" default="150"/>
   <!-- Recorded topics; the demo learns from state, so no camera by default. -->
-  <arg name="topics" default="[joint_states, object_poses, command, task_status, /tf, /tf_static, /clock]"/>
+  <arg name="topics" default="[joint_states, object_poses, command, task_status, /tf, /tf_static]"/>
   <!-- Optional evaluation report of the generated episodes (ground truth per source). -->
   <arg name="report_dir" default=""/>
   <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml"/>
@@ -35,7 +35,10 @@
     <arg name="runner_config" value="$(arg runner_config)"/>
   </include>
   <!-- After the include: these override the runner's preset. -->
-  <rosparam param="/episode_runner/wait_for_nodes">[/recorder, /scripted_agent]</rosparam>
+  <!-- No START before the recorder listens on every recorded topic and the
+       scripted agent's command reaches the simulator. -->
+  <param name="/episode_runner/wait_for_recorder" value="/recorder"/>
+  <rosparam param="/episode_runner/wait_for_actors">[/scripted_agent]</rosparam>
   <!-- [s, wall]: the recorder's subscriptions connect; its postroll (0.5 s) passes. -->
   <param name="/episode_runner/start_delay" value="1.0"/>
   <param name="/episode_runner/shutdown_delay" value="1.5"/>

@@ -52,8 +52,8 @@
   <param name="/episode_runner/report_label" value="$(arg source)"/>
   <param name="/episode_runner/episode_timeout" value="$(arg episode_timeout)"/>
   <!-- The first episode starts once the acting node subscribes to joint_states. -->
-  <rosparam if="$(arg policy_node)" param="/episode_runner/wait_for_nodes">[/policy_node]</rosparam>
-  <rosparam unless="$(arg policy_node)" param="/episode_runner/wait_for_nodes">[/scripted_agent]</rosparam>
+  <rosparam if="$(arg policy_node)" param="/episode_runner/wait_for_actors">[/policy_node]</rosparam>
+  <rosparam unless="$(arg policy_node)" param="/episode_runner/wait_for_actors">[/scripted_agent]</rosparam>
 
   <!-- The policy node (deploy.launch, config/deploy.yaml) answers each
        joint_states of the lockstep simulator with a command stamped like it. -->

@@ -8,8 +8,11 @@
   <arg name="dir" />
   <!-- Namespace of the robot / simulator topics (relative names resolve in it). -->
   <arg name="ns" default="/" />
-  <!-- Topics recorded (YAML list); the episode topic is always added. -->
-  <arg name="topics" default="[camera/image_raw, camera/camera_info, joint_states, object_poses, command, task_status, /tf, /tf_static, /clock]" />
+  <!-- Topics recorded (YAML list); the episode topic is always added. No
+       /clock: on replay, rosbag play's clock option makes the clock from the
+       bag's time, and a recorded /clock would play beside it and run time
+       backwards. Add /clock to the list to record it anyway. -->
+  <arg name="topics" default="[camera/image_raw, camera/camera_info, joint_states, object_poses, command, task_status, /tf, /tf_static]" />
   <arg name="episode_topic" default="episode" />
   <!-- Timestamps from /clock (the simulator publishes it). -->
   <arg name="use_sim_time" default="true" />

@@ -42,6 +42,10 @@
     <arg name="robots" value="$(eval str(['robot_%d' % k for k in range(1, int(arg('robots')) + 1)]))"/>
     <arg name="lz4" value="$(arg lz4)"/>
     <arg name="output" value="$(arg output)"/>
+    <!-- Wall-clock stamps of lockstep simulators have no period (a robot
+         pauses whenever its agent or the recorder is slow): no coverage
+         rule; loss is still counted (drops, header.seq, the pre-roll). -->
+    <arg name="check_coverage" value="false"/>
   </include>
 
   <include if="$(eval int(arg('robots')) >= 1)" file="$(find oril_bringup)/launch/sim_robot.launch">

@@ -25,6 +25,9 @@
   <arg name="episode_length" default="400"/>
   <arg name="bridge_config" default="$(find oril_bringup)/config/sim.yaml"/>
   <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml"/>
+  <!-- With the runner: the recorder it waits for before the first episode
+       (record.launch's /recorder; "" = no recording, start at once). -->
+  <arg name="wait_for_recorder" default="/recorder"/>
 
   <include file="$(find oril_sim_bridge)/launch/sim_bridge.launch">
     <arg name="task" value="$(arg task)"/>
@@ -38,5 +41,6 @@
     <arg name="episode_length" value="$(arg episode_length)"/>
     <arg name="bridge_config" value="$(arg bridge_config)"/>
     <arg name="runner_config" value="$(arg runner_config)"/>
+    <arg name="wait_for_recorder" value="$(arg wait_for_recorder)"/>
   </include>
 </launch>

@@ -20,8 +20,11 @@
   <arg name="episode_length" default="400"/>
   <!-- lockstep: at most this many steps per wall second (0 = unlimited). -->
   <arg name="max_step_rate" default="0"/>
-  <!-- Nodes the runner waits for before its first reset (the recorder). -->
-  <arg name="wait_for_nodes" default="[/recorder, /$(arg robot)/scripted_agent]"/>
+  <!-- Before its first reset the runner waits for this recorder ("" = none)
+       to listen on every topic it records, and for the actors' commands to
+       reach the simulator. -->
+  <arg name="wait_for_recorder" default="/recorder"/>
+  <arg name="wait_for_actors" default="[/$(arg robot)/scripted_agent]"/>
   <!-- Wall seconds between the recorder being connected and the first reset. -->
   <arg name="start_delay" default="1.0"/>
   <!-- Wall seconds between an END and the next reset: lets the recorder file
@@ -58,7 +61,8 @@
       <param name="base_seed" value="$(arg base_seed)"/>
       <param name="episode_length" value="$(arg episode_length)"/>
       <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
-      <rosparam param="wait_for_nodes" subst_value="true">$(arg wait_for_nodes)</rosparam>
+      <param name="wait_for_recorder" value="$(arg wait_for_recorder)"/>
+      <rosparam param="wait_for_actors" subst_value="true">$(arg wait_for_actors)</rosparam>
       <param name="start_delay" value="$(arg start_delay)"/>
       <param name="reset_delay" value="$(arg reset_delay)"/>
     </node>

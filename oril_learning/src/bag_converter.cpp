@@ -93,6 +93,17 @@ std::string NamespaceOf(const std::string& resolved,
 // A configured frame as this bag names it: "<ns>/<frame>" when the bag's tf
 // holds it (a robot recorded in namespace ns with tf_prefix-style frames,
 // e.g. "robot_1/base_link"), else the frame as configured.
+// The remedy beside the error: a bag cut short (crash, full disk, killed
+// recorder) still holds every closed chunk.
+std::string UnreadableBag(const std::string& path, const std::string& what) {
+  return "unreadable bag: " + what +
+         ". If it was cut short, its closed chunks can be saved: `rosbag "
+         "reindex " +
+         path +
+         "` (keeps the original as .orig.bag); a recorder's leftover "
+         "<id>.bag.active: `rosrun oril_recorder oril_dataset recover <dir>`";
+}
+
 std::string ResolveFrame(const tf2::BufferCore& buffer, const std::string& ns,
                          const std::string& frame) {
   if (ns.empty()) return frame;
@@ -481,11 +492,9 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
     }
     return episodes;
   } catch (const rosbag::BagException& error) {
-    throw BagConversionError(path, "",
-                             std::string("unreadable bag: ") + error.what());
+    throw BagConversionError(path, "", UnreadableBag(path, error.what()));
   } catch (const ros::Exception& error) {
-    throw BagConversionError(path, "",
-                             std::string("unreadable bag: ") + error.what());
+    throw BagConversionError(path, "", UnreadableBag(path, error.what()));
   }
 }
 

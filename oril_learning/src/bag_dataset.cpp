@@ -2,6 +2,7 @@
 
 #include <glob.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -19,6 +20,47 @@ namespace fs = std::filesystem;
 
 constexpr char kCacheFolder[] = ".oril_cache";
 
+// The recorder's summary beside a bag (<stem>.yaml next to the real file,
+// through symlinked splits); empty when there is none.
+std::string RecorderSummaryPath(const std::string& bag) {
+  std::error_code error;
+  const fs::path real = fs::canonical(bag, error);
+  if (error) return "";
+  fs::path summary = real;
+  summary.replace_extension(".yaml");
+  return fs::is_regular_file(summary) ? summary.string() : "";
+}
+
+// Throws BagConversionError when the recorder's summary says the episode is
+// incomplete (lost messages, a topic that does not cover the episode, no
+// END): its bag holds less than the episode.
+void CheckRecorderSummary(const std::string& bag) {
+  const std::string path = RecorderSummaryPath(bag);
+  if (path.empty()) return;
+  YAML::Node summary;
+  try {
+    summary = YAML::LoadFile(path);
+  } catch (const YAML::Exception& error) {
+    throw BagConversionError(bag, "",
+                             "its recorder summary " + path +
+                                 " is not valid YAML (" + error.what() + ")");
+  }
+  if (!summary.IsMap() || !summary["complete"] ||
+      summary["complete"].as<bool>(true)) {
+    return;
+  }
+  std::string problems;
+  for (const YAML::Node& problem : summary["problems"]) {
+    problems +=
+        (problems.empty() ? "" : "; ") +
+        (problem.IsScalar() ? problem.as<std::string>() : YAML::Dump(problem));
+  }
+  throw BagConversionError(
+      bag, "",
+      "the recorder marked this episode incomplete (" + path + ": " +
+          (problems.empty() ? std::string("no reason given") : problems) + ")");
+}
+
 bool Selected(const std::vector<std::string>& sources,
               const std::string& source) {
   return sources.empty() ||
@@ -31,8 +73,9 @@ std::string ConversionSettings(const DatasetConfig& c) {
   // How bags become steps; bump when that changes, so no cache converted by
   // an older rule is mapped. 2: episodes are [START, END), END excluded.
   // 3: the tf cache keeps every transform of the bag. 4: quaternions with
-  // qw >= 0.
-  out << "conversion 4;";
+  // qw >= 0. 5: episodes the recorder's summary marks incomplete are not
+  // used.
+  out << "conversion 5;";
   const auto list = [&out](const std::vector<std::string>& items) {
     for (const std::string& item : items) out << item << ',';
     out << ';';
@@ -111,6 +154,11 @@ std::string DatasetCacheKey(const DatasetConfig& config,
     for (const std::string& bag : *bags) {
       hash = HashString(bag, hash);
       hash = HashString(std::to_string(HashFileContent(bag)), hash);
+      // The summary decides whether the bag is used (recovery rewrites it).
+      const std::string summary = RecorderSummaryPath(bag);
+      if (!summary.empty()) {
+        hash = HashString(std::to_string(HashFileContent(summary)), hash);
+      }
     }
   }
   char text[17];
@@ -149,6 +197,7 @@ CachedDataset LoadBagDataset(const DatasetConfig& config,
       ++done;
       std::vector<ConvertedEpisode> episodes;
       try {
+        CheckRecorderSummary(bag);
         std::vector<int64_t> sizes = vector_sizes;
         episodes = ConvertBag(bag, config, &sizes);
         vector_sizes = sizes;

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include "oril_learning/bag_converter.h"
@@ -258,6 +259,9 @@ TEST_F(BagDatasetTest, TruncatedBagIsUnreadableNotACrash) {
   fs::resize_file(Bag("demo_0"), fs::file_size(Bag("demo_0")) / 2);
   const std::string error = ConversionError(Bag("demo_0"), Config(dir_));
   EXPECT_TRUE(Has(error, "demo_0.bag") && Has(error, "unreadable")) << error;
+  // The error names the remedy.
+  EXPECT_TRUE(Has(error, "rosbag reindex " + Bag("demo_0"))) << error;
+  EXPECT_TRUE(Has(error, "oril_dataset recover")) << error;
 }
 
 TEST_F(BagDatasetTest, BadBagIsSkippedAndTheRestLoads) {
@@ -272,6 +276,34 @@ TEST_F(BagDatasetTest, BadBagIsSkippedAndTheRestLoads) {
   ASSERT_EQ(data.skipped.size(), 1u);
   EXPECT_TRUE(Has(data.skipped[0].bag, "u_2.bag"));
   EXPECT_TRUE(Has(data.skipped[0].reason, "/joint_states"));
+}
+
+// The recorder writes <id>.yaml beside <id>.bag; one that says incomplete
+// (a topic that starts late, lost messages, no END) keeps the episode out of
+// the dataset, found through a symlinked split too, and strict refuses it.
+TEST_F(BagDatasetTest, EpisodesTheRecorderMarkedIncompleteAreSkipped) {
+  WriteBag(Bag("demo_0"), {"d0"});
+  WriteBag(Bag("u_1"), {"u1", "scripted/random"});
+  WriteBag(Bag("u_2"), {"u2", "scripted/random"});
+  std::ofstream(dir_ + "/demo_0.yaml") << "complete: true\nproblems: []\n";
+  std::ofstream(dir_ + "/u_2.yaml")
+      << "complete: false\nproblems:\n  - \"/joint_states starts 0.20 s "
+         "after START: ~4 messages missing\"\n";
+  // The split links the bag from elsewhere; the summary sits by the file.
+  fs::create_directories(dir_ + "/split");
+  fs::create_symlink(Bag("u_2"), dir_ + "/split/u_2.bag");
+  DatasetConfig config = Config(dir_);
+  config.unlabeled.bags = {dir_ + "/u_1.bag", dir_ + "/split/u_2.bag"};
+  const CachedDataset data = LoadBagDataset(config, Log());
+  EXPECT_EQ(data.episodes.size(), 2u);
+  ASSERT_EQ(data.skipped.size(), 1u);
+  EXPECT_TRUE(Has(data.skipped[0].bag, "u_2.bag"));
+  EXPECT_TRUE(Has(data.skipped[0].reason, "incomplete"))
+      << data.skipped[0].reason;
+  EXPECT_TRUE(Has(data.skipped[0].reason, "/joint_states starts 0.20 s"));
+  config.strict = true;
+  config.cache_dir = dir_ + "/strict_cache";
+  EXPECT_THROW(LoadBagDataset(config, Log()), std::runtime_error);
 }
 
 TEST_F(BagDatasetTest, StrictRefusesTheDatasetOnABadBag) {

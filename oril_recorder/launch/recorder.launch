@@ -3,7 +3,7 @@
   <!-- Directory of the episode bags; created if missing. -->
   <arg name="dir" />
   <!-- YAML list of topics to record (relative names resolve in ns). -->
-  <arg name="topics" default="[camera/image_raw, camera/camera_info, joint_states, object_poses, command, task_status, /tf, /tf_static, /clock]" />
+  <arg name="topics" default="[camera/image_raw, camera/camera_info, joint_states, object_poses, command, task_status, /tf, /tf_static]" />
   <arg name="episode_topic" default="episode" />
   <arg name="lz4" default="false" />
   <!-- rosbag chunk size [bytes]: the most a SIGKILL can lose. -->
@@ -16,6 +16,14 @@
   <!-- Multi-robot: YAML list of robot namespaces ([] = one robot, this
        namespace); relative topics are recorded per robot. -->
   <arg name="robots" default="[]" />
+  <!-- Completeness: YAML list of {topic, hz} for topics whose rate is known
+       ([] = each topic's rate is learned from the episode), and topics the
+       coverage rule leaves out (bursty ones). -->
+  <arg name="topic_rates" default="[]" />
+  <arg name="coverage_exempt" default="[]" />
+  <!-- false: completeness without the coverage rule (stamps with no period,
+       e.g. the wall-clock stamps of lockstep simulators). -->
+  <arg name="check_coverage" default="true" />
   <arg name="name" default="recorder" />
   <arg name="output" default="screen" />
 
@@ -31,5 +39,8 @@
     <param name="postroll" value="$(arg postroll)" />
     <param name="use_header_stamps" value="$(arg use_header_stamps)" />
     <rosparam param="robots" subst_value="true">$(arg robots)</rosparam>
+    <rosparam param="topic_rates" subst_value="true">$(arg topic_rates)</rosparam>
+    <rosparam param="coverage_exempt" subst_value="true">$(arg coverage_exempt)</rosparam>
+    <param name="check_coverage" value="$(arg check_coverage)" />
   </node>
 </launch>

@@ -113,6 +113,10 @@ void EpisodeCutter::Start(const EpisodeEventInfo& event,
   s.compression = options_.compression;
   s.chunk_size = options_.chunk_size;
   for (const std::string& topic : options_.expected_topics) s.topics[topic];
+  // A topic of a configured rate that sends nothing is a gap too.
+  for (const auto& [topic, rate] : options_.topic_rates_hz) {
+    episode->topic_times[topic];
+  }
   s.robot = options_.robot;
   const int64_t lag_ns = message.info.receive_ns - event.stamp_ns;
   const std::string lost = LostBeginning(event, lag_ns);
@@ -139,7 +143,7 @@ void EpisodeCutter::Start(const EpisodeEventInfo& event,
                             event.task + "', source '" + event.source + "')");
   Episode* e = episode.get();
   open_.push_back(std::move(episode));
-  WriteTo(e, message, event.stamp_ns);
+  WriteTo(e, message, event.stamp_ns, /*timed=*/false);
   // Latched state published before the episode (/tf_static, ...).
   for (const auto& [key, held] : latched_) {
     if (TimeOf(held.info) < s.start_ns) WriteTo(e, held, TimeOf(held.info));
@@ -235,7 +239,7 @@ void EpisodeCutter::End(const EpisodeEventInfo& event,
     log_(LogLevel::kWarn,
          "episode '" + s.episode_id + "': " + s.warnings.back());
   }
-  WriteTo(recording, message, s.end_ns);
+  WriteTo(recording, message, s.end_ns, /*timed=*/false);
   recording->ended = true;
   recording->close_at_wall_ns = wall_ns + options_.postroll_wall_ns;
 }
@@ -280,7 +284,7 @@ void EpisodeCutter::CountDrop(Episode* episode, const MessageInfo& info) {
 }
 
 void EpisodeCutter::WriteTo(Episode* episode, const QueuedMessage& message,
-                            int64_t time_ns) {
+                            int64_t time_ns, bool timed) {
   TopicStats& stats = episode->summary.topics[message.info.topic];
   if (episode->failed) {
     if (stats.datatype.empty()) stats.datatype = message.info.datatype;
@@ -291,6 +295,12 @@ void EpisodeCutter::WriteTo(Episode* episode, const QueuedMessage& message,
     sink_->Write(episode->summary.episode_id, message);
     stats.AddRecorded(message.info, time_ns);
     if (!episode->ended) episode->times_before_end.push_back(time_ns);
+    // A message without a stamp (/clock, std_msgs) is placed by when it
+    // arrived, which says nothing about its stream's coverage.
+    if (timed && !message.info.latched && message.info.stamp_ns != 0 &&
+        options_.coverage_exempt.count(message.info.topic) == 0) {
+      episode->topic_times[message.info.topic].push_back(time_ns);
+    }
   } catch (const std::exception& e) {
     episode->failed = true;
     if (stats.datatype.empty()) stats.datatype = message.info.datatype;
@@ -349,6 +359,20 @@ void EpisodeCutter::CloseEpisode(Episode* e) {
   EpisodeSummary& s = e->summary;
   if (!e->ended) {
     s.problems.push_back("no END event");
+  } else if (options_.check_coverage) {
+    // Only [START, END] counts: a late END leaves the next episode's first
+    // messages in this bag.
+    TopicTimes inside;
+    for (const auto& [topic, times] : e->topic_times) {
+      std::vector<int64_t>& kept = inside[topic];
+      for (const int64_t t : times) {
+        if (t >= s.start_ns && t <= s.end_ns) kept.push_back(t);
+      }
+    }
+    for (const std::string& problem : CoverageProblems(
+             inside, s.start_ns, s.end_ns, options_.topic_rates_hz)) {
+      s.problems.push_back(problem);
+    }
   }
   s.status = s.problems.empty() ? EpisodeStatus::kComplete
                                 : EpisodeStatus::kIncomplete;

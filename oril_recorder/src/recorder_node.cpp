@@ -76,6 +76,42 @@ RecorderOptions LoadRecorderOptions(const ros::NodeHandle& pnh) {
     throw std::invalid_argument("parameter " + pnh.resolveName("robots") +
                                 " must be a list of robot namespaces");
   }
+  pnh.param("check_coverage", o.check_coverage, o.check_coverage);
+  if (pnh.hasParam("coverage_exempt") &&
+      !pnh.getParam("coverage_exempt", o.coverage_exempt)) {
+    throw std::invalid_argument("parameter " +
+                                pnh.resolveName("coverage_exempt") +
+                                " must be a list of topics");
+  }
+  // ~topic_rates: a list of {topic: <name>, hz: <number>} (topic names hold
+  // '/', which a parameter map key cannot).
+  XmlRpc::XmlRpcValue rates;
+  if (pnh.getParam("topic_rates", rates)) {
+    const std::string name = pnh.resolveName("topic_rates");
+    if (rates.getType() != XmlRpc::XmlRpcValue::TypeArray) {
+      throw std::invalid_argument("parameter " + name +
+                                  " must be a list of {topic, hz}");
+    }
+    for (int i = 0; i < rates.size(); ++i) {
+      XmlRpc::XmlRpcValue& entry = rates[i];
+      if (entry.getType() != XmlRpc::XmlRpcValue::TypeStruct ||
+          !entry.hasMember("topic") || !entry.hasMember("hz") ||
+          entry["topic"].getType() != XmlRpc::XmlRpcValue::TypeString) {
+        throw std::invalid_argument("parameter " + name + "[" +
+                                    std::to_string(i) +
+                                    "] must be {topic: <name>, hz: <number>}");
+      }
+      XmlRpc::XmlRpcValue& hz = entry["hz"];
+      const double value = hz.getType() == XmlRpc::XmlRpcValue::TypeInt
+                               ? static_cast<double>(static_cast<int>(hz))
+                               : static_cast<double>(hz);
+      if (!(value > 0.0)) {
+        throw std::invalid_argument("parameter " + name + "[" +
+                                    std::to_string(i) + "]: hz must be > 0");
+      }
+      o.topic_rates_hz[static_cast<std::string>(entry["topic"])] = value;
+    }
+  }
   return o;
 }
 
@@ -124,6 +160,13 @@ RecorderNode::RecorderNode(const RecorderOptions& options, ros::NodeHandle nh)
     for (const std::string& topic : options_.topics) {
       cutter_options.expected_topics.push_back(resolve(i, topic));
     }
+    for (const auto& [topic, hz] : options_.topic_rates_hz) {
+      cutter_options.topic_rates_hz[resolve(i, topic)] = hz;
+    }
+    for (const std::string& topic : options_.coverage_exempt) {
+      cutter_options.coverage_exempt.insert(resolve(i, topic));
+    }
+    cutter_options.check_coverage = options_.check_coverage;
     std::string tag;
     if (router_) {
       cutter_options.robot = router_->Id(i);

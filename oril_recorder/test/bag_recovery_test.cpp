@@ -193,7 +193,12 @@ TEST(BagSink, CompleteEpisodeIsAPlainBagWithSummary) {
   EXPECT_TRUE(std::filesystem::exists(ActiveBagPath(dir, "ok")));
   EXPECT_EQ(ReadSummaryFile(EpisodeSummaryPath(dir, "ok")).status,
             EpisodeStatus::kRecording);
-  for (int i = 0; i < 5; ++i) cutter.OnMessage(Queued("d", Event(0, i, 11)), 0);
+  // A 2 Hz stream over the whole episode [10 s, 12 s].
+  for (int i = 0; i < 5; ++i) {
+    oril_msgs::EpisodeEvent data = Event(0, i, 10);
+    data.header.stamp = ros::Time(10.0 + 0.5 * i);
+    cutter.OnMessage(Queued("d", data), 0);
+  }
   EpisodeEventInfo end = start;
   end.start = false;
   end.outcome = kOutcomeFailure;

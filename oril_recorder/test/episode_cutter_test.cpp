@@ -294,7 +294,12 @@ TEST_F(Fixture, LateStartAfterEvictionsIsIncompleteAndSaysWhat) {
   ASSERT_EQ(sink.closed.size(), 1u);
   const EpisodeSummary& s = sink.closed[0];
   EXPECT_EQ(s.status, EpisodeStatus::kIncomplete);
-  ASSERT_EQ(s.problems.size(), 1u);
+  // The loss first, then what it did to the topic's coverage (it starts at
+  // 2.5 s and ends at 3.5 s of an episode over [1, 4] s).
+  ASSERT_EQ(s.problems.size(), 3u);
+  EXPECT_EQ(s.problems[1],
+            "img starts 1.50 s after START: ~15 messages missing");
+  EXPECT_EQ(s.problems[2], "img ends 0.50 s before END: ~5 messages missing");
   // Stamps 1.0 .. 2.4 s left the buffer (older than 3.5 - 1 s): 15.
   EXPECT_NE(s.problems[0].find("lost its beginning: 15 messages"),
             std::string::npos)

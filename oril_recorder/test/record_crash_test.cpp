@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -229,6 +230,44 @@ TEST_F(RecordCrash, QueueOverflowIsCountedNeverSilent) {
   EXPECT_NE(ReadText(log).find("write queue full"), std::string::npos);
   std::filesystem::remove_all(dir);
   std::filesystem::remove(log);
+}
+
+// Streams that start late (the first 0.2 s missing: published before the
+// recorder's subscription connected) make the episode incomplete, in its
+// summary and in `oril_dataset inspect`, though the recorder lost nothing.
+TEST_F(RecordCrash, TopicsStartingLateMakeTheEpisodeIncomplete) {
+  StreamOptions options = Options();
+  options.late_steps = 40;  // 0.2 s of the 200 Hz joint states
+  StreamPublisher late(ros::NodeHandle(), options);
+  const std::string dir = TestDir("late");
+  const pid_t pid = SpawnRecorder(dir, false, dir + ".log");
+  ASSERT_TRUE(late.WaitForSubscribers(1, kStartTimeoutS));
+  ros::WallDuration(0.5).sleep();
+  late.PublishEpisode("late_ep", /*send_end=*/true, 1);
+  ros::WallDuration(kDrainS).sleep();
+  StopWith(pid, SIGINT);
+  const EpisodeSummary s = ReadSummaryFile(EpisodeSummaryPath(dir, "late_ep"));
+  EXPECT_EQ(s.status, EpisodeStatus::kIncomplete);
+  EXPECT_EQ(s.topics.at("/joint_states").dropped, 0u);
+  std::string problems;
+  for (const std::string& p : s.problems) problems += p + "\n";
+  EXPECT_NE(problems.find("/joint_states starts 0.20 s after START: ~40 "
+                          "messages missing"),
+            std::string::npos)
+      << problems;
+  EXPECT_NE(problems.find("/camera/image_raw starts 0.20 s after START"),
+            std::string::npos)
+      << problems;
+  const std::string inspect = dir + "_inspect.txt";
+  ASSERT_EQ(std::system(("rosrun oril_recorder oril_dataset inspect " + dir +
+                         " > " + inspect + " 2>&1")
+                            .c_str()),
+            0);
+  EXPECT_NE(ReadText(inspect).find("/joint_states starts 0.20 s after START"),
+            std::string::npos)
+      << ReadText(inspect);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(inspect);
 }
 
 TEST_F(RecordCrash, UnwritableDirectoryIsAClearErrorNotACrash) {

@@ -52,9 +52,9 @@ bool StreamPublisher::WaitForSubscribers(int count, double timeout_s) {
   return false;
 }
 
-void StreamPublisher::PublishImage() {
+void StreamPublisher::PublishImage(const ros::Time& stamp) {
   sensor_msgs::Image image;
-  image.header.stamp = ros::Time::now();
+  image.header.stamp = stamp;
   image.header.frame_id = "camera_optical_frame";
   image.width = static_cast<uint32_t>(options_.image_width);
   image.height = static_cast<uint32_t>(options_.image_height);
@@ -68,9 +68,9 @@ void StreamPublisher::PublishImage() {
   image_pub_.publish(image);
 }
 
-void StreamPublisher::PublishJoints() {
+void StreamPublisher::PublishJoints(const ros::Time& stamp) {
   sensor_msgs::JointState joints;
-  joints.header.stamp = ros::Time::now();
+  joints.header.stamp = stamp;
   for (const char* name : kJointNames) {
     joints.name.push_back(name);
     joints.position.push_back(0.1 * static_cast<double>(joints.name.size()));
@@ -81,9 +81,9 @@ void StreamPublisher::PublishJoints() {
 }
 
 void StreamPublisher::PublishEvent(bool start, const std::string& id,
-                                   int outcome) {
+                                   int outcome, const ros::Time& stamp) {
   oril_msgs::EpisodeEvent event;
-  event.header.stamp = ros::Time::now();
+  event.header.stamp = stamp;
   event.event =
       start ? oril_msgs::EpisodeEvent::START : oril_msgs::EpisodeEvent::END;
   event.episode_id = id;
@@ -100,13 +100,23 @@ std::string StreamPublisher::PublishEpisode(const std::string& id,
   const int joints_per_image =
       options_.joints_per_episode / options_.images_per_episode;
   ros::WallRate rate(options_.joint_rate_hz);
-  PublishEvent(true, id, outcome);
+  // Stamped on the stream's schedule, not when a loaded machine gets to
+  // publish: the episode's coverage is then the same on any machine.
+  const ros::Time start = ros::Time::now();
+  const ros::Duration period(1.0 / options_.joint_rate_hz);
+  PublishEvent(true, id, outcome, start);
   for (int k = 0; k < options_.joints_per_episode && ros::ok(); ++k) {
-    PublishJoints();
-    if (k % joints_per_image == 0) PublishImage();
+    const ros::Time stamp = start + period * k;
+    if (k >= options_.late_steps) {
+      PublishJoints(stamp);
+      if (k % joints_per_image == 0) PublishImage(stamp);
+    }
     rate.sleep();
   }
-  if (send_end) PublishEvent(false, id, outcome);
+  if (send_end) {
+    PublishEvent(false, id, outcome,
+                 start + period * options_.joints_per_episode);
+  }
   return id;
 }
 
@@ -114,8 +124,8 @@ void StreamPublisher::PublishBetween() {
   ros::WallRate rate(options_.joint_rate_hz);
   for (int k = 0; k < options_.between && ros::ok(); ++k) {
     rate.sleep();
-    PublishJoints();
-    PublishImage();
+    PublishJoints(ros::Time::now());
+    PublishImage(ros::Time::now());
   }
   rate.sleep();
 }
@@ -124,8 +134,13 @@ StreamPublisher::Counts StreamPublisher::PublishTimedEpisode(
     const std::string& id, double duration_s, double image_rate_hz,
     double joint_rate_hz) {
   Counts counts;
-  PublishEvent(true, id, oril_msgs::EpisodeEvent::OUTCOME_UNKNOWN);
+  // Messages are stamped at their scheduled times (see PublishEpisode).
+  const ros::Time stamp0 = ros::Time::now();
+  PublishEvent(true, id, oril_msgs::EpisodeEvent::OUTCOME_UNKNOWN, stamp0);
   const ros::WallTime start = ros::WallTime::now();
+  const auto scheduled = [&](const ros::WallTime& at) {
+    return stamp0 + ros::Duration((at - start).toSec());
+  };
   const ros::WallTime end = start + ros::WallDuration(duration_s);
   const ros::WallDuration image_period(1.0 / image_rate_hz);
   const ros::WallDuration joint_period(1.0 / joint_rate_hz);
@@ -137,17 +152,18 @@ StreamPublisher::Counts StreamPublisher::PublishTimedEpisode(
     const ros::WallTime now = ros::WallTime::now();
     if (next > now) (next - now).sleep();
     if (next_joint <= next) {
-      PublishJoints();
+      PublishJoints(scheduled(next_joint));
       ++counts.joints;
       next_joint += joint_period;
     }
     if (next_image <= next) {
-      PublishImage();
+      PublishImage(scheduled(next_image));
       ++counts.images;
       next_image += image_period;
     }
   }
-  PublishEvent(false, id, oril_msgs::EpisodeEvent::OUTCOME_UNKNOWN);
+  PublishEvent(false, id, oril_msgs::EpisodeEvent::OUTCOME_UNKNOWN,
+               scheduled(end));
   return counts;
 }
 

@@ -18,6 +18,10 @@ struct StreamOptions {
   int image_height = 64;         // [px]
   // Messages of each topic published between episodes (in no episode).
   int between = 5;
+  // PublishEpisode leaves out the first `late_steps` joint states and
+  // images (a stream that starts late: published before a subscription
+  // connected).
+  int late_steps = 0;
   std::string source = "scripted/test";
   std::string task = "stream_test";
 };
@@ -46,9 +50,10 @@ class StreamPublisher {
                              double image_rate_hz, double joint_rate_hz);
 
  private:
-  void PublishImage();
-  void PublishJoints();
-  void PublishEvent(bool start, const std::string& id, int outcome);
+  void PublishImage(const ros::Time& stamp);
+  void PublishJoints(const ros::Time& stamp);
+  void PublishEvent(bool start, const std::string& id, int outcome,
+                    const ros::Time& stamp);
 
   ros::NodeHandle nh_;
   StreamOptions options_;

@@ -11,6 +11,10 @@
   <arg name="source" default="scripted/expert"/>
   <arg name="bridge_config" default="$(find oril_sim_bridge)/config/sim_bridge.yaml"/>
   <arg name="runner_config" default="$(find oril_sim_bridge)/config/runner.yaml"/>
+  <!-- The runner starts no episode before this recorder listens on every
+       topic it records ("" = record nothing, start at once) and before the
+       scripted agent's command reaches the bridge. -->
+  <arg name="wait_for_recorder" default=""/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <node pkg="oril_sim_bridge" type="sim_bridge_node" name="sim_bridge" output="screen" required="true">
@@ -30,5 +34,7 @@
     <param name="episodes" value="$(arg episodes)"/>
     <param name="base_seed" value="$(arg base_seed)"/>
     <param name="episode_length" value="$(arg episode_length)"/>
+    <param name="wait_for_recorder" value="$(arg wait_for_recorder)"/>
+    <rosparam if="$(arg agent)" param="wait_for_actors">[/scripted_agent]</rosparam>
   </node>
 </launch>

@@ -6,9 +6,7 @@
 #include <oril_msgs/ResetEpisode.h>
 #include <oril_msgs/TaskStatus.h>
 #include <ros/callback_queue.h>
-#include <ros/network.h>
 #include <ros/ros.h>
-#include <xmlrpcpp/XmlRpcClient.h>
 
 #include <cmath>
 #include <limits>
@@ -18,6 +16,7 @@
 #include "oril_sim_bridge/agents.h"
 #include "oril_sim_bridge/episode_plan.h"
 #include "oril_sim_bridge/evaluation_report.h"
+#include "oril_sim_bridge/listener_wait.h"
 #include "oril_sim_bridge/msg_conversion.h"
 
 namespace oril_sim_bridge {
@@ -34,11 +33,12 @@ struct RunnerOptions {
   std::map<std::string, double> mix = {{"scripted/expert", 1.0}};
   std::string report_dir;    // "" = no evaluation report
   std::string report_label;  // "" = the sources of the mix
-  // Nodes that must be connected to the bridge's wait_topic before the first
-  // reset (the recorder, the acting agent), waited for up to wait_timeout,
-  // then start_delay.
-  std::vector<std::string> wait_for_nodes;
-  std::string wait_topic = kJointStatesTopic;
+  // Before the first reset (listener_wait.h): the recorder subscribed to,
+  // and connected on, every topic it records; each actor's command
+  // connected to the bridge. Waited for up to wait_timeout, then
+  // start_delay.
+  std::string wait_for_recorder;  // "" = no recorder
+  std::vector<std::string> wait_for_actors;
   double wait_timeout = 60.0;   // [s, wall]
   double start_delay = 0.0;     // [s, wall]
   double shutdown_delay = 0.0;  // [s, wall] after the last END
@@ -58,8 +58,8 @@ RunnerOptions LoadOptions(ros::NodeHandle& pnh) {
   pnh.param("shutdown_when_done", o.shutdown_when_done, o.shutdown_when_done);
   pnh.param("report_dir", o.report_dir, o.report_dir);
   pnh.param("report_label", o.report_label, o.report_label);
-  pnh.param("wait_for_nodes", o.wait_for_nodes, o.wait_for_nodes);
-  pnh.param("wait_topic", o.wait_topic, o.wait_topic);
+  pnh.param("wait_for_recorder", o.wait_for_recorder, o.wait_for_recorder);
+  pnh.param("wait_for_actors", o.wait_for_actors, o.wait_for_actors);
   pnh.param("wait_timeout", o.wait_timeout, o.wait_timeout);
   pnh.param("start_delay", o.start_delay, o.start_delay);
   pnh.param("shutdown_delay", o.shutdown_delay, o.shutdown_delay);
@@ -100,64 +100,27 @@ RunnerOptions LoadOptions(ros::NodeHandle& pnh) {
   return o;
 }
 
-// Nodes connected to `publisher`'s `topic` (both resolved), from the
-// publisher's own bus info: a subscription the master knows of may not be
-// connected yet, and messages sent before the connection are lost to it.
-std::set<std::string> ConnectedSubscribers(const std::string& publisher,
-                                           const std::string& topic) {
-  std::set<std::string> nodes;
-  XmlRpc::XmlRpcValue request, response, payload;
-  request[0] = ros::this_node::getName();
-  request[1] = publisher;
-  std::string host;
-  uint32_t port = 0;
-  if (!ros::master::execute("lookupNode", request, response, payload, false) ||
-      payload.getType() != XmlRpc::XmlRpcValue::TypeString ||
-      !ros::network::splitURI(static_cast<std::string>(payload), host, port)) {
-    return nodes;
-  }
-  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
-  XmlRpc::XmlRpcValue args, result;
-  args[0] = ros::this_node::getName();
-  if (!client.execute("getBusInfo", args, result) ||
-      result.getType() != XmlRpc::XmlRpcValue::TypeArray || result.size() < 3) {
-    return nodes;
-  }
-  // Each entry: [id, other node, direction (o = out), transport, topic,
-  // connected].
-  XmlRpc::XmlRpcValue& connections = result[2];
-  for (int i = 0; i < connections.size(); ++i) {
-    XmlRpc::XmlRpcValue& c = connections[i];
-    if (c.getType() != XmlRpc::XmlRpcValue::TypeArray || c.size() < 5) {
-      continue;
-    }
-    if (static_cast<std::string>(c[2]) == "o" &&
-        static_cast<std::string>(c[4]) == topic) {
-      nodes.insert(static_cast<std::string>(c[1]));
-    }
-  }
-  return nodes;
-}
-
-// Waits until every node of `nodes` is connected to `publisher`'s `topic`;
-// false on timeout.
-bool WaitForSubscribers(const std::vector<std::string>& nodes,
-                        const std::string& publisher, const std::string& topic,
-                        double timeout) {
+// Waits until MissingListeners() is empty; false (after saying who is
+// missing) on timeout.
+bool WaitForListeners(const Listeners& listeners, double timeout) {
   const ros::WallTime start = ros::WallTime::now();
+  ros::WallTime next_note = start + ros::WallDuration(5.0);
   while (ros::ok()) {
-    const std::set<std::string> present =
-        ConnectedSubscribers(publisher, topic);
-    std::string missing;
-    for (const std::string& node : nodes) {
-      const std::string name = ros::names::resolve(node);
-      if (!present.count(name)) missing += " " + name;
-    }
+    const std::vector<std::string> missing = MissingListeners(listeners);
     if (missing.empty()) return true;
-    if ((ros::WallTime::now() - start).toSec() > timeout) {
-      ROS_FATAL("episode_runner: %s has no connection on %s to%s within %.0f s",
-                publisher.c_str(), topic.c_str(), missing.c_str(), timeout);
+    std::string text;
+    for (const std::string& line : missing) text += "\n  " + line;
+    const ros::WallTime now = ros::WallTime::now();
+    if ((now - start).toSec() > timeout) {
+      ROS_FATAL(
+          "episode_runner: no episode started: after %.0f s (~wait_timeout) "
+          "these are still not listening:%s",
+          timeout, text.c_str());
       return false;
+    }
+    if (now > next_note) {
+      ROS_INFO("episode_runner: waiting for:%s", text.c_str());
+      next_note = now + ros::WallDuration(5.0);
     }
     ros::WallDuration(0.1).sleep();
   }
@@ -221,10 +184,13 @@ int main(int argc, char** argv) {
     ROS_FATAL("episode_runner: no %s service", oril_sim_bridge::kResetService);
     return 1;
   }
-  if (!options.wait_for_nodes.empty() &&
-      !oril_sim_bridge::WaitForSubscribers(
-          options.wait_for_nodes, ros::names::resolve(options.bridge),
-          ros::names::resolve(options.wait_topic), options.wait_timeout)) {
+  oril_sim_bridge::Listeners listeners;
+  listeners.recorder = options.wait_for_recorder;
+  listeners.episode_topic = oril_sim_bridge::kEpisodeTopic;
+  listeners.actors = options.wait_for_actors;
+  listeners.command_topic = oril_sim_bridge::kCommandTopic;
+  listeners.simulator = options.bridge;
+  if (!oril_sim_bridge::WaitForListeners(listeners, options.wait_timeout)) {
     return 1;
   }
   if (status_sub) {

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstring>
+#include <mutex>
 
 namespace oril_sim_bridge {
 namespace {
@@ -15,7 +16,17 @@ struct VfsDeleter {
   }
 };
 
+// MuJoCo's error callback: it must not return (MuJoCo exits after it).
+void ThrowMujocoError(const char* message) {
+  throw SimulationError(std::string("MuJoCo error: ") + message);
+}
+
 }  // namespace
+
+void InstallMujocoErrorHandler() {
+  static std::once_flag installed;
+  std::call_once(installed, [] { mju_user_error = &ThrowMujocoError; });
+}
 
 MujocoModel::MujocoModel(mjModel* model)
     : model_(model), data_(mj_makeData(model)) {

@@ -199,7 +199,7 @@ class SimBridge {
 
   void EndEpisode() {
     active_ = false;
-    const bool success = sim_.Succeeded();
+    const bool success = !sim_.aborted() && sim_.Succeeded();
     oril_msgs::EpisodeEvent event;
     event.header.stamp = Stamp();
     event.event = oril_msgs::EpisodeEvent::END;
@@ -213,7 +213,8 @@ class SimBridge {
     ROS_INFO(
         "episode %s: END after %d steps, return %d, %s (%.0f control steps/s)",
         episode_id_.c_str(), sim_.step(), sim_.rewarded_steps(),
-        success ? "SUCCESS" : "FAILURE", wall > 0 ? sim_.step() / wall : 0.0);
+        success ? "SUCCESS" : (sim_.aborted() ? "FAILURE (aborted)" : "FAILURE"),
+        wall > 0 ? sim_.step() / wall : 0.0);
   }
 
   void PublishObservation() {
@@ -251,7 +252,17 @@ class SimBridge {
 
   // Applies one command, advances the clock, ends or continues the episode.
   void Advance(const JointVector& velocity) {
-    sim_.Step(velocity);
+    try {
+      sim_.Step(velocity);
+    } catch (const SimulationError& error) {
+      // The episode is lost, the node is not: END it as a failure and wait
+      // for the next reset, which restores a valid state.
+      ROS_ERROR("episode %s: %s", episode_id_.c_str(), error.what());
+      ++clock_steps_;
+      have_command_ = false;
+      EndEpisode();
+      return;
+    }
     ++clock_steps_;
     have_command_ = false;
     if (sim_.Done()) {

@@ -1,6 +1,7 @@
 #include "oril_sim_bridge/simulator.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -11,6 +12,9 @@ namespace oril_sim_bridge {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// Names of the warnings Step watches, in its order.
+constexpr std::array<const char*, 3> kDivergenceNames = {
+    "bad joint positions", "bad joint velocities", "bad accelerations"};
 // Home: the tool this far above the basket centre, pointing down [m].
 constexpr double kHomeHeight = 0.25;
 // Initial arm joints are home plus uniform noise of this size [rad].
@@ -95,6 +99,7 @@ Simulator::Simulator(const SimOptions& options) : options_(options) {
   substeps_ =
       std::max(1, static_cast<int>(std::lround(options_.control_period /
                                                options_.scene.timestep)));
+  InstallMujocoErrorHandler();
   Reset(Task::kReach, 0);
 }
 
@@ -124,6 +129,7 @@ void Simulator::Reset(Task task, std::uint32_t seed) {
   mj_forward(scene.model(), scene.data());
   step_ = 0;
   rewarded_steps_ = 0;
+  aborted_ = false;
   ScoreObservation();
 }
 
@@ -221,13 +227,36 @@ void Simulator::Step(const JointVector& velocity) {
     const double v = std::isfinite(velocity[i]) ? velocity[i] : 0.0;
     d->ctrl[i] = std::clamp(v, -kVelocityLimits[i], kVelocityLimits[i]);
   }
-  for (int s = 0; s < substeps_; ++s) {
-    // Gravity compensation of the arm and hand, as the Jaco's controller
-    // does (bias forces of the previous substep).
-    for (int i = 0; i < kNumJoints; ++i) {
-      d->qfrc_applied[dof_adr_[i]] = d->qfrc_bias[dof_adr_[i]];
+  // MuJoCo answers a diverged state by resetting its data and counting a
+  // warning: the episode's physics is gone, so the episode is too.
+  constexpr std::array<int, 3> kDivergence = {mjWARN_BADQPOS, mjWARN_BADQVEL,
+                                              mjWARN_BADQACC};
+  std::array<int, 3> seen{};
+  for (std::size_t w = 0; w < kDivergence.size(); ++w) {
+    seen[w] = d->warning[kDivergence[w]].number;
+  }
+  try {
+    for (int s = 0; s < substeps_; ++s) {
+      // Gravity compensation of the arm and hand, as the Jaco's controller
+      // does (bias forces of the previous substep).
+      for (int i = 0; i < kNumJoints; ++i) {
+        d->qfrc_applied[dof_adr_[i]] = d->qfrc_bias[dof_adr_[i]];
+      }
+      mj_step(m, d);
+      for (std::size_t w = 0; w < kDivergence.size(); ++w) {
+        if (d->warning[kDivergence[w]].number != seen[w]) {
+          throw SimulationError(
+              std::string("MuJoCo: ") + kDivergenceNames[w] + " (dof " +
+              std::to_string(d->warning[kDivergence[w]].lastinfo) +
+              "): the simulation diverged and MuJoCo reset it");
+        }
+      }
     }
-    mj_step(m, d);
+  } catch (const SimulationError& error) {
+    aborted_ = true;
+    throw SimulationError(std::string(error.what()) + "; " + TaskName(task_) +
+                          " episode (seed " + std::to_string(seed_) +
+                          ") aborted at step " + std::to_string(step_));
   }
   ++step_;
   if (!Done()) ScoreObservation();

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "oril_sim_bridge/agents.h"
 #include "oril_sim_bridge/command.h"
@@ -147,6 +148,38 @@ TEST(Simulator, CommandsAreClippedToTheLimits) {
   v[0] = 100.0;
   sim.Step(v);
   EXPECT_NEAR(sim.data()->ctrl[0], kVelocityLimits[0], 1e-12);
+}
+
+TEST(Simulator, DivergedPhysicsAbortsTheEpisodeAndResetRecovers) {
+  Simulator sim;
+  sim.Reset(Task::kLift, 3);
+  sim.Step(JointVector{});
+  // A NaN in the state, as a blown-up contact leaves it.
+  sim.mujoco().data()->qvel[0] = std::nan("");
+  try {
+    sim.Step(JointVector{});
+    FAIL() << "a diverged step must throw";
+  } catch (const SimulationError& error) {
+    EXPECT_NE(std::string(error.what()).find("lift episode (seed 3) aborted "
+                                             "at step 1"),
+              std::string::npos)
+        << error.what();
+  }
+  EXPECT_TRUE(sim.aborted());
+  EXPECT_TRUE(sim.Done());
+  EXPECT_THROW(sim.Step(JointVector{}), std::logic_error);
+  sim.Reset(Task::kLift, 3);
+  EXPECT_FALSE(sim.aborted());
+  for (int i = 0; i < 5; ++i) sim.Step(JointVector{});
+  EXPECT_EQ(sim.step(), 5);
+}
+
+TEST(Simulator, MujocoFatalErrorsThrowInsteadOfExiting) {
+  Simulator sim;  // installs the handler
+  EXPECT_THROW(mju_error("test error"), SimulationError);
+  sim.Reset(Task::kReach, 0);
+  sim.Step(JointVector{});
+  EXPECT_EQ(sim.step(), 1);
 }
 
 TEST(Command, NamedJointsMapAndOthersStayZero) {

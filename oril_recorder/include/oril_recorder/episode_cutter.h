@@ -20,7 +20,10 @@
 // stamped later than it (a recorder that cannot keep up) leaves those in
 // the bag: the summary warns about it (EpisodeSummary::warnings).
 // Delivery lag alone (a loaded machine, a simulator far faster than real
-// time) does not count.
+// time) does not count. Coverage counts too (coverage.h): an episode ended
+// by END is complete only if every topic with a rate covers [START, END],
+// whatever the reason a topic started late or paused (e.g. messages
+// published before the recorder's subscription connected).
 #ifndef ORIL_RECORDER_EPISODE_CUTTER_H_
 #define ORIL_RECORDER_EPISODE_CUTTER_H_
 
@@ -30,10 +33,12 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "oril_recorder/coverage.h"
 #include "oril_recorder/episode_summary.h"
 #include "oril_recorder/topic_stats.h"
 
@@ -98,6 +103,14 @@ struct CutterOptions {
   // time before the first /clock): the first message received on a running
   // clock stands in for it (the earlier of its receive and message time).
   int64_t recording_since_ns = 0;
+  // Rates of topics [Hz] for the coverage rule; topics not listed have
+  // their rate learned from the episode (coverage.h).
+  std::map<std::string, double> topic_rates_hz;
+  // Topics the coverage rule leaves out; false: no coverage rule at all
+  // (stamps without a period, e.g. wall-clock stamps of a lockstep
+  // simulator, which pauses whenever its agent is slow).
+  std::set<std::string> coverage_exempt;
+  bool check_coverage = true;
   // Robot id (namespace without slashes) written into every summary; empty
   // for a single-robot recorder.
   std::string robot;
@@ -140,6 +153,9 @@ class EpisodeCutter {
     // Message times written before END arrived, to find those stamped after
     // it (a recorder falling behind: END arriving late).
     std::vector<int64_t> times_before_end;
+    // Message times per topic (not the events, not latched state), for the
+    // coverage rule.
+    TopicTimes topic_times;
   };
 
   int64_t TimeOf(const MessageInfo& info) const;
@@ -148,7 +164,9 @@ class EpisodeCutter {
              int64_t wall_ns);
   void End(const EpisodeEventInfo& event, const QueuedMessage& message,
            int64_t wall_ns);
-  void WriteTo(Episode* episode, const QueuedMessage& message, int64_t time_ns);
+  // `timed`: the message counts for the coverage rule (not an event).
+  void WriteTo(Episode* episode, const QueuedMessage& message, int64_t time_ns,
+               bool timed = true);
   void CloseEpisode(Episode* episode);
   void Remember(const QueuedMessage& message, int64_t wall_ns);
   void Evict();

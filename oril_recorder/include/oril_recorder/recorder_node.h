@@ -46,6 +46,13 @@ struct RecorderOptions {
   // Warn about topics with no publisher after this long [s].
   double type_timeout_s = 5.0;
   int callback_threads = 2;
+  // Rates [Hz] of topics for the coverage rule (coverage.h), as named in
+  // `topics`; other topics have their rate learned from each episode.
+  std::map<std::string, double> topic_rates_hz;
+  // Topics the coverage rule leaves out (bursty ones, e.g. diagnostics);
+  // check_coverage false: no coverage rule (see CutterOptions).
+  std::vector<std::string> coverage_exempt;
+  bool check_coverage = true;
   // Multi-robot recording: robot namespaces (relative names resolve in the
   // node's namespace). Empty = one robot, the node's own namespace. With
   // robots, every relative entry of `topics` (and the episode topic) is

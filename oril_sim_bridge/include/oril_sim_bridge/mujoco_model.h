@@ -18,6 +18,18 @@ class ModelLoadError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Thrown when MuJoCo reports an internal error (mju_error) or the state
+// diverges (bad acceleration, NaN). The episode is lost; the next Reset
+// restores a valid state, so a node that catches it stays alive.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Makes MuJoCo's fatal errors throw SimulationError instead of ending the
+// process (MuJoCo's default handler calls exit). Idempotent, process-wide.
+void InstallMujocoErrorHandler();
+
 class MujocoModel {
  public:
   // Parses and compiles an MJCF file.

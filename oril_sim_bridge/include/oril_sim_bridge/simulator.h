@@ -59,7 +59,9 @@ class Simulator {
   void Reset(Task task, std::uint32_t seed);
   // Applies joint velocities [rad/s] (clipped to the limits) for one control
   // period, then scores the new state. Calling it on a finished episode
-  // throws std::logic_error.
+  // throws std::logic_error. If MuJoCo errs or finds the state diverged (it
+  // then resets its data), throws SimulationError naming the step and the
+  // episode is over (aborted()); Reset starts a valid one.
   void Step(const JointVector& velocity);
 
   // State of the current step.
@@ -83,7 +85,9 @@ class Simulator {
   std::uint32_t seed() const { return seed_; }
   // Control steps taken in this episode; observation index of the state.
   int step() const { return step_; }
-  bool Done() const { return step_ >= options_.episode_length; }
+  bool Done() const { return aborted_ || step_ >= options_.episode_length; }
+  // The episode ended in a SimulationError (see Step).
+  bool aborted() const { return aborted_; }
   // Rewarded observations so far (observations 0 .. min(step, length-1)).
   int rewarded_steps() const { return rewarded_steps_; }
   // Outcome per SimOptions::success_fraction; meaningful once Done().
@@ -117,6 +121,7 @@ class Simulator {
   int substeps_ = 10;
   int step_ = 0;
   int rewarded_steps_ = 0;
+  bool aborted_ = false;
   bool last_reward_ = false;
   JointVector home_{};
   Pose lift_goal_;  // lift: above the object's start

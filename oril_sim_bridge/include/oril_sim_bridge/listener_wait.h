@@ -1,0 +1,39 @@
+// Who must be listening before an episode starts, asked of the ROS graph
+// itself: the master for subscriptions, each publisher's own bus info for
+// connections (a subscription the master knows of may not be connected yet,
+// and whatever is published before the connection is lost to it). The
+// episode runner waits on this so that the first episode after start-up is
+// recorded whole.
+#ifndef ORIL_SIM_BRIDGE_LISTENER_WAIT_H_
+#define ORIL_SIM_BRIDGE_LISTENER_WAIT_H_
+
+#include <set>
+#include <string>
+#include <vector>
+
+namespace oril_sim_bridge {
+
+// Nodes with a connection from `publisher` on `topic` (resolved names).
+std::set<std::string> ConnectedSubscribers(const std::string& publisher,
+                                           const std::string& topic);
+
+struct Listeners {
+  // A recorder node ("" = none): it must have subscribed to every topic of
+  // its ~topics parameter (and `episode_topic`), and be connected to every
+  // current publisher of each.
+  std::string recorder;
+  std::string episode_topic;
+  // Acting nodes (a scripted agent, a policy node): each must have
+  // advertised `command_topic` and be connected to `simulator` on it.
+  std::vector<std::string> actors;
+  std::string command_topic;
+  std::string simulator;
+};
+
+// What is missing now, one line each ("recorder /recorder is not connected
+// to /sim_bridge on /joint_states"); empty when everyone listens.
+std::vector<std::string> MissingListeners(const Listeners& listeners);
+
+}  // namespace oril_sim_bridge
+
+#endif  // ORIL_SIM_BRIDGE_LISTENER_WAIT_H_
