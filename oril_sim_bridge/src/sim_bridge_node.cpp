@@ -213,7 +213,8 @@ class SimBridge {
     ROS_INFO(
         "episode %s: END after %d steps, return %d, %s (%.0f control steps/s)",
         episode_id_.c_str(), sim_.step(), sim_.rewarded_steps(),
-        success ? "SUCCESS" : (sim_.aborted() ? "FAILURE (aborted)" : "FAILURE"),
+        success ? "SUCCESS"
+                : (sim_.aborted() ? "FAILURE (aborted)" : "FAILURE"),
         wall > 0 ? sim_.step() / wall : 0.0);
   }
 

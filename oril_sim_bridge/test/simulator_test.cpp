@@ -160,8 +160,9 @@ TEST(Simulator, DivergedPhysicsAbortsTheEpisodeAndResetRecovers) {
     sim.Step(JointVector{});
     FAIL() << "a diverged step must throw";
   } catch (const SimulationError& error) {
-    EXPECT_NE(std::string(error.what()).find("lift episode (seed 3) aborted "
-                                             "at step 1"),
+    EXPECT_NE(std::string(error.what())
+                  .find("lift episode (seed 3) aborted "
+                        "at step 1"),
               std::string::npos)
         << error.what();
   }
