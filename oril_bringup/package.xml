@@ -23,6 +23,8 @@
   <test_depend>python3-rospkg</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>rosbag</test_depend>
+  <test_depend>rosgraph</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>rostest</test_depend>
 </package>

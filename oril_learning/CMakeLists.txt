@@ -182,7 +182,8 @@ if(CATKIN_ENABLE_TESTING)
     test/training_run_test.cpp
   )
   target_compile_options(${PROJECT_NAME}_ros_test PRIVATE ${ORIL_WARNINGS})
-  target_link_libraries(${PROJECT_NAME}_ros_test ${PROJECT_NAME}_ros GTest::gtest_main)
+  target_link_libraries(${PROJECT_NAME}_ros_test ${PROJECT_NAME}_ros yaml-cpp
+    GTest::gtest_main)
 
   # Policy node: safety math and live observation assembly (no master).
   catkin_add_gtest(${PROJECT_NAME}_deploy_test

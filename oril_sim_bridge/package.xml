@@ -29,6 +29,7 @@
   <depend>sensor_msgs</depend>
   <depend>tf2_ros</depend>
 
+  <test_depend>rospy</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
 </package>

@@ -11,7 +11,9 @@ observation:
              j2n6s300_joint_finger_3]
     fields: [position, velocity]
   # Model image size [px]; other camera sizes are resized (cv::INTER_AREA).
-  image: {topic: camera/image_raw, width: 64, height: 64}
+  # max_age [s]: the latest image at most this old (a camera slower than the
+  # control loop keeps every step).
+  image: {topic: camera/image_raw, width: 64, height: 64, max_age: 0.15}
 action:
   topic: command
   type: oril_msgs/ActionCommand

@@ -2,8 +2,10 @@
 """Runs the demo pipeline at a tiny size and checks each stage's output:
 complete bags, the demonstration split, a policy artifact per agent, and an
 evaluation report of N episodes per agent; then that a second run skips
-every stage."""
+every stage, and that a recorded episode replays through the policy node
+with the README's commands: one clock, one command per observation."""
 
+import collections
 import csv
 import json
 import os
@@ -11,10 +13,16 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
+import rosbag
+import rosgraph
 import rospkg
+import rospy
 import rostest
+from oril_msgs.msg import ActionCommand
+from rosgraph_msgs.msg import Clock
 
 EPISODES = 8
 EPISODE_LENGTH = 100
@@ -127,6 +135,83 @@ class DemoPipeline(unittest.TestCase):
                 "evaluate " + a for a in AGENTS]:
             self.assertRegex(second.stdout, r"\[run_demo\] %s: [0-9.]+ s "
                              r"\(skipped" % stage)
+
+    def test_7_replay_has_one_clock_and_answers_every_observation(self):
+        # README "Replay": deploy.launch on simulated time, then
+        # `rosbag play --clock <episode>.bag`; the recorded command stays on
+        # `command`, the policy's goes to `policy_command`.
+        bags = self.path("data", "bags")
+        bag_path = os.path.join(bags, sorted(
+            n for n in os.listdir(bags) if n.endswith(".bag"))[0])
+        with rosbag.Bag(bag_path) as bag:
+            topics = bag.get_type_and_topic_info().topics
+            observations = [m.header.stamp for _, m, _ in
+                            bag.read_messages(topics=["/joint_states"])]
+        self.assertNotIn("/clock", topics, "record.launch records no /clock "
+                         "by default: the player makes it")
+        self.assertGreater(len(observations), 0)
+
+        rospy.set_param("/use_sim_time", True)
+        rospy.init_node("replay_check", anonymous=True)
+        clock, commands = [], []
+        rospy.Subscriber("/clock", Clock, lambda m: clock.append(m.clock))
+        answers = rospy.Subscriber(
+            "/policy_command", ActionCommand,
+            lambda m: commands.append((m.header.stamp, m.velocity)))
+        node = subprocess.Popen(
+            ["roslaunch", "oril_bringup", "deploy.launch",
+             "policy:=" + self.path("train", "BC_pos", "policy"),
+             "trigger:=observation", "command:=policy_command",
+             "output:=log"],
+            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+        try:
+            # Play once the node listens and its answers reach us.
+            master = rosgraph.Master("/replay_check")
+            deadline = time.time() + 60
+            while time.time() < deadline:
+                subscribed = dict(master.getSystemState()[1])
+                if ("/policy_node" in subscribed.get("/joint_states", []) and
+                        answers.get_num_connections() > 0):
+                    break
+                time.sleep(0.1)
+            else:
+                self.fail("the policy node did not subscribe within 60 s")
+            played = subprocess.run(["rosbag", "play", "--clock", "-q",
+                                     bag_path], stdout=subprocess.PIPE,
+                                    stderr=subprocess.STDOUT, text=True,
+                                    timeout=120)
+            self.assertEqual(played.returncode, 0, played.stdout[-2000:])
+            deadline = time.time() + 10
+            while len(commands) < len(observations) and time.time() < deadline:
+                time.sleep(0.05)
+            time.sleep(0.5)  # an extra answer would arrive by now
+        finally:
+            node.terminate()
+            node.wait(timeout=30)
+        self.assertGreater(len(clock), len(observations))
+        backwards = [(a.to_sec(), b.to_sec()) for a, b in
+                     zip(clock, clock[1:]) if b < a]
+        self.assertEqual(backwards, [], "/clock went back")
+        # The first command of a stamp answers it; later ones with the same
+        # stamp can only be the watchdog's zeros (the bag has ended: the
+        # source stopped, so the arm is told to stop).
+        answers = collections.OrderedDict()
+        extra = []
+        for stamp, velocity in commands:
+            if stamp.to_nsec() in answers:
+                extra.append((stamp.to_sec(), velocity))
+            else:
+                answers[stamp.to_nsec()] = velocity
+        self.assertEqual([e for e in extra if any(v != 0.0 for v in e[1])],
+                         [], "a step answered twice")
+        unanswered = sorted(t.to_sec() for t in observations
+                            if t.to_nsec() not in answers)
+        self.assertEqual(unanswered, [], "observations left unanswered")
+        self.assertEqual(sorted(answers), sorted(t.to_nsec()
+                                                 for t in observations))
+        self.assertTrue(any(any(v != 0.0 for v in a)
+                            for a in answers.values()),
+                        "the policy moved on no step")
 
 
 if __name__ == "__main__":

@@ -42,13 +42,22 @@ class RecordMultiRobot(unittest.TestCase):
         # Every episode closed: its summary no longer says "recording".
         deadline = time.time() + timeout
         expected = len(cls.robots) * cls.episodes
+        cls.closed_in_time = False
         while time.time() < deadline:
             closed = [s for s in cls.summaries().values()
                       if s.get("status") != "recording"]
             if len(closed) >= expected:
+                cls.closed_in_time = True
                 break
             time.sleep(0.5)
         cls.summary = cls.summaries()
+        cls.timeout = timeout
+
+    def test_0_every_episode_closed_in_time(self):
+        self.assertTrue(self.closed_in_time,
+                        "%d episodes were not all closed within %.0f s: %s"
+                        % (len(self.robots) * self.episodes, self.timeout,
+                           sorted(self.summary)))
 
     @classmethod
     def summaries(cls):

@@ -199,6 +199,23 @@ std::vector<EpisodeSpan> EpisodeSpans(
   return spans;
 }
 
+// Percentiles of one stream's ages over an episode's kept steps.
+StreamAge SummariseAges(const std::string& topic, std::vector<int64_t> ages) {
+  StreamAge out;
+  out.topic = topic;
+  if (ages.empty()) return out;
+  std::sort(ages.begin(), ages.end());
+  const auto at = [&ages](double q) {
+    const auto i =
+        static_cast<size_t>(q * static_cast<double>(ages.size() - 1));
+    return static_cast<double>(ages[i]) * 1e-9;
+  };
+  out.p50 = at(0.5);
+  out.p99 = at(0.99);
+  out.max = static_cast<double>(ages.back()) * 1e-9;
+  return out;
+}
+
 }  // namespace
 
 BagConversionError::BagConversionError(const std::string& bag,
@@ -410,6 +427,8 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
 
     const int64_t tolerance =
         static_cast<int64_t>(config.alignment_tolerance * 1e9);
+    const int64_t image_max_age =
+        static_cast<int64_t>(config.image.max_age * 1e9);
     std::vector<ConvertedEpisode> episodes;
     for (const EpisodeSpan& span : EpisodeSpans(events, path)) {
       ConvertedEpisode episode;
@@ -423,6 +442,9 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
       const auto drop = [&episode](const std::string& reason) {
         if (episode.dropped_steps++ == 0) episode.drop_reason = reason;
       };
+      // Ages of the messages used, per stream: proprio, vectors, image.
+      std::vector<std::vector<int64_t>> ages(vectors.size() + 2);
+      std::vector<int64_t> step_ages(ages.size(), 0);
       for (size_t a = 0; a < actions.stamps.size(); ++a) {
         const int64_t t = actions.stamps[a];
         if (t < span.begin || t >= span.end) continue;
@@ -435,6 +457,7 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
           continue;
         }
         step.observation.vectors[kProprioKey] = proprio.values[p];
+        step_ages[0] = t - proprio.stamps[p];
         bool ok = true;
         for (size_t i = 0; i < vectors.size() && ok; ++i) {
           const int64_t v = LatestAtOrBefore(vectors[i].stamps, t, tolerance);
@@ -444,6 +467,7 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
           } else {
             step.observation.vectors[config.vectors[i].key] =
                 vectors[i].values[v];
+            step_ages[1 + i] = t - vectors[i].stamps[v];
           }
         }
         for (size_t i = 0; i < config.transforms.size() && ok; ++i) {
@@ -461,15 +485,27 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
           }
         }
         if (ok && !image_topic.empty()) {
-          const int64_t i = LatestAtOrBefore(images.stamps, t, tolerance);
+          const int64_t i = LatestAtOrBefore(images.stamps, t, image_max_age);
           if (i < 0) {
-            drop("no " + image_topic + " within tolerance");
+            drop("no " + image_topic + " within image.max_age");
             ok = false;
           } else {
             step.observation.image = images.values[i];
+            step_ages.back() = t - images.stamps[i];
           }
         }
-        if (ok) episode.steps.push_back(std::move(step));
+        if (!ok) continue;
+        episode.steps.push_back(std::move(step));
+        for (size_t k = 0; k < ages.size(); ++k) {
+          ages[k].push_back(step_ages[k]);
+        }
+      }
+      episode.ages.push_back(SummariseAges(proprio_topic, ages[0]));
+      for (size_t i = 0; i < vectors.size(); ++i) {
+        episode.ages.push_back(SummariseAges(vector_topics[i], ages[1 + i]));
+      }
+      if (!image_topic.empty()) {
+        episode.ages.push_back(SummariseAges(image_topic, ages.back()));
       }
       // Ground truth of (s_t, a_t, s_t+1) is the status of s_t+1; the last
       // step has no successor and keeps its own.

@@ -74,8 +74,8 @@ std::string ConversionSettings(const DatasetConfig& c) {
   // an older rule is mapped. 2: episodes are [START, END), END excluded.
   // 3: the tf cache keeps every transform of the bag. 4: quaternions with
   // qw >= 0. 5: episodes the recorder's summary marks incomplete are not
-  // used.
-  out << "conversion 5;";
+  // used. 6: the image's own maximum age; episodes carry per-stream ages.
+  out << "conversion 6;";
   const auto list = [&out](const std::vector<std::string>& items) {
     for (const std::string& item : items) out << item << ',';
     out << ';';
@@ -90,7 +90,8 @@ std::string ConversionSettings(const DatasetConfig& c) {
     out << t.key << ',' << t.parent << ',' << t.child << ',' << t.rotation
         << ';';
   }
-  out << c.image.topic << ',' << c.image.width << ',' << c.image.height << ';';
+  out << c.image.topic << ',' << c.image.width << ',' << c.image.height << ','
+      << c.image.max_age << ';';
   out << c.action.topic << ',' << c.action.type << ','
       << c.action.joint_state_field << ';';
   list(c.action.joints);

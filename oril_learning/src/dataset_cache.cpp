@@ -238,6 +238,7 @@ void DatasetCacheWriter::AddEpisode(const ConvertedEpisode& episode,
   record.length = static_cast<int64_t>(episode.steps.size());
   record.dropped_steps = episode.dropped_steps;
   record.drop_reason = episode.drop_reason;
+  record.ages = episode.ages;
 
   const size_t image_bytes =
       static_cast<size_t>(spec_.image_height * spec_.image_width * 3);
@@ -327,6 +328,14 @@ std::string DatasetCacheWriter::Commit() {
     out << YAML::Key << "length" << YAML::Value << e.length;
     out << YAML::Key << "dropped_steps" << YAML::Value << e.dropped_steps;
     out << YAML::Key << "drop_reason" << YAML::Value << e.drop_reason;
+    out << YAML::Key << "ages" << YAML::Value << YAML::BeginSeq;
+    for (const StreamAge& a : e.ages) {
+      out << YAML::Flow << YAML::BeginMap << YAML::Key << "topic" << YAML::Value
+          << a.topic << YAML::Key << "p50" << YAML::Value << a.p50 << YAML::Key
+          << "p99" << YAML::Value << a.p99 << YAML::Key << "max" << YAML::Value
+          << a.max << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
@@ -408,6 +417,10 @@ std::optional<CachedDataset> LoadDatasetCache(const std::string& cache_dir,
       r.length = e["length"].as<int64_t>();
       r.dropped_steps = e["dropped_steps"].as<int64_t>();
       r.drop_reason = e["drop_reason"].as<std::string>();
+      for (const YAML::Node& a : e["ages"]) {
+        r.ages.push_back({a["topic"].as<std::string>(), a["p50"].as<double>(),
+                          a["p99"].as<double>(), a["max"].as<double>()});
+      }
       infos.push_back(EpisodeInfo{r.id, r.label, r.begin, r.length});
       records.push_back(std::move(r));
     }

@@ -103,8 +103,12 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
     image.Read("topic", &config.image.topic);
     image.Read("width", &config.image.width);
     image.Read("height", &config.image.height);
+    image.Read("max_age", &config.image.max_age);
     if (config.image.width <= 0 || config.image.height <= 0) {
       throw image.KeyError("width", "and height must be > 0");
+    }
+    if (!(config.image.max_age >= 0.0)) {
+      throw image.KeyError("max_age", "must be >= 0 [s]");
     }
     image.Finish();
   }
@@ -184,7 +188,8 @@ std::string DatasetConfigToYaml(const DatasetConfig& c) {
   out << YAML::Key << "image" << YAML::Value << YAML::Flow << YAML::BeginMap
       << YAML::Key << "topic" << YAML::Value << c.image.topic << YAML::Key
       << "width" << YAML::Value << c.image.width << YAML::Key << "height"
-      << YAML::Value << c.image.height << YAML::EndMap;
+      << YAML::Value << c.image.height << YAML::Key << "max_age" << YAML::Value
+      << c.image.max_age << YAML::EndMap;
   out << YAML::EndMap;
   out << YAML::Key << "action" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "topic" << YAML::Value << c.action.topic;

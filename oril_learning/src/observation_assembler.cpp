@@ -48,6 +48,7 @@ ObservationAssembler::ObservationAssembler(const DatasetConfig& config,
       spec_(spec),
       history_(std::max<size_t>(history, 1)),
       tolerance_(static_cast<int64_t>(config.alignment_tolerance * 1e9)),
+      image_max_age_(static_cast<int64_t>(config.image.max_age * 1e9)),
       vectors_(config.vectors.size()),
       tf_(ros::Duration(kTfCacheTime)) {
   // The spec's vector sizes for the config's vector topics, in key order.
@@ -242,11 +243,11 @@ void ObservationAssembler::AddTf(const tf2_msgs::TFMessage& message,
 }
 
 const ObservationAssembler::Entry* ObservationAssembler::Find(
-    const Stream& stream, int64_t t) const {
+    const Stream& stream, int64_t t, int64_t max_age) const {
   std::vector<int64_t> stamps;
   stamps.reserve(stream.size());
   for (const Entry& e : stream) stamps.push_back(e.stamp);
-  const int64_t i = LatestAtOrBefore(stamps, t, tolerance_);
+  const int64_t i = LatestAtOrBefore(stamps, t, max_age);
   return i < 0 ? nullptr : &stream[static_cast<size_t>(i)];
 }
 
@@ -258,7 +259,7 @@ std::optional<AssembledObservation> ObservationAssembler::Assemble(
   const auto use = [&](const Entry* entry, const std::string& topic) {
     if (entry == nullptr) {
       *failure = AssemblyFailure::kMissing;
-      *detail = "no " + topic + " message stamped within the tolerance";
+      *detail = "no " + topic + " message stamped within its maximum age";
       return false;
     }
     if (!entry->finite) {
@@ -269,11 +270,11 @@ std::optional<AssembledObservation> ObservationAssembler::Assemble(
     out.oldest_stamp = std::min(out.oldest_stamp, entry->stamp);
     return true;
   };
-  const Entry* proprio = Find(proprio_, t);
+  const Entry* proprio = Find(proprio_, t, tolerance_);
   if (!use(proprio, config_.proprio.topic)) return std::nullopt;
   out.observation.vectors[kProprioKey] = proprio->values;
   for (size_t i = 0; i < vectors_.size(); ++i) {
-    const Entry* entry = Find(vectors_[i], t);
+    const Entry* entry = Find(vectors_[i], t, tolerance_);
     if (!use(entry, config_.vectors[i].topic)) return std::nullopt;
     out.observation.vectors[config_.vectors[i].key] = entry->values;
   }
@@ -294,7 +295,7 @@ std::optional<AssembledObservation> ObservationAssembler::Assemble(
     }
   }
   if (spec_.has_image()) {
-    const Entry* entry = Find(image_, t);
+    const Entry* entry = Find(image_, t, image_max_age_);
     if (!use(entry, config_.image.topic)) return std::nullopt;
     out.observation.image = entry->image;
   }

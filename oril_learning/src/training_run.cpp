@@ -3,10 +3,12 @@
 #include <ATen/ATen.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -69,6 +71,34 @@ std::string DatasetReport(const CachedDataset& data) {
       out << YAML::Key << "dropped_steps" << YAML::Value << e.dropped_steps;
     }
     out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  // What the policy was trained on: how old each stream's messages were at
+  // the steps that used them (median of the episodes' medians, the worst
+  // episode's p99, the maximum) [s].
+  std::map<std::string, std::vector<StreamAge>> ages;
+  std::vector<std::string> topics;
+  for (const EpisodeRecord& e : data.episodes) {
+    for (const StreamAge& a : e.ages) {
+      if (ages[a.topic].empty()) topics.push_back(a.topic);
+      ages[a.topic].push_back(a);
+    }
+  }
+  out << YAML::Key << "observation_ages" << YAML::Value << YAML::BeginSeq;
+  for (const std::string& topic : topics) {
+    std::vector<StreamAge>& per_episode = ages[topic];
+    std::vector<double> p50;
+    double p99 = 0.0, max = 0.0;
+    for (const StreamAge& a : per_episode) {
+      p50.push_back(a.p50);
+      p99 = std::max(p99, a.p99);
+      max = std::max(max, a.max);
+    }
+    std::nth_element(p50.begin(), p50.begin() + p50.size() / 2, p50.end());
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "topic" << YAML::Value
+        << topic << YAML::Key << "p50_median_s" << YAML::Value
+        << p50[p50.size() / 2] << YAML::Key << "p99_worst_s" << YAML::Value
+        << p99 << YAML::Key << "max_s" << YAML::Value << max << YAML::EndMap;
   }
   out << YAML::EndSeq;
   out << YAML::Key << "skipped" << YAML::Value << YAML::BeginSeq;

@@ -86,6 +86,51 @@ TEST_F(BagDatasetTest, ConvertsExactlyTheAlignedSteps) {
   }
 }
 
+TEST_F(BagDatasetTest, CameraAtHalfTheControlRateKeepsEveryStep) {
+  BagOptions slow;
+  slow.camera_every = 2;
+  WriteBag(Bag("demo_0"), slow);
+  std::vector<int64_t> sizes;
+  const auto episodes = ConvertBag(Bag("demo_0"), Config(dir_), &sizes);
+  ASSERT_EQ(episodes.size(), 1u);
+  const ConvertedEpisode& e = episodes[0];
+  EXPECT_EQ(e.dropped_steps, 0) << e.drop_reason;
+  ASSERT_EQ(e.steps.size(), static_cast<size_t>(kSteps));
+  for (int k = 0; k < kSteps; ++k) {
+    // The latest image at or before the step: step 2j + 1 sees image 2j.
+    EXPECT_EQ(e.steps[k].observation.image[2], (k / 2) * 2) << k;  // blue
+  }
+  ASSERT_EQ(e.ages.size(), 2u);  // joint_states, the camera
+  EXPECT_EQ(e.ages[1].topic, "/camera/image_raw");
+  EXPECT_NEAR(e.ages[1].max, kControl, 1e-6);
+  EXPECT_NEAR(e.ages[1].p99, kControl, 1e-6);
+  EXPECT_LE(e.ages[0].max, Config(dir_).alignment_tolerance + 1e-9);
+
+  // The old rule (every stream within the alignment tolerance) loses the
+  // steps between two images, and says which stream and limit.
+  DatasetConfig strict_age = Config(dir_);
+  strict_age.image.max_age = strict_age.alignment_tolerance;
+  const auto old = ConvertBag(Bag("demo_0"), strict_age, &sizes);
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_EQ(old[0].dropped_steps, kSteps / 2);
+  EXPECT_TRUE(Has(old[0].drop_reason, "camera/image_raw within image.max_age"))
+      << old[0].drop_reason;
+
+  // The ages survive the cache and reach the dataset's episodes (the
+  // demonstration first).
+  WriteBag(Bag("u_1"), {"u1", "scripted/random"});
+  const CachedDataset data = LoadBagDataset(Config(dir_), Log());
+  ASSERT_EQ(data.episodes.size(), 2u);
+  ASSERT_EQ(data.episodes[0].id, "ep");
+  ASSERT_EQ(data.episodes[0].ages.size(), 2u);
+  EXPECT_NEAR(data.episodes[0].ages[1].max, kControl, 1e-6);
+  const CachedDataset mapped = LoadBagDataset(Config(dir_), Log());
+  ASSERT_EQ(mapped.episodes[0].ages.size(), 2u);
+  EXPECT_NEAR(mapped.episodes[0].ages[1].p99, kControl, 1e-6);
+  // An image at every step: never older than the step.
+  EXPECT_NEAR(mapped.episodes[1].ages[1].max, 0.0, 1e-6);
+}
+
 TEST_F(BagDatasetTest, NamespacedRobotWithPrefixedFramesGivesTheSameSteps) {
   // Multi-robot recording: /robot_2/... topics, robot_2/... frames on /tf.
   WriteBag(Bag("plain"), {});

@@ -106,6 +106,30 @@ TEST_F(ObservationAssemblerTest, EqualsTheBagConverterOnTheSameMessages) {
   EXPECT_GE(compared, kSteps - 1);
 }
 
+TEST_F(ObservationAssemblerTest, HalfRateCameraGivesTheConvertersImages) {
+  // The live node applies the converter's image age rule: the latest image
+  // at or before the step, up to image.max_age old.
+  BagOptions slow;
+  slow.episode_id = "d0";
+  slow.camera_every = 2;
+  WriteBag(bag_, slow);
+  AppendPoses(bag_);
+  std::vector<int64_t> sizes;
+  const auto episodes = ConvertBag(bag_, config_, &sizes);
+  ASSERT_EQ(episodes.size(), 1u);
+  ObservationAssembler assembler(config_, SpecFor(config_, sizes), 1000);
+  Feed(&assembler);
+  // Every step but the first (no earlier object_poses) is kept.
+  EXPECT_EQ(episodes[0].steps.size(), static_cast<size_t>(kSteps - 1));
+  for (const ConvertedStep& step : episodes[0].steps) {
+    AssemblyFailure failure;
+    std::string detail;
+    const auto live = assembler.Assemble(step.stamp, &failure, &detail);
+    ASSERT_TRUE(live) << "step at " << step.stamp << ": " << detail;
+    EXPECT_EQ(live->observation.image, step.observation.image);
+  }
+}
+
 TEST_F(ObservationAssemblerTest, NothingWithinTheToleranceIsMissing) {
   std::vector<int64_t> sizes;
   ConvertBag(bag_, config_, &sizes);

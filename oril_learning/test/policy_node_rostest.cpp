@@ -69,6 +69,11 @@ bool SpinUntil(const std::function<bool()>& done, double timeout) {
   return done();
 }
 
+// Spins for `duration` [s, wall].
+void SpinFor(double duration) {
+  SpinUntil([] { return false; }, duration);
+}
+
 // One synthetic episode in the simulator's layout; actions vary with the
 // step so the policy learns non-zero velocities.
 void WriteEpisode(const std::string& path, const std::string& id,
@@ -215,12 +220,16 @@ class NodeProcess {
   }
   bool alive() const { return waitpid(pid_, nullptr, WNOHANG) == 0; }
   // Exit status after the process ended within `timeout` [s], else -1.
+  // Spins meanwhile, so whatever the process publishes before it exits
+  // reaches the test's subscribers.
   int WaitExit(double timeout) {
     const double end = Now() + timeout;
     int status = 0;
     while (Now() < end) {
+      ros::spinOnce();
       if (waitpid(pid_, &status, WNOHANG) == pid_) {
         pid_ = -1;
+        SpinFor(0.2);  // messages still in flight
         return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
       }
       usleep(20000);

@@ -42,7 +42,8 @@ struct BagOptions {
   bool nan_joint = false;
   std::string command_joint = "j2";  // second command joint's name
   bool skip_camera = false;
-  int steps = kSteps;  // commands in the episode
+  int camera_every = 1;  // an image at every n-th control step (a slow camera)
+  int steps = kSteps;    // commands in the episode
   // Steps of the next episode recorded after this one's END (stamped from
   // END on), as a bag closed late holds them.
   int overrun_steps = 0;
@@ -98,7 +99,7 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
   }
   for (int k = 0; k < recorded; ++k) {
     const ros::Time stamp = At(kStart + k * kControl);
-    if (!o.skip_camera) {
+    if (!o.skip_camera && k % o.camera_every == 0) {
       sensor_msgs::Image image;
       image.header.stamp = stamp;
       image.encoding = o.image_encoding;

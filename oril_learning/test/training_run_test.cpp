@@ -6,6 +6,7 @@
 #include <rosbag/view.h>
 #include <std_msgs/Float32.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <fstream>
@@ -77,8 +78,18 @@ TEST_F(TrainingRunTest, WritesMetricsCheckpointArtifactAndAnnotations) {
   const fs::path out = dir_ + "/run";
   EXPECT_TRUE(fs::exists(out / "checkpoint" / kCheckpointFile));
   EXPECT_TRUE(fs::exists(out / "resolved_config.yaml"));
+  const YAML::Node report =
+      YAML::LoadFile((out / "dataset_report.yaml").string());
   EXPECT_NE(ReadAll(out / "dataset_report.yaml").find("u_2.bag"),
             std::string::npos);
+  // What the policy was trained on: per stream, how old its messages were.
+  ASSERT_EQ(report["observation_ages"].size(), 2u);  // joints, camera
+  EXPECT_EQ(report["observation_ages"][1]["topic"].as<std::string>(),
+            "/camera/image_raw");
+  EXPECT_LE(report["observation_ages"][0]["max_s"].as<double>(),
+            Config(dir_).alignment_tolerance + 1e-9);
+  EXPECT_GE(report["observation_ages"][0]["max_s"].as<double>(),
+            report["observation_ages"][0]["p99_worst_s"].as<double>());
   const std::string metrics = ReadAll(out / "metrics.csv");
   EXPECT_EQ(metrics.rfind("step,metric,value\n", 0), 0u);
   EXPECT_NE(metrics.find("\n6,critic_loss,"), std::string::npos) << metrics;

@@ -66,16 +66,15 @@ void BagSink::Open(const EpisodeSummary& summary) {
   bags_[id] = std::move(bag);
 }
 
-void BagSink::Write(const std::string& episode_id,
-                    const QueuedMessage& message) {
+void BagSink::Write(const std::string& episode_id, const QueuedMessage& message,
+                    int64_t time_ns) {
   const auto it = bags_.find(episode_id);
   if (it == bags_.end()) {
     throw std::runtime_error("episode '" + episode_id + "' has no open bag");
   }
   const auto* raw = static_cast<const RawMessage*>(message.payload.get());
-  const int64_t ns = message.info.receive_ns;
   ros::Time time;
-  time.fromNSec(static_cast<uint64_t>(ns > 0 ? ns : 1));
+  time.fromNSec(static_cast<uint64_t>(time_ns > 0 ? time_ns : 1));
   try {
     it->second->write(message.info.topic, time, *raw, raw->connection_header);
   } catch (const rosbag::BagException& e) {

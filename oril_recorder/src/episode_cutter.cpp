@@ -292,7 +292,7 @@ void EpisodeCutter::WriteTo(Episode* episode, const QueuedMessage& message,
     return;
   }
   try {
-    sink_->Write(episode->summary.episode_id, message);
+    sink_->Write(episode->summary.episode_id, message, time_ns);
     stats.AddRecorded(message.info, time_ns);
     if (!episode->ended) episode->times_before_end.push_back(time_ns);
     // A message without a stamp (/clock, std_msgs) is placed by when it

@@ -21,18 +21,21 @@ class RecordingSink : public EpisodeSink {
     EXPECT_EQ(s.status, EpisodeStatus::kRecording);
     written[s.episode_id];
   }
-  void Write(const std::string& id, const QueuedMessage& m) override {
+  void Write(const std::string& id, const QueuedMessage& m,
+             int64_t time_ns) override {
     if (fail_write_after >= 0 &&
         static_cast<int>(written[id].size()) >= fail_write_after) {
       throw std::runtime_error("No space left on device");
     }
     written[id].push_back(m.info.topic);
+    times[id].push_back(time_ns);
   }
   void Close(const EpisodeSummary& s) override { closed.push_back(s); }
 
   bool fail_open = false;
   int fail_write_after = -1;
   std::map<std::string, std::vector<std::string>> written;
+  std::map<std::string, std::vector<int64_t>> times;  // bag time [ns]
   std::vector<EpisodeSummary> closed;
 };
 
@@ -101,6 +104,30 @@ TEST_F(Fixture, EpisodeHoldsItsWindowAndBothEvents) {
   EXPECT_EQ(Count("a", "img"), 11u);
   EXPECT_EQ(sink.written["a"].front(), "episode");
   EXPECT_TRUE(problems.empty());
+}
+
+TEST_F(Fixture, BagTimeIsTheMessagesStampSoReplayKeepsItsClock) {
+  // A lockstep recorder receives a whole episode within one tick of its
+  // clock: written at the receive time, `rosbag play` would burst it out.
+  Event(true, "r", 2 * kSecond, 0);
+  for (int i = 0; i < 5; ++i) {
+    cutter.OnMessage(Msg("img", 2 * kSecond + i * kSecond / 20, 2 * kSecond),
+                     0);
+  }
+  cutter.OnMessage(Msg("clock_like", 0, 2 * kSecond + 7), 0);  // no stamp
+  Event(false, "r", 3 * kSecond, 0);
+  cutter.Tick(kPostroll);
+  ASSERT_EQ(sink.closed.size(), 1u);
+  const std::vector<int64_t> expected = {
+      2 * kSecond,                     // START
+      2 * kSecond,                     // the stamps, not the receive times
+      2 * kSecond + kSecond / 20,      //
+      2 * kSecond + 2 * kSecond / 20,  //
+      2 * kSecond + 3 * kSecond / 20,  //
+      2 * kSecond + 4 * kSecond / 20,  //
+      2 * kSecond + 7,                 // no stamp: when it arrived
+      3 * kSecond};                    // END
+  EXPECT_EQ(sink.times["r"], expected);
 }
 
 TEST_F(Fixture, LateStartPicksUpPrerolledMessagesAndLateOnesArriveInPostroll) {

@@ -14,6 +14,8 @@
 #include <functional>
 #include <limits>
 #include <set>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -32,7 +34,7 @@ class Observer {
     command_pub_ = nh_.advertise<oril_msgs::ActionCommand>("command", 10);
     reset_.waitForExistence();
     // Every connection up (the scripted agent's too), then a moment to settle.
-    WaitFor(
+    const bool connected = WaitFor(
         [&] {
           return joints_.getNumPublishers() > 0 &&
                  status_.getNumPublishers() > 0 &&
@@ -41,6 +43,10 @@ class Observer {
                  commands_.getNumPublishers() > 1;
         },
         10.0);
+    if (!connected) {
+      ADD_FAILURE() << "the bridge's topics (and the scripted agent's "
+                       "command) did not connect within 10 s";
+    }
     WaitFor([] { return false; }, 1.0);
   }
 
@@ -206,15 +212,20 @@ TEST(Runner, DrivesItsEpisodesToTheEnd) {
   bool done = false;
   ASSERT_TRUE(o.WaitFor(
       [&] { return nh.getParam("/episode_runner/done", done) && done; }, 50.0));
-  int ends = 0;
+  // runner.test asks for 4 episodes and makes the runner wait for us.
+  std::vector<std::string> started, ended;
   for (const auto& e : o.events) {
-    if (e.event != EpisodeEvent::END) continue;
-    ++ends;
+    if (e.event == EpisodeEvent::START) {
+      started.push_back(e.episode_id);
+      continue;
+    }
+    ended.push_back(e.episode_id);
     EXPECT_EQ(e.task, "lift");
     EXPECT_EQ(e.source.rfind("scripted/", 0), 0u) << e.source;
     EXPECT_NE(e.outcome, EpisodeEvent::OUTCOME_UNKNOWN);
   }
-  EXPECT_GE(ends, 1);
+  EXPECT_EQ(ended.size(), 4u);
+  EXPECT_EQ(started, ended) << "every episode started and ended, in order";
 }
 
 }  // namespace

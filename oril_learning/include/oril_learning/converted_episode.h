@@ -20,6 +20,13 @@ struct ConvertedStep {
   std::optional<float> reward;  // ground truth of (s_t, a_t, s_t+1)
 };
 
+// How old the messages an episode's kept steps used were, for one
+// observation stream: the step's stamp minus the message's [s].
+struct StreamAge {
+  std::string topic;
+  double p50 = 0.0, p99 = 0.0, max = 0.0;
+};
+
 struct ConvertedEpisode {
   std::string id;      // EpisodeEvent.episode_id, or the bag's file stem
   std::string bag;     // path of the bag it came from
@@ -32,6 +39,8 @@ struct ConvertedEpisode {
   bool complete = true;       // false: START without END (cut-off recording)
   int64_t dropped_steps = 0;  // actions without a full observation
   std::string drop_reason;    // first reason a step was dropped
+  // Proprio, each vector topic, then the image (if any), as configured.
+  std::vector<StreamAge> ages;
   std::vector<ConvertedStep> steps;
 };
 

@@ -30,6 +30,7 @@ struct EpisodeRecord {
   int64_t begin = 0, length = 0;  // steps in the dataset's arrays
   int64_t dropped_steps = 0;
   std::string drop_reason;
+  std::vector<StreamAge> ages;  // ConvertedEpisode::ages
 };
 
 // "demonstration" or "unlabeled", as written in meta.yaml and run reports.

@@ -58,6 +58,11 @@ struct ImageConfig {
   // cv::INTER_AREA, exactly as the policy node does.
   int width = 64;
   int height = 64;
+  // The image of step t is the latest stamped in [t - max_age, t] [s]. A
+  // camera is often slower than the control loop (15 Hz beside 20 Hz): the
+  // default keeps every step of a camera at half a 20 Hz rate with 50 ms of
+  // jitter. The other streams use alignment_tolerance.
+  double max_age = 0.15;
 };
 
 struct ActionConfig {

@@ -1,9 +1,10 @@
 // Live topics -> the policy's StepObservation, built exactly as the bag
 // converter builds a training step: each entry converted with the same
 // msg_conversion.h function, and the observation at stamp t made of the
-// latest message of each topic stamped in [t - tolerance, t], the transforms
-// looked up at t. No roscpp, no master: the policy node feeds it messages
-// and a test feeds it the messages of a bag.
+// latest message of each topic stamped in [t - tolerance, t] (the image in
+// [t - image.max_age, t]), the transforms looked up at t. No roscpp, no
+// master: the policy node feeds it messages and a test feeds it the
+// messages of a bag.
 #ifndef ORIL_LEARNING_OBSERVATION_ASSEMBLER_H_
 #define ORIL_LEARNING_OBSERVATION_ASSEMBLER_H_
 
@@ -45,7 +46,7 @@ class SpecMismatch : public std::runtime_error {
 // Why no observation could be made at a stamp.
 enum class AssemblyFailure {
   kNone,
-  kMissing,    // a topic has no message in [t - tolerance, t], or tf none at t
+  kMissing,    // a topic has no message within its age limit, or tf none at t
   kNonFinite,  // the message chosen for an entry holds NaN or inf
 };
 
@@ -111,7 +112,7 @@ class ObservationAssembler {
   using Stream = std::deque<Entry>;
 
   void Insert(Stream* stream, Entry entry);
-  const Entry* Find(const Stream& stream, int64_t t) const;
+  const Entry* Find(const Stream& stream, int64_t t, int64_t max_age) const;
   void AddVector(size_t vector, std::vector<float> values, bool finite,
                  int64_t stamp);
 
@@ -119,6 +120,7 @@ class ObservationAssembler {
   ObservationSpec spec_;
   size_t history_;
   int64_t tolerance_;
+  int64_t image_max_age_;  // [ns] the config's image.max_age
   Stream proprio_, image_;
   std::vector<Stream> vectors_;
   tf2::BufferCore tf_;

@@ -29,8 +29,8 @@ class BagSink : public EpisodeSink {
   ~BagSink() override;
 
   void Open(const EpisodeSummary& summary) override;
-  void Write(const std::string& episode_id,
-             const QueuedMessage& message) override;
+  void Write(const std::string& episode_id, const QueuedMessage& message,
+             int64_t time_ns) override;
   void Close(const EpisodeSummary& summary) override;
 
  private:

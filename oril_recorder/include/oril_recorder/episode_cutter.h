@@ -69,8 +69,11 @@ class EpisodeSink {
   // Creates the episode's files; `summary` is the provisional one (status
   // recording), written so that a crash leaves no file claiming complete.
   virtual void Open(const EpisodeSummary& summary) = 0;
+  // `time_ns`: the message's time as the episode files it (its header
+  // stamp; the receive time without one), the bag time it is written at, so
+  // that `rosbag play` replays the episode on its own clock.
   virtual void Write(const std::string& episode_id,
-                     const QueuedMessage& message) = 0;
+                     const QueuedMessage& message, int64_t time_ns) = 0;
   // Closes the bag and writes the final summary.
   virtual void Close(const EpisodeSummary& summary) = 0;
 };
