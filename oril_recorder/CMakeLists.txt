@@ -15,6 +15,7 @@ generate_messages()
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_bag ${PROJECT_NAME}_node
+    ${PROJECT_NAME}_listeners
   CATKIN_DEPENDS message_runtime oril_msgs rosbag_storage roscpp roslz4 topic_tools
   DEPENDS YAML_CPP
 )
@@ -58,12 +59,21 @@ target_include_directories(${PROJECT_NAME}_node SYSTEM PRIVATE ${catkin_INCLUDE_
 target_compile_options(${PROJECT_NAME}_node PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_bag ${catkin_LIBRARIES})
 
+# Who listens before a START (master + bus info): the operator here, the
+# simulator's episode runner in oril_sim_bridge.
+add_library(${PROJECT_NAME}_listeners src/listener_wait.cpp)
+target_include_directories(${PROJECT_NAME}_listeners PUBLIC include)
+target_include_directories(${PROJECT_NAME}_listeners SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_compile_options(${PROJECT_NAME}_listeners PRIVATE ${ORIL_WARNINGS})
+target_link_libraries(${PROJECT_NAME}_listeners ${catkin_LIBRARIES})
+
 add_executable(recorder_node src/recorder_main.cpp)
 target_include_directories(recorder_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_compile_options(recorder_node PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(recorder_node ${PROJECT_NAME}_node ${catkin_LIBRARIES})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_bag ${PROJECT_NAME}_node
+  ${PROJECT_NAME}_listeners
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
 )
@@ -83,6 +93,7 @@ foreach(t episode_operator episode_ctl)
   add_dependencies(${t} ${PROJECT_NAME}_generate_messages_cpp
     oril_msgs_generate_messages_cpp)
 endforeach()
+target_link_libraries(episode_operator ${PROJECT_NAME}_listeners)
 
 install(TARGETS recorder_node oril_dataset episode_operator episode_ctl
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

@@ -7,6 +7,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(catkin REQUIRED COMPONENTS
   geometry_msgs
   oril_msgs
+  oril_recorder
   rosgraph_msgs
   roscpp
   sensor_msgs
@@ -21,7 +22,8 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_render ${PROJECT_NAME}_msgs
-  CATKIN_DEPENDS geometry_msgs oril_msgs rosgraph_msgs roscpp sensor_msgs tf2_ros
+  CATKIN_DEPENDS geometry_msgs oril_msgs oril_recorder rosgraph_msgs roscpp sensor_msgs
+    tf2_ros
 )
 
 # Warnings are errors in our own targets only.
@@ -63,8 +65,7 @@ set(node_targets sim_bridge_node episode_runner_node scripted_agent_node)
 add_executable(sim_bridge_node src/sim_bridge_node.cpp)
 target_link_libraries(sim_bridge_node ${PROJECT_NAME}_msgs ${PROJECT_NAME}_render
   ${catkin_LIBRARIES})
-add_executable(episode_runner_node src/episode_runner_node.cpp
-  src/listener_wait.cpp)
+add_executable(episode_runner_node src/episode_runner_node.cpp)
 target_link_libraries(episode_runner_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_executable(scripted_agent_node src/scripted_agent_node.cpp)
 target_link_libraries(scripted_agent_node ${PROJECT_NAME}_msgs ${catkin_LIBRARIES})

@@ -1,12 +1,14 @@
 // episode_operator: starts and ends episodes on a real robot. Services
 // ~start (oril_recorder/StartEpisode) and ~end (oril_recorder/EndEpisode)
-// publish oril_msgs/EpisodeEvent on `episode`. See README.md.
+// publish oril_msgs/EpisodeEvent on `episode`; a START waits until the
+// recorder and the actors listen. See README.md.
 #include <oril_msgs/EpisodeEvent.h>
 #include <oril_recorder/EndEpisode.h>
 #include <oril_recorder/StartEpisode.h>
 #include <ros/ros.h>
 
 #include "oril_recorder/episode_operator.h"
+#include "oril_recorder/listener_wait.h"
 
 namespace {
 
@@ -40,6 +42,19 @@ int main(int argc, char** argv) {
   pnh.param("task", task, task);
   pnh.param("source", source, source);
   pnh.param("dir", dir, dir);
+  // Nobody misses the start of an episode: a START waits (up to
+  // ~wait_timeout) until the recorder and the actors listen.
+  oril_recorder::Listeners listeners;
+  listeners.recorder = "/recorder";
+  listeners.episode_topic = "episode";
+  listeners.command_topic = "command";
+  double wait_timeout = 10.0;  // [s, wall]
+  pnh.param("wait_for_recorder", listeners.recorder, listeners.recorder);
+  pnh.param("wait_for_actors", listeners.actors, listeners.actors);
+  pnh.param("command_topic", listeners.command_topic, listeners.command_topic);
+  pnh.param("command_listener", listeners.command_listener,
+            listeners.command_listener);
+  pnh.param("wait_timeout", wait_timeout, wait_timeout);
   oril_recorder::EpisodeOperator op(
       prefix, task, source,
       dir.empty() ? 0 : oril_recorder::NextEpisodeNumber(dir, prefix));
@@ -63,6 +78,18 @@ int main(int argc, char** argv) {
                            oril_recorder::StartEpisode::Response>(
           "start", [&](oril_recorder::StartEpisode::Request& req,
                        oril_recorder::StartEpisode::Response& res) {
+            if (!oril_recorder::WaitForListeners(listeners, wait_timeout,
+                                                 "episode_operator")) {
+              std::string text;
+              for (const std::string& line :
+                   oril_recorder::MissingListeners(listeners)) {
+                text += (text.empty() ? "" : "; ") + line;
+              }
+              res.ok = false;
+              res.message = "not started, not everyone listens: " + text;
+              ROS_WARN_STREAM("refused: " << res.message);
+              return true;
+            }
             return reply(
                 op.Start(req.episode_id, req.task, req.source, NowNs()), &res);
           });

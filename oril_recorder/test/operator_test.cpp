@@ -89,6 +89,18 @@ TEST(Operator, CommandLineStartsAndEndsEpisodesWithSourceAndOutcome) {
   EXPECT_EQ(s.topics.at("/never_published").datatype, "");
 }
 
+TEST(Operator, StartWaitsForTheActorsAndNamesWhoIsMissing) {
+  // operator.test's /operator_waiting waits 1 s for an actor that never
+  // comes: the START is refused naming it, and no episode begins.
+  std::string out;
+  EXPECT_EQ(Ctl("--operator /operator_waiting start --source teleop", &out), 1)
+      << out;
+  EXPECT_NE(out.find("actor /teleop_nobody has not advertised"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(std::filesystem::exists(EpisodeBagPath(Dir(), "waiting_0")));
+}
+
 TEST(Operator, BadEventSequencesAreRefusedAndTheRecorderGoesOn) {
   ros::NodeHandle nh;
   ros::Publisher pub = nh.advertise<oril_msgs::EpisodeEvent>("episode", 10);

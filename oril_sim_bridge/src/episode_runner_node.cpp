@@ -13,10 +13,10 @@
 #include <map>
 #include <set>
 
+#include "oril_recorder/listener_wait.h"
 #include "oril_sim_bridge/agents.h"
 #include "oril_sim_bridge/episode_plan.h"
 #include "oril_sim_bridge/evaluation_report.h"
-#include "oril_sim_bridge/listener_wait.h"
 #include "oril_sim_bridge/msg_conversion.h"
 
 namespace oril_sim_bridge {
@@ -100,33 +100,6 @@ RunnerOptions LoadOptions(ros::NodeHandle& pnh) {
   return o;
 }
 
-// Waits until MissingListeners() is empty; false (after saying who is
-// missing) on timeout.
-bool WaitForListeners(const Listeners& listeners, double timeout) {
-  const ros::WallTime start = ros::WallTime::now();
-  ros::WallTime next_note = start + ros::WallDuration(5.0);
-  while (ros::ok()) {
-    const std::vector<std::string> missing = MissingListeners(listeners);
-    if (missing.empty()) return true;
-    std::string text;
-    for (const std::string& line : missing) text += "\n  " + line;
-    const ros::WallTime now = ros::WallTime::now();
-    if ((now - start).toSec() > timeout) {
-      ROS_FATAL(
-          "episode_runner: no episode started: after %.0f s (~wait_timeout) "
-          "these are still not listening:%s",
-          timeout, text.c_str());
-      return false;
-    }
-    if (now > next_note) {
-      ROS_INFO("episode_runner: waiting for:%s", text.c_str());
-      next_note = now + ros::WallDuration(5.0);
-    }
-    ros::WallDuration(0.1).sleep();
-  }
-  return false;
-}
-
 }  // namespace
 }  // namespace oril_sim_bridge
 
@@ -184,13 +157,14 @@ int main(int argc, char** argv) {
     ROS_FATAL("episode_runner: no %s service", oril_sim_bridge::kResetService);
     return 1;
   }
-  oril_sim_bridge::Listeners listeners;
+  oril_recorder::Listeners listeners;
   listeners.recorder = options.wait_for_recorder;
   listeners.episode_topic = oril_sim_bridge::kEpisodeTopic;
   listeners.actors = options.wait_for_actors;
   listeners.command_topic = oril_sim_bridge::kCommandTopic;
-  listeners.simulator = options.bridge;
-  if (!oril_sim_bridge::WaitForListeners(listeners, options.wait_timeout)) {
+  listeners.command_listener = options.bridge;
+  if (!oril_recorder::WaitForListeners(listeners, options.wait_timeout,
+                                       "episode_runner")) {
     return 1;
   }
   if (status_sub) {

@@ -24,7 +24,7 @@ class RunnerWaits(unittest.TestCase):
         deadline = time.time() + TIMEOUT
         while time.time() < deadline and not fatal:
             fatal = [m for m in logs if m.name == "/episode_runner" and
-                     m.level == Log.FATAL]
+                     m.level >= Log.ERROR]
             time.sleep(0.1)
         self.assertTrue(fatal, "no error from the runner within %.0f s; its "
                         "log: %s" % (TIMEOUT, [m.msg for m in logs if

@@ -2,16 +2,17 @@
 // itself: the master for subscriptions, each publisher's own bus info for
 // connections (a subscription the master knows of may not be connected yet,
 // and whatever is published before the connection is lost to it). The
-// episode runner waits on this so that the first episode after start-up is
+// episode runner (simulation) and the episode operator (a real robot) wait
+// on this before a START, so that the first episode after start-up is
 // recorded whole.
-#ifndef ORIL_SIM_BRIDGE_LISTENER_WAIT_H_
-#define ORIL_SIM_BRIDGE_LISTENER_WAIT_H_
+#ifndef ORIL_RECORDER_LISTENER_WAIT_H_
+#define ORIL_RECORDER_LISTENER_WAIT_H_
 
 #include <set>
 #include <string>
 #include <vector>
 
-namespace oril_sim_bridge {
+namespace oril_recorder {
 
 // Nodes with a connection from `publisher` on `topic` (resolved names).
 std::set<std::string> ConnectedSubscribers(const std::string& publisher,
@@ -23,17 +24,24 @@ struct Listeners {
   // current publisher of each.
   std::string recorder;
   std::string episode_topic;
-  // Acting nodes (a scripted agent, a policy node): each must have
-  // advertised `command_topic` and be connected to `simulator` on it.
+  // Acting nodes (a scripted agent, a policy node, a teleop node): each
+  // must have advertised `command_topic` and, when `command_listener` is
+  // set (the simulator, a driver bridge), be connected to it on that topic.
   std::vector<std::string> actors;
   std::string command_topic;
-  std::string simulator;
+  std::string command_listener;
 };
 
 // What is missing now, one line each ("recorder /recorder is not connected
 // to /sim_bridge on /joint_states"); empty when everyone listens.
 std::vector<std::string> MissingListeners(const Listeners& listeners);
 
-}  // namespace oril_sim_bridge
+// Polls MissingListeners until nobody is missing (true) or `timeout` [s,
+// wall] passes (false, after a ROS_ERROR from `who` naming each missing
+// listener); notes who it waits for every 5 s.
+bool WaitForListeners(const Listeners& listeners, double timeout,
+                      const std::string& who);
 
-#endif  // ORIL_SIM_BRIDGE_LISTENER_WAIT_H_
+}  // namespace oril_recorder
+
+#endif  // ORIL_RECORDER_LISTENER_WAIT_H_

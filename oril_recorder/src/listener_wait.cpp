@@ -1,5 +1,7 @@
-#include "oril_sim_bridge/listener_wait.h"
+#include "oril_recorder/listener_wait.h"
 
+#include <ros/console.h>
+#include <ros/init.h>
 #include <ros/master.h>
 #include <ros/names.h>
 #include <ros/network.h>
@@ -9,7 +11,7 @@
 
 #include <map>
 
-namespace oril_sim_bridge {
+namespace oril_recorder {
 namespace {
 
 using XmlRpc::XmlRpcValue;
@@ -113,18 +115,48 @@ std::vector<std::string> MissingListeners(const Listeners& listeners) {
     }
   }
   const std::string command = ros::names::resolve(listeners.command_topic);
-  const std::string simulator = ros::names::resolve(listeners.simulator);
+  const std::string listener =
+      listeners.command_listener.empty()
+          ? std::string()
+          : ros::names::resolve(listeners.command_listener);
   for (const std::string& name : listeners.actors) {
     const std::string actor = ros::names::resolve(name);
     if (!has(publishers, command, actor)) {
       missing.push_back("actor " + actor + " has not advertised " + command +
                         " (not running?)");
-    } else if (!ConnectedSubscribers(actor, command).count(simulator)) {
+    } else if (!listener.empty() &&
+               !ConnectedSubscribers(actor, command).count(listener)) {
       missing.push_back("actor " + actor + "'s " + command +
-                        " is not connected to " + simulator);
+                        " is not connected to " + listener);
     }
   }
   return missing;
 }
 
-}  // namespace oril_sim_bridge
+bool WaitForListeners(const Listeners& listeners, double timeout,
+                      const std::string& who) {
+  const ros::WallTime start = ros::WallTime::now();
+  ros::WallTime next_note = start + ros::WallDuration(5.0);
+  while (ros::ok()) {
+    const std::vector<std::string> missing = MissingListeners(listeners);
+    if (missing.empty()) return true;
+    std::string text;
+    for (const std::string& line : missing) text += "\n  " + line;
+    const ros::WallTime now = ros::WallTime::now();
+    if ((now - start).toSec() > timeout) {
+      ROS_ERROR(
+          "%s: no episode started: after %.0f s (~wait_timeout) these "
+          "are still not listening:%s",
+          who.c_str(), timeout, text.c_str());
+      return false;
+    }
+    if (now > next_note) {
+      ROS_INFO("%s: waiting for:%s", who.c_str(), text.c_str());
+      next_note = now + ros::WallDuration(5.0);
+    }
+    ros::WallDuration(0.1).sleep();
+  }
+  return false;
+}
+
+}  // namespace oril_recorder
