@@ -216,6 +216,27 @@ TEST_F(BagDatasetTest, LabelsBuildsTheCacheAndMapsItOnRestart) {
   const CachedDataset third = LoadBagDataset(config, Log());
   EXPECT_NE(third.path, first.path);
   EXPECT_NE(log_.front().find("converting"), std::string::npos);
+
+  // So is a changed conversion setting: every field that shapes the arrays.
+  const auto converted_again = [&](const DatasetConfig& changed,
+                                   const std::string& what) {
+    log_.clear();
+    const CachedDataset other = LoadBagDataset(changed, Log());
+    EXPECT_NE(other.path, third.path) << what;
+    EXPECT_NE(log_.front().find("converting"), std::string::npos) << what;
+  };
+  DatasetConfig tolerance = config;
+  tolerance.alignment_tolerance = 0.02;
+  converted_again(tolerance, "alignment_tolerance");
+  DatasetConfig image_size = config;
+  image_size.image.width = 32;
+  converted_again(image_size, "image.width");
+  DatasetConfig image_age = config;
+  image_age.image.max_age = 0.1;
+  converted_again(image_age, "image.max_age");
+  DatasetConfig rotation = config;
+  rotation.transforms[0].rotation = false;
+  converted_again(rotation, "transforms[0].rotation");
 }
 
 TEST_F(BagDatasetTest, RobotOfEachEpisodeSurvivesTheCache) {
