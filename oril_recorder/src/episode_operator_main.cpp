@@ -78,11 +78,12 @@ int main(int argc, char** argv) {
                            oril_recorder::StartEpisode::Response>(
           "start", [&](oril_recorder::StartEpisode::Request& req,
                        oril_recorder::StartEpisode::Response& res) {
-            if (!oril_recorder::WaitForListeners(listeners, wait_timeout,
-                                                 "episode_operator")) {
+            const std::vector<std::string> missing =
+                oril_recorder::WaitForListeners(listeners, wait_timeout,
+                                                "episode_operator");
+            if (!missing.empty()) {
               std::string text;
-              for (const std::string& line :
-                   oril_recorder::MissingListeners(listeners)) {
+              for (const std::string& line : missing) {
                 text += (text.empty() ? "" : "; ") + line;
               }
               res.ok = false;

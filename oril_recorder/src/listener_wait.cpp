@@ -10,6 +10,7 @@
 #include <xmlrpcpp/XmlRpcClient.h>
 
 #include <map>
+#include <set>
 
 namespace oril_recorder {
 namespace {
@@ -33,11 +34,11 @@ std::map<std::string, std::set<std::string>> ByTopic(XmlRpcValue& list) {
   return out;
 }
 
-}  // namespace
-
-std::set<std::string> ConnectedSubscribers(const std::string& publisher,
-                                           const std::string& topic) {
-  std::set<std::string> nodes;
+// Each topic `publisher` (a resolved node name) is connected on, with the
+// nodes at the other end (its own getBusInfo).
+std::map<std::string, std::set<std::string>> OutgoingConnections(
+    const std::string& publisher) {
+  std::map<std::string, std::set<std::string>> by_topic;
   XmlRpcValue request, response, payload;
   request[0] = ros::this_node::getName();
   request[1] = publisher;
@@ -46,14 +47,14 @@ std::set<std::string> ConnectedSubscribers(const std::string& publisher,
   if (!ros::master::execute("lookupNode", request, response, payload, false) ||
       payload.getType() != XmlRpcValue::TypeString ||
       !ros::network::splitURI(static_cast<std::string>(payload), host, port)) {
-    return nodes;
+    return by_topic;
   }
   XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
   XmlRpcValue args, result;
   args[0] = ros::this_node::getName();
   if (!client.execute("getBusInfo", args, result) ||
       result.getType() != XmlRpcValue::TypeArray || result.size() < 3) {
-    return nodes;
+    return by_topic;
   }
   // Each entry: [id, other node, direction (o = out), transport, topic,
   // connected].
@@ -61,13 +62,15 @@ std::set<std::string> ConnectedSubscribers(const std::string& publisher,
   for (int i = 0; i < connections.size(); ++i) {
     XmlRpcValue& c = connections[i];
     if (c.getType() != XmlRpcValue::TypeArray || c.size() < 5) continue;
-    if (static_cast<std::string>(c[2]) == "o" &&
-        static_cast<std::string>(c[4]) == topic) {
-      nodes.insert(static_cast<std::string>(c[1]));
+    if (static_cast<std::string>(c[2]) == "o") {
+      by_topic[static_cast<std::string>(c[4])].insert(
+          static_cast<std::string>(c[1]));
     }
   }
-  return nodes;
+  return by_topic;
 }
+
+}  // namespace
 
 std::vector<std::string> MissingListeners(const Listeners& listeners) {
   std::vector<std::string> missing;
@@ -84,6 +87,17 @@ std::vector<std::string> MissingListeners(const Listeners& listeners) {
                       const std::string& topic, const std::string& node) {
     const auto found = map.find(topic);
     return found != map.end() && found->second.count(node) > 0;
+  };
+  // One bus-info query per publisher, however many topics it serves.
+  std::map<std::string, std::map<std::string, std::set<std::string>>> bus;
+  const auto connected = [&](const std::string& publisher,
+                             const std::string& topic,
+                             const std::string& subscriber) {
+    auto found = bus.find(publisher);
+    if (found == bus.end()) {
+      found = bus.emplace(publisher, OutgoingConnections(publisher)).first;
+    }
+    return has(found->second, topic, subscriber);
   };
 
   if (!listeners.recorder.empty()) {
@@ -107,7 +121,7 @@ std::vector<std::string> MissingListeners(const Listeners& listeners) {
       const auto found = publishers.find(topic);
       if (found == publishers.end()) continue;  // nobody publishes it yet
       for (const std::string& publisher : found->second) {
-        if (!ConnectedSubscribers(publisher, topic).count(recorder)) {
+        if (!connected(publisher, topic, recorder)) {
           missing.push_back("recorder " + recorder + " is not connected to " +
                             publisher + " on " + topic);
         }
@@ -124,8 +138,7 @@ std::vector<std::string> MissingListeners(const Listeners& listeners) {
     if (!has(publishers, command, actor)) {
       missing.push_back("actor " + actor + " has not advertised " + command +
                         " (not running?)");
-    } else if (!listener.empty() &&
-               !ConnectedSubscribers(actor, command).count(listener)) {
+    } else if (!listener.empty() && !connected(actor, command, listener)) {
       missing.push_back("actor " + actor + "'s " + command +
                         " is not connected to " + listener);
     }
@@ -133,13 +146,13 @@ std::vector<std::string> MissingListeners(const Listeners& listeners) {
   return missing;
 }
 
-bool WaitForListeners(const Listeners& listeners, double timeout,
-                      const std::string& who) {
+std::vector<std::string> WaitForListeners(const Listeners& listeners,
+                                          double timeout,
+                                          const std::string& who) {
   const ros::WallTime start = ros::WallTime::now();
   ros::WallTime next_note = start + ros::WallDuration(5.0);
-  while (ros::ok()) {
-    const std::vector<std::string> missing = MissingListeners(listeners);
-    if (missing.empty()) return true;
+  std::vector<std::string> missing = MissingListeners(listeners);
+  while (!missing.empty() && ros::ok()) {
     std::string text;
     for (const std::string& line : missing) text += "\n  " + line;
     const ros::WallTime now = ros::WallTime::now();
@@ -148,15 +161,16 @@ bool WaitForListeners(const Listeners& listeners, double timeout,
           "%s: no episode started: after %.0f s (~wait_timeout) these "
           "are still not listening:%s",
           who.c_str(), timeout, text.c_str());
-      return false;
+      return missing;
     }
     if (now > next_note) {
       ROS_INFO("%s: waiting for:%s", who.c_str(), text.c_str());
       next_note = now + ros::WallDuration(5.0);
     }
     ros::WallDuration(0.1).sleep();
+    missing = MissingListeners(listeners);
   }
-  return false;
+  return missing;
 }
 
 }  // namespace oril_recorder

@@ -164,7 +164,8 @@ int main(int argc, char** argv) {
   listeners.command_topic = oril_sim_bridge::kCommandTopic;
   listeners.command_listener = options.bridge;
   if (!oril_recorder::WaitForListeners(listeners, options.wait_timeout,
-                                       "episode_runner")) {
+                                       "episode_runner")
+           .empty()) {
     return 1;
   }
   if (status_sub) {

@@ -256,19 +256,15 @@ class SimBridge {
     try {
       sim_.Step(velocity);
     } catch (const SimulationError& error) {
-      // The episode is lost, the node is not: END it as a failure and wait
-      // for the next reset, which restores a valid state.
+      // The episode is lost (Done), the node is not: it ENDs as a failure
+      // and waits for the next reset, which restores a valid state.
       ROS_ERROR("episode %s: %s", episode_id_.c_str(), error.what());
-      ++clock_steps_;
-      have_command_ = false;
-      EndEpisode();
-      return;
     }
     ++clock_steps_;
     have_command_ = false;
     if (sim_.Done()) {
       EndEpisode();
-      if (options_.auto_reset) {
+      if (options_.auto_reset && !sim_.aborted()) {
         std::string error;
         StartEpisode(TaskName(sim_.task()), seed_ + 1, source_, &error);
       }

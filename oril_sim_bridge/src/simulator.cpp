@@ -12,9 +12,16 @@ namespace oril_sim_bridge {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// Names of the warnings Step watches, in its order.
-constexpr std::array<const char*, 3> kDivergenceNames = {
-    "bad joint positions", "bad joint velocities", "bad accelerations"};
+// MuJoCo's warnings of a diverged state (it resets its data after each).
+struct Divergence {
+  int warning;
+  const char* name;
+};
+constexpr std::array<Divergence, 3> kDivergences = {{
+    {mjWARN_BADQPOS, "bad joint positions"},
+    {mjWARN_BADQVEL, "bad joint velocities"},
+    {mjWARN_BADQACC, "bad accelerations"},
+}};
 // Home: the tool this far above the basket centre, pointing down [m].
 constexpr double kHomeHeight = 0.25;
 // Initial arm joints are home plus uniform noise of this size [rad].
@@ -229,11 +236,9 @@ void Simulator::Step(const JointVector& velocity) {
   }
   // MuJoCo answers a diverged state by resetting its data and counting a
   // warning: the episode's physics is gone, so the episode is too.
-  constexpr std::array<int, 3> kDivergence = {mjWARN_BADQPOS, mjWARN_BADQVEL,
-                                              mjWARN_BADQACC};
-  std::array<int, 3> seen{};
-  for (std::size_t w = 0; w < kDivergence.size(); ++w) {
-    seen[w] = d->warning[kDivergence[w]].number;
+  std::array<int, kDivergences.size()> seen{};
+  for (std::size_t w = 0; w < kDivergences.size(); ++w) {
+    seen[w] = d->warning[kDivergences[w].warning].number;
   }
   try {
     for (int s = 0; s < substeps_; ++s) {
@@ -243,11 +248,12 @@ void Simulator::Step(const JointVector& velocity) {
         d->qfrc_applied[dof_adr_[i]] = d->qfrc_bias[dof_adr_[i]];
       }
       mj_step(m, d);
-      for (std::size_t w = 0; w < kDivergence.size(); ++w) {
-        if (d->warning[kDivergence[w]].number != seen[w]) {
+      for (std::size_t w = 0; w < kDivergences.size(); ++w) {
+        const mjWarningStat& warning = d->warning[kDivergences[w].warning];
+        if (warning.number != seen[w]) {
           throw SimulationError(
-              std::string("MuJoCo: ") + kDivergenceNames[w] + " (dof " +
-              std::to_string(d->warning[kDivergence[w]].lastinfo) +
+              std::string("MuJoCo: ") + kDivergences[w].name + " (dof " +
+              std::to_string(warning.lastinfo) +
               "): the simulation diverged and MuJoCo reset it");
         }
       }

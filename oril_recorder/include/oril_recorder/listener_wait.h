@@ -8,15 +8,10 @@
 #ifndef ORIL_RECORDER_LISTENER_WAIT_H_
 #define ORIL_RECORDER_LISTENER_WAIT_H_
 
-#include <set>
 #include <string>
 #include <vector>
 
 namespace oril_recorder {
-
-// Nodes with a connection from `publisher` on `topic` (resolved names).
-std::set<std::string> ConnectedSubscribers(const std::string& publisher,
-                                           const std::string& topic);
 
 struct Listeners {
   // A recorder node ("" = none): it must have subscribed to every topic of
@@ -36,11 +31,12 @@ struct Listeners {
 // to /sim_bridge on /joint_states"); empty when everyone listens.
 std::vector<std::string> MissingListeners(const Listeners& listeners);
 
-// Polls MissingListeners until nobody is missing (true) or `timeout` [s,
-// wall] passes (false, after a ROS_ERROR from `who` naming each missing
-// listener); notes who it waits for every 5 s.
-bool WaitForListeners(const Listeners& listeners, double timeout,
-                      const std::string& who);
+// Polls MissingListeners until nobody is missing or `timeout` [s, wall]
+// passes (then a ROS_ERROR from `who` names each missing listener); notes
+// who it waits for every 5 s. Returns who is still missing (empty: go).
+std::vector<std::string> WaitForListeners(const Listeners& listeners,
+                                          double timeout,
+                                          const std::string& who);
 
 }  // namespace oril_recorder
 
