@@ -42,11 +42,13 @@ int64_t EpisodeCutter::TimeOf(const MessageInfo& info) const {
 }
 
 EpisodeCutter::Episode* EpisodeCutter::Find(int64_t time_ns) {
-  // Newest first: at a shared boundary instant the new episode wins.
+  // Windows are [START, END): a message stamped at END belongs to the next
+  // episode (a lockstep simulator stamps the next episode's first step at the
+  // previous one's END), even when it arrives before that episode's START.
   for (auto it = open_.rbegin(); it != open_.rend(); ++it) {
     Episode* e = it->get();
     if (time_ns < e->summary.start_ns) continue;
-    if (e->ended && time_ns > e->summary.end_ns) continue;
+    if (e->ended && time_ns >= e->summary.end_ns) continue;
     return e;
   }
   return nullptr;
@@ -98,7 +100,7 @@ void EpisodeCutter::Start(const EpisodeEventInfo& event,
                               "' is closed as incomplete");
     open->summary.problems.push_back(problem);
     open->ended = true;
-    open->summary.end_ns = event.stamp_ns - 1;
+    open->summary.end_ns = event.stamp_ns;
     open->close_at_wall_ns = wall_ns + options_.postroll_wall_ns;
   }
 
@@ -222,7 +224,7 @@ void EpisodeCutter::End(const EpisodeEventInfo& event,
   uint64_t after_end = 0;
   int64_t latest = s.end_ns;
   for (const int64_t t : recording->times_before_end) {
-    if (t <= s.end_ns) continue;
+    if (t < s.end_ns) continue;
     ++after_end;
     latest = std::max(latest, t);
   }
@@ -360,13 +362,13 @@ void EpisodeCutter::CloseEpisode(Episode* e) {
   if (!e->ended) {
     s.problems.push_back("no END event");
   } else if (options_.check_coverage) {
-    // Only [START, END] counts: a late END leaves the next episode's first
+    // Only [START, END) counts: a late END leaves the next episode's first
     // messages in this bag.
     TopicTimes inside;
     for (const auto& [topic, times] : e->topic_times) {
       std::vector<int64_t>& kept = inside[topic];
       for (const int64_t t : times) {
-        if (t >= s.start_ns && t <= s.end_ns) kept.push_back(t);
+        if (t >= s.start_ns && t < s.end_ns) kept.push_back(t);
       }
     }
     for (const std::string& problem : CoverageProblems(

@@ -1,5 +1,6 @@
 #include "bag_checks.h"
 
+#include <ros/serialization.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sys/wait.h>
@@ -7,7 +8,11 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <set>
+#include <sstream>
+#include <vector>
 #include <thread>
 
 namespace oril_recorder {
@@ -32,6 +37,55 @@ std::map<std::string, int> CountByTopic(const std::string& bag_path) {
     ++counts[m.getTopic()];
   }
   return counts;
+}
+
+namespace {
+
+// True if the message definition's first field is a std_msgs/Header.
+bool StartsWithHeader(const std::string& definition) {
+  std::istringstream lines(definition);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    return line.compare(first, 7, "Header ") == 0 ||
+           line.compare(first, 17, "std_msgs/Header ") == 0;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::map<std::string, TopicStamps> StampsByTopic(const std::string& bag_path,
+                                                 int64_t start_ns,
+                                                 int64_t end_ns) {
+  rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
+  std::map<std::string, TopicStamps> result;
+  std::map<std::string, std::set<int64_t>> stamps;
+  std::vector<uint8_t> buffer;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+    TopicStamps& topic = result[m.getTopic()];
+    ++topic.messages;
+    if (!StartsWithHeader(m.getMessageDefinition()) || m.size() < 12) {
+      ++topic.distinct_inside;
+      continue;
+    }
+    buffer.resize(m.size());
+    ros::serialization::OStream stream(buffer.data(), buffer.size());
+    m.write(stream);
+    // Serialised Header: uint32 seq, uint32 sec, uint32 nsec.
+    uint32_t sec = 0;
+    uint32_t nsec = 0;
+    std::memcpy(&sec, buffer.data() + 4, 4);
+    std::memcpy(&nsec, buffer.data() + 8, 4);
+    const int64_t stamp = static_cast<int64_t>(sec) * 1000000000 + nsec;
+    if (stamp < start_ns || stamp >= end_ns) {
+      ++topic.outside;
+    } else if (stamps[m.getTopic()].insert(stamp).second) {
+      ++topic.distinct_inside;
+    }
+  }
+  return result;
 }
 
 bool RosbagCheckPasses(const std::string& bag_path, std::string* out) {

@@ -87,7 +87,7 @@ struct Fixture : public ::testing::Test {
 TEST_F(Fixture, EpisodeHoldsItsWindowAndBothEvents) {
   cutter.OnMessage(Msg("img", 1 * kSecond, 1 * kSecond), 0);  // before
   Event(true, "a", 2 * kSecond, 0);
-  for (int i = 0; i <= 10; ++i) {
+  for (int i = 0; i < 10; ++i) {  // [START, END): not the one at END
     const int64_t t = 2 * kSecond + i * kSecond / 10;
     cutter.OnMessage(Msg("img", t, t), 0);
   }
@@ -99,9 +99,9 @@ TEST_F(Fixture, EpisodeHoldsItsWindowAndBothEvents) {
   const EpisodeSummary& s = sink.closed[0];
   EXPECT_EQ(s.status, EpisodeStatus::kComplete);
   EXPECT_EQ(s.outcome, kOutcomeSuccess);
-  EXPECT_EQ(s.topics.at("img").count, 11u);
+  EXPECT_EQ(s.topics.at("img").count, 10u);
   EXPECT_EQ(s.topics.at("episode").count, 2u);
-  EXPECT_EQ(Count("a", "img"), 11u);
+  EXPECT_EQ(Count("a", "img"), 10u);
   EXPECT_EQ(sink.written["a"].front(), "episode");
   EXPECT_TRUE(problems.empty());
 }
@@ -138,7 +138,7 @@ TEST_F(Fixture, LateStartPicksUpPrerolledMessagesAndLateOnesArriveInPostroll) {
   Event(true, "b", 5 * kSecond, 0);
   Event(false, "b", 6 * kSecond, 10);
   // The last observation of the episode arrives after its END.
-  cutter.OnMessage(Msg("img", 6 * kSecond, 6 * kSecond), 20);
+  cutter.OnMessage(Msg("img", 6 * kSecond - 1, 6 * kSecond - 1), 20);
   cutter.Tick(10 + kPostroll);
   ASSERT_EQ(sink.closed.size(), 1u);
   EXPECT_EQ(sink.closed[0].topics.at("img").count, 3u);
@@ -158,6 +158,23 @@ TEST_F(Fixture, BackToBackEpisodesSplitByStamp) {
   ASSERT_EQ(sink.closed.size(), 2u);
   EXPECT_EQ(Count("e1", "img"), 2u);
   EXPECT_EQ(Count("e2", "img"), 1u);
+}
+
+TEST_F(Fixture, StepStampedAtEndBelongsOnlyToTheNextEpisode) {
+  // A lockstep simulator stamps the next episode's first step at the
+  // previous END; that step may arrive before the next START.
+  Event(true, "e1", 1 * kSecond, 0);
+  cutter.OnMessage(Msg("img", 2 * kSecond - 1, 0), 0);
+  Event(false, "e1", 2 * kSecond, 0);
+  cutter.OnMessage(Msg("img", 2 * kSecond, 0), 0);
+  Event(true, "e2", 2 * kSecond, 0);
+  cutter.OnMessage(Msg("img", 2 * kSecond, 0), 0);  // START first this time
+  Event(false, "e2", 3 * kSecond, 0);
+  cutter.Tick(kPostroll);
+  ASSERT_EQ(sink.closed.size(), 2u);
+  EXPECT_EQ(Count("e1", "img"), 1u);
+  EXPECT_EQ(Count("e2", "img"), 2u);
+  EXPECT_TRUE(sink.closed[0].warnings.empty());
 }
 
 TEST_F(Fixture, EndWithoutStartIsAWarningAndRecordsNothing) {

@@ -1,5 +1,5 @@
 // rostest: N published episodes give N bags holding exactly the expected
-// message counts, each complete, lossless, passing `rosbag check`, readable
+// steps (distinct stamps) per topic and what their summaries count, each complete, lossless, passing `rosbag check`, readable
 // by Python rosbag, and playable. The publishing side is a launch argument
 // (our stream_publisher, or the simulator).
 #include <gtest/gtest.h>
@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -81,16 +82,39 @@ TEST(RecordEpisodes, EveryEpisodeGivesOneExactBag) {
     EXPECT_EQ(s.TotalSeqMissing(), 0u);
     EXPECT_GT(s.end_ns, s.start_ns);
     EXPECT_FALSE(s.source.empty());
+    // Expected counts are steps in [START, END). A lockstep simulator
+    // re-sends a step nobody answered yet (same stamp), and an END that
+    // arrives after the next episode's first step leaves that step in this
+    // bag too, with a warning: on a loaded machine both happen. The
+    // recorder's own promise is exact: the bag holds what its summary says.
     const auto counts = CountByTopic(bag);
+    // The summary file keeps its stamps in seconds (a double: ~0.2 us at
+    // wall-clock times); steps are 50 ms apart.
+    const int64_t slack_ns = 1000;
+    const auto stamps =
+        StampsByTopic(bag, s.start_ns - slack_ns, s.end_ns - slack_ns);
     int total = 0;
     for (size_t i = 0; i < p.topics.size(); ++i) {
-      const auto it = counts.find(p.topics[i]);
-      EXPECT_EQ(it == counts.end() ? 0 : it->second, p.counts[i])
-          << p.topics[i];
-      EXPECT_EQ(
-          s.topics.count(p.topics[i]) ? s.topics.at(p.topics[i]).count : 0u,
-          static_cast<uint64_t>(p.counts[i]))
-          << "summary of " << p.topics[i];
+      const std::string& topic = p.topics[i];
+      const auto it = stamps.find(topic);
+      const TopicStamps found = it == stamps.end() ? TopicStamps{} : it->second;
+      // The events: START and END (stamped at END, outside the window).
+      const bool events = topic == "/episode";
+      EXPECT_EQ(events ? found.messages : found.distinct_inside, p.counts[i])
+          << topic << (events ? " (events)" : " (steps)");
+      EXPECT_EQ(s.topics.count(topic) ? s.topics.at(topic).count : 0u,
+                static_cast<uint64_t>(found.messages))
+          << "summary of " << topic;
+      if (found.outside > 0 && !events) {
+        EXPECT_FALSE(s.warnings.empty())
+            << topic << ": messages outside [START, END) without a warning";
+      }
+      if (found.messages > found.distinct_inside) {
+        std::cout << s.episode_id << " " << topic << ": "
+                  << found.messages - found.distinct_inside - found.outside
+                  << " re-sent step(s), " << found.outside
+                  << " outside [START, END)\n";
+      }
     }
     for (const auto& [topic, n] : counts) total += n;
     EXPECT_EQ(static_cast<uint64_t>(total), s.TotalMessages());

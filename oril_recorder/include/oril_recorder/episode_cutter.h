@@ -2,7 +2,7 @@
 // which messages belong to which episode, keeps the summaries, and reports
 // bad event sequences. ROS-free; the bag writing is behind EpisodeSink.
 //
-// A message belongs to the episode whose [START stamp, END stamp] window
+// A message belongs to the episode whose [START stamp, END stamp) window
 // holds its message time (header.stamp, else receive time). Messages are
 // routed by time, not arrival order, because the START event and the first
 // observations travel on different connections: a short pre-roll buffer
@@ -21,7 +21,7 @@
 // the bag: the summary warns about it (EpisodeSummary::warnings).
 // Delivery lag alone (a loaded machine, a simulator far faster than real
 // time) does not count. Coverage counts too (coverage.h): an episode ended
-// by END is complete only if every topic with a rate covers [START, END],
+// by END is complete only if every topic with a rate covers [START, END),
 // whatever the reason a topic started late or paused (e.g. messages
 // published before the recorder's subscription connected).
 #ifndef ORIL_RECORDER_EPISODE_CUTTER_H_
