@@ -31,6 +31,10 @@
   <arg name="bridge_config" default="$(find oril_bringup)/config/sim.yaml"/>
   <arg name="runner_config" default="$(find oril_bringup)/config/evaluate.yaml"/>
   <arg name="output" default="screen"/>
+  <!-- A recorder node (e.g. `rosbag record __name:=eval_recorder ...`) the
+       runner waits for before the first START, so that every step of the
+       evaluation is recorded; "" = none. -->
+  <arg name="wait_for_recorder" default=""/>
 
   <include file="$(find oril_sim_bridge)/launch/sim_bridge.launch">
     <arg name="task" value="$(arg task)"/>
@@ -45,6 +49,7 @@
     <arg name="episode_length" value="$(arg episode_length)"/>
     <arg name="bridge_config" value="$(arg bridge_config)"/>
     <arg name="runner_config" value="$(arg runner_config)"/>
+    <arg name="wait_for_recorder" value="$(arg wait_for_recorder)"/>
   </include>
   <!-- After the include: these override the runner's preset. -->
   <rosparam param="/episode_runner/mix" subst_value="true">[{source: "$(arg source)", fraction: 1.0}]</rosparam>

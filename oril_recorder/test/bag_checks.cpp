@@ -12,8 +12,8 @@
 #include <filesystem>
 #include <set>
 #include <sstream>
-#include <vector>
 #include <thread>
+#include <vector>
 
 namespace oril_recorder {
 

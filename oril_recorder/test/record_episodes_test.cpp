@@ -1,7 +1,8 @@
 // rostest: N published episodes give N bags holding exactly the expected
-// steps (distinct stamps) per topic and what their summaries count, each complete, lossless, passing `rosbag check`, readable
-// by Python rosbag, and playable. The publishing side is a launch argument
-// (our stream_publisher, or the simulator).
+// steps (distinct stamps) per topic and what their summaries count, each
+// complete, lossless, passing `rosbag check`, readable by Python rosbag, and
+// playable. The publishing side is a launch argument (our stream_publisher, or
+// the simulator).
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>

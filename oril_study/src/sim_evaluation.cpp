@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -223,6 +225,8 @@ std::vector<sim::EpisodeResult> EvaluatePolicyInSim(
       throw std::runtime_error("cannot write trace '" + options.trace_path +
                                "'");
     }
+    // Round-trip precision: a trace compares with a recorded evaluation.
+    trace << std::setprecision(std::numeric_limits<double>::max_digits10);
     trace << "episode,step,reward,tool_x,tool_y,tool_z,object_x,object_y,"
              "object_z";
     for (const std::string& joint : node.spec().action_names) {
