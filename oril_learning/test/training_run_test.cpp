@@ -8,9 +8,14 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
+#include <memory>
 
+#include "oril_learning/agent.h"
 #include "oril_learning/annotated_bag.h"
 #include "oril_learning/bag_converter.h"
 #include "oril_learning/bag_dataset.h"
@@ -69,10 +74,12 @@ TEST_F(TrainingRunTest, WritesMetricsCheckpointArtifactAndAnnotations) {
   TrainingRun run(Options(6), config, data_);
   std::vector<int64_t> progress_steps;
   std::vector<std::string> annotated;
+  std::vector<const EpisodeRecord*> annotated_episodes;
   ASSERT_TRUE(run.Run(
       [&](const TrainingProgress& p) { progress_steps.push_back(p.step); },
       [&](const EpisodeAnnotation& a) {
         annotated.push_back(WriteAnnotatedBag(a, dir_ + "/annotated"));
+        annotated_episodes.push_back(a.episode);
       }));
   EXPECT_EQ(progress_steps, (std::vector<int64_t>{2, 4, 6}));
   const fs::path out = dir_ + "/run";
@@ -110,11 +117,32 @@ TEST_F(TrainingRunTest, WritesMetricsCheckpointArtifactAndAnnotations) {
   rosbag::View rewards(bag,
                        rosbag::TopicQuery(std::string("/") + kRewardTopic));
   EXPECT_EQ(rewards.size(), static_cast<uint32_t>(kSteps - 1));
+  // Each stamp t carries the trained model's reward of s_{t+1}: the final
+  // checkpoint, loaded into a fresh agent, gives the same numbers.
+  const EpisodeRecord& record = *annotated_episodes.at(0);
+  std::unique_ptr<Agent> agent = MakeAgent(
+      config, std::shared_ptr<const Dataset>(data_, &data_->dataset));
+  agent->LoadCheckpoint((out / "checkpoint").string());
+  std::map<int64_t, float> expected;  // stamp of step t -> R(s_{t+1})
+  for (int64_t t = 0; t + 1 < record.length; ++t) {
+    const at::Tensor next = at::full({1}, record.begin + t + 1, at::kLong);
+    expected[data_->stamps[record.begin + t].item<int64_t>()] =
+        agent->RewardOf(data_->dataset.Observations(next)).item<float>();
+  }
+  bool differs_from_own_state = false;
   for (const rosbag::MessageInstance& m : rewards) {
     const float r = m.instantiate<std_msgs::Float32>()->data;
-    EXPECT_GT(r, 0.0f);
-    EXPECT_LT(r, 1.0f);
+    const int64_t stamp = static_cast<int64_t>(m.getTime().toNSec());
+    ASSERT_EQ(expected.count(stamp), 1u) << "reward at an unknown stamp";
+    EXPECT_NEAR(r, expected.at(stamp), 1e-5) << "stamp " << stamp;
+    const int64_t t = std::distance(expected.begin(), expected.find(stamp));
+    const at::Tensor own = at::full({1}, record.begin + t, at::kLong);
+    const float own_reward =
+        agent->RewardOf(data_->dataset.Observations(own)).item<float>();
+    differs_from_own_state |= std::abs(own_reward - r) > 1e-4;
   }
+  // Otherwise R(s_t) and R(s_{t+1}) could not be told apart here.
+  EXPECT_TRUE(differs_from_own_state);
   rosbag::View all(bag);
   EXPECT_GT(all.size(), rewards.size());  // the original topics are kept
 }
