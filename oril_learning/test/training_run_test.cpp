@@ -120,8 +120,8 @@ TEST_F(TrainingRunTest, WritesMetricsCheckpointArtifactAndAnnotations) {
   // Each stamp t carries the trained model's reward of s_{t+1}: the final
   // checkpoint, loaded into a fresh agent, gives the same numbers.
   const EpisodeRecord& record = *annotated_episodes.at(0);
-  std::unique_ptr<Agent> agent = MakeAgent(
-      config, std::shared_ptr<const Dataset>(data_, &data_->dataset));
+  std::unique_ptr<Agent> agent =
+      MakeAgent(config, std::shared_ptr<const Dataset>(data_, &data_->dataset));
   agent->LoadCheckpoint((out / "checkpoint").string());
   std::map<int64_t, float> expected;  // stamp of step t -> R(s_{t+1})
   for (int64_t t = 0; t + 1 < record.length; ++t) {
