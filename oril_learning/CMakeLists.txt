@@ -121,7 +121,8 @@ target_link_libraries(${PROJECT_NAME}_deploy PUBLIC ${PROJECT_NAME}_ros)
 # `rosrun oril_learning policy_node _policy:=<artifact dir>`.
 add_executable(policy_node nodes/policy_node.cpp)
 target_compile_options(policy_node PRIVATE ${ORIL_WARNINGS})
-target_link_libraries(policy_node ${PROJECT_NAME}_deploy ${PROJECT_NAME}_safety)
+target_link_libraries(policy_node ${PROJECT_NAME}_deploy ${PROJECT_NAME}_safety
+  yaml-cpp)
 
 # Prints inference latency p50/p99 (state, 64x64 pixels) and 20 Hz loop
 # jitter (not a test).

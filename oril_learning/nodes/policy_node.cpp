@@ -8,6 +8,7 @@
 #include <oril_msgs/ActionCommand.h>
 #include <ros/ros.h>
 #include <std_srvs/SetBool.h>
+#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <cmath>
@@ -67,10 +68,21 @@ std::vector<double> NumberList(const ros::NodeHandle& pnh,
   if (!pnh.getParam(name, value)) return fallback;
   const std::string error = "parameter '" + pnh.resolveName(name) +
                             "' must be a list of numbers [rad/s]";
+  std::vector<double> out;
+  if (value.getType() == XmlRpc::XmlRpcValue::TypeString) {
+    // `rosrun ... _max_velocity:=[0.5, 0.5]` arrives as a string.
+    try {
+      const YAML::Node list = YAML::Load(static_cast<std::string>(value));
+      if (!list.IsSequence()) throw std::invalid_argument(error);
+      for (const YAML::Node& v : list) out.push_back(v.as<double>());
+      return out;
+    } catch (const YAML::Exception&) {
+      throw std::invalid_argument(error);
+    }
+  }
   if (value.getType() != XmlRpc::XmlRpcValue::TypeArray) {
     throw std::invalid_argument(error);
   }
-  std::vector<double> out;
   for (int i = 0; i < value.size(); ++i) {
     if (value[i].getType() == XmlRpc::XmlRpcValue::TypeInt) {
       out.push_back(static_cast<int>(value[i]));

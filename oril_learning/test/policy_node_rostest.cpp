@@ -192,10 +192,17 @@ void TrainTinyPolicy() {
 // The node as a child process; SIGINT and reaped on destruction.
 class NodeProcess {
  public:
-  explicit NodeProcess(const std::vector<std::string>& args,
-                       const std::string& policy = g_policy) {
+  // `lists`: private list parameters, set on the server before the start
+  // (`_name:=[...]` on the command line would be a string).
+  explicit NodeProcess(
+      const std::vector<std::string>& args,
+      const std::string& policy = g_policy,
+      const std::map<std::string, std::vector<double>>& lists = {}) {
     // Private parameters of an earlier run stay on the server: clear them.
     ros::param::del("/policy_node");
+    for (const auto& [name, values] : lists) {
+      ros::param::set("/policy_node/" + name, values);
+    }
     std::vector<std::string> all = {
         ORIL_POLICY_NODE_PATH, "__name:=policy_node", "_policy:=" + policy};
     all.insert(all.end(), args.begin(), args.end());
@@ -382,11 +389,95 @@ TEST_F(PolicyNodeTest, LockstepFramePrefixLooksUpTheRobotsFrames) {
 TEST_F(PolicyNodeTest, LockstepBadArtifactOrParameterExitsNonZero) {
   NodeProcess missing(std::vector<std::string>{}, g_dir + "/no_such_policy");
   EXPECT_EQ(missing.WaitExit(kStartupTimeout), 1);
-  NodeProcess bad_limits({"_max_velocity:=[1.0, 2.0]"});
+  NodeProcess bad_limits({}, g_policy, {{"max_velocity", {1.0, 2.0}}});
   EXPECT_EQ(bad_limits.WaitExit(kStartupTimeout), 1);
   NodeProcess bad_trigger({"_trigger:=sometimes"});
   EXPECT_EQ(bad_trigger.WaitExit(kStartupTimeout), 1);
   EXPECT_EQ(Count(), 0u);
+}
+
+TEST_F(PolicyNodeTest, LockstepCommandsStayInsideTheVelocityAndChangeLimits) {
+  // Tighter than the tiny policy's actions (0.1-0.3 rad/s), so both bind.
+  constexpr double kMaxVelocity = 0.1;  // [rad/s]
+  constexpr double kMaxDelta = 0.02;    // [rad/s per step]
+  NodeProcess node(
+      {"_trigger:=observation", "_max_delta:=" + std::to_string(kMaxDelta)},
+      g_policy,
+      {{"max_velocity", std::vector<double>(kJoints.size(), kMaxVelocity)}});
+  constexpr size_t kWanted = 40;
+  ASSERT_TRUE(SpinUntil([&] { return Count() >= kWanted; }, kStartupTimeout))
+      << "commands: " << Count();
+  constexpr double kEps = 1e-9;
+  bool at_limit = false, ramp_limited = false;
+  std::vector<double> previous(kJoints.size(), 0.0);  // the node starts at 0
+  for (const Received& r : Commands()) {
+    const std::vector<double>& v = r.command.velocity;
+    ASSERT_EQ(v.size(), kJoints.size());
+    for (size_t j = 0; j < v.size(); ++j) {
+      EXPECT_LE(std::abs(v[j]), kMaxVelocity + kEps) << kJoints[j];
+      // A stop is never delayed; every other change is limited.
+      if (!AllZero(r.command)) {
+        EXPECT_LE(std::abs(v[j] - previous[j]), kMaxDelta + kEps)
+            << kJoints[j] << " at " << r.command.header.stamp;
+      }
+      at_limit |= std::abs(v[j]) > kMaxVelocity - 1e-6;
+      ramp_limited |= std::abs(std::abs(v[j] - previous[j]) - kMaxDelta) < 1e-6;
+    }
+    previous = v;
+  }
+  EXPECT_TRUE(at_limit) << "the velocity limit never bound: a weak test";
+  EXPECT_TRUE(ramp_limited) << "the change limit never bound: a weak test";
+}
+
+TEST_F(PolicyNodeTest, LockstepWatchdogStopsTheArmWhenObservationsStop) {
+  // Observation mode: the node acts on each observation, and its watchdog
+  // sends zeros at its rate once the observations are older than the
+  // timeout. The zeros carry the last answered stamp: the lockstep
+  // simulator never takes them as an answer to a new step.
+  ros::Publisher relayed =
+      nh_.advertise<sensor_msgs::JointState>("relay/joint_states", 10);
+  bool relaying = true;
+  double last_relayed = 0.0;
+  ros::Time last_stamp;
+  relay_ = [&](const sensor_msgs::JointState& m) {
+    if (!relaying) return;
+    relayed.publish(m);
+    last_relayed = Now();
+    last_stamp = m.header.stamp;
+  };
+  NodeProcess node({"_trigger:=observation", "_rate:=" + std::to_string(kRate),
+                    "_observation_timeout:=" + std::to_string(kStaleTimeout),
+                    "joint_states:=relay/joint_states"});
+  ASSERT_TRUE(SpinUntil(
+      [&] {
+        const auto c = Commands();
+        return c.size() >= 10 && !AllZero(c.back().command);
+      },
+      kStartupTimeout));
+  relaying = false;  // the observation source stops
+  const double stopped = last_relayed;
+  const ros::Time stopped_stamp = last_stamp;
+  SpinFor(kStaleTimeout + 0.5);
+  double first_zero = 0.0;
+  size_t zeros = 0;
+  for (const Received& r : Commands()) {
+    if (r.wall <= stopped) continue;
+    EXPECT_LE(r.command.header.stamp, stopped_stamp)
+        << "a command took the stamp of a step the node did not see";
+    // Before the first zero: answers to the last observations, in flight.
+    if (first_zero == 0.0 && !AllZero(r.command)) continue;
+    EXPECT_TRUE(AllZero(r.command)) << "moving again without observations";
+    if (first_zero == 0.0) first_zero = r.wall;
+    ++zeros;
+  }
+  ASSERT_GT(zeros, 0u) << "silence: the arm would keep its last command";
+  const double delay = first_zero - stopped;
+  std::printf("[ watchdog ] first zero %.1f ms after the last observation\n",
+              delay * 1e3);
+  EXPECT_LE(delay, kStaleTimeout + 2 * kPeriod + 0.05);
+  // Zeros keep coming at the rate (0.5 s minus the timeout, minus slack).
+  EXPECT_GE(zeros, static_cast<size_t>(0.5 * kRate) - 4);
+  relay_ = nullptr;
 }
 
 TEST_F(PolicyNodeTest, RealtimePublishesAtItsRateOnLiveTopics) {
