@@ -1,11 +1,17 @@
-// rostest: the recorder stopped mid-episode. SIGINT/SIGTERM give a valid
-// bag (no .active) marked incomplete holding every message; SIGKILL then a
-// restart gives a recovered bag holding every closed chunk, the loss
-// bounded by the chunk size; an unwritable directory is a clear error.
+// rostest: the real recorder under what a lab meets. Stopped mid-episode:
+// SIGINT/SIGTERM give a valid bag (no .active) marked incomplete holding
+// every message; SIGKILL then a restart gives a recovered bag holding every
+// closed chunk, the loss bounded by the chunk size. Its completeness rule:
+// a full write queue, topics starting late, loss upstream (header.seq), a
+// recorder started mid-episode and a START later than the pre-roll are
+// counted and make the episode incomplete; an unwritable directory is a
+// clear error.
 // This test publishes the stream itself and runs the recorder as a child
 // process, so it can signal and restart it.
 #include <gtest/gtest.h>
+#include <oril_msgs/EpisodeEvent.h>
 #include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -46,9 +52,24 @@ std::string TestDir(const std::string& name) {
   return dir;
 }
 
+// Parameters a case changes from the recorder's defaults.
+struct RecorderExtras {
+  double preroll_s = -1.0;    // < 0: the default
+  std::string episode_topic;  // "": the default
+};
+
 // Sets the recorder's parameters and starts it; returns its pid.
 pid_t SpawnRecorder(const std::string& dir, bool lz4, const std::string& log,
-                    double buffer_mb = kDefaultBufferMb) {
+                    double buffer_mb = kDefaultBufferMb,
+                    const RecorderExtras& extras = {}) {
+  const std::string ns = kRecorderName;
+  ros::param::del(ns + "/preroll");
+  ros::param::del(ns + "/episode_topic");
+  if (extras.preroll_s >= 0.0)
+    ros::param::set(ns + "/preroll", extras.preroll_s);
+  if (!extras.episode_topic.empty()) {
+    ros::param::set(ns + "/episode_topic", extras.episode_topic);
+  }
   ros::param::set(std::string(kRecorderName) + "/dir", dir);
   ros::param::set(std::string(kRecorderName) + "/buffer_size", buffer_mb);
   ros::param::set(std::string(kRecorderName) + "/topics",
@@ -268,6 +289,161 @@ TEST_F(RecordCrash, TopicsStartingLateMakeTheEpisodeIncomplete) {
       << ReadText(inspect);
   std::filesystem::remove_all(dir);
   std::filesystem::remove(inspect);
+}
+
+// Joint states stamped `start` + k / kJointRateHz, k in [from, to), at
+// that rate.
+void PublishJoints(ros::Publisher& pub, const ros::Time& start, int from,
+                   int to) {
+  ros::WallRate rate(kJointRateHz);
+  for (int k = from; k < to; ++k) {
+    sensor_msgs::JointState joints;
+    joints.header.stamp = start + ros::Duration(k / kJointRateHz);
+    joints.name = {"joint_1"};
+    joints.position = {0.0};
+    pub.publish(joints);
+    rate.sleep();
+  }
+}
+
+oril_msgs::EpisodeEvent Event(bool start, const std::string& id,
+                              const ros::Time& stamp) {
+  oril_msgs::EpisodeEvent event;
+  event.header.stamp = stamp;
+  event.event =
+      start ? oril_msgs::EpisodeEvent::START : oril_msgs::EpisodeEvent::END;
+  event.episode_id = id;
+  event.task = "stream_test";
+  event.source = "scripted/test";
+  return event;
+}
+
+std::string Problems(const EpisodeSummary& s) {
+  std::string all;
+  for (const std::string& p : s.problems) all += p + "\n";
+  return all;
+}
+
+// Loss upstream of the recorder: a burst larger than its subscriber queue
+// (roscpp drops the oldest there, before the recorder sees them). roscpp
+// numbers header.seq per publisher, so the jumps tell: every published
+// message is in the bag or counted as missing, and none counts as the
+// recorder's own drop.
+TEST_F(RecordCrash, UpstreamLossIsCountedByHeaderSeq) {
+  ros::NodeHandle nh;
+  constexpr int kBurst = 2000;
+  ros::Publisher joints =
+      nh.advertise<sensor_msgs::JointState>("joint_states", kBurst);
+  ros::Publisher events = nh.advertise<oril_msgs::EpisodeEvent>("episode", 10);
+  const std::string dir = TestDir("seq_loss");
+  ros::param::set(std::string(kRecorderName) + "/subscriber_queue", 1);
+  ros::param::set(std::string(kRecorderName) + "/callback_threads", 1);
+  const pid_t pid = SpawnRecorder(dir, false, dir + ".log");
+  ros::param::del(std::string(kRecorderName) + "/subscriber_queue");
+  ros::param::del(std::string(kRecorderName) + "/callback_threads");
+  ASSERT_TRUE(publisher_.WaitForSubscribers(1, kStartTimeoutS));
+  ros::WallDuration(0.5).sleep();
+  const ros::Time start = ros::Time::now();
+  events.publish(Event(true, "seq_ep", start));
+  ros::WallDuration(0.2).sleep();     // START first: the burst is its content
+  for (int k = 0; k < kBurst; ++k) {  // as fast as roscpp takes them
+    sensor_msgs::JointState msg;
+    msg.header.stamp = start + ros::Duration(k / kJointRateHz);
+    msg.name = {"joint_1"};
+    msg.position = {0.0};
+    joints.publish(msg);
+  }
+  ros::WallDuration(kDrainS).sleep();
+  events.publish(
+      Event(false, "seq_ep", start + ros::Duration(kBurst / kJointRateHz)));
+  ros::WallDuration(kDrainS).sleep();
+  StopWith(pid, SIGINT);
+  const EpisodeSummary s = ReadSummaryFile(EpisodeSummaryPath(dir, "seq_ep"));
+  const TopicStats& t = s.topics.at("/joint_states");
+  // The first message has no predecessor to measure a jump from: a loss
+  // before it is invisible to seq (and shows as a late start instead).
+  const uint64_t first_seen_at = kBurst - t.count - t.seq_missing;
+  EXPECT_LE(first_seen_at, static_cast<uint64_t>(kBurst) / 2)
+      << "count " << t.count << ", seq_missing " << t.seq_missing;
+  EXPECT_GT(t.seq_missing, 0u) << "a queue of 1 took a burst of " << kBurst;
+  EXPECT_GT(t.seq_gaps, 0u);
+  EXPECT_EQ(t.dropped, 0u) << "not the recorder's own loss";
+  EXPECT_EQ(s.TotalSeqMissing(), t.seq_missing);
+  EXPECT_EQ(static_cast<uint64_t>(
+                CountByTopic(EpisodeBagPath(dir, "seq_ep"))["/joint_states"]),
+            t.count);
+  EXPECT_NE(ReadText(dir + ".log").find("header.seq jumped"), std::string::npos)
+      << ReadText(dir + ".log");
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(dir + ".log");
+}
+
+// A recorder started while an episode runs gets the latched START (as the
+// simulator latches it) but not the episode's beginning: never complete.
+TEST_F(RecordCrash, RecorderStartedMidEpisodeNeverMarksItComplete) {
+  ros::NodeHandle nh;
+  ros::Publisher joints =
+      nh.advertise<sensor_msgs::JointState>("joint_states", kJoints);
+  ros::Publisher events = nh.advertise<oril_msgs::EpisodeEvent>(
+      "latched_episode", 10, /*latch=*/true);
+  const ros::Time start = ros::Time::now();
+  events.publish(Event(true, "mid_ep", start));
+  PublishJoints(joints, start, 0, kJoints / 2);  // nobody records these
+  const std::string dir = TestDir("mid_episode");
+  RecorderExtras extras;
+  extras.episode_topic = "latched_episode";
+  const pid_t pid =
+      SpawnRecorder(dir, false, dir + ".log", kDefaultBufferMb, extras);
+  const ros::WallTime deadline =
+      ros::WallTime::now() + ros::WallDuration(kStartTimeoutS);
+  while ((FindActiveBags(dir).empty() || joints.getNumSubscribers() == 0) &&
+         ros::WallTime::now() < deadline) {
+    ros::WallDuration(0.05).sleep();
+  }
+  EXPECT_FALSE(FindActiveBags(dir).empty())
+      << "the latched START did not open the episode";
+  PublishJoints(joints, start, kJoints / 2, kJoints);
+  events.publish(
+      Event(false, "mid_ep", start + ros::Duration(kJoints / kJointRateHz)));
+  ros::WallDuration(kDrainS).sleep();
+  StopWith(pid, SIGINT);
+  const EpisodeSummary s = ReadSummaryFile(EpisodeSummaryPath(dir, "mid_ep"));
+  EXPECT_EQ(s.status, EpisodeStatus::kIncomplete);
+  EXPECT_NE(Problems(s).find("joined late"), std::string::npos) << Problems(s);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(dir + ".log");
+}
+
+// A START that reaches the recorder after the episode's first messages
+// have left its pre-roll buffer: the episode lost its beginning.
+TEST_F(RecordCrash, StartAfterPrerollEvictionMakesTheEpisodeIncomplete) {
+  ros::NodeHandle nh;
+  ros::Publisher joints =
+      nh.advertise<sensor_msgs::JointState>("joint_states", kJoints);
+  ros::Publisher events = nh.advertise<oril_msgs::EpisodeEvent>("episode", 10);
+  const std::string dir = TestDir("preroll");
+  RecorderExtras extras;
+  extras.preroll_s = 0.1;  // [s]; START comes 0.6 s late
+  const pid_t pid =
+      SpawnRecorder(dir, false, dir + ".log", kDefaultBufferMb, extras);
+  ASSERT_TRUE(publisher_.WaitForSubscribers(1, kStartTimeoutS));
+  ros::WallDuration(0.5).sleep();
+  const ros::Time start = ros::Time::now();
+  PublishJoints(joints, start, 0, kJoints);  // 0.6 s at 200 Hz
+  events.publish(Event(true, "evicted_ep", start));
+  events.publish(Event(false, "evicted_ep",
+                       start + ros::Duration(kJoints / kJointRateHz)));
+  ros::WallDuration(kDrainS).sleep();
+  StopWith(pid, SIGINT);
+  const EpisodeSummary s =
+      ReadSummaryFile(EpisodeSummaryPath(dir, "evicted_ep"));
+  EXPECT_EQ(s.status, EpisodeStatus::kIncomplete);
+  EXPECT_NE(Problems(s).find("lost its beginning"), std::string::npos)
+      << Problems(s);
+  EXPECT_NE(Problems(s).find("/joint_states"), std::string::npos)
+      << Problems(s);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(dir + ".log");
 }
 
 TEST_F(RecordCrash, UnwritableDirectoryIsAClearErrorNotACrash) {
