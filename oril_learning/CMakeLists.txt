@@ -211,4 +211,19 @@ if(CATKIN_ENABLE_TESTING)
     ${catkin_EXPORTED_TARGETS})
   add_rostest(test/policy_node_realtime.test
     DEPENDENCIES ${PROJECT_NAME}_policy_node_rostest)
+
+  # Resume through `train` (SIGINT, then the same command) and learner_node.
+  add_rostest_gtest(${PROJECT_NAME}_train_resume_rostest
+    test/train_resume.test test/train_resume_rostest.cpp)
+  target_include_directories(${PROJECT_NAME}_train_resume_rostest SYSTEM
+    PRIVATE ${catkin_INCLUDE_DIRS})
+  target_compile_options(${PROJECT_NAME}_train_resume_rostest PRIVATE
+    ${ORIL_WARNINGS})
+  target_compile_definitions(${PROJECT_NAME}_train_resume_rostest PRIVATE
+    ORIL_TRAIN_PATH="$<TARGET_FILE:train>"
+    ORIL_LEARNER_NODE_PATH="$<TARGET_FILE:learner_node>")
+  target_link_libraries(${PROJECT_NAME}_train_resume_rostest ${PROJECT_NAME}_ros
+    ${catkin_LIBRARIES})
+  add_dependencies(${PROJECT_NAME}_train_resume_rostest train learner_node
+    ${catkin_EXPORTED_TARGETS})
 endif()
