@@ -41,6 +41,7 @@ if(CATKIN_ENABLE_TESTING)
   # record.launch + sim.launch: N episodes -> N complete bags, exact counts
   # (checked by oril_recorder's record_episodes_test).
   add_rostest(test/record_sim.test)
+  add_rostest(test/record_sim_realtime.test)
   # record_multi_robot.launch: 2 robots, one recorder, one dataset; the
   # learner loads both robots' episodes.
   add_rostest(test/record_multi_robot.test)

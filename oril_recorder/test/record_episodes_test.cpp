@@ -101,8 +101,12 @@ TEST(RecordEpisodes, EveryEpisodeGivesOneExactBag) {
       const TopicStamps found = it == stamps.end() ? TopicStamps{} : it->second;
       // The events: START and END (stamped at END, outside the window).
       const bool events = topic == "/episode";
-      EXPECT_EQ(events ? found.messages : found.distinct_inside, p.counts[i])
-          << topic << (events ? " (events)" : " (steps)");
+      // A count < 0: any (e.g. commands of a real-time agent, which may
+      // skip a step); the coverage rule (status complete) still holds.
+      if (p.counts[i] >= 0) {
+        EXPECT_EQ(events ? found.messages : found.distinct_inside, p.counts[i])
+            << topic << (events ? " (events)" : " (steps)");
+      }
       EXPECT_EQ(s.topics.count(topic) ? s.topics.at(topic).count : 0u,
                 static_cast<uint64_t>(found.messages))
           << "summary of " << topic;
