@@ -6,7 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
   diagnostic_updater geometry_msgs oril_msgs rosbag_storage roscpp sensor_msgs std_msgs
-  std_srvs tf2 tf2_msgs)
+  std_srvs tf2 tf2_msgs topic_tools)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(Torch REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -18,7 +18,7 @@ catkin_package(
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_safety
     ${PROJECT_NAME}_deploy
   CATKIN_DEPENDS diagnostic_updater geometry_msgs oril_msgs rosbag_storage roscpp
-    sensor_msgs std_msgs std_srvs tf2 tf2_msgs
+    sensor_msgs std_msgs std_srvs tf2 tf2_msgs topic_tools
 )
 
 # Warnings are errors in our own targets only.
@@ -108,6 +108,7 @@ target_link_libraries(distributed_benchmark ${PROJECT_NAME}_core CLI11::CLI11)
 # and latency percentiles: ROS-free, no LibTorch.
 add_library(${PROJECT_NAME}_safety
   src/command_safety.cpp
+  src/jaco_driver_command.cpp
   src/latency_stats.cpp
 )
 target_include_directories(${PROJECT_NAME}_safety PUBLIC include)
@@ -124,6 +125,15 @@ target_compile_options(policy_node PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(policy_node ${PROJECT_NAME}_deploy ${PROJECT_NAME}_safety
   yaml-cpp)
 
+# `rosrun oril_learning jaco_driver_bridge`: policy commands -> kinova-ros.
+add_executable(jaco_driver_bridge nodes/jaco_driver_bridge.cpp)
+target_include_directories(jaco_driver_bridge SYSTEM PRIVATE
+  ${catkin_INCLUDE_DIRS})
+target_compile_options(jaco_driver_bridge PRIVATE ${ORIL_WARNINGS})
+target_link_libraries(jaco_driver_bridge ${PROJECT_NAME}_safety
+  ${catkin_LIBRARIES})
+add_dependencies(jaco_driver_bridge ${catkin_EXPORTED_TARGETS})
+
 # Prints inference latency p50/p99 (state, 64x64 pixels) and 20 Hz loop
 # jitter (not a test).
 add_executable(policy_latency_benchmark benchmark/policy_latency_benchmark.cpp)
@@ -133,7 +143,7 @@ target_link_libraries(policy_latency_benchmark ${PROJECT_NAME}_deploy
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_benchmark
     distributed_benchmark train learner_node bag_conversion_benchmark ${PROJECT_NAME}_safety
-    ${PROJECT_NAME}_deploy policy_node policy_latency_benchmark
+    ${PROJECT_NAME}_deploy policy_node policy_latency_benchmark jaco_driver_bridge
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -189,6 +199,7 @@ if(CATKIN_ENABLE_TESTING)
   # Policy node: safety math and live observation assembly (no master).
   catkin_add_gtest(${PROJECT_NAME}_deploy_test
     test/command_safety_test.cpp
+    test/jaco_driver_command_test.cpp
     test/observation_assembler_test.cpp
   )
   target_compile_options(${PROJECT_NAME}_deploy_test PRIVATE ${ORIL_WARNINGS})
@@ -211,6 +222,17 @@ if(CATKIN_ENABLE_TESTING)
     ${catkin_EXPORTED_TARGETS})
   add_rostest(test/policy_node_realtime.test
     DEPENDENCIES ${PROJECT_NAME}_policy_node_rostest)
+
+  # The Jaco driver bridge against a test playing the kinova-ros driver.
+  add_rostest_gtest(${PROJECT_NAME}_jaco_driver_rostest
+    test/jaco_driver_bridge.test test/jaco_driver_bridge_rostest.cpp)
+  target_include_directories(${PROJECT_NAME}_jaco_driver_rostest SYSTEM
+    PRIVATE ${catkin_INCLUDE_DIRS})
+  target_compile_options(${PROJECT_NAME}_jaco_driver_rostest PRIVATE
+    ${ORIL_WARNINGS})
+  target_link_libraries(${PROJECT_NAME}_jaco_driver_rostest ${catkin_LIBRARIES})
+  add_dependencies(${PROJECT_NAME}_jaco_driver_rostest jaco_driver_bridge
+    ${catkin_EXPORTED_TARGETS})
 
   # Resume through `train` (SIGINT, then the same command) and learner_node.
   add_rostest_gtest(${PROJECT_NAME}_train_resume_rostest

@@ -34,6 +34,7 @@
   <!-- policy node: diagnostics, enable service -->
   <depend>diagnostic_updater</depend>
   <depend>std_srvs</depend>
+  <depend>topic_tools</depend>
   <depend>libopencv-dev</depend>
 
   <!-- plot_training -->

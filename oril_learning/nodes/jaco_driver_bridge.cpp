@@ -1,0 +1,203 @@
+// `rosrun oril_learning jaco_driver_bridge`: drives a Jaco 2 through the
+// kinova-ros driver with the policy node's commands. Wiring only; the
+// conversion, hold, timeout and finger goals are JacoDriverCommand's.
+//   command (oril_msgs/ActionCommand, rad/s)  ->  <driver>/in/joint_velocity
+//     (kinova_msgs/JointVelocity, deg/s, re-sent at ~rate, zeros when the
+//     command is older than ~command_timeout or ~enable is false)
+//   finger velocities (integrated)  ->  <driver>/fingers_action/
+//     finger_positions/goal (kinova_msgs/SetFingersPositionActionGoal)
+//   <driver>/out/joint_state: where the finger targets start.
+// Types are published by name, md5sum and definition (kinova_msgs is not
+// in Debian); a driver built from kinova-ros receives them as its own.
+#include <oril_msgs/ActionCommand.h>
+#include <ros/ros.h>
+#include <ros/serialization.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/SetBool.h>
+#include <topic_tools/shape_shifter.h>
+
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "oril_learning/jaco_driver_command.h"
+
+namespace {
+
+using oril_learning::kFingerGoalDefinition;
+using oril_learning::kFingerGoalMd5;
+using oril_learning::kFingerGoalType;
+using oril_learning::kJointVelocityDefinition;
+using oril_learning::kJointVelocityMd5;
+using oril_learning::kJointVelocityType;
+
+double Steady() { return ros::SteadyTime::now().toSec(); }
+
+ros::Publisher AdvertiseRaw(ros::NodeHandle& nh, const std::string& topic,
+                            const std::string& type, const std::string& md5,
+                            const std::string& definition) {
+  topic_tools::ShapeShifter shape;
+  shape.morph(md5, type, definition, "false");
+  return shape.advertise(nh, topic, 10);
+}
+
+void PublishRaw(const ros::Publisher& pub, const std::string& type,
+                const std::string& md5, const std::string& definition,
+                std::vector<uint8_t> bytes) {
+  topic_tools::ShapeShifter shape;
+  shape.morph(md5, type, definition, "false");
+  ros::serialization::IStream stream(bytes.data(),
+                                     static_cast<uint32_t>(bytes.size()));
+  shape.read(stream);
+  pub.publish(shape);
+}
+
+class JacoDriverBridge {
+ public:
+  JacoDriverBridge(ros::NodeHandle& nh, ros::NodeHandle& pnh)
+      : command_(LoadOptions(pnh)) {
+    std::string driver = "j2n6s300_driver";
+    pnh.param("driver", driver, driver);
+    double rate = 100.0;
+    pnh.param("rate", rate, rate);
+    if (!(rate > 0.0)) {
+      throw std::invalid_argument("parameter " + pnh.resolveName("rate") +
+                                  " must be > 0 [Hz]");
+    }
+    velocity_pub_ =
+        AdvertiseRaw(nh, driver + "/in/joint_velocity", kJointVelocityType,
+                     kJointVelocityMd5, kJointVelocityDefinition);
+    finger_pub_ =
+        AdvertiseRaw(nh, driver + "/fingers_action/finger_positions/goal",
+                     kFingerGoalType, kFingerGoalMd5, kFingerGoalDefinition);
+    command_sub_ =
+        nh.subscribe("command", 10, &JacoDriverBridge::OnCommand, this);
+    joint_state_sub_ = nh.subscribe(driver + "/out/joint_state", 10,
+                                    &JacoDriverBridge::OnJointState, this);
+    enable_srv_ =
+        pnh.advertiseService("enable", &JacoDriverBridge::OnEnable, this);
+    timer_ = nh.createSteadyTimer(ros::WallDuration(1.0 / rate),
+                                  &JacoDriverBridge::OnTimer, this);
+    ROS_INFO(
+        "jaco_driver_bridge: %s -> %s at %.0f Hz (deg/s; zeros after %.2f s "
+        "without a command), fingers -> %s",
+        command_sub_.getTopic().c_str(), velocity_pub_.getTopic().c_str(), rate,
+        options_.command_timeout, finger_pub_.getTopic().c_str());
+  }
+
+ private:
+  oril_learning::JacoCommandOptions LoadOptions(ros::NodeHandle& pnh) {
+    std::string prefix = "j2n6s300";
+    pnh.param("joint_prefix", prefix, prefix);
+    for (int i = 1; i <= 6; ++i) {
+      options_.arm_joints.push_back(prefix + "_joint_" + std::to_string(i));
+    }
+    for (int i = 1; i <= 3; ++i) {
+      options_.finger_joints.push_back(prefix + "_joint_finger_" +
+                                       std::to_string(i));
+    }
+    pnh.param("command_timeout", options_.command_timeout,
+              options_.command_timeout);
+    pnh.param("finger_max_turns", options_.finger_max_turns,
+              options_.finger_max_turns);
+    pnh.param("finger_goal_min_change", options_.finger_goal_min_change,
+              options_.finger_goal_min_change);
+    pnh.param("finger_goal_period", options_.finger_goal_period,
+              options_.finger_goal_period);
+    return options_;
+  }
+
+  void OnCommand(const oril_msgs::ActionCommand& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string problem =
+        command_.SetCommand(msg.name, msg.velocity, Steady());
+    if (!problem.empty()) {
+      ROS_ERROR_THROTTLE(1.0,
+                         "jaco_driver_bridge: command on %s refused (%s); "
+                         "the arm gets zeros once the last one is stale",
+                         command_sub_.getTopic().c_str(), problem.c_str());
+    }
+  }
+
+  void OnJointState(const sensor_msgs::JointState& msg) {
+    std::array<double, 3> fingers{};
+    for (size_t i = 0; i < 3; ++i) {
+      const auto it = std::find(msg.name.begin(), msg.name.end(),
+                                options_.finger_joints[i]);
+      const size_t index = static_cast<size_t>(it - msg.name.begin());
+      if (it == msg.name.end() || index >= msg.position.size()) return;
+      fingers[i] = msg.position[index];
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    command_.SetFingerPositions(fingers);
+  }
+
+  bool OnEnable(std_srvs::SetBool::Request& request,
+                std_srvs::SetBool::Response& response) {
+    enabled_ = request.data;
+    response.success = true;
+    response.message = enabled_ ? "commands pass to the driver"
+                                : "disabled: sending zero velocity";
+    ROS_INFO("jaco_driver_bridge: %s", response.message.c_str());
+    return true;
+  }
+
+  void OnTimer(const ros::SteadyTimerEvent&) {
+    oril_learning::JointVelocityDeg velocity;
+    std::optional<oril_learning::FingerTurns> goal;
+    const double now = Steady();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const bool fresh = command_.CommandAge(now) <= options_.command_timeout;
+      if (was_fresh_ && !fresh) {
+        ROS_WARN("jaco_driver_bridge: no command for %.2f s: sending zeros",
+                 options_.command_timeout);
+      }
+      was_fresh_ = fresh;
+      velocity = command_.Tick(now, enabled_);
+      if (enabled_) goal = command_.FingerGoal(now);
+    }
+    PublishRaw(velocity_pub_, kJointVelocityType, kJointVelocityMd5,
+               kJointVelocityDefinition,
+               oril_learning::SerializeJointVelocity(velocity));
+    if (goal) {
+      const ros::Time stamp = ros::Time::now();
+      const std::string id = ros::this_node::getName() + "-fingers-" +
+                             std::to_string(++goals_) + "-" +
+                             std::to_string(stamp.toSec());
+      PublishRaw(finger_pub_, kFingerGoalType, kFingerGoalMd5,
+                 kFingerGoalDefinition,
+                 oril_learning::SerializeFingerGoal(
+                     *goal, static_cast<int64_t>(stamp.toNSec()), "", id));
+    }
+  }
+
+  oril_learning::JacoCommandOptions options_;
+  std::mutex mutex_;
+  oril_learning::JacoDriverCommand command_;
+  std::atomic<bool> enabled_{true};
+  bool was_fresh_ = false;
+  uint64_t goals_ = 0;
+  ros::Publisher velocity_pub_, finger_pub_;
+  ros::Subscriber command_sub_, joint_state_sub_;
+  ros::ServiceServer enable_srv_;
+  ros::SteadyTimer timer_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "jaco_driver_bridge");
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  try {
+    JacoDriverBridge bridge(nh, pnh);
+    ros::spin();
+  } catch (const std::exception& error) {
+    ROS_FATAL("jaco_driver_bridge: %s", error.what());
+    return 1;
+  }
+  return 0;
+}
