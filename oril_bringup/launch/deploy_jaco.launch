@@ -10,7 +10,7 @@
        rosservice call /policy_node/enable false
      Dry run first: bridge:=false, then `rostopic echo /command`. -->
 <launch>
-  <arg name="policy" doc="policy artifact folder (<training output_dir>/policy)"/>
+  <arg name="policy" doc="policy artifact folder (policy/ in the training output_dir)"/>
   <arg name="rate" default="20.0" doc="policy rate [Hz]"/>
   <arg name="driver" default="j2n6s300_driver" doc="namespace of the kinova-ros driver's topics"/>
   <arg name="joint_prefix" default="j2n6s300" doc="prefix of the driver's joint names"/>
