@@ -60,5 +60,31 @@ fi
 write_case clang_format "$format_status" "$format_out"
 [[ $format_status -ne 0 ]] && status=1
 
-[[ $status -eq 0 ]] && echo "lint: catkin_lint and clang-format clean"
+# Launch files: every argument a user can set carries doc= (what
+# `roslaunch --ros-args` shows), and every file parses.
+mapfile -t launches < <(git ls-files --cached --others --exclude-standard -- '*.launch')
+docs_out=$("$PYTHON_EXECUTABLE" - "${launches[@]}" <<'PY'
+import sys
+import xml.etree.ElementTree as ET
+for path in sys.argv[1:]:
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as error:
+        print("%s: %s" % (path, error))
+        continue
+    for arg in root.iter("arg"):
+        if "value" not in arg.attrib and not arg.get("doc", "").strip():
+            print("%s: argument '%s' has no doc=" % (path, arg.get("name")))
+PY
+)
+docs_status=0
+if [[ -n $docs_out ]]; then
+  docs_status=1
+  echo "launch files:"
+  echo "$docs_out"
+fi
+write_case launch_docs "$docs_status" "$docs_out"
+[[ $docs_status -ne 0 ]] && status=1
+
+[[ $status -eq 0 ]] && echo "lint: catkin_lint, clang-format and launch docs clean"
 exit $status

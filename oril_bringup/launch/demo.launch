@@ -6,19 +6,15 @@
        roslaunch oril_bringup demo.launch dir:=/tmp/oril_demo/data/bags episodes:=40
      Every episode becomes <dir>/<episode_id>.bag + .yaml (oril_recorder). -->
 <launch>
-  <arg name="dir"/>
-  <arg name="task" default="lift"/>
-  <arg name="episodes" default="40"/>
-  <!-- Episode i uses seed base_seed + i. -->
-  <arg name="base_seed" default="0"/>
-  <!-- Control steps per episode (0.05 s each). -->
-  <arg name="episode_length" default="150"/>
-  <!-- Recorded topics; the demo learns from state, so no camera by default. -->
-  <arg name="topics" default="[joint_states, object_poses, command, task_status, /tf, /tf_static]"/>
-  <!-- Optional evaluation report of the generated episodes (ground truth per source). -->
-  <arg name="report_dir" default=""/>
-  <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml"/>
-  <arg name="output" default="screen"/>
+  <arg name="dir" doc="folder of the recorded episode bags"/>
+  <arg name="task" default="lift" doc="reach, lift, slide, box, insertion or stack"/>
+  <arg name="episodes" default="40" doc="episodes to simulate and record"/>
+  <arg name="base_seed" default="0" doc="Episode i uses seed base_seed + i."/>
+  <arg name="episode_length" default="150" doc="Control steps per episode (0.05 s each)."/>
+  <arg name="topics" default="[joint_states, object_poses, command, task_status, /tf, /tf_static]" doc="Recorded topics; the demo learns from state, so no camera by default."/>
+  <arg name="report_dir" default="" doc="Optional evaluation report of the generated episodes (ground truth per source)."/>
+  <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
+  <arg name="output" default="screen" doc="where node output goes: screen | log"/>
 
   <include file="$(find oril_bringup)/launch/record.launch">
     <arg name="dir" value="$(arg dir)"/>

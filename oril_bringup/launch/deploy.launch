@@ -6,25 +6,15 @@
      publishes `command` (oril_msgs/ActionCommand); service ~enable
      (std_srvs/SetBool); /diagnostics. Parameters: config/deploy.yaml. -->
 <launch>
-  <!-- Policy artifact directory (<training output_dir>/policy). -->
-  <arg name="policy"/>
-  <!-- timer (real robot, real-time sim) | observation (lockstep sim, bags) -->
-  <arg name="trigger" default="timer"/>
-  <!-- Control rate [Hz]. -->
-  <arg name="rate" default="20.0"/>
-  <!-- true: mode of the most likely component; false: sampled. -->
-  <arg name="deterministic" default="true"/>
-  <!-- Namespace of the robot's topics. -->
-  <arg name="ns" default="/"/>
-  <!-- tf_prefix of the robot's frames on the shared /tf ("" = none), e.g.
-       ns:=robot_1 frame_prefix:=robot_1 for a robot of
-       record_multi_robot.launch. -->
-  <arg name="frame_prefix" default=""/>
-  <!-- Topic the commands go to (relative to ns), e.g. policy_command when
-       replaying a bag that holds the recorded command. -->
-  <arg name="command" default="command"/>
-  <arg name="config" default="$(find oril_bringup)/config/deploy.yaml"/>
-  <arg name="output" default="screen"/>
+  <arg name="policy" doc="Policy artifact directory (&lt;training output_dir&gt;/policy)."/>
+  <arg name="trigger" default="timer" doc="timer (real robot, real-time sim) | observation (lockstep sim, bags)"/>
+  <arg name="rate" default="20.0" doc="Control rate [Hz]."/>
+  <arg name="deterministic" default="true" doc="true: mode of the most likely component; false: sampled."/>
+  <arg name="ns" default="/" doc="Namespace of the robot's topics."/>
+  <arg name="frame_prefix" default="" doc="tf_prefix of the robot's frames on the shared /tf (empty = none), e.g. ns:=robot_1 frame_prefix:=robot_1 for a robot of record_multi_robot.launch."/>
+  <arg name="command" default="command" doc="Topic the commands go to (relative to ns), e.g. policy_command when replaying a bag that holds the recorded command."/>
+  <arg name="config" default="$(find oril_bringup)/config/deploy.yaml" doc="policy node parameters (safety limits, timeouts): YAML"/>
+  <arg name="output" default="screen" doc="where node output goes: screen | log"/>
 
   <group ns="$(arg ns)">
     <node pkg="oril_learning" type="policy_node" name="policy_node" output="$(arg output)" required="true">

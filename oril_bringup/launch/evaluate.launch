@@ -7,34 +7,21 @@
      Dry run without a learned policy (the scripted agent acts instead):
        roslaunch oril_bringup evaluate.launch policy_node:=false source:=scripted/expert report_dir:=/tmp/eval_expert -->
 <launch>
-  <!-- Policy artifact folder (<train output>/policy). -->
-  <arg name="policy" default=""/>
-  <!-- Name of the policy in EpisodeEvent.source (policy/<name>) and the report. -->
-  <arg name="name" default="policy"/>
-  <!-- Who acts: policy/<name> (the policy node); scripted/* lets the scripted agent act. -->
-  <arg name="source" default="policy/$(arg name)"/>
-  <!-- Start the policy node (false: another node answers `command`). -->
-  <arg name="policy_node" default="$(eval arg('source').startswith('policy/'))"/>
-  <!-- reach, lift, slide, box, insertion, stack -->
-  <arg name="task" default="lift"/>
-  <arg name="episodes" default="10"/>
-  <!-- Episode i uses seed base_seed + i; keep it apart from the training seeds. -->
-  <arg name="base_seed" default="100000"/>
-  <!-- Control steps per episode (0.05 s each). -->
-  <arg name="episode_length" default="150"/>
-  <!-- Folder of the report; "" = log only. -->
-  <arg name="report_dir" default=""/>
-  <!-- Mode of the most likely mixture component (false: sample actions). -->
-  <arg name="deterministic" default="true"/>
-  <!-- Give up on an episode after this long [s, wall]. -->
-  <arg name="episode_timeout" default="120"/>
-  <arg name="bridge_config" default="$(find oril_bringup)/config/sim.yaml"/>
-  <arg name="runner_config" default="$(find oril_bringup)/config/evaluate.yaml"/>
-  <arg name="output" default="screen"/>
-  <!-- A recorder node (e.g. `rosbag record __name:=eval_recorder ...`) the
-       runner waits for before the first START, so that every step of the
-       evaluation is recorded; "" = none. -->
-  <arg name="wait_for_recorder" default=""/>
+  <arg name="policy" default="" doc="Policy artifact folder (&lt;train output&gt;/policy)."/>
+  <arg name="name" default="policy" doc="Name of the policy in EpisodeEvent.source (policy/&lt;name&gt;) and the report."/>
+  <arg name="source" default="policy/$(arg name)" doc="Who acts: policy/&lt;name&gt; (the policy node); scripted/* lets the scripted agent act."/>
+  <arg name="policy_node" default="$(eval arg('source').startswith('policy/'))" doc="Start the policy node (false: another node answers `command`)."/>
+  <arg name="task" default="lift" doc="reach, lift, slide, box, insertion, stack"/>
+  <arg name="episodes" default="10" doc="episodes to run"/>
+  <arg name="base_seed" default="100000" doc="Episode i uses seed base_seed + i; keep it apart from the training seeds."/>
+  <arg name="episode_length" default="150" doc="Control steps per episode (0.05 s each)."/>
+  <arg name="report_dir" default="" doc="Folder of the report; empty = log only."/>
+  <arg name="deterministic" default="true" doc="Mode of the most likely mixture component (false: sample actions)."/>
+  <arg name="episode_timeout" default="120" doc="Give up on an episode after this long [s, wall]."/>
+  <arg name="bridge_config" default="$(find oril_bringup)/config/sim.yaml" doc="simulator parameters (YAML)"/>
+  <arg name="runner_config" default="$(find oril_bringup)/config/evaluate.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
+  <arg name="output" default="screen" doc="where node output goes: screen | log"/>
+  <arg name="wait_for_recorder" default="" doc="A recorder node (e.g. `rosbag record __name:=eval_recorder ...`) the runner waits for before the first START, so that every step of the evaluation is recorded; empty = none."/>
 
   <include file="$(find oril_sim_bridge)/launch/sim_bridge.launch">
     <arg name="task" value="$(arg task)"/>

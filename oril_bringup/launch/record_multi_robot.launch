@@ -8,31 +8,20 @@
      (robot_1/base_link). Clock: no /clock, use_sim_time false (the
      simulators step independently, so stamps are the wall clock). -->
 <launch>
-  <!-- Directory of the episode bags and summaries, shared by all robots. -->
-  <arg name="dir"/>
-  <!-- Number of robots, 1..4. -->
-  <arg name="robots" default="2"/>
-  <arg name="task" default="reach"/>
-  <!-- lockstep | realtime -->
-  <arg name="mode" default="lockstep"/>
-  <!-- Episodes per robot. -->
-  <arg name="episodes" default="10"/>
-  <arg name="episode_length" default="400"/>
-  <arg name="base_seed" default="0"/>
-  <!-- lockstep: control steps per wall second of ALL robots together,
-       shared equally (0 = each as fast as its agent answers). One recorder
-       keeps up with about 1000 simulator steps/s (64x64 images); beyond,
-       END events fall behind the data and episodes come out incomplete. -->
-  <arg name="total_step_rate" default="800"/>
-  <!-- Seeds between the first episodes of two consecutive robots. -->
-  <arg name="seed_stride" default="100000"/>
-  <!-- Recorded per robot (relative) or shared (absolute, tf filed by frame
-       prefix); the episode topic is always added. -->
-  <arg name="topics" default="[camera/image_raw, camera/camera_info, joint_states, object_poses, command, task_status, /tf, /tf_static]"/>
-  <arg name="lz4" default="false"/>
-  <arg name="shutdown_when_done" default="true"/>
-  <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml"/>
-  <arg name="output" default="screen"/>
+  <arg name="dir" doc="Directory of the episode bags and summaries, shared by all robots."/>
+  <arg name="robots" default="2" doc="Number of robots, 1..4."/>
+  <arg name="task" default="reach" doc="reach, lift, slide, box, insertion or stack"/>
+  <arg name="mode" default="lockstep" doc="lockstep | realtime"/>
+  <arg name="episodes" default="10" doc="Episodes per robot."/>
+  <arg name="episode_length" default="400" doc="control steps per episode (0.05 s each)"/>
+  <arg name="base_seed" default="0" doc="episode i uses seed base_seed + i"/>
+  <arg name="total_step_rate" default="800" doc="lockstep: control steps per wall second of ALL robots together, shared equally (0 = each as fast as its agent answers). One recorder keeps up with about 1000 simulator steps/s (64x64 images); beyond, END events fall behind the data and episodes come out incomplete."/>
+  <arg name="seed_stride" default="100000" doc="Seeds between the first episodes of two consecutive robots."/>
+  <arg name="topics" default="[camera/image_raw, camera/camera_info, joint_states, object_poses, command, task_status, /tf, /tf_static]" doc="Recorded per robot (relative) or shared (absolute, tf filed by frame prefix); the episode topic is always added."/>
+  <arg name="lz4" default="false" doc="lz4 chunk compression of the bags"/>
+  <arg name="shutdown_when_done" default="true" doc="end the launch when every runner is done"/>
+  <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
+  <arg name="output" default="screen" doc="where node output goes: screen | log"/>
 
   <param name="/use_sim_time" value="false"/>
 

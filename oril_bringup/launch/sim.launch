@@ -7,27 +7,18 @@
      joint_states, object_poses, task_status, episode, command (in);
      service reset_episode; tf; /clock when use_sim_time. -->
 <launch>
-  <!-- reach, lift, slide, box, insertion, stack -->
-  <arg name="task" default="reach"/>
-  <!-- lockstep | realtime -->
-  <arg name="mode" default="lockstep"/>
-  <!-- Stamps from the simulated clock (published on /clock). -->
-  <arg name="use_sim_time" default="true"/>
-  <!-- The scripted agent answers episodes whose source is scripted/*. -->
-  <arg name="agent" default="true"/>
-  <!-- Source of the episodes started without the runner. -->
-  <arg name="source" default="scripted/expert"/>
-  <!-- The runner drives `episodes` episodes with the mix of sim_runner.yaml. -->
-  <arg name="runner" default="false"/>
-  <arg name="episodes" default="10"/>
-  <arg name="base_seed" default="0"/>
-  <!-- Control steps per episode (20 s at 20 Hz). -->
-  <arg name="episode_length" default="400"/>
-  <arg name="bridge_config" default="$(find oril_bringup)/config/sim.yaml"/>
-  <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml"/>
-  <!-- With the runner: the recorder it waits for before the first episode
-       (record.launch's /recorder; "" = no recording, start at once). -->
-  <arg name="wait_for_recorder" default="/recorder"/>
+  <arg name="task" default="reach" doc="reach, lift, slide, box, insertion, stack"/>
+  <arg name="mode" default="lockstep" doc="lockstep | realtime"/>
+  <arg name="use_sim_time" default="true" doc="Stamps from the simulated clock (published on /clock)."/>
+  <arg name="agent" default="true" doc="The scripted agent answers episodes whose source is scripted/*."/>
+  <arg name="source" default="scripted/expert" doc="Source of the episodes started without the runner."/>
+  <arg name="runner" default="false" doc="The runner drives `episodes` episodes with the mix of sim_runner.yaml."/>
+  <arg name="episodes" default="10" doc="episodes to run"/>
+  <arg name="base_seed" default="0" doc="episode i uses seed base_seed + i"/>
+  <arg name="episode_length" default="400" doc="Control steps per episode (20 s at 20 Hz)."/>
+  <arg name="bridge_config" default="$(find oril_bringup)/config/sim.yaml" doc="simulator parameters (YAML)"/>
+  <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
+  <arg name="wait_for_recorder" default="/recorder" doc="With the runner: the recorder it waits for before the first episode (record.launch's /recorder; empty = no recording, start at once)."/>
 
   <include file="$(find oril_sim_bridge)/launch/sim_bridge.launch">
     <arg name="task" value="$(arg task)"/>

@@ -7,35 +7,21 @@
      No /clock: several lockstep simulators cannot share one clock, so
      stamps are the wall clock (use_sim_time false; see the README). -->
 <launch>
-  <!-- Robot id: namespace, frame prefix and episode id prefix. -->
-  <arg name="robot"/>
-  <!-- reach, lift, slide, box, insertion, stack -->
-  <arg name="task" default="reach"/>
-  <!-- lockstep (as fast as the agent answers) | realtime (20 Hz) -->
-  <arg name="mode" default="lockstep"/>
-  <!-- Episodes of this robot; seeds base_seed .. base_seed + episodes - 1. -->
-  <arg name="episodes" default="10"/>
-  <arg name="base_seed" default="0"/>
-  <!-- Control steps per episode. -->
-  <arg name="episode_length" default="400"/>
-  <!-- lockstep: at most this many steps per wall second (0 = unlimited). -->
-  <arg name="max_step_rate" default="0"/>
-  <!-- Before its first reset the runner waits for this recorder ("" = none)
-       to listen on every topic it records, and for the actors' commands to
-       reach the simulator. -->
-  <arg name="wait_for_recorder" default="/recorder"/>
-  <arg name="wait_for_actors" default="[/$(arg robot)/scripted_agent]"/>
-  <!-- Wall seconds between the recorder being connected and the first reset. -->
-  <arg name="start_delay" default="1.0"/>
-  <!-- Wall seconds between an END and the next reset: lets the recorder file
-       END before the next episode's first messages (wall-clock stamps). -->
-  <arg name="reset_delay" default="0.25"/>
-  <!-- The runner exits when done (it is never required: the other robots
-       go on). -->
-  <arg name="shutdown_when_done" default="true"/>
-  <arg name="bridge_config" default="$(find oril_bringup)/config/sim.yaml"/>
-  <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml"/>
-  <arg name="output" default="screen"/>
+  <arg name="robot" doc="Robot id: namespace, frame prefix and episode id prefix."/>
+  <arg name="task" default="reach" doc="reach, lift, slide, box, insertion, stack"/>
+  <arg name="mode" default="lockstep" doc="lockstep (as fast as the agent answers) | realtime (20 Hz)"/>
+  <arg name="episodes" default="10" doc="Episodes of this robot; seeds base_seed .. base_seed + episodes - 1."/>
+  <arg name="base_seed" default="0" doc="episode i uses seed base_seed + i"/>
+  <arg name="episode_length" default="400" doc="Control steps per episode."/>
+  <arg name="max_step_rate" default="0" doc="lockstep: at most this many steps per wall second (0 = unlimited)."/>
+  <arg name="wait_for_recorder" default="/recorder" doc="Before its first reset the runner waits for this recorder (empty = none) to listen on every topic it records, and for the actors' commands to reach the simulator."/>
+  <arg name="wait_for_actors" default="[/$(arg robot)/scripted_agent]" doc="nodes whose command must reach the bridge before the first START"/>
+  <arg name="start_delay" default="1.0" doc="Wall seconds between the recorder being connected and the first reset."/>
+  <arg name="reset_delay" default="0.25" doc="Wall seconds between an END and the next reset: lets the recorder file END before the next episode's first messages (wall-clock stamps)."/>
+  <arg name="shutdown_when_done" default="true" doc="The runner exits when done (it is never required: the other robots go on)."/>
+  <arg name="bridge_config" default="$(find oril_bringup)/config/sim.yaml" doc="simulator parameters (YAML)"/>
+  <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
+  <arg name="output" default="screen" doc="where node output goes: screen | log"/>
 
   <group ns="$(arg robot)">
     <node pkg="oril_sim_bridge" type="sim_bridge_node" name="sim_bridge"

@@ -6,16 +6,12 @@
      launching again resumes. The same run without a master:
        rosrun oril_learning train -(-)config ... -d ... -u ... -o ... -->
 <launch>
-  <!-- Training config YAML (dataset, agent, training); see oril_learning/README.md. -->
-  <arg name="config" default="$(find oril_bringup)/config/train_sim.yaml" />
-  <!-- Space-separated bag globs overriding the dataset's selection ("" = keep). -->
-  <arg name="demonstrations" default="" />
-  <arg name="unlabeled" default="" />
-  <!-- Run folder overriding training.output_dir ("" = keep). -->
-  <arg name="output_dir" default="" />
-  <!-- Total updates overriding training.steps (0 = keep). -->
-  <arg name="steps" default="0" />
-  <arg name="output" default="screen" />
+  <arg name="config" default="$(find oril_bringup)/config/train_sim.yaml" doc="Training config YAML (dataset, agent, training); see oril_learning/README.md."/>
+  <arg name="demonstrations" default="" doc="Space-separated bag globs overriding the dataset's selection (empty = keep)."/>
+  <arg name="unlabeled" default="" doc="space-separated unlabeled bag globs overriding the dataset's (empty = keep)"/>
+  <arg name="output_dir" default="" doc="Run folder overriding training.output_dir (empty = keep)."/>
+  <arg name="steps" default="0" doc="Total updates overriding training.steps (0 = keep)."/>
+  <arg name="output" default="screen" doc="where node output goes: screen | log"/>
 
   <node pkg="oril_learning" type="learner_node" name="learner" output="$(arg output)"
         required="true">

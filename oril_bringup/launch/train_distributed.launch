@@ -13,23 +13,16 @@
      WORLD_SIZE, MASTER_ADDR, MASTER_PORT set (see oril_learning/README.md).
      roslaunch has no loops: ranks above 4 need more include lines below. -->
 <launch>
-  <!-- Ranks on this machine: 1, 2, 3 or 4. -->
-  <arg name="ranks" default="2" />
-  <!-- Training config YAML (dataset, agent, training). -->
-  <arg name="config" default="$(find oril_bringup)/config/train_sim.yaml" />
-  <!-- Space-separated bag globs overriding the dataset's selection ("" = keep). -->
-  <arg name="demonstrations" default="" />
-  <arg name="unlabeled" default="" />
-  <!-- Run folder overriding training.output_dir ("" = keep); shared by all ranks. -->
-  <arg name="output_dir" default="" />
-  <!-- Total updates overriding training.steps (0 = keep). -->
-  <arg name="steps" default="0" />
-  <!-- Rendezvous: rank 0 serves the store at master_addr:master_port [TCP]. -->
-  <arg name="master_addr" default="127.0.0.1" />
-  <arg name="master_port" default="29500" />
-  <!-- [s] joining the group and every collective; a dead rank fails the rest after this. -->
-  <arg name="timeout" default="300" />
-  <arg name="output" default="screen" />
+  <arg name="ranks" default="2" doc="Ranks on this machine: 1, 2, 3 or 4."/>
+  <arg name="config" default="$(find oril_bringup)/config/train_sim.yaml" doc="Training config YAML (dataset, agent, training)."/>
+  <arg name="demonstrations" default="" doc="Space-separated bag globs overriding the dataset's selection (empty = keep)."/>
+  <arg name="unlabeled" default="" doc="space-separated unlabeled bag globs overriding the dataset's (empty = keep)"/>
+  <arg name="output_dir" default="" doc="Run folder overriding training.output_dir (empty = keep); shared by all ranks."/>
+  <arg name="steps" default="0" doc="Total updates overriding training.steps (0 = keep)."/>
+  <arg name="master_addr" default="127.0.0.1" doc="Rendezvous: rank 0 serves the store at master_addr:master_port [TCP]."/>
+  <arg name="master_port" default="29500" doc="port of rank 0's rendezvous store"/>
+  <arg name="timeout" default="300" doc="[s] joining the group and every collective; a dead rank fails the rest after this."/>
+  <arg name="output" default="screen" doc="where node output goes: screen | log"/>
 
   <include file="$(find oril_bringup)/launch/train_rank.launch">
     <arg name="rank" value="0" />

@@ -1,11 +1,10 @@
 <!-- Our test stream: 3 episodes of 20 images + 40 joint states each. -->
 <launch>
-  <arg name="episodes" default="3" />
-  <arg name="images_per_episode" default="20" />
-  <arg name="joints_per_episode" default="40" />
-  <arg name="joint_rate" default="100" />
-  <!-- Subscribers to wait for on each topic before publishing. -->
-  <arg name="subscribers" default="1" />
+  <arg name="episodes" default="3" doc="episodes to run"/>
+  <arg name="images_per_episode" default="20" doc="camera images per episode"/>
+  <arg name="joints_per_episode" default="40" doc="joint states per episode (a multiple of images_per_episode)"/>
+  <arg name="joint_rate" default="100" doc="[Hz] joint state rate"/>
+  <arg name="subscribers" default="1" doc="Subscribers to wait for on each topic before publishing."/>
   <node pkg="oril_recorder" type="stream_publisher_node" name="stream_publisher"
         output="screen">
     <param name="episodes" value="$(arg episodes)" />

@@ -2,9 +2,9 @@
      process, 64x64 images rendered each step (an image subscriber is
      present), the bridge logs steps/s at every END. -->
 <launch>
-  <arg name="task" default="lift"/>
-  <arg name="episodes" default="3"/>
-  <arg name="use_sim_time" default="true"/>
+  <arg name="task" default="lift" doc="reach, lift, slide, box, insertion or stack"/>
+  <arg name="episodes" default="3" doc="episodes to time"/>
+  <arg name="use_sim_time" default="true" doc="take time from /clock (the simulator publishes it)"/>
   <include file="$(find oril_sim_bridge)/launch/sim_bridge.launch">
     <arg name="task" value="$(arg task)"/>
     <arg name="runner" value="true"/>

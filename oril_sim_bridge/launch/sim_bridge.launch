@@ -1,20 +1,17 @@
 <!-- The bridge, a scripted agent and (optionally) the episode runner. -->
 <launch>
-  <arg name="task" default="reach"/>
-  <arg name="mode" default="lockstep"/>
-  <arg name="use_sim_time" default="false"/>
-  <arg name="agent" default="true"/>
-  <arg name="runner" default="false"/>
-  <arg name="episodes" default="10"/>
-  <arg name="base_seed" default="0"/>
-  <arg name="episode_length" default="400"/>
-  <arg name="source" default="scripted/expert"/>
-  <arg name="bridge_config" default="$(find oril_sim_bridge)/config/sim_bridge.yaml"/>
-  <arg name="runner_config" default="$(find oril_sim_bridge)/config/runner.yaml"/>
-  <!-- The runner starts no episode before this recorder listens on every
-       topic it records ("" = record nothing, start at once) and before the
-       scripted agent's command reaches the bridge. -->
-  <arg name="wait_for_recorder" default=""/>
+  <arg name="task" default="reach" doc="reach, lift, slide, box, insertion or stack"/>
+  <arg name="mode" default="lockstep" doc="lockstep (waits for each command) or realtime (20 Hz wall clock)"/>
+  <arg name="use_sim_time" default="false" doc="take time from /clock (the simulator publishes it)"/>
+  <arg name="agent" default="true" doc="start the scripted agent (false: another node sends command)"/>
+  <arg name="runner" default="false" doc="start the episode runner (seeded episodes of a mix of sources)"/>
+  <arg name="episodes" default="10" doc="episodes to run"/>
+  <arg name="base_seed" default="0" doc="episode i uses seed base_seed + i"/>
+  <arg name="episode_length" default="400" doc="control steps per episode (0.05 s each)"/>
+  <arg name="source" default="scripted/expert" doc="who acts: EpisodeEvent.source of the episodes (scripted/expert, policy/&lt;name&gt;)"/>
+  <arg name="bridge_config" default="$(find oril_sim_bridge)/config/sim_bridge.yaml" doc="simulator parameters (YAML)"/>
+  <arg name="runner_config" default="$(find oril_sim_bridge)/config/runner.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
+  <arg name="wait_for_recorder" default="" doc="The runner starts no episode before this recorder listens on every topic it records (empty = record nothing, start at once) and before the scripted agent's command reaches the bridge."/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <node pkg="oril_sim_bridge" type="sim_bridge_node" name="sim_bridge" output="screen" required="true">

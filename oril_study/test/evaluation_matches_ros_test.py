@@ -108,7 +108,8 @@ class EvaluationMatchesRos(unittest.TestCase):
         log = open(os.path.join(self.run_dir, "record_%s.log" % agent), "w")
         recorder = subprocess.Popen(
             ["roslaunch", "oril_bringup", "record.launch", "dir:=" + bags,
-             "topics:=[command, object_poses]", "output:=log"],
+             "topics:=[command, object_poses]", "use_sim_time:=true",
+             "output:=log"],
             stdout=log, stderr=subprocess.STDOUT)
         try:
             result = subprocess.run(
