@@ -243,7 +243,9 @@ if(CATKIN_ENABLE_TESTING)
     ${ORIL_WARNINGS})
   target_compile_definitions(${PROJECT_NAME}_train_resume_rostest PRIVATE
     ORIL_TRAIN_PATH="$<TARGET_FILE:train>"
-    ORIL_LEARNER_NODE_PATH="$<TARGET_FILE:learner_node>")
+    ORIL_LEARNER_NODE_PATH="$<TARGET_FILE:learner_node>"
+    # oril_bringup owns the launch file (and depends on this package).
+    ORIL_TRAIN_LAUNCH="${CMAKE_CURRENT_SOURCE_DIR}/../oril_bringup/launch/train.launch")
   target_link_libraries(${PROJECT_NAME}_train_resume_rostest ${PROJECT_NAME}_ros
     ${catkin_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_train_resume_rostest train learner_node

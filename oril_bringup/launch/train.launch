@@ -20,5 +20,8 @@
     <param name="unlabeled" value="$(arg unlabeled)" />
     <param name="output_dir" value="$(arg output_dir)" />
     <param name="steps" value="$(arg steps)" />
+    <!-- A finished run ends the launch cleanly (required: a failure ends it
+         too, reported as the death it is). -->
+    <param name="end_launch_when_done" value="true" />
   </node>
 </launch>

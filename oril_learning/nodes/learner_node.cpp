@@ -1,15 +1,19 @@
 // Wires a training run to ROS: parameter ~config (training YAML), progress
 // on ~progress (oril_msgs/TrainingProgress) and each metric on
 // ~metrics/<name> (std_msgs/Float64, for rqt_plot). Shutdown saves a
-// checkpoint; restarting resumes. Data-parallel: ~rank, ~world_size,
+// checkpoint; restarting resumes. ~end_launch_when_done (train.launch): a
+// finished run ends its roslaunch cleanly. Data-parallel: ~rank, ~world_size,
 // ~master_addr, ~master_port, ~backend, ~dist_timeout (override the
 // environment's RANK, WORLD_SIZE, MASTER_ADDR, MASTER_PORT and the config's
 // distributed: keys); give each rank its own node name.
 #include <oril_msgs/TrainingProgress.h>
 #include <ros/ros.h>
+#include <signal.h>
 #include <std_msgs/Float64.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <fstream>
 #include <iterator>
 #include <map>
 #include <sstream>
@@ -17,6 +21,21 @@
 
 #include "oril_learning/distributed.h"
 #include "oril_learning/learner.h"
+
+namespace {
+
+// Asks the roslaunch that started this node to shut down (SIGINT, as
+// Ctrl-C would); false when the parent is not roslaunch.
+bool EndParentLaunch() {
+  const pid_t parent = getppid();
+  std::ifstream cmdline("/proc/" + std::to_string(parent) + "/cmdline");
+  const std::string command((std::istreambuf_iterator<char>(cmdline)), {});
+  if (command.find("roslaunch") == std::string::npos) return false;
+  ROS_INFO("learner: training done; ending the launch");
+  return kill(parent, SIGINT) == 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "learner");
@@ -103,11 +122,23 @@ int main(int argc, char** argv) {
     stop = true;
   });
   int status = 0;
+  bool finished = false;
   try {
-    oril_learning::RunLearner(job, hooks, &stop);  // interrupted is fine too
+    // Interrupted is fine too: the run checkpoints and resumes next time.
+    finished = oril_learning::RunLearner(job, hooks, &stop);
   } catch (const std::exception& error) {
     ROS_FATAL("learner: %s", error.what());
     status = 1;
+  }
+  bool end_launch = false;
+  private_nh.param("end_launch_when_done", end_launch, end_launch);
+  if (finished && end_launch && EndParentLaunch()) {
+    // roslaunch now stops every node, this one included, as after Ctrl-C:
+    // a clean finish, not a "REQUIRED process has died".
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10);
+    while (ros::ok() && ros::WallTime::now() < deadline) {
+      ros::WallDuration(0.05).sleep();
+    }
   }
   ros::shutdown();
   watchdog.join();

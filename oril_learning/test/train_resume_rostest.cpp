@@ -1,6 +1,7 @@
 // Resume through the real entry points: `train` stopped by Ctrl-C (SIGINT)
 // and run again, and `learner_node` shut down and started again, each end
-// with exactly the metrics and weights of one uninterrupted run. The
+// with exactly the metrics and weights of one uninterrupted run; and
+// train.launch ends cleanly when its run is done. The
 // fixture writes the bags; the binaries run as child processes.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -198,6 +199,19 @@ TEST_F(TrainResume, LearnerNodeShutdownThenRestartEqualsAnUninterruptedRun) {
   Child restart(Learner("node"), dir_ + "/node_2.log");
   ASSERT_EQ(restart.Wait(kRunTimeoutS), 0) << ReadAll(dir_ + "/node_2.log");
   ExpectSameAsReference("node");
+}
+
+// train.launch ends by itself when the run is done, cleanly: exit 0 and no
+// "REQUIRED process has died" (the learner ends its launch).
+TEST_F(TrainResume, TrainLaunchEndsCleanlyWhenTheRunIsDone) {
+  const std::string log = dir_ + "/launch.log";
+  Child launch(
+      {"/usr/bin/roslaunch", ORIL_TRAIN_LAUNCH,
+       "config:=" + dir_ + "/train.yaml", "output_dir:=" + dir_ + "/launch"},
+      log);
+  EXPECT_EQ(launch.Wait(kRunTimeoutS), 0) << ReadAll(log);
+  EXPECT_EQ(ReadAll(log).find("has died"), std::string::npos) << ReadAll(log);
+  ExpectSameAsReference("launch");
 }
 
 }  // namespace
