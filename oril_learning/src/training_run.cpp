@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "oril_learning/csv_field.h"
 #include "oril_learning/dataset_config.h"
 #include "oril_learning/distributed.h"
 #include "oril_learning/reward_diagnostics.h"
@@ -334,8 +335,8 @@ void TrainingRun::WriteAnnotations(const AnnotationCallback& on_annotation) {
                            truth.data_ptr<float>() + truth.numel());
     }
     diagnostic_input.push_back(std::move(rewards));
-    summary << e.id << ',' << EpisodeLabelName(e.label) << ',' << e.source
-            << ',' << e.outcome << ',' << e.length << ','
+    summary << CsvField(e.id) << ',' << EpisodeLabelName(e.label) << ','
+            << CsvField(e.source) << ',' << e.outcome << ',' << e.length << ','
             << (e.length > 1 ? sum / (e.length - 1) : 0.0) << '\n';
     if (on_annotation) on_annotation(annotation);
   }

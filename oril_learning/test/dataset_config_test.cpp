@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "oril_learning/csv_field.h"
 #include "oril_learning/training_config.h"
 
 namespace oril_learning {
@@ -134,6 +135,13 @@ TEST(LoadTrainingJobConfig, ResolvesPathsAgainstTheConfigFolder) {
   EXPECT_EQ(job.training.steps, 7);
   EXPECT_EQ(job.agent.agent, "BC_all");
   std::filesystem::remove_all(dir);
+}
+
+TEST(CsvField, QuotesFreeTextOnlyWhenItMustAndDoublesQuotes) {
+  EXPECT_EQ(CsvField("scripted/noisy_0.5"), "scripted/noisy_0.5");
+  EXPECT_EQ(CsvField("teleop, Alice"), "\"teleop, Alice\"");
+  EXPECT_EQ(CsvField("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(CsvField("two\nlines"), "\"two\nlines\"");
 }
 
 }  // namespace
