@@ -234,6 +234,10 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(${PROJECT_NAME}_jaco_driver_rostest jaco_driver_bridge
     ${catkin_EXPORTED_TARGETS})
 
+  # The stop switch and diagnostics from a terminal (rosservice, rostopic,
+  # rosbag) against the bridge.
+  add_rostest(test/stock_tools.test DEPENDENCIES jaco_driver_bridge)
+
   # Resume through `train` (SIGINT, then the same command) and learner_node.
   add_rostest_gtest(${PROJECT_NAME}_train_resume_rostest
     test/train_resume.test test/train_resume_rostest.cpp)

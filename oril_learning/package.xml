@@ -43,5 +43,8 @@
   <test_depend>rosunit</test_depend>
   <!-- policy node rostests: the simulator, launched by the test files -->
   <test_depend>rostest</test_depend>
+  <test_depend>rosbag</test_depend>
+  <test_depend>rosservice</test_depend>
+  <test_depend>rostopic</test_depend>
   <test_depend>oril_sim_bridge</test_depend>
 </package>

@@ -9,6 +9,7 @@
 //   <driver>/out/joint_state: where the finger targets start.
 // Types are published by name, md5sum and definition (kinova_msgs is not
 // in Debian); a driver built from kinova-ros receives them as its own.
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <oril_msgs/ActionCommand.h>
 #include <ros/ros.h>
 #include <ros/serialization.h>
@@ -18,6 +19,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -80,6 +82,11 @@ class JacoDriverBridge {
         pnh.advertiseService("enable", &JacoDriverBridge::OnEnable, this);
     timer_ = nh.createSteadyTimer(ros::WallDuration(1.0 / rate),
                                   &JacoDriverBridge::OnTimer, this);
+    updater_.setHardwareID(driver);
+    updater_.add("jaco_driver_bridge", this, &JacoDriverBridge::Diagnose);
+    diagnostics_timer_ = nh.createSteadyTimer(
+        ros::WallDuration(1.0),
+        [this](const ros::SteadyTimerEvent&) { updater_.force_update(); });
     ROS_INFO(
         "jaco_driver_bridge: %s -> %s at %.0f Hz (deg/s; zeros after %.2f s "
         "without a command), fingers -> %s",
@@ -144,6 +151,30 @@ class JacoDriverBridge {
     return true;
   }
 
+  // /diagnostics (rqt_runtime_monitor): OK while commands pass, WARN when
+  // the arm is held at zero (stale policy, disabled).
+  void Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double age = command_.CommandAge(Steady());
+    const bool fresh = age <= options_.command_timeout;
+    if (!enabled_) {
+      status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                     "disabled: sending zero velocity");
+    } else if (!fresh) {
+      status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                     "no fresh command: sending zero velocity");
+    } else {
+      status.summary(diagnostic_msgs::DiagnosticStatus::OK,
+                     "commands pass to the driver");
+    }
+    status.add("enabled", enabled_ ? "true" : "false");
+    status.add("command age [s]", std::isfinite(age) ? age : -1.0);
+    status.add("messages sent", sent_);
+    status.add("finger goals sent", goals_);
+    status.add("finger positions known",
+               command_.has_finger_positions() ? "true" : "false");
+  }
+
   void OnTimer(const ros::SteadyTimerEvent&) {
     oril_learning::JointVelocityDeg velocity;
     std::optional<oril_learning::FingerTurns> goal;
@@ -162,6 +193,7 @@ class JacoDriverBridge {
     PublishRaw(velocity_pub_, kJointVelocityType, kJointVelocityMd5,
                kJointVelocityDefinition,
                oril_learning::SerializeJointVelocity(velocity));
+    ++sent_;
     if (goal) {
       const ros::Time stamp = ros::Time::now();
       const std::string id = ros::this_node::getName() + "-fingers-" +
@@ -179,7 +211,9 @@ class JacoDriverBridge {
   oril_learning::JacoDriverCommand command_;
   std::atomic<bool> enabled_{true};
   bool was_fresh_ = false;
-  uint64_t goals_ = 0;
+  uint64_t goals_ = 0, sent_ = 0;  // ros::spin: one thread
+  diagnostic_updater::Updater updater_;
+  ros::SteadyTimer diagnostics_timer_;
   ros::Publisher velocity_pub_, finger_pub_;
   ros::Subscriber command_sub_, joint_state_sub_;
   ros::ServiceServer enable_srv_;
