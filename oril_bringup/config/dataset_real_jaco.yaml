@@ -28,7 +28,9 @@ observation:
     - {key: tool_pose, parent: j2n6s300_link_base, child: j2n6s300_end_effector}
   # A 640x480 camera is resized to the model's 64x64. max_age [s]: a 15 Hz
   # camera's frame is at most ~0.07 s old at a step; 0.15 leaves jitter room.
-  image: {topic: camera/color/image_raw, width: 64, height: 64, max_age: 0.15}
+  # Raw sensor_msgs/Image or CompressedImage (jpeg, png: image_transport's
+  # .../compressed, as most labs record it) alike; the bag's type decides.
+  image: {topic: camera/color/image_raw/compressed, width: 64, height: 64, max_age: 0.15}
 action:
   topic: joint_group_velocity_controller/command
   type: std_msgs/Float64MultiArray

@@ -8,6 +8,7 @@
 #include <oril_msgs/ActionCommand.h>
 #include <ros/ros.h>
 #include <std_srvs/SetBool.h>
+#include <topic_tools/shape_shifter.h>
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
@@ -263,11 +264,24 @@ class PolicyNode {
     if (spec.has_image()) {
       const size_t stream = streams_.size();
       streams_.push_back({config.image.topic, NAN});
-      subs_.push_back(nh_.subscribe<sensor_msgs::Image>(
+      // Raw sensor_msgs/Image or CompressedImage (jpeg, png: a camera's
+      // image_raw/compressed), whichever the topic carries.
+      subs_.push_back(nh_.subscribe<topic_tools::ShapeShifter>(
           config.image.topic, 2,
-          [this, stream](const sensor_msgs::Image::ConstPtr& m) {
+          [this, stream, topic = config.image.topic](
+              const topic_tools::ShapeShifter::ConstPtr& m) {
             Guarded(stream, [&](int64_t receipt) {
-              assembler_->AddImage(*m, receipt);
+              if (m->getDataType() == "sensor_msgs/CompressedImage") {
+                assembler_->AddCompressedImage(
+                    *m->instantiate<sensor_msgs::CompressedImage>(), receipt);
+              } else if (m->getDataType() == "sensor_msgs/Image") {
+                assembler_->AddImage(*m->instantiate<sensor_msgs::Image>(),
+                                     receipt);
+              } else {
+                throw oril_learning::SpecMismatch(
+                    topic, "sensor_msgs/Image or sensor_msgs/CompressedImage",
+                    m->getDataType());
+              }
             });
           }));
     }

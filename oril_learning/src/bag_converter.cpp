@@ -281,7 +281,9 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
     if (!config.image.topic.empty()) {
       image_topic = ResolveTopic(types, path, config.image.topic,
                                  "observation.image.topic");
-      CheckType(types, path, image_topic, "sensor_msgs/Image");
+      if (types.at(image_topic) != "sensor_msgs/CompressedImage") {
+        CheckType(types, path, image_topic, "sensor_msgs/Image");
+      }
     }
     if (!config.reward_topic.empty()) {
       reward_topic =
@@ -356,6 +358,14 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
                         return ActionFromMultiArray(*msg, a.joints);
                       }));
         }
+      } else if (topic == image_topic &&
+                 m.getDataType() == "sensor_msgs/CompressedImage") {
+        const auto msg = m.instantiate<sensor_msgs::CompressedImage>();
+        const int64_t t = StampOf(*msg, m);
+        images.Add(t, Converted(path, topic, t, [&] {
+                     return CompressedImageToRgb(*msg, config.image.width,
+                                                 config.image.height);
+                   }));
       } else if (topic == image_topic) {
         const auto msg = m.instantiate<sensor_msgs::Image>();
         const int64_t t = StampOf(*msg, m);

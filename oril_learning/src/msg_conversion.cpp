@@ -1,6 +1,7 @@
 #include "oril_learning/msg_conversion.h"
 
 #include <cmath>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
@@ -82,6 +83,23 @@ void AppendPose(double x, double y, double z, double qx, double qy, double qz,
   }
 }
 
+// rgb8 `rgb` resized to width x height [px] (cv::INTER_AREA; the same for
+// raw and compressed images), row-major.
+std::vector<uint8_t> SizedRgb(const cv::Mat& rgb, int width, int height) {
+  cv::Mat sized;
+  if (rgb.cols == width && rgb.rows == height) {
+    sized = rgb;
+  } else {
+    cv::resize(rgb, sized, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+  }
+  std::vector<uint8_t> out(static_cast<size_t>(width) * height * 3);
+  for (int row = 0; row < height; ++row) {
+    const uint8_t* line = sized.ptr<uint8_t>(row);
+    std::copy(line, line + width * 3, out.begin() + row * width * 3);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<uint8_t> ImageToRgb(const sensor_msgs::Image& image, int width,
@@ -107,18 +125,28 @@ std::vector<uint8_t> ImageToRgb(const sensor_msgs::Image& image, int width,
   } else {
     cv::cvtColor(source, rgb, encoding.to_rgb);
   }
-  cv::Mat sized;
-  if (rgb.cols == width && rgb.rows == height) {
-    sized = rgb;
-  } else {
-    cv::resize(rgb, sized, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+  return SizedRgb(rgb, width, height);
+}
+
+std::vector<uint8_t> CompressedImageToRgb(
+    const sensor_msgs::CompressedImage& image, int width, int height) {
+  if (image.data.empty()) {
+    throw std::invalid_argument("compressed image ('" + image.format +
+                                "') holds no data");
   }
-  std::vector<uint8_t> out(static_cast<size_t>(width) * height * 3);
-  for (int row = 0; row < height; ++row) {
-    const uint8_t* line = sized.ptr<uint8_t>(row);
-    std::copy(line, line + width * 3, out.begin() + row * width * 3);
+  // jpeg or png, whatever `format` says (image_transport writes e.g.
+  // "bgr8; jpeg compressed bgr8"): the bytes tell.
+  const cv::Mat bytes(1, static_cast<int>(image.data.size()), CV_8UC1,
+                      const_cast<uint8_t*>(image.data.data()));
+  const cv::Mat bgr = cv::imdecode(bytes, cv::IMREAD_COLOR);
+  if (bgr.empty()) {
+    throw std::invalid_argument("compressed image ('" + image.format + "', " +
+                                std::to_string(image.data.size()) +
+                                " bytes) does not decode as jpeg or png");
   }
-  return out;
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  return SizedRgb(rgb, width, height);
 }
 
 std::vector<float> JointStateToVector(const sensor_msgs::JointState& state,

@@ -231,6 +231,24 @@ void ObservationAssembler::AddImage(const sensor_msgs::Image& message,
   Insert(&image_, std::move(entry));
 }
 
+void ObservationAssembler::AddCompressedImage(
+    const sensor_msgs::CompressedImage& message, int64_t receipt) {
+  Entry entry;
+  entry.stamp = StampOr(message.header.stamp, receipt);
+  try {
+    entry.image =
+        CompressedImageToRgb(message, static_cast<int>(spec_.image_width),
+                             static_cast<int>(spec_.image_height));
+  } catch (const std::invalid_argument& error) {
+    throw SpecMismatch(config_.image.topic,
+                       "a jpeg or png image convertible to " +
+                           std::to_string(spec_.image_width) + "x" +
+                           std::to_string(spec_.image_height),
+                       "'" + message.format + "' (" + error.what() + ")");
+  }
+  Insert(&image_, std::move(entry));
+}
+
 void ObservationAssembler::AddTf(const tf2_msgs::TFMessage& message,
                                  bool is_static) {
   for (const geometry_msgs::TransformStamped& t : message.transforms) {

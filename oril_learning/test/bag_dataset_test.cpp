@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -129,6 +131,77 @@ TEST_F(BagDatasetTest, CameraAtHalfTheControlRateKeepsEveryStep) {
   EXPECT_NEAR(mapped.episodes[0].ages[1].p99, kControl, 1e-6);
   // An image at every step: never older than the step.
   EXPECT_NEAR(mapped.episodes[1].ages[1].max, 0.0, 1e-6);
+}
+
+// A camera recorded compressed (image_raw/compressed, as most labs record
+// it) converts like its raw twin: png exactly, jpeg at quality 90 within a
+// small error after the same resize (measured: printed).
+TEST_F(BagDatasetTest, CompressedCameraConvertsLikeItsRawTwin) {
+  BagOptions raw;
+  raw.textured_camera = true;
+  WriteBag(Bag("demo_raw"), raw);
+  std::vector<int64_t> sizes;
+  const auto reference = ConvertBag(Bag("demo_raw"), Config(dir_), &sizes);
+  ASSERT_EQ(reference.size(), 1u);
+  ASSERT_EQ(reference[0].steps.size(), static_cast<size_t>(kSteps));
+  DatasetConfig compressed_config = Config(dir_);
+  compressed_config.image.topic = "camera/image_raw/compressed";
+  for (const std::string format : {"png", "jpeg"}) {
+    SCOPED_TRACE(format);
+    BagOptions compressed = raw;
+    compressed.camera_format = format;
+    WriteBag(Bag("demo_" + format), compressed);
+    const auto episodes =
+        ConvertBag(Bag("demo_" + format), compressed_config, &sizes);
+    ASSERT_EQ(episodes.size(), 1u);
+    ASSERT_EQ(episodes[0].steps.size(), reference[0].steps.size());
+    double total = 0.0;
+    int largest = 0;
+    size_t values = 0;
+    for (size_t k = 0; k < episodes[0].steps.size(); ++k) {
+      const auto& got = episodes[0].steps[k].observation.image;
+      const auto& want = reference[0].steps[k].observation.image;
+      ASSERT_EQ(got.size(), want.size());
+      for (size_t i = 0; i < got.size(); ++i) {
+        const int error = std::abs(int{got[i]} - int{want[i]});
+        total += error;
+        largest = std::max(largest, error);
+      }
+      values += got.size();
+      EXPECT_EQ(episodes[0].steps[k].observation.vectors,
+                reference[0].steps[k].observation.vectors);
+    }
+    const double mean = total / static_cast<double>(values);
+    std::printf("[ %s ] mean |error| %.3f, max %d (of 255)\n", format.c_str(),
+                mean, largest);
+    if (format == "png") {
+      EXPECT_EQ(largest, 0) << "png is lossless";
+    } else {
+      EXPECT_LT(mean, 1.0);
+      EXPECT_LE(largest, 8);
+    }
+  }
+  // A frame whose bytes are no image: the error names bag, topic and why.
+  BagOptions bad = raw;
+  bad.camera_format = "jpeg";
+  WriteBag(Bag("demo_bad"), bad);
+  {
+    rosbag::Bag bag(Bag("demo_bad"), rosbag::bagmode::Append);
+    sensor_msgs::CompressedImage junk;
+    junk.header.stamp = At(kStart + 0.5 * kControl);
+    junk.format = "jpeg";
+    junk.data = {1, 2, 3};
+    bag.write("/camera/image_raw/compressed", junk.header.stamp, junk);
+  }
+  try {
+    ConvertBag(Bag("demo_bad"), compressed_config, &sizes);
+    ADD_FAILURE() << "junk converted";
+  } catch (const std::exception& error) {
+    EXPECT_TRUE(Has(error.what(), "demo_bad")) << error.what();
+    EXPECT_TRUE(Has(error.what(), "camera/image_raw/compressed"))
+        << error.what();
+    EXPECT_TRUE(Has(error.what(), "does not decode")) << error.what();
+  }
 }
 
 TEST_F(BagDatasetTest, NamespacedRobotWithPrefixedFramesGivesTheSameSteps) {

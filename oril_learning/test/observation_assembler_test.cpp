@@ -68,6 +68,9 @@ class ObservationAssemblerTest : public ::testing::Test {
                                  receipt);
       } else if (m.getTopic() == "/camera/image_raw") {
         assembler->AddImage(*m.instantiate<sensor_msgs::Image>(), receipt);
+      } else if (m.getTopic() == "/camera/image_raw/compressed") {
+        assembler->AddCompressedImage(
+            *m.instantiate<sensor_msgs::CompressedImage>(), receipt);
       } else if (m.getTopic() == "/object_poses") {
         assembler->AddPoseArray(0, *m.instantiate<geometry_msgs::PoseArray>(),
                                 receipt);
@@ -103,6 +106,33 @@ TEST_F(ObservationAssemblerTest, EqualsTheBagConverterOnTheSameMessages) {
     ++compared;
   }
   // The first step has no earlier object_poses within [t - tol, t].
+  EXPECT_GE(compared, kSteps - 1);
+}
+
+// A jpeg camera (image_raw/compressed): the live node decodes and resizes
+// it exactly as the converter does.
+TEST_F(ObservationAssemblerTest, CompressedCameraGivesTheConvertersImages) {
+  BagOptions jpeg;
+  jpeg.episode_id = "d0";
+  jpeg.camera_format = "jpeg";
+  jpeg.textured_camera = true;
+  WriteBag(bag_, jpeg);
+  AppendPoses(bag_);
+  config_.image.topic = "camera/image_raw/compressed";
+  std::vector<int64_t> sizes;
+  const auto episodes = ConvertBag(bag_, config_, &sizes);
+  ASSERT_EQ(episodes.size(), 1u);
+  ObservationAssembler assembler(config_, SpecFor(config_, sizes), 1000);
+  Feed(&assembler);
+  int compared = 0;
+  for (const ConvertedStep& step : episodes[0].steps) {
+    AssemblyFailure failure;
+    std::string detail;
+    const auto live = assembler.Assemble(step.stamp, &failure, &detail);
+    ASSERT_TRUE(live) << "step at " << step.stamp << ": " << detail;
+    EXPECT_EQ(live->observation.image, step.observation.image);
+    ++compared;
+  }
   EXPECT_GE(compared, kSteps - 1);
 }
 

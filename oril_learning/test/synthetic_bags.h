@@ -8,11 +8,13 @@
 #include <oril_msgs/EpisodeEvent.h>
 #include <oril_msgs/TaskStatus.h>
 #include <rosbag/bag.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <tf2_msgs/TFMessage.h>
 
 #include <limits>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
@@ -48,6 +50,12 @@ struct BagOptions {
   // END on), as a bag closed late holds them.
   int overrun_steps = 0;
   int image_width = 640, image_height = 480;  // [px]
+  // "" = raw sensor_msgs/Image on camera/image_raw; "jpeg" or "png" =
+  // sensor_msgs/CompressedImage on camera/image_raw/compressed, as
+  // image_transport's compressed plugin publishes (jpeg at quality 90).
+  std::string camera_format{};
+  // A gradient (green across, red down) instead of one colour per frame.
+  bool textured_camera = false;
   // A robot recorded in its namespace ("/robot_2": /robot_2/joint_states,
   // ...), and the prefix of its tf frames ("robot_2" -> robot_2/base_link).
   std::string ns{};
@@ -108,11 +116,27 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
       image.step = o.image_width * 3;
       image.data.resize(image.step * o.image_height);
       for (size_t p = 0; p < image.data.size(); p += 3) {
+        const size_t x = (p / 3) % image.width, y = (p / 3) / image.width;
         image.data[p] = static_cast<uint8_t>(k);  // blue
-        image.data[p + 1] = 100;
-        image.data[p + 2] = 200;  // red
+        image.data[p + 1] = o.textured_camera ? x * 255 / image.width : 100;
+        image.data[p + 2] = o.textured_camera ? y * 255 / image.height : 200;
       }
-      bag.write(topic("/camera/image_raw"), when(stamp), image);
+      if (o.camera_format.empty()) {
+        bag.write(topic("/camera/image_raw"), when(stamp), image);
+      } else {
+        // bgr8 bytes as OpenCV encodes them.
+        const cv::Mat bgr(static_cast<int>(image.height),
+                          static_cast<int>(image.width), CV_8UC3,
+                          image.data.data());
+        sensor_msgs::CompressedImage compressed;
+        compressed.header = image.header;
+        compressed.format = "bgr8; " + o.camera_format + " compressed bgr8";
+        const std::vector<int> quality = {cv::IMWRITE_JPEG_QUALITY, 90};
+        cv::imencode("." + o.camera_format, bgr, compressed.data,
+                     o.camera_format == "jpeg" ? quality : std::vector<int>{});
+        bag.write(topic("/camera/image_raw/compressed"), when(stamp),
+                  compressed);
+      }
     }
     oril_msgs::TaskStatus status;
     status.header.stamp = stamp;

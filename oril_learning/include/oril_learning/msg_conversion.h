@@ -9,6 +9,7 @@
 #include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <oril_msgs/ActionCommand.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Float32MultiArray.h>
@@ -25,6 +26,12 @@ namespace oril_learning {
 // rgba8, bgra8, mono8; anything else is rejected.
 std::vector<uint8_t> ImageToRgb(const sensor_msgs::Image& image, int width,
                                 int height);
+// The same from a sensor_msgs/CompressedImage (jpeg or png, as
+// image_transport's compressed plugin publishes), decoded by OpenCV and
+// resized by the same code. Throws std::invalid_argument when it does not
+// decode.
+std::vector<uint8_t> CompressedImageToRgb(
+    const sensor_msgs::CompressedImage& image, int width, int height);
 
 // The named joints' fields, field-major: for fields {position, velocity}
 // and joints {a, b}: pos_a, pos_b, vel_a, vel_b [rad, rad/s, N m]. Every

@@ -9,6 +9,7 @@
 #define ORIL_LEARNING_OBSERVATION_ASSEMBLER_H_
 
 #include <geometry_msgs/PoseArray.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Float32MultiArray.h>
@@ -83,6 +84,9 @@ class ObservationAssembler {
   void AddMultiArray(size_t vector, const std_msgs::Float32MultiArray& message,
                      int64_t receipt);
   void AddImage(const sensor_msgs::Image& message, int64_t receipt);
+  // The same for sensor_msgs/CompressedImage (jpeg, png).
+  void AddCompressedImage(const sensor_msgs::CompressedImage& message,
+                          int64_t receipt);
   void AddTf(const tf2_msgs::TFMessage& message, bool is_static);
 
   // The observation at stamp t [ns]; nullopt with *failure and *detail
