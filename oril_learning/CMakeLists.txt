@@ -190,10 +190,15 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_ros_test
     test/bag_dataset_test.cpp
     test/msg_conversion_test.cpp
+    test/real_jaco_bag_test.cpp
     test/training_run_test.cpp
   )
+  # The shipped real-Jaco template lives in oril_bringup.
+  target_compile_definitions(${PROJECT_NAME}_ros_test PRIVATE
+    ORIL_BRINGUP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../oril_bringup")
   target_compile_options(${PROJECT_NAME}_ros_test PRIVATE ${ORIL_WARNINGS})
-  target_link_libraries(${PROJECT_NAME}_ros_test ${PROJECT_NAME}_ros yaml-cpp
+  target_link_libraries(${PROJECT_NAME}_ros_test ${PROJECT_NAME}_ros
+    ${PROJECT_NAME}_safety yaml-cpp
     GTest::gtest_main)
 
   # Policy node: safety math and live observation assembly (no master).

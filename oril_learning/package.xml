@@ -20,7 +20,7 @@
   <!-- configs (YAML), checkpoint and policy specs (JSON), benchmark CLI -->
   <depend>yaml-cpp</depend>
   <build_depend>nlohmann-json-dev</build_depend>
-  <build_depend>libcli11-dev</build_depend>
+  <build_depend>cli11</build_depend>
 
   <!-- ROS layer: bags, messages, tf, images; roscpp for the nodes only -->
   <depend>geometry_msgs</depend>

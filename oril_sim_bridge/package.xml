@@ -12,9 +12,9 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
-  <!-- MuJoCo 2.2 (Debian: libmujoco-dev; its CMake config needs libqhull-dev) -->
+  <!-- MuJoCo 2.2 (Debian: libmujoco-dev; its CMake config needs libqhull-dev: rosdep key libqhull) -->
   <build_depend>libmujoco-dev</build_depend>
-  <build_depend>libqhull-dev</build_depend>
+  <build_depend>libqhull</build_depend>
   <!-- Headless rendering through EGL (Mesa's software rasteriser suffices) -->
   <build_depend>libegl-dev</build_depend>
   <build_depend>libegl1-mesa-dev</build_depend>

@@ -14,7 +14,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>libtorch-dev</build_depend>
   <build_depend>libmujoco-dev</build_depend>
-  <build_depend>libcli11-dev</build_depend>
+  <build_depend>cli11</build_depend>
   <depend>yaml-cpp</depend>
   <depend>geometry_msgs</depend>
   <depend>oril_learning</depend>

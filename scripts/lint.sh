@@ -86,5 +86,41 @@ fi
 write_case launch_docs "$docs_status" "$docs_out"
 [[ $docs_status -ne 0 ]] && status=1
 
-[[ $status -eq 0 ]] && echo "lint: catkin_lint, clang-format and launch docs clean"
+# rosdep: every dependency key of every package.xml is one of ours, a key
+# rosdistro resolves for Noetic (rosdep/rosdistro_keys.txt), or one that
+# rosdep/oril.yaml defines.
+mapfile -t manifests < <(git ls-files --cached --others --exclude-standard -- '*/package.xml')
+keys_out=$("$PYTHON_EXECUTABLE" - "$ORIL_ROOT/rosdep" "${manifests[@]}" <<'PY'
+import os
+import sys
+import xml.etree.ElementTree as ET
+import yaml
+rosdep_dir, manifests = sys.argv[1], sys.argv[2:]
+with open(os.path.join(rosdep_dir, "rosdistro_keys.txt")) as f:
+    known = {l.strip() for l in f if l.strip() and not l.startswith("#")}
+with open(os.path.join(rosdep_dir, "oril.yaml")) as f:
+    ours = set(yaml.safe_load(f) or {})
+packages = {ET.parse(m).getroot().findtext("name") for m in manifests}
+for key in sorted(ours & known):
+    print("rosdep/oril.yaml: '%s' shadows a rosdistro key" % key)
+for manifest in manifests:
+    for element in ET.parse(manifest).getroot():
+        if element.tag.endswith("depend"):
+            key = (element.text or "").strip()
+            if key not in known | ours | packages:
+                print("%s: <%s>%s</%s> is no rosdep key (not in "
+                      "rosdep/rosdistro_keys.txt or rosdep/oril.yaml)"
+                      % (manifest, element.tag, key, element.tag))
+PY
+)
+keys_status=0
+if [[ -n $keys_out ]]; then
+  keys_status=1
+  echo "rosdep keys:"
+  echo "$keys_out"
+fi
+write_case rosdep_keys "$keys_status" "$keys_out"
+[[ $keys_status -ne 0 ]] && status=1
+
+[[ $status -eq 0 ]] && echo "lint: catkin_lint, clang-format, launch docs and rosdep keys clean"
 exit $status

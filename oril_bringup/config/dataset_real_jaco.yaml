@@ -1,11 +1,13 @@
 # Template for a real Kinova Jaco 2 (j2n6s300) recorded with oril_recorder.
 # Topic names are those of kinova-ros (kinova_bringup, robot name
-# j2n6s300); a camera driver publishes the image. Commands must be
-# recorded as one of: oril_msgs/ActionCommand (our teleop/policy nodes),
-# std_msgs/Float64MultiArray (ros_control JointGroupVelocityController,
-# one value per joint in `action.joints` order), or sensor_msgs/JointState.
-# kinova_msgs/JointVelocity (deg/s) on in/joint_velocity is NOT read
-# directly: relay it as Float64MultiArray in rad/s while recording.
+# j2n6s300); a camera driver publishes the image. Commands as the driver
+# takes them: kinova_msgs/JointVelocity (deg/s) on in/joint_velocity, read
+# as they are (kinova_msgs need not be installed: the bag's md5sum is
+# checked against the driver's). Also accepted: oril_msgs/ActionCommand
+# (our policy/teleop nodes), std_msgs/Float64MultiArray (ros_control
+# JointGroupVelocityController, one value per joint in `action.joints`
+# order), sensor_msgs/JointState. Finger commands (the driver's finger
+# goals) are not read yet: the actions are the 6 arm joints.
 demonstrations:
   bags: [/data/jaco/demos/*.bag]
   # Or select by who acted, e.g. [teleop], across all bags.
@@ -32,8 +34,9 @@ observation:
   # .../compressed, as most labs record it) alike; the bag's type decides.
   image: {topic: camera/color/image_raw/compressed, width: 64, height: 64, max_age: 0.15}
 action:
-  topic: joint_group_velocity_controller/command
-  type: std_msgs/Float64MultiArray
+  topic: j2n6s300_driver/in/joint_velocity
+  type: kinova_msgs/JointVelocity
+  # joint1..joint6 of the message, in this order (joint7 is unused).
   joints: [j2n6s300_joint_1, j2n6s300_joint_2, j2n6s300_joint_3,
            j2n6s300_joint_4, j2n6s300_joint_5, j2n6s300_joint_6]
 # The driver's joint state at 10 Hz is older than a 100 Hz command by up

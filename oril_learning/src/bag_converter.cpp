@@ -2,6 +2,7 @@
 
 #include <oril_msgs/EpisodeEvent.h>
 #include <oril_msgs/TaskStatus.h>
+#include <ros/serialization.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <tf2/buffer_core.h>
@@ -13,6 +14,7 @@
 #include <numeric>
 #include <set>
 
+#include "oril_learning/jaco_driver_command.h"
 #include "oril_learning/msg_conversion.h"
 #include "oril_learning/step_alignment.h"
 
@@ -343,6 +345,23 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
           const int64_t t = StampOf(*msg, m);
           actions.Add(t, Converted(path, topic, t, [&] {
                         return ActionFromCommand(*msg, a.joints);
+                      }));
+        } else if (a.type == kJointVelocityType) {
+          // No kinova_msgs here: the bytes, checked by the type's md5sum.
+          const int64_t t = Nanoseconds(m.getTime());
+          if (m.getMD5Sum() != kJointVelocityMd5) {
+            throw BagConversionError(
+                path, topic,
+                "kinova_msgs/JointVelocity with md5sum " + m.getMD5Sum() +
+                    ", expected the kinova-ros driver's " + kJointVelocityMd5);
+          }
+          std::vector<uint8_t> bytes(m.size());
+          ros::serialization::OStream stream(bytes.data(),
+                                             static_cast<uint32_t>(m.size()));
+          m.write(stream);
+          actions.Add(t, Converted(path, topic, t, [&] {
+                        return ActionFromKinovaJointVelocity(bytes,
+                                                             a.joints.size());
                       }));
         } else if (a.type == "sensor_msgs/JointState") {
           const auto msg = m.instantiate<sensor_msgs::JointState>();

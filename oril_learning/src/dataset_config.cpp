@@ -13,9 +13,9 @@ const std::vector<std::string> kJointStateFields = {"position", "velocity",
 const std::vector<std::string> kVectorTypes = {"geometry_msgs/PoseArray",
                                                "std_msgs/Float64MultiArray",
                                                "std_msgs/Float32MultiArray"};
-const std::vector<std::string> kActionTypes = {"oril_msgs/ActionCommand",
-                                               "std_msgs/Float64MultiArray",
-                                               "sensor_msgs/JointState"};
+const std::vector<std::string> kActionTypes = {
+    "oril_msgs/ActionCommand", "std_msgs/Float64MultiArray",
+    "sensor_msgs/JointState", "kinova_msgs/JointVelocity"};
 
 bool Contains(const std::vector<std::string>& names, const std::string& name) {
   for (const std::string& n : names) {
@@ -126,6 +126,13 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
     }
     if (config.action.joints.empty()) {
       throw action.KeyError("joints", "must list at least one joint");
+    }
+    if (config.action.type == "kinova_msgs/JointVelocity" &&
+        config.action.joints.size() > 7) {
+      throw action.KeyError(
+          "joints",
+          "names joint1.. of kinova_msgs/JointVelocity in order: at "
+          "most 7 (the fingers are not in it)");
     }
     if (!Contains(kJointStateFields, config.action.joint_state_field)) {
       throw action.KeyError("joint_state_field",

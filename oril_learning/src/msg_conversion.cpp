@@ -1,6 +1,7 @@
 #include "oril_learning/msg_conversion.h"
 
 #include <cmath>
+#include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -235,6 +236,28 @@ std::vector<float> ActionFromMultiArray(
         " values for " + std::to_string(joints.size()) + " configured joints");
   }
   return MultiArrayToVector(command);
+}
+
+std::vector<float> ActionFromKinovaJointVelocity(
+    const std::vector<uint8_t>& serialized, size_t joints) {
+  constexpr size_t kValues = 7;
+  if (serialized.size() != kValues * sizeof(float) || joints > kValues) {
+    throw std::invalid_argument(
+        "kinova_msgs/JointVelocity of " + std::to_string(serialized.size()) +
+        " bytes (28 expected) for " + std::to_string(joints) + " joints");
+  }
+  constexpr double kRadPerDeg = M_PI / 180.0;
+  std::vector<float> out(joints);
+  for (size_t j = 0; j < joints; ++j) {
+    float deg = 0.0f;
+    std::memcpy(&deg, serialized.data() + j * sizeof(float), sizeof(float));
+    if (!std::isfinite(deg)) {
+      throw std::invalid_argument("kinova_msgs/JointVelocity joint" +
+                                  std::to_string(j + 1) + " is not finite");
+    }
+    out[j] = static_cast<float>(deg * kRadPerDeg);
+  }
+  return out;
 }
 
 std::vector<float> ActionFromJointState(const sensor_msgs::JointState& command,

@@ -204,6 +204,44 @@ TEST_F(BagDatasetTest, CompressedCameraConvertsLikeItsRawTwin) {
   }
 }
 
+// A lab's bag as the kinova-ros driver's commands were recorded
+// (kinova_msgs/JointVelocity, deg/s; kinova_msgs is not installed here):
+// the same actions in rad/s as the ActionCommand twin.
+TEST_F(BagDatasetTest, KinovaJointVelocityCommandsConvertWithoutKinovaMsgs) {
+  WriteBag(Bag("demo_0"), BagOptions{});
+  std::vector<int64_t> sizes;
+  const auto reference = ConvertBag(Bag("demo_0"), Config(dir_), &sizes);
+  BagOptions kinova;
+  kinova.kinova_command = true;
+  WriteBag(Bag("demo_kinova"), kinova);
+  DatasetConfig config = Config(dir_);
+  config.action.topic = "j2n6s300_driver/in/joint_velocity";
+  config.action.type = "kinova_msgs/JointVelocity";
+  const auto episodes = ConvertBag(Bag("demo_kinova"), config, &sizes);
+  ASSERT_EQ(episodes.size(), 1u);
+  ASSERT_EQ(episodes[0].steps.size(), reference[0].steps.size());
+  for (size_t k = 0; k < episodes[0].steps.size(); ++k) {
+    const auto& got = episodes[0].steps[k].action;
+    const auto& want = reference[0].steps[k].action;
+    ASSERT_EQ(got.size(), want.size());
+    for (size_t j = 0; j < got.size(); ++j) {
+      EXPECT_NEAR(got[j], want[j], 1e-5) << "step " << k << " joint " << j;
+    }
+  }
+  // Another message under the name: refused, naming the md5sums.
+  BagOptions other = kinova;
+  other.kinova_md5 = "0123456789abcdef0123456789abcdef";
+  WriteBag(Bag("demo_other"), other);
+  try {
+    ConvertBag(Bag("demo_other"), config, &sizes);
+    ADD_FAILURE() << "a foreign JointVelocity converted";
+  } catch (const std::exception& error) {
+    EXPECT_TRUE(Has(error.what(), "demo_other")) << error.what();
+    EXPECT_TRUE(Has(error.what(), "bf16c4e5154848a0767d1aaab0a4796b"))
+        << error.what();
+  }
+}
+
 TEST_F(BagDatasetTest, NamespacedRobotWithPrefixedFramesGivesTheSameSteps) {
   // Multi-robot recording: /robot_2/... topics, robot_2/... frames on /tf.
   WriteBag(Bag("plain"), {});

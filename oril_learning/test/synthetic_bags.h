@@ -12,7 +12,9 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <tf2_msgs/TFMessage.h>
+#include <topic_tools/shape_shifter.h>
 
+#include <cstring>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
@@ -56,6 +58,11 @@ struct BagOptions {
   std::string camera_format{};
   // A gradient (green across, red down) instead of one colour per frame.
   bool textured_camera = false;
+  // Commands as the kinova-ros driver takes them: kinova_msgs/JointVelocity
+  // (deg/s, joint1..joint7; j1, j2 here) on j2n6s300_driver/in/
+  // joint_velocity, written by type name, md5sum and definition.
+  bool kinova_command = false;
+  std::string kinova_md5 = "bf16c4e5154848a0767d1aaab0a4796b";
   // A robot recorded in its namespace ("/robot_2": /robot_2/joint_states,
   // ...), and the prefix of its tf frames ("robot_2" -> robot_2/base_link).
   std::string ns{};
@@ -146,7 +153,26 @@ inline void WriteBag(const std::string& path, const BagOptions& o) {
     command.header.stamp = stamp;  // answers the observation of step k
     command.name = {"j1", o.command_joint};
     command.velocity = {k * 0.1, k * 0.1 + 0.01};
-    bag.write(topic("/command"), when(stamp + ros::Duration(0.003)), command);
+    if (o.kinova_command) {
+      std::vector<uint8_t> bytes(7 * sizeof(float), 0);
+      for (size_t j = 0; j < 2; ++j) {
+        const float deg = static_cast<float>(command.velocity[j] * 180 / M_PI);
+        std::memcpy(bytes.data() + j * sizeof(float), &deg, sizeof(float));
+      }
+      topic_tools::ShapeShifter shape;
+      shape.morph(o.kinova_md5, "kinova_msgs/JointVelocity",
+                  "float32 joint1\nfloat32 joint2\nfloat32 joint3\n"
+                  "float32 joint4\nfloat32 joint5\nfloat32 joint6\n"
+                  "float32 joint7\n",
+                  "");
+      ros::serialization::IStream in(bytes.data(),
+                                     static_cast<uint32_t>(bytes.size()));
+      shape.read(in);
+      bag.write(topic("/j2n6s300_driver/in/joint_velocity"),
+                when(stamp + ros::Duration(0.003)), shape);
+    } else {
+      bag.write(topic("/command"), when(stamp + ros::Duration(0.003)), command);
+    }
   }
   if (o.with_end) {
     event.header.stamp = At(end);

@@ -68,11 +68,14 @@ struct ImageConfig {
 struct ActionConfig {
   std::string topic = "command";
   // oril_msgs/ActionCommand, std_msgs/Float64MultiArray (ros_control
-  // JointGroupVelocityController) or sensor_msgs/JointState.
+  // JointGroupVelocityController), sensor_msgs/JointState, or
+  // kinova_msgs/JointVelocity (the kinova-ros driver's in/joint_velocity,
+  // deg/s; read without kinova_msgs installed, checked by its md5sum).
   std::string type = "oril_msgs/ActionCommand";
   // Action vector order [rad/s]. ActionCommand/JointState: matched by name;
   // a named joint missing from a message is an error. Float64MultiArray:
-  // the names of data[0..n-1] in that order.
+  // the names of data[0..n-1] in that order. kinova_msgs/JointVelocity:
+  // the names of joint1..jointN (N <= 7) in that order.
   std::vector<std::string> joints;
   // sensor_msgs/JointState only: the field holding the command.
   std::string joint_state_field = "velocity";

@@ -26,6 +26,12 @@ namespace oril_learning {
 // rgba8, bgra8, mono8; anything else is rejected.
 std::vector<uint8_t> ImageToRgb(const sensor_msgs::Image& image, int width,
                                 int height);
+// The first `joints` values (joint1..) of a serialised kinova_msgs/
+// JointVelocity (7 float32, deg/s) in rad/s. Throws std::invalid_argument
+// on another size, more than 7 joints, or a non-finite value.
+std::vector<float> ActionFromKinovaJointVelocity(
+    const std::vector<uint8_t>& serialized, size_t joints);
+
 // The same from a sensor_msgs/CompressedImage (jpeg or png, as
 // image_transport's compressed plugin publishes), decoded by OpenCV and
 // resized by the same code. Throws std::invalid_argument when it does not

@@ -1,0 +1,28 @@
+# rosdep keys the suite needs that rosdistro does not define (checked
+# against ros/rosdistro rosdep/base.yaml and python.yaml, 2024-2025): each
+# maps to the Debian 12 (bookworm) package of the same name, the platform
+# the suite is built and tested on (../shared/PLATFORM.md). To use them:
+#   echo "yaml file://$(pwd)/rosdep/oril.yaml" | \
+#     sudo tee /etc/ros/rosdep/sources.list.d/50-oril.list
+#   rosdep update && rosdep install --from-paths . --ignore-src -y
+libtorch-dev:  # LibTorch 1.13 (CPU); no apt key in rosdistro, only pip
+  debian:
+    bookworm: [libtorch-dev]
+libgloo-dev:  # c10d's Gloo backend headers (data-parallel training)
+  debian:
+    bookworm: [libgloo-dev]
+libopenblas0-pthread:  # the threaded OpenBLAS LibTorch runs on (PLATFORM.md)
+  debian:
+    bookworm: [libopenblas0-pthread]
+libmujoco-dev:  # MuJoCo 2.2
+  debian:
+    bookworm: [libmujoco-dev]
+libegl-dev:  # headless rendering through EGL
+  debian:
+    bookworm: [libegl-dev]
+libegl1-mesa-dev:
+  debian:
+    bookworm: [libegl1-mesa-dev]
+libgl1-mesa-dri:  # Mesa's software EGL driver (no GPU needed)
+  debian:
+    bookworm: [libgl1-mesa-dri]
