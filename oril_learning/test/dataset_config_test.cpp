@@ -104,8 +104,9 @@ TEST(ParseDatasetConfig, UnknownKeyIsNamedWithItsPath) {
 
 TEST(ParseDatasetConfig, RejectsUnsupportedActionType) {
   std::string yaml = kFull;
+  // Cartesian velocities (the driver's in/cartesian_velocity): not joints.
   yaml.replace(yaml.find("std_msgs/Float64MultiArray"), 26,
-               "kinova_msgs/JointVelocity");
+               "kinova_msgs/PoseVelocity");
   EXPECT_NE(ErrorOf(yaml).find("action.type"), std::string::npos);
 }
 
