@@ -235,6 +235,8 @@ if(CATKIN_ENABLE_TESTING)
     PRIVATE ${catkin_INCLUDE_DIRS})
   target_compile_options(${PROJECT_NAME}_jaco_driver_rostest PRIVATE
     ${ORIL_WARNINGS})
+  target_compile_definitions(${PROJECT_NAME}_jaco_driver_rostest PRIVATE
+    ORIL_JACO_BRIDGE_PATH="$<TARGET_FILE:jaco_driver_bridge>")
   target_link_libraries(${PROJECT_NAME}_jaco_driver_rostest ${catkin_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_jaco_driver_rostest jaco_driver_bridge
     ${catkin_EXPORTED_TARGETS})

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <csignal>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -94,7 +95,22 @@ class JacoDriverBridge {
         options_.command_timeout, finger_pub_.getTopic().c_str());
   }
 
+  // On shutdown: zeros for a few driver periods, so that neither a last
+  // command nor the arm's buffer keeps it moving.
+  void StopArm() {
+    timer_.stop();
+    for (int i = 0; i < kStopRepeats; ++i) {
+      PublishRaw(velocity_pub_, kJointVelocityType, kJointVelocityMd5,
+                 kJointVelocityDefinition,
+                 oril_learning::SerializeJointVelocity({}));
+      ros::WallDuration(0.01).sleep();
+    }
+    ROS_INFO("jaco_driver_bridge: stopped; zero velocity sent");
+  }
+
  private:
+  static constexpr int kStopRepeats = 10;
+
   oril_learning::JacoCommandOptions LoadOptions(ros::NodeHandle& pnh) {
     std::string prefix = "j2n6s300";
     pnh.param("joint_prefix", prefix, prefix);
@@ -222,16 +238,28 @@ class JacoDriverBridge {
 
 }  // namespace
 
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop = true; }
+
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "jaco_driver_bridge");
+  // Our own SIGINT/SIGTERM handling: the last word to the driver is zero.
+  ros::init(argc, argv, "jaco_driver_bridge",
+            ros::init_options::NoSigintHandler);
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
   try {
     JacoDriverBridge bridge(nh, pnh);
-    ros::spin();
+    ros::AsyncSpinner spinner(1);
+    spinner.start();
+    while (!g_stop && ros::ok()) ros::WallDuration(0.01).sleep();
+    spinner.stop();
+    bridge.StopArm();
   } catch (const std::exception& error) {
     ROS_FATAL("jaco_driver_bridge: %s", error.what());
     return 1;
   }
+  ros::shutdown();
   return 0;
 }

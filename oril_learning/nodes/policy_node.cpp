@@ -316,6 +316,7 @@ class PolicyNode {
     }
     Guarded(0, [&](int64_t receipt) { assembler_->AddJointState(m, receipt); });
     if (options_.trigger != "observation") return;
+    if (pending_ && *pending_ != stamp) SettleSuperseded();
     pending_ = stamp;
     if (refused_) {
       Publish(
@@ -339,6 +340,18 @@ class PolicyNode {
     }
     const int64_t stamp = *pending_;
     Act(observation, failure, detail, stamp);
+  }
+
+  // A newer step arrived while the pending one still waited for a stream
+  // (messages of two steps crossing on their connections, e.g. a replayed
+  // bag on a loaded machine): every observation gets its one answer, the
+  // policy's if the step is whole by now, else a zero naming what was
+  // missing.
+  void SettleSuperseded() {
+    AssemblyFailure failure;
+    std::string detail;
+    const auto observation = assembler_->Assemble(*pending_, &failure, &detail);
+    Act(observation, failure, detail, *pending_);
   }
 
   // Runs the policy on `observation` (or records why there is none) and

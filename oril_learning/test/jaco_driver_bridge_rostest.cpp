@@ -8,8 +8,11 @@
 #include <oril_msgs/ActionCommand.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
+#include <signal.h>
 #include <std_srvs/SetBool.h>
+#include <sys/wait.h>
 #include <topic_tools/shape_shifter.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -276,6 +279,57 @@ TEST_F(Driver, FingerVelocitiesBecomeClampedPositionGoals) {
   EXPECT_EQ(Goals().size(), settled) << "a goal although nothing moved";
   // Rate-limited: at most one goal per 0.1 s over the closing.
   EXPECT_LE(goals.size(), 1.5 / 0.1 + 2);
+}
+
+// Ctrl-C on the bridge: its last messages to the driver are zeros, so
+// neither the last command nor the arm's buffer keeps the arm moving.
+TEST_F(Driver, ShutdownEndsWithZeros) {
+  std::vector<std::vector<float>> received;
+  std::mutex received_mutex;
+  ros::Subscriber other = nh_.subscribe<topic_tools::ShapeShifter>(
+      "/stop_test_driver/in/joint_velocity", 1000,
+      [&](const topic_tools::ShapeShifter::ConstPtr& m) {
+        std::vector<uint8_t> bytes(m->size());
+        ros::serialization::OStream stream(bytes.data(), bytes.size());
+        m->write(stream);
+        if (bytes.size() != 7 * sizeof(float)) return;
+        std::lock_guard<std::mutex> lock(received_mutex);
+        received.push_back(Floats(bytes.data(), 7));
+      });
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(ORIL_JACO_BRIDGE_PATH, ORIL_JACO_BRIDGE_PATH,
+          "__name:=stop_test_bridge", "_driver:=stop_test_driver",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_TRUE(SpinUntil([&] { return other.getNumPublishers() > 0; }, 20.0));
+  const auto moving = [&] {
+    std::lock_guard<std::mutex> lock(received_mutex);
+    return !received.empty() && !AllZero(received.back());
+  };
+  const double start = Now();
+  while (Now() - start < 10.0 && !moving()) {
+    SendCommand({0.2, 0, 0, 0, 0, 0, 0, 0, 0});
+    ros::WallDuration(0.02).sleep();
+  }
+  ASSERT_TRUE(moving()) << "the second bridge never moved";
+  SendCommand({0.2, 0, 0, 0, 0, 0, 0, 0, 0});  // fresh when the signal comes
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_TRUE(
+      SpinUntil([&] { return waitpid(pid, &status, WNOHANG) == pid; }, 10.0));
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  ros::WallDuration(0.2).sleep();  // the last messages in flight
+  std::lock_guard<std::mutex> lock(received_mutex);
+  ASSERT_FALSE(received.empty());
+  EXPECT_TRUE(AllZero(received.back())) << "the last word was a motion";
+  size_t trailing_zeros = 0;
+  for (auto it = received.rbegin(); it != received.rend() && AllZero(*it);
+       ++it) {
+    ++trailing_zeros;
+  }
+  EXPECT_GE(trailing_zeros, 5u);
 }
 
 }  // namespace
