@@ -60,6 +60,20 @@ fi
 write_case clang_format "$format_status" "$format_out"
 [[ $format_status -ne 0 ]] && status=1
 
+# A check whose findings are lines of text (none = clean): printed under
+# `title`, one JUnit case `name`, and the overall status.
+report_findings() {  # name title findings
+  local findings_status=0
+  if [[ -n $3 ]]; then
+    findings_status=1
+    echo "$2:"
+    echo "$3"
+  fi
+  write_case "$1" "$findings_status" "$3"
+  [[ $findings_status -ne 0 ]] && status=1
+  return 0
+}
+
 # Launch files: every argument a user can set carries doc= (what
 # `roslaunch --ros-args` shows), and every file parses.
 mapfile -t launches < <(git ls-files --cached --others --exclude-standard -- '*.launch')
@@ -77,14 +91,7 @@ for path in sys.argv[1:]:
             print("%s: argument '%s' has no doc=" % (path, arg.get("name")))
 PY
 )
-docs_status=0
-if [[ -n $docs_out ]]; then
-  docs_status=1
-  echo "launch files:"
-  echo "$docs_out"
-fi
-write_case launch_docs "$docs_status" "$docs_out"
-[[ $docs_status -ne 0 ]] && status=1
+report_findings launch_docs "launch files" "$docs_out"
 
 # rosdep: every dependency key of every package.xml is one of ours, a key
 # rosdistro resolves for Noetic (rosdep/rosdistro_keys.txt), or one that
@@ -113,14 +120,7 @@ for manifest in manifests:
                       % (manifest, element.tag, key, element.tag))
 PY
 )
-keys_status=0
-if [[ -n $keys_out ]]; then
-  keys_status=1
-  echo "rosdep keys:"
-  echo "$keys_out"
-fi
-write_case rosdep_keys "$keys_status" "$keys_out"
-[[ $keys_status -ne 0 ]] && status=1
+report_findings rosdep_keys "rosdep keys" "$keys_out"
 
 [[ $status -eq 0 ]] && echo "lint: catkin_lint, clang-format, launch docs and rosdep keys clean"
 exit $status

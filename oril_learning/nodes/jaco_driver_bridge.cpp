@@ -38,24 +38,29 @@ using oril_learning::kJointVelocityType;
 
 double Steady() { return ros::SteadyTime::now().toSec(); }
 
-ros::Publisher AdvertiseRaw(ros::NodeHandle& nh, const std::string& topic,
-                            const std::string& type, const std::string& md5,
-                            const std::string& definition) {
-  topic_tools::ShapeShifter shape;
-  shape.morph(md5, type, definition, "false");
-  return shape.advertise(nh, topic, 10);
-}
+// A publisher of a type known by name, md5sum and definition only: the
+// morphed message is kept and refilled with each message's bytes.
+class RawPublisher {
+ public:
+  RawPublisher() = default;
+  RawPublisher(ros::NodeHandle& nh, const std::string& topic,
+               const std::string& type, const std::string& md5,
+               const std::string& definition) {
+    shape_.morph(md5, type, definition, "false");
+    pub_ = shape_.advertise(nh, topic, 10);
+  }
+  void Publish(std::vector<uint8_t> bytes) {
+    ros::serialization::IStream stream(bytes.data(),
+                                       static_cast<uint32_t>(bytes.size()));
+    shape_.read(stream);
+    pub_.publish(shape_);  // serialised here: the buffer is ours again
+  }
+  std::string topic() const { return pub_.getTopic(); }
 
-void PublishRaw(const ros::Publisher& pub, const std::string& type,
-                const std::string& md5, const std::string& definition,
-                std::vector<uint8_t> bytes) {
-  topic_tools::ShapeShifter shape;
-  shape.morph(md5, type, definition, "false");
-  ros::serialization::IStream stream(bytes.data(),
-                                     static_cast<uint32_t>(bytes.size()));
-  shape.read(stream);
-  pub.publish(shape);
-}
+ private:
+  topic_tools::ShapeShifter shape_;
+  ros::Publisher pub_;
+};
 
 class JacoDriverBridge {
  public:
@@ -70,10 +75,10 @@ class JacoDriverBridge {
                                   " must be > 0 [Hz]");
     }
     velocity_pub_ =
-        AdvertiseRaw(nh, driver + "/in/joint_velocity", kJointVelocityType,
+        RawPublisher(nh, driver + "/in/joint_velocity", kJointVelocityType,
                      kJointVelocityMd5, kJointVelocityDefinition);
     finger_pub_ =
-        AdvertiseRaw(nh, driver + "/fingers_action/finger_positions/goal",
+        RawPublisher(nh, driver + "/fingers_action/finger_positions/goal",
                      kFingerGoalType, kFingerGoalMd5, kFingerGoalDefinition);
     command_sub_ =
         nh.subscribe("command", 10, &JacoDriverBridge::OnCommand, this);
@@ -91,8 +96,8 @@ class JacoDriverBridge {
     ROS_INFO(
         "jaco_driver_bridge: %s -> %s at %.0f Hz (deg/s; zeros after %.2f s "
         "without a command), fingers -> %s",
-        command_sub_.getTopic().c_str(), velocity_pub_.getTopic().c_str(), rate,
-        options_.command_timeout, finger_pub_.getTopic().c_str());
+        command_sub_.getTopic().c_str(), velocity_pub_.topic().c_str(), rate,
+        options_.command_timeout, finger_pub_.topic().c_str());
   }
 
   // On shutdown: zeros for a few driver periods, so that neither a last
@@ -100,9 +105,7 @@ class JacoDriverBridge {
   void StopArm() {
     timer_.stop();
     for (int i = 0; i < kStopRepeats; ++i) {
-      PublishRaw(velocity_pub_, kJointVelocityType, kJointVelocityMd5,
-                 kJointVelocityDefinition,
-                 oril_learning::SerializeJointVelocity({}));
+      velocity_pub_.Publish(oril_learning::SerializeJointVelocity({}));
       ros::WallDuration(0.01).sleep();
     }
     ROS_INFO("jaco_driver_bridge: stopped; zero velocity sent");
@@ -206,19 +209,15 @@ class JacoDriverBridge {
       velocity = command_.Tick(now, enabled_);
       if (enabled_) goal = command_.FingerGoal(now);
     }
-    PublishRaw(velocity_pub_, kJointVelocityType, kJointVelocityMd5,
-               kJointVelocityDefinition,
-               oril_learning::SerializeJointVelocity(velocity));
+    velocity_pub_.Publish(oril_learning::SerializeJointVelocity(velocity));
     ++sent_;
     if (goal) {
       const ros::Time stamp = ros::Time::now();
       const std::string id = ros::this_node::getName() + "-fingers-" +
                              std::to_string(++goals_) + "-" +
                              std::to_string(stamp.toSec());
-      PublishRaw(finger_pub_, kFingerGoalType, kFingerGoalMd5,
-                 kFingerGoalDefinition,
-                 oril_learning::SerializeFingerGoal(
-                     *goal, static_cast<int64_t>(stamp.toNSec()), "", id));
+      finger_pub_.Publish(oril_learning::SerializeFingerGoal(
+          *goal, static_cast<int64_t>(stamp.toNSec()), "", id));
     }
   }
 
@@ -230,7 +229,7 @@ class JacoDriverBridge {
   uint64_t goals_ = 0, sent_ = 0;  // ros::spin: one thread
   diagnostic_updater::Updater updater_;
   ros::SteadyTimer diagnostics_timer_;
-  ros::Publisher velocity_pub_, finger_pub_;
+  RawPublisher velocity_pub_, finger_pub_;
   ros::Subscriber command_sub_, joint_state_sub_;
   ros::ServiceServer enable_srv_;
   ros::SteadyTimer timer_;

@@ -88,7 +88,6 @@ TEST(RecordEpisodes, EveryEpisodeGivesOneExactBag) {
     // arrives after the next episode's first step leaves that step in this
     // bag too, with a warning: on a loaded machine both happen. The
     // recorder's own promise is exact: the bag holds what its summary says.
-    const auto counts = CountByTopic(bag);
     // The summary file keeps its stamps in seconds (a double: ~0.2 us at
     // wall-clock times); steps are 50 ms apart.
     const int64_t slack_ns = 1000;
@@ -121,7 +120,7 @@ TEST(RecordEpisodes, EveryEpisodeGivesOneExactBag) {
                   << " outside [START, END)\n";
       }
     }
-    for (const auto& [topic, n] : counts) total += n;
+    for (const auto& [topic, t] : stamps) total += t.messages;
     EXPECT_EQ(static_cast<uint64_t>(total), s.TotalMessages());
     std::string out;
     EXPECT_TRUE(RosbagCheckPasses(bag, &out)) << out;
