@@ -47,4 +47,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/record_multi_robot.test)
   # The demo pipeline end to end at a tiny size.
   add_rostest(test/demo_pipeline.test)
+  # A jpeg camera (CompressedImage) recorded, trained on and deployed.
+  add_rostest(test/compressed_camera.test)
 endif()

@@ -17,6 +17,8 @@ find_package(catkin REQUIRED COMPONENTS
 set(OpenGL_GL_PREFERENCE GLVND)
 find_package(mujoco REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# jpeg / png for camera/image_raw/compressed.
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 
 catkin_package(
@@ -32,9 +34,11 @@ set(ORIL_WARNINGS -Wall -Wextra -Werror)
 # ROS-free simulation core: model, tasks, rewards, scripted agents.
 add_library(${PROJECT_NAME}_core
   src/agents.cpp
+  src/arm_urdf.cpp
   src/command.cpp
   src/episode_plan.cpp
   src/evaluation_report.cpp
+  src/frames.cpp
   src/kinematics.cpp
   src/mujoco_model.cpp
   src/scene.cpp
@@ -57,7 +61,9 @@ add_library(${PROJECT_NAME}_msgs src/msg_conversion.cpp)
 target_include_directories(${PROJECT_NAME}_msgs PUBLIC include)
 target_include_directories(${PROJECT_NAME}_msgs SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_msgs PRIVATE ${ORIL_WARNINGS})
-target_link_libraries(${PROJECT_NAME}_msgs PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_include_directories(${PROJECT_NAME}_msgs SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_msgs PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES}
+  PRIVATE ${OpenCV_LIBS})
 add_dependencies(${PROJECT_NAME}_msgs ${catkin_EXPORTED_TARGETS})
 
 # Thin ROS nodes.
@@ -69,6 +75,10 @@ add_executable(episode_runner_node src/episode_runner_node.cpp)
 target_link_libraries(episode_runner_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_executable(scripted_agent_node src/scripted_agent_node.cpp)
 target_link_libraries(scripted_agent_node ${PROJECT_NAME}_msgs ${catkin_LIBRARIES})
+# robot_description of the simulated arm (prints the URDF).
+add_executable(arm_urdf src/arm_urdf_main.cpp)
+target_link_libraries(arm_urdf ${PROJECT_NAME}_core)
+target_compile_options(arm_urdf PRIVATE ${ORIL_WARNINGS})
 # Benchmark (prints figures; not a test).
 add_executable(sim_benchmark src/sim_benchmark.cpp)
 target_link_libraries(sim_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_render)
@@ -82,7 +92,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_render ${PROJECT_NAME}_msgs
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
 )
-install(TARGETS ${node_targets} sim_benchmark
+install(TARGETS ${node_targets} sim_benchmark arm_urdf
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/
@@ -103,9 +113,18 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_include_directories(${PROJECT_NAME}_core_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_compile_options(${PROJECT_NAME}_core_test PRIVATE ${ORIL_WARNINGS})
+  target_include_directories(${PROJECT_NAME}_core_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core
-    ${catkin_LIBRARIES} GTest::gtest_main)
+    ${catkin_LIBRARIES} ${OpenCV_LIBS} GTest::gtest_main)
   add_dependencies(${PROJECT_NAME}_core_test ${catkin_EXPORTED_TARGETS})
+
+  # The URDF against the compiled MJCF (urdfdom parses it as rviz does).
+  # (Debian's liburdfdom-dev; its CMake config names no rosdep key.)
+  find_library(URDFDOM_MODEL_LIBRARY urdfdom_model REQUIRED)
+  catkin_add_gtest(${PROJECT_NAME}_urdf_test test/arm_urdf_test.cpp)
+  target_compile_options(${PROJECT_NAME}_urdf_test PRIVATE ${ORIL_WARNINGS})
+  target_link_libraries(${PROJECT_NAME}_urdf_test ${PROJECT_NAME}_core
+    ${URDFDOM_MODEL_LIBRARY} GTest::gtest_main)
 
   # The evaluation report alone (statistics, tally, files): no MuJoCo run.
   catkin_add_gtest(${PROJECT_NAME}_report_test test/evaluation_report_test.cpp)
@@ -130,4 +149,5 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(tests ${node_targets})
   add_rostest(test/runner.test)
   add_rostest(test/runner_waits.test)
+  add_rostest(test/arm_tf.test DEPENDENCIES arm_urdf)
 endif()

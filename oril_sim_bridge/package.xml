@@ -19,6 +19,8 @@
   <build_depend>libegl-dev</build_depend>
   <build_depend>libegl1-mesa-dev</build_depend>
   <exec_depend>libgl1-mesa-dri</exec_depend>
+  <!-- jpeg / png of camera/image_raw/compressed -->
+  <depend>libopencv-dev</depend>
   <!-- summary.json of the evaluation report -->
   <build_depend>nlohmann-json-dev</build_depend>
 
@@ -31,6 +33,10 @@
   <depend>sensor_msgs</depend>
   <depend>tf2_ros</depend>
 
+  <!-- sim.launch robot_state_publisher:=true: the arm's tf from its URDF -->
+  <exec_depend>robot_state_publisher</exec_depend>
+  <!-- the URDF test parses the URDF as rviz does -->
+  <test_depend>liburdfdom-dev</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>

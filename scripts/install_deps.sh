@@ -33,6 +33,8 @@ PACKAGES=(
   stress-ng
   # rosservice / rostopic echo of the suite's service and diagnostics
   python3-std-srvs python3-diagnostic-msgs
+  # the simulated arm's URDF: robot_state_publisher, urdfdom (its test)
+  ros-robot-state-publisher liburdfdom-dev
 )
 
 die() { echo "install_deps: $*" >&2; exit 1; }

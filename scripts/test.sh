@@ -24,6 +24,8 @@ catkin_make run_tests -j1
 run_status=$?
 
 "$ORIL_ROOT/scripts/lint.sh" --junit "$results/lint"
+# The installed layout: every script and launch file from an install tree.
+"$ORIL_ROOT/scripts/test_install.sh" --junit "$results/install"
 
 /usr/bin/python3 "$ORIL_ROOT/scripts/summarize_tests.py" "$results" \
   --runner-status "$run_status"

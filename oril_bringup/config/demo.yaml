@@ -31,6 +31,9 @@ min_demos: 6
 split_seed: 0
 
 # --- training (rosrun oril_learning train) ---
+# Dataset config: a file of oril_bringup/config or a path. The pixels
+# setting: dataset_sim_pixels.yaml with a camera topic in `topics`.
+dataset: dataset_sim_state.yaml
 # Comma-separated agents: ORIL_P (= ORIL), BC_all, BC_pos, ORIL_R, ORIL_T, FR, CRR_GT.
 agents: ORIL_P,BC_all,BC_pos
 # Updates per agent [steps]; ORIL_P runs ~35-50 updates/s here, BC ~200.

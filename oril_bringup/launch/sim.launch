@@ -5,7 +5,10 @@
        roslaunch oril_bringup sim.launch task:=box runner:=true episodes:=100
      Topics (relative, remappable): camera/image_raw, camera/camera_info,
      joint_states, object_poses, task_status, episode, command (in);
-     service reset_episode; tf; /clock when use_sim_time. -->
+     service reset_episode; /tf (the arm's joints, object, goal) and
+     /tf_static (world -> base_link, tool_frame, camera, basket);
+     robot_description (the arm's URDF); /clock when use_sim_time.
+       roslaunch oril_bringup sim.launch mode:=realtime rviz:=true -->
 <launch>
   <arg name="task" default="reach" doc="reach, lift, slide, box, insertion, stack"/>
   <arg name="mode" default="lockstep" doc="lockstep | realtime"/>
@@ -18,6 +21,8 @@
   <arg name="episode_length" default="400" doc="Control steps per episode (20 s at 20 Hz)."/>
   <arg name="bridge_config" default="$(find oril_bringup)/config/sim.yaml" doc="simulator parameters (YAML)"/>
   <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
+  <arg name="robot_state_publisher" default="false" doc="true: robot_state_publisher publishes the arm's frames from the URDF and joint_states (as on the real arm); false: the simulator publishes them, exact for every step at any rate."/>
+  <arg name="rviz" default="false" doc="Start rviz showing the arm, the camera image and the object and goal frames (needs Debian's rviz and a display)."/>
   <arg name="wait_for_recorder" default="/recorder" doc="With the runner: the recorder it waits for before the first episode (record.launch's /recorder; empty = no recording, start at once)."/>
 
   <include file="$(find oril_sim_bridge)/launch/sim_bridge.launch">
@@ -33,5 +38,7 @@
     <arg name="bridge_config" value="$(arg bridge_config)"/>
     <arg name="runner_config" value="$(arg runner_config)"/>
     <arg name="wait_for_recorder" value="$(arg wait_for_recorder)"/>
+    <arg name="robot_state_publisher" value="$(arg robot_state_publisher)"/>
   </include>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find oril_bringup)/config/sim.rviz"/>
 </launch>

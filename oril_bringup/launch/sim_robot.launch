@@ -24,6 +24,8 @@
   <arg name="output" default="screen" doc="where node output goes: screen | log"/>
 
   <group ns="$(arg robot)">
+    <!-- This robot's URDF, links prefixed like its tf frames. -->
+    <param name="robot_description" command="rosrun oril_sim_bridge arm_urdf --frame-prefix=$(arg robot)"/>
     <node pkg="oril_sim_bridge" type="sim_bridge_node" name="sim_bridge"
           output="$(arg output)" required="true">
       <rosparam command="load" file="$(arg bridge_config)"/>

@@ -5,8 +5,10 @@ ROS tools and nothing of ours in Python: `rosservice call .../enable`,
 `rosbag record` of the driver's kinova_msgs topic (a type that is not
 installed: the bag keeps its definition)."""
 
+import math
 import os
 import signal
+import struct
 import subprocess
 import sys
 import tempfile
@@ -18,6 +20,7 @@ import rostest
 
 BRIDGE = "/jaco_driver_bridge"
 VELOCITY = "/j2n6s300_driver/in/joint_velocity"
+RECORDED = 100  # driver messages rosbag records (1 s at 100 Hz)
 JOINTS = ["j2n6s300_joint_%d" % i for i in range(1, 7)] + [
     "j2n6s300_joint_finger_%d" % i for i in range(1, 4)]
 
@@ -59,11 +62,11 @@ class StockTools(unittest.TestCase):
         self.assertIn("success: True", on.stdout)
 
     def test_command_by_rostopic_pub_recorded_by_rosbag(self):
+        # Condition-based, for a loaded machine: publish until the bridge
+        # reports the commands pass, then let rosbag record a fixed number
+        # of the driver's messages (-l) and end by itself.
         self.wait_for_service()
         bag = os.path.join(tempfile.mkdtemp(prefix="oril_stock_"), "d.bag")
-        recorder = subprocess.Popen(
-            ["rosbag", "record", "-O", bag, VELOCITY, "__name:=stock_bag"],
-            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
         velocity = [0.1] * 6 + [0.0] * 3
         command = ("{header: {stamp: now}, name: %s, velocity: %s}"
                    % (JOINTS, velocity))
@@ -71,22 +74,41 @@ class StockTools(unittest.TestCase):
             ["rostopic", "pub", "-r", "20", "/command",
              "oril_msgs/ActionCommand", command],
             stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
-        time.sleep(3.0)
-        publisher.send_signal(signal.SIGINT)
-        publisher.wait(timeout=10)
-        time.sleep(0.5)
-        recorder.send_signal(signal.SIGINT)
-        recorder.wait(timeout=10)
+        try:
+            deadline = time.time() + 60
+            passing = False
+            while time.time() < deadline and not passing:
+                passing = "commands pass to the driver" in self.diagnostics()
+            self.assertTrue(passing, "the bridge never reported rostopic "
+                            "pub's commands as passing")
+            recorder = subprocess.Popen(
+                ["rosbag", "record", "-l", str(RECORDED), "-O", bag,
+                 VELOCITY, "__name:=stock_bag"],
+                stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+            try:
+                recorder.wait(timeout=60)
+            except subprocess.TimeoutExpired:
+                recorder.send_signal(signal.SIGINT)
+                recorder.wait(timeout=10)
+                self.fail("rosbag record -l %d did not end in 60 s" % RECORDED)
+        finally:
+            publisher.send_signal(signal.SIGINT)
+            publisher.wait(timeout=10)
+        # deg/s of 0.1 rad/s, as float32.
+        moving_value = struct.pack("<f", math.degrees(0.1))
         with rosbag.Bag(bag) as b:
             info = b.get_type_and_topic_info().topics[VELOCITY]
             self.assertEqual(info.msg_type, "kinova_msgs/JointVelocity")
+            self.assertEqual(info.message_count, RECORDED)
             moving = 0
             for _, msg, _ in b.read_messages(topics=[VELOCITY], raw=True):
                 data = msg[1]
-                self.assertEqual(len(data), 28)
+                self.assertEqual(len(data), 28)  # joint1..joint7, float32
                 if data != bytes(28):
                     moving += 1
-        self.assertGreater(moving, 50, "rostopic pub commands never moved")
+                    self.assertEqual(data[:24], moving_value * 6)
+                    self.assertEqual(data[24:], bytes(4))  # joint7
+        self.assertGreater(moving, 0, "rostopic pub commands never moved")
 
 
 if __name__ == "__main__":

@@ -26,8 +26,19 @@ image_width: 64
 image_height: 64
 # true: no shadows, no multisampling (fast software rendering).
 fast_render: true
-# Broadcast tf (world -> base_link -> ... -> tool_frame, camera_optical_frame).
+# camera/image_raw/compressed (sensor_msgs/CompressedImage, as a real
+# camera's image_transport sends it), encoded only while subscribed:
+# jpeg (jpeg_quality 1..100) or png (lossless).
+compressed_format: jpeg
+jpeg_quality: 90
+# Broadcast tf: on /tf each step the arm's joints (base_link -> ... ->
+# j2n6s300_link_6, fingers), object and goal; on /tf_static once world ->
+# base_link, link_6 -> tool_frame, camera_optical_frame and basket.
 publish_tf: true
+# false: leave the arm's frames to a robot_state_publisher (sim.launch
+# robot_state_publisher:=true); the bridge keeps world, camera, basket,
+# object and goal.
+publish_arm_tf: true
 # lockstep: re-publish an unanswered step after this long [s, wall].
 republish_period: 0.5
 # realtime: commands older than this count as zero velocity [s, wall].

@@ -13,7 +13,15 @@
   <arg name="runner_config" default="$(find oril_sim_bridge)/config/runner.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
   <arg name="wait_for_recorder" default="" doc="The runner starts no episode before this recorder listens on every topic it records (empty = record nothing, start at once) and before the scripted agent's command reaches the bridge."/>
 
+  <arg name="robot_state_publisher" default="false" doc="true: robot_state_publisher publishes the arm's frames from robot_description and joint_states (as on the real arm); false: the bridge publishes them from MuJoCo each step (exact for every step at any rate: robot_state_publisher's joint_states queue of 1 drops steps when the machine is loaded)."/>
+
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
+  <!-- The simulated arm's URDF, written from the MJCF (rviz's RobotModel). -->
+  <param name="robot_description" command="rosrun oril_sim_bridge arm_urdf"/>
+  <node if="$(arg robot_state_publisher)" pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <!-- Every joint_states message, at any control rate. -->
+    <param name="publish_frequency" value="10000"/>
+  </node>
   <node pkg="oril_sim_bridge" type="sim_bridge_node" name="sim_bridge" output="screen" required="true">
     <rosparam command="load" file="$(arg bridge_config)"/>
     <param name="task" value="$(arg task)"/>
@@ -22,6 +30,7 @@
     <param name="episode_length" value="$(arg episode_length)"/>
     <!-- With the runner, episodes start on its resets; alone, at launch. -->
     <param name="start_on_launch" value="$(eval not arg('runner'))"/>
+    <param name="publish_arm_tf" value="$(eval not arg('robot_state_publisher'))"/>
     <param name="auto_reset" value="$(eval not arg('runner'))"/>
   </node>
   <node if="$(arg agent)" pkg="oril_sim_bridge" type="scripted_agent_node" name="scripted_agent" output="screen"/>

@@ -1,6 +1,9 @@
 #include "oril_sim_bridge/msg_conversion.h"
 
 #include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 namespace oril_sim_bridge {
 namespace {
@@ -52,13 +55,6 @@ geometry_msgs::TransformStamped Relative(const Frame& parent,
 }
 
 }  // namespace
-
-std::string PrefixedFrame(const std::string& prefix, const std::string& frame) {
-  const size_t begin = prefix.find_first_not_of('/');
-  if (begin == std::string::npos) return frame;
-  const size_t end = prefix.find_last_not_of('/');
-  return prefix.substr(begin, end - begin + 1) + "/" + frame;
-}
 
 sensor_msgs::JointState ToJointState(const AgentObservation& obs,
                                      const ros::Time& stamp,
@@ -138,6 +134,36 @@ sensor_msgs::Image ToImage(const std::vector<std::uint8_t>& rgb, int width,
   return msg;
 }
 
+sensor_msgs::CompressedImage ToCompressedImage(
+    const std::vector<std::uint8_t>& rgb, int width, int height,
+    const ros::Time& stamp, const std::string& format, int jpeg_quality,
+    const std::string& frame_prefix) {
+  if (format != "jpeg" && format != "png") {
+    throw std::invalid_argument(
+        "compressed image format must be jpeg or "
+        "png, not '" +
+        format + "'");
+  }
+  const cv::Mat view(height, width, CV_8UC3,
+                     const_cast<std::uint8_t*>(rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
+  sensor_msgs::CompressedImage msg;
+  msg.header.stamp = stamp;
+  msg.header.frame_id = PrefixedFrame(frame_prefix, kCameraFrame);
+  // As image_transport's compressed plugin names it.
+  msg.format = "rgb8; " + format + " compressed bgr8";
+  const std::vector<int> params =
+      format == "jpeg"
+          ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, jpeg_quality}
+          : std::vector<int>{};
+  if (!cv::imencode("." + format, bgr, msg.data, params)) {
+    throw std::runtime_error("OpenCV could not encode the camera image as " +
+                             format);
+  }
+  return msg;
+}
+
 sensor_msgs::CameraInfo ToCameraInfo(double fovy_deg, int width, int height,
                                      const ros::Time& stamp,
                                      const std::string& frame_prefix) {
@@ -156,26 +182,74 @@ sensor_msgs::CameraInfo ToCameraInfo(double fovy_deg, int width, int height,
   return msg;
 }
 
+namespace {
+
+// Depth first below `body`: the arm's bodies in parent-before-child order.
+void Subtree(const mjModel* m, int body, std::vector<int>* out) {
+  for (int child = 0; child < m->nbody; ++child) {
+    if (child == body || m->body_parentid[child] != body) continue;
+    out->push_back(child);
+    Subtree(m, child, out);
+  }
+}
+
+void Prefix(const std::string& frame_prefix,
+            std::vector<geometry_msgs::TransformStamped>* tfs) {
+  if (frame_prefix.empty()) return;
+  for (geometry_msgs::TransformStamped& t : *tfs) {
+    t.header.frame_id = PrefixedFrame(frame_prefix, t.header.frame_id);
+    t.child_frame_id = PrefixedFrame(frame_prefix, t.child_frame_id);
+  }
+}
+
+}  // namespace
+
 std::vector<geometry_msgs::TransformStamped> ArmTransforms(
     const mjModel* m, const mjData* d, const ros::Time& stamp,
     const std::string& frame_prefix) {
   std::vector<geometry_msgs::TransformStamped> out;
-  Frame world{kWorldFrame, {0, 0, 0}, {1, 0, 0, 0, 1, 0, 0, 0, 1}};
-  static const char* const kChain[] = {"base_link",       "j2n6s300_link_1",
-                                       "j2n6s300_link_2", "j2n6s300_link_3",
-                                       "j2n6s300_link_4", "j2n6s300_link_5",
-                                       "j2n6s300_link_6"};
-  Frame parent = world;
-  for (const char* body : kChain) {
-    Frame child = BodyFrame(m, d, body);
-    out.push_back(Relative(parent, child, stamp));
-    parent = child;
+  std::vector<int> bodies;
+  Subtree(m, mj_name2id(m, mjOBJ_BODY, kBaseFrame), &bodies);
+  for (const int body : bodies) {
+    if (m->body_jntnum[body] == 0) continue;  // fixed: StaticTransforms
+    const int parent = m->body_parentid[body];
+    out.push_back(Relative(BodyFrame(m, d, mj_id2name(m, mjOBJ_BODY, parent)),
+                           BodyFrame(m, d, mj_id2name(m, mjOBJ_BODY, body)),
+                           stamp));
   }
-  const int site = mj_name2id(m, mjOBJ_SITE, "tool_frame");
-  Frame tool{kToolFrame, {}, {}};
-  for (int i = 0; i < 3; ++i) tool.pos[i] = d->site_xpos[3 * site + i];
-  for (int i = 0; i < 9; ++i) tool.mat[i] = d->site_xmat[9 * site + i];
-  out.push_back(Relative(parent, tool, stamp));
+  Prefix(frame_prefix, &out);
+  return out;
+}
+
+std::vector<geometry_msgs::TransformStamped> StaticTransforms(
+    const mjModel* m, const mjData* d, const ros::Time& stamp,
+    const std::string& frame_prefix, bool with_arm) {
+  std::vector<geometry_msgs::TransformStamped> out;
+  Frame world{kWorldFrame, {0, 0, 0}, {1, 0, 0, 0, 1, 0, 0, 0, 1}};
+  const Frame base = BodyFrame(m, d, kBaseFrame);
+  out.push_back(Relative(world, base, stamp));
+  if (with_arm) {
+    std::vector<int> bodies;
+    Subtree(m, mj_name2id(m, mjOBJ_BODY, kBaseFrame), &bodies);
+    bodies.insert(bodies.begin(), mj_name2id(m, mjOBJ_BODY, kBaseFrame));
+    for (const int body : bodies) {
+      const Frame frame = BodyFrame(m, d, mj_id2name(m, mjOBJ_BODY, body));
+      if (body != bodies.front() && m->body_jntnum[body] == 0) {
+        out.push_back(Relative(
+            BodyFrame(m, d, mj_id2name(m, mjOBJ_BODY, m->body_parentid[body])),
+            frame, stamp));
+      }
+      // Sites are fixed in their body: the tool frame (ArmUrdf's fixed
+      // joint of the same name).
+      for (int s = 0; s < m->nsite; ++s) {
+        if (m->site_bodyid[s] != body) continue;
+        Frame site{mj_id2name(m, mjOBJ_SITE, s), {}, {}};
+        for (int i = 0; i < 3; ++i) site.pos[i] = d->site_xpos[3 * s + i];
+        for (int i = 0; i < 9; ++i) site.mat[i] = d->site_xmat[9 * s + i];
+        out.push_back(Relative(frame, site, stamp));
+      }
+    }
+  }
   // MuJoCo cameras look along -z with y up; the optical frame looks along
   // +z with y down: flip y and z.
   const int cam = mj_name2id(m, mjOBJ_CAMERA, "front");
@@ -187,20 +261,17 @@ std::vector<geometry_msgs::TransformStamped> ArmTransforms(
     camera.mat[3 * r + 2] = -d->cam_xmat[9 * cam + 3 * r + 2];
   }
   out.push_back(Relative(world, camera, stamp));
-  if (!frame_prefix.empty()) {
-    for (geometry_msgs::TransformStamped& t : out) {
-      t.header.frame_id = PrefixedFrame(frame_prefix, t.header.frame_id);
-      t.child_frame_id = PrefixedFrame(frame_prefix, t.child_frame_id);
-    }
-  }
+  out.push_back(Relative(world, BodyFrame(m, d, kBasketFrame), stamp));
+  Prefix(frame_prefix, &out);
   return out;
 }
 
 std::vector<geometry_msgs::TransformStamped> SimulatorTransforms(
     const Simulator& sim, const ros::Time& stamp,
-    const std::string& frame_prefix) {
-  std::vector<geometry_msgs::TransformStamped> out =
-      ArmTransforms(sim.model(), sim.data(), stamp, frame_prefix);
+    const std::string& frame_prefix, bool with_arm) {
+  std::vector<geometry_msgs::TransformStamped> out;
+  if (with_arm)
+    out = ArmTransforms(sim.model(), sim.data(), stamp, frame_prefix);
   for (const auto& [frame, pose] :
        {std::pair<const char*, Pose>{kObjectFrame, sim.ObjectPose()},
         std::pair<const char*, Pose>{kGoalFrame, sim.GoalPose()}}) {

@@ -8,6 +8,7 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <chrono>
@@ -34,6 +35,14 @@ struct BridgeOptions {
   bool start_on_launch = true;
   bool auto_reset = false;
   bool publish_tf = true;
+  // false: robot_state_publisher publishes the arm's frames from the URDF
+  // (arm_urdf) and joint_states; the bridge keeps world, camera, basket,
+  // object and goal.
+  bool publish_arm_tf = true;
+  // camera/image_raw/compressed, sent while it has subscribers (as
+  // image_transport's compressed plugin would): jpeg (quality) or png.
+  std::string compressed_format = "jpeg";
+  int jpeg_quality = 90;
   // tf_prefix-style prefix of every frame ("robot_1" -> "robot_1/base_link")
   // for several robots on one /tf; empty = the plain names.
   std::string frame_prefix;
@@ -74,6 +83,8 @@ class SimBridge {
     }
     image_pub_ = nh_.advertise<sensor_msgs::Image>(kImageTopic, 10);
     info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>(kCameraInfoTopic, 10);
+    compressed_pub_ =
+        nh_.advertise<sensor_msgs::CompressedImage>(kCompressedImageTopic, 10);
     joints_pub_ = nh_.advertise<sensor_msgs::JointState>(kJointStatesTopic, 10);
     poses_pub_ = nh_.advertise<geometry_msgs::PoseArray>(kObjectPosesTopic, 10);
     status_pub_ = nh_.advertise<oril_msgs::TaskStatus>(kTaskStatusTopic, 10);
@@ -123,6 +134,7 @@ class SimBridge {
     pnh.param("start_on_launch", o.start_on_launch, o.start_on_launch);
     pnh.param("auto_reset", o.auto_reset, o.auto_reset);
     pnh.param("publish_tf", o.publish_tf, o.publish_tf);
+    pnh.param("publish_arm_tf", o.publish_arm_tf, o.publish_arm_tf);
     pnh.param("frame_prefix", o.frame_prefix, o.frame_prefix);
     pnh.param("episode_id_prefix", o.episode_id_prefix, o.episode_id_prefix);
     pnh.param("republish_period", o.republish_period, o.republish_period);
@@ -140,6 +152,16 @@ class SimBridge {
     pnh.param("image_height", o.sim.scene.image_height,
               o.sim.scene.image_height);
     pnh.param("fast_render", o.sim.scene.fast_render, o.sim.scene.fast_render);
+    pnh.param("compressed_format", o.compressed_format, o.compressed_format);
+    if (o.compressed_format != "jpeg" && o.compressed_format != "png") {
+      throw std::invalid_argument(
+          "~compressed_format must be jpeg or png, not '" +
+          o.compressed_format + "'");
+    }
+    pnh.param("jpeg_quality", o.jpeg_quality, o.jpeg_quality);
+    if (o.jpeg_quality < 1 || o.jpeg_quality > 100) {
+      throw std::invalid_argument("~jpeg_quality must be in 1..100");
+    }
     if (o.sim.control_period < 0.04 - 1e-9 ||
         o.sim.control_period > 0.1 + 1e-9) {
       throw std::invalid_argument(
@@ -225,18 +247,36 @@ class SimBridge {
       clock_pub_.publish(clock);
     }
     const AgentObservation obs = sim_.Observe();
-    if (options_.publish_tf)
-      tf_.sendTransform(
-          SimulatorTransforms(sim_, stamp_, options_.frame_prefix));
-    if (image_pub_.getNumSubscribers() > 0 ||
-        info_pub_.getNumSubscribers() > 0) {
+    if (options_.publish_tf) {
+      if (!static_tf_sent_) {
+        // Latched once: the recorder files it into every episode's bag.
+        static_tf_.sendTransform(StaticTransforms(sim_.model(), sim_.data(),
+                                                  stamp_, options_.frame_prefix,
+                                                  options_.publish_arm_tf));
+        static_tf_sent_ = true;
+      }
+      tf_.sendTransform(SimulatorTransforms(sim_, stamp_, options_.frame_prefix,
+                                            options_.publish_arm_tf));
+    }
+    const bool raw = image_pub_.getNumSubscribers() > 0;
+    const bool compressed = compressed_pub_.getNumSubscribers() > 0;
+    if (raw || compressed || info_pub_.getNumSubscribers() > 0) {
       renderer_->Render(sim_.model(), sim_.mujoco().data(), &rgb_);
       const int camera = mj_name2id(sim_.model(), mjOBJ_CAMERA, "front");
       info_pub_.publish(ToCameraInfo(sim_.model()->cam_fovy[camera],
                                      renderer_->width(), renderer_->height(),
                                      stamp_, options_.frame_prefix));
-      image_pub_.publish(ToImage(rgb_, renderer_->width(), renderer_->height(),
-                                 stamp_, options_.frame_prefix));
+      if (raw) {
+        image_pub_.publish(ToImage(rgb_, renderer_->width(),
+                                   renderer_->height(), stamp_,
+                                   options_.frame_prefix));
+      }
+      if (compressed) {
+        compressed_pub_.publish(
+            ToCompressedImage(rgb_, renderer_->width(), renderer_->height(),
+                              stamp_, options_.compressed_format,
+                              options_.jpeg_quality, options_.frame_prefix));
+      }
     }
     poses_pub_.publish(ToPoseArray(obs.objects, stamp_, options_.frame_prefix));
     oril_msgs::TaskStatus status;
@@ -370,11 +410,13 @@ class SimBridge {
   Simulator sim_;
   std::unique_ptr<Renderer> renderer_;
   bool use_sim_time_ = false;
-  ros::Publisher image_pub_, info_pub_, joints_pub_, poses_pub_, status_pub_,
-      episode_pub_, clock_pub_;
+  ros::Publisher image_pub_, compressed_pub_, info_pub_, joints_pub_,
+      poses_pub_, status_pub_, episode_pub_, clock_pub_;
   ros::Subscriber command_sub_;
   ros::ServiceServer reset_srv_;
   tf2_ros::TransformBroadcaster tf_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+  bool static_tf_sent_ = false;
   std::vector<std::uint8_t> rgb_;
 
   std::string run_;

@@ -264,6 +264,11 @@ void Simulator::Step(const JointVector& velocity) {
                           " episode (seed " + std::to_string(seed_) +
                           ") aborted at step " + std::to_string(step_));
   }
+  // mj_step integrates qpos after computing positions: without this, the
+  // frames, poses, images and reward of an observation would lag its joint
+  // positions by one substep. The next mj_step recomputes all of it.
+  mj_kinematics(m, d);
+  mj_camlight(m, d);
   ++step_;
   if (!Done()) ScoreObservation();
 }

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+
 #include "oril_sim_bridge/agents.h"
 
 namespace oril_sim_bridge {
@@ -46,6 +50,30 @@ TEST(MsgConversion, ImageAndCameraInfo) {
   EXPECT_NEAR(info.K[2], 32.0, 1e-9);
 }
 
+// What image_transport's compressed plugin sends: png decodes to the same
+// pixels, jpeg (quality 90) to nearly the same.
+TEST(MsgConversion, CompressedImageDecodesToTheRenderedPixels) {
+  std::vector<std::uint8_t> rgb(16 * 8 * 3);
+  for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = (i * 37) % 251;
+  for (const std::string format : {"png", "jpeg"}) {
+    const auto msg = ToCompressedImage(rgb, 16, 8, ros::Time(2), format, 90);
+    EXPECT_EQ(msg.format, "rgb8; " + format + " compressed bgr8");
+    EXPECT_EQ(msg.header.frame_id, "camera_optical_frame");
+    const cv::Mat bgr = cv::imdecode(msg.data, cv::IMREAD_COLOR);
+    ASSERT_EQ(bgr.cols, 16);
+    ASSERT_EQ(bgr.rows, 8);
+    if (format == "png") {
+      for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 16; ++x)
+          for (int c = 0; c < 3; ++c)
+            EXPECT_EQ(bgr.at<cv::Vec3b>(y, x)[2 - c],
+                      rgb[(y * 16 + x) * 3 + c]);
+    }
+  }
+  EXPECT_THROW(ToCompressedImage(rgb, 16, 8, ros::Time(2), "bmp"),
+               std::invalid_argument);
+}
+
 TEST(MsgConversion, FramePrefixNamesEveryFrameOfOneRobot) {
   EXPECT_EQ(PrefixedFrame("", "base_link"), "base_link");
   EXPECT_EQ(PrefixedFrame("robot_1", "base_link"), "robot_1/base_link");
@@ -73,19 +101,42 @@ TEST(MsgConversion, FramePrefixNamesEveryFrameOfOneRobot) {
       "robot_2/base_link");
 }
 
-TEST(MsgConversion, TfChainEndsAtTheToolFrame) {
+// Moving frames on /tf, fixed ones on /tf_static: together one tree from
+// world to the tool, whose composition is the simulator's tool pose.
+TEST(MsgConversion, TfTreeSplitsIntoMovingAndStaticFramesAndEndsAtTheTool) {
   Simulator sim;
   sim.Reset(Task::kReach, 0);
-  const auto tfs = ArmTransforms(sim.model(), sim.data(), ros::Time(3));
-  ASSERT_EQ(tfs.size(), 9u);
-  EXPECT_EQ(tfs.front().header.frame_id, "world");
-  EXPECT_EQ(tfs.front().child_frame_id, "base_link");
-  EXPECT_EQ(tfs[7].child_frame_id, "tool_frame");
-  EXPECT_EQ(tfs[8].child_frame_id, "camera_optical_frame");
-  // Composing the chain gives the tool position.
+  const auto moving = ArmTransforms(sim.model(), sim.data(), ros::Time(3));
+  const auto fixed = StaticTransforms(sim.model(), sim.data(), ros::Time(3));
+  ASSERT_EQ(moving.size(), 9u);  // 6 arm joints, 3 fingers
+  EXPECT_EQ(moving.front().header.frame_id, "base_link");
+  EXPECT_EQ(moving.front().child_frame_id, "j2n6s300_link_1");
+  std::map<std::string, geometry_msgs::TransformStamped> by_child;
+  for (const auto* list : {&moving, &fixed}) {
+    for (const auto& t : *list) {
+      EXPECT_TRUE(by_child.emplace(t.child_frame_id, t).second)
+          << t.child_frame_id << " is published twice";
+    }
+  }
+  for (const char* frame : {"base_link", "tool_frame", "camera_optical_frame",
+                            "basket", "j2n6s300_link_finger_3"}) {
+    EXPECT_TRUE(by_child.count(frame)) << frame;
+  }
+  EXPECT_EQ(by_child.at("tool_frame").header.frame_id, "j2n6s300_link_6");
+  EXPECT_EQ(by_child.at("base_link").header.frame_id, "world");
+  // Without the arm's (robot_state_publisher's): world, camera, basket.
+  EXPECT_EQ(
+      StaticTransforms(sim.model(), sim.data(), ros::Time(3), "", false).size(),
+      3u);
+  // Compose tool_frame -> ... -> world: the tool position.
+  std::vector<const geometry_msgs::TransformStamped*> chain;
+  for (std::string frame = "tool_frame"; frame != "world";
+       frame = chain.back()->header.frame_id) {
+    chain.push_back(&by_child.at(frame));
+  }
   double pos[3] = {0, 0, 0}, rot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  for (int k = 0; k < 8; ++k) {
-    const auto& t = tfs[k].transform;
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+    const auto& t = (*it)->transform;
     const double q[4] = {t.rotation.w, t.rotation.x, t.rotation.y,
                          t.rotation.z};
     double r[9], moved[3],
@@ -97,6 +148,7 @@ TEST(MsgConversion, TfChainEndsAtTheToolFrame) {
     mju_mulMatMat(next, rot, r, 3, 3, 3);
     std::copy(next, next + 9, rot);
   }
+  EXPECT_EQ(chain.size(), 8u);  // world .. base, 6 links, tool
   const Pose tool = sim.ToolPose();
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(pos[i], tool.position[i], 1e-9);
 }

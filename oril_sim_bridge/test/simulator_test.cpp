@@ -123,6 +123,30 @@ TEST(Simulator, ZeroCommandHoldsTheArm) {
   }
 }
 
+// One observation is one state: the tool frame, object pose and rendering
+// inputs after a step are those of the joint positions it reports, not of
+// the substep before (mj_step integrates after computing positions).
+TEST(Simulator, PosesAfterAStepAreThoseOfItsJointPositions) {
+  Simulator sim;
+  sim.Reset(Task::kLift, 3);
+  JointVector moving{};
+  moving.fill(0.3);
+  for (int i = 0; i < 5; ++i) sim.Step(moving);
+  const mjModel* m = sim.model();
+  mjData* fresh = mj_makeData(m);
+  mj_copyData(fresh, m, sim.data());
+  mj_kinematics(m, fresh);
+  const int site = mj_name2id(m, mjOBJ_SITE, "tool_frame");
+  const Pose tool = sim.ToolPose();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(tool.position[i], fresh->site_xpos[3 * site + i]);
+  }
+  for (int i = 0; i < 3 * m->ngeom; ++i) {
+    EXPECT_EQ(sim.data()->geom_xpos[i], fresh->geom_xpos[i]);
+  }
+  mj_deleteData(fresh);
+}
+
 TEST(Simulator, SameSeedSameActionsSameTrajectory) {
   SimOptions options;
   options.episode_length = 120;

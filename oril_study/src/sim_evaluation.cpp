@@ -139,10 +139,12 @@ class InProcessPolicyNode {
   const std::vector<float>& last_state() const { return last_state_; }
   bool needs_image() const { return spec().observation.has_image(); }
 
-  // A fresh observation history per episode (the clock never goes back).
-  void StartEpisode() {
+  // A fresh observation history per episode (the clock never goes back),
+  // with the bridge's latched fixed frames.
+  void StartEpisode(const tf2_msgs::TFMessage& tf_static) {
     assembler_ =
         std::make_unique<ol::ObservationAssembler>(config_, spec().observation);
+    if (!config_.transforms.empty()) assembler_->AddTf(tf_static, true);
   }
 
   // The command answering the step stamped `stamp` [ns].
@@ -243,7 +245,10 @@ std::vector<sim::EpisodeResult> EvaluatePolicyInSim(
   for (int index = 0; index < options.episodes; ++index) {
     simulator.Reset(task,
                     static_cast<std::uint32_t>(options.base_seed + index));
-    node.StartEpisode();
+    tf2_msgs::TFMessage tf_static;  // the bridge's /tf_static
+    tf_static.transforms = sim::StaticTransforms(
+        simulator.model(), simulator.data(), ros::Time(kClockStart));
+    node.StartEpisode(tf_static);
     double episode_return = 0.0;
     int length = 0;
     while (!simulator.Done()) {

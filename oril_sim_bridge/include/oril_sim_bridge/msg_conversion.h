@@ -7,6 +7,7 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <ros/time.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 
@@ -14,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "oril_sim_bridge/frames.h"
 #include "oril_sim_bridge/simulator.h"
 
 namespace oril_sim_bridge {
@@ -21,24 +23,15 @@ namespace oril_sim_bridge {
 // Default topic and frame names; topics are relative, to be remapped.
 constexpr char kImageTopic[] = "camera/image_raw";
 constexpr char kCameraInfoTopic[] = "camera/camera_info";
+// image_transport's name for the compressed twin of kImageTopic.
+constexpr char kCompressedImageTopic[] = "camera/image_raw/compressed";
 constexpr char kJointStatesTopic[] = "joint_states";
 constexpr char kObjectPosesTopic[] = "object_poses";
 constexpr char kCommandTopic[] = "command";
 constexpr char kEpisodeTopic[] = "episode";
 constexpr char kTaskStatusTopic[] = "task_status";
 constexpr char kResetService[] = "reset_episode";
-constexpr char kWorldFrame[] = "world";
-constexpr char kBaseFrame[] = "base_link";
-constexpr char kToolFrame[] = "tool_frame";
-constexpr char kCameraFrame[] = "camera_optical_frame";
-// The task's frames of progress (Simulator::ObjectPose / GoalPose).
-constexpr char kObjectFrame[] = "object";
-constexpr char kGoalFrame[] = "goal";
-
-// tf_prefix-style frame name for several robots on one /tf: "robot_1" (or
-// "/robot_1/") and "base_link" give "robot_1/base_link"; an empty prefix
-// leaves the frame as it is.
-std::string PrefixedFrame(const std::string& prefix, const std::string& frame);
+// Frame names and PrefixedFrame: frames.h.
 
 // Every frame_id below is PrefixedFrame(frame_prefix, <default name>).
 
@@ -61,24 +54,40 @@ std::string FromMessages(Task task, int step,
 sensor_msgs::Image ToImage(const std::vector<std::uint8_t>& rgb, int width,
                            int height, const ros::Time& stamp,
                            const std::string& frame_prefix = "");
+// The same image as image_transport's compressed plugin sends it: "jpeg"
+// (quality 0..100) or "png"; throws std::invalid_argument on another format.
+sensor_msgs::CompressedImage ToCompressedImage(
+    const std::vector<std::uint8_t>& rgb, int width, int height,
+    const ros::Time& stamp, const std::string& format = "jpeg",
+    int jpeg_quality = 90, const std::string& frame_prefix = "");
 // Pinhole model of a MuJoCo camera with vertical field of view `fovy_deg`.
 sensor_msgs::CameraInfo ToCameraInfo(double fovy_deg, int width, int height,
                                      const ros::Time& stamp,
                                      const std::string& frame_prefix = "");
 
-// tf of the arm: world -> base_link -> j2n6s300_link_1 .. _6 -> tool_frame,
-// and world -> camera_optical_frame (z forward, x right, y down). With a
+// The arm's moving frames, for /tf each step: base_link -> j2n6s300_link_1
+// .. _6 -> each finger link, one transform per joint (what
+// robot_state_publisher computes from joint_states and ArmUrdf). With a
 // prefix every frame is prefixed, `world` too: each simulation is a world
 // of its own.
 std::vector<geometry_msgs::TransformStamped> ArmTransforms(
     const mjModel* model, const mjData* data, const ros::Time& stamp,
     const std::string& frame_prefix = "");
 
-// Everything the simulator puts on /tf each step: ArmTransforms plus
-// world -> object and world -> goal (Simulator::ObjectPose / GoalPose).
+// The fixed frames, for /tf_static once: world -> base_link, world ->
+// camera_optical_frame (z forward, x right, y down), world -> basket and,
+// `with_arm`, the arm's own: j2n6s300_link_6 -> tool_frame (false: a
+// robot_state_publisher publishes those from the URDF).
+std::vector<geometry_msgs::TransformStamped> StaticTransforms(
+    const mjModel* model, const mjData* data, const ros::Time& stamp,
+    const std::string& frame_prefix = "", bool with_arm = true);
+
+// Everything the simulator puts on /tf each step: ArmTransforms (if
+// `with_arm`) plus world -> object and world -> goal
+// (Simulator::ObjectPose / GoalPose).
 std::vector<geometry_msgs::TransformStamped> SimulatorTransforms(
     const Simulator& sim, const ros::Time& stamp,
-    const std::string& frame_prefix = "");
+    const std::string& frame_prefix = "", bool with_arm = true);
 
 }  // namespace oril_sim_bridge
 
