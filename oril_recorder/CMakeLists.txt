@@ -5,9 +5,12 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
-  message_generation oril_msgs rosbag_storage roscpp roslz4 topic_tools)
+  message_generation oril_msgs rosbag_storage roscpp roslz4 sensor_msgs
+  std_msgs topic_tools)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+# oril_dataset preview: decoding camera frames, drawing the PNG.
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 
 add_service_files(FILES EndEpisode.srv StartEpisode.srv)
 generate_messages()
@@ -15,8 +18,9 @@ generate_messages()
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_bag ${PROJECT_NAME}_node
-    ${PROJECT_NAME}_listeners
-  CATKIN_DEPENDS message_runtime oril_msgs rosbag_storage roscpp roslz4 topic_tools
+    ${PROJECT_NAME}_listeners ${PROJECT_NAME}_preview
+  CATKIN_DEPENDS message_runtime oril_msgs rosbag_storage roscpp roslz4 sensor_msgs
+    std_msgs topic_tools
   DEPENDS YAML_CPP
 )
 
@@ -44,6 +48,7 @@ add_library(${PROJECT_NAME}_bag
   src/bag_recovery.cpp
   src/bag_sink.cpp
   src/bag_summary.cpp
+  src/signal_stats.cpp
 )
 target_include_directories(${PROJECT_NAME}_bag PUBLIC include)
 target_include_directories(${PROJECT_NAME}_bag SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -51,6 +56,16 @@ target_compile_options(${PROJECT_NAME}_bag PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_bag ${PROJECT_NAME}_core
   ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_bag oril_msgs_generate_messages_cpp)
+
+# oril_dataset preview: one episode as a PNG (frames, joints, commands,
+# reward).
+add_library(${PROJECT_NAME}_preview src/episode_preview.cpp)
+target_include_directories(${PROJECT_NAME}_preview PUBLIC include)
+target_include_directories(${PROJECT_NAME}_preview SYSTEM PRIVATE
+  ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_compile_options(${PROJECT_NAME}_preview PRIVATE ${ORIL_WARNINGS})
+target_link_libraries(${PROJECT_NAME}_preview ${catkin_LIBRARIES} ${OpenCV_LIBS})
+add_dependencies(${PROJECT_NAME}_preview oril_msgs_generate_messages_cpp)
 
 # The recorder node: thin roscpp wiring.
 add_library(${PROJECT_NAME}_node src/recorder_node.cpp)
@@ -73,6 +88,7 @@ target_compile_options(recorder_node PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(recorder_node ${PROJECT_NAME}_node ${catkin_LIBRARIES})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_bag ${PROJECT_NAME}_node
+  ${PROJECT_NAME}_preview
   ${PROJECT_NAME}_listeners
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -81,7 +97,8 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_bag ${PROJECT_NAME}_node
 add_executable(oril_dataset src/dataset_main.cpp)
 target_include_directories(oril_dataset SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_compile_options(oril_dataset PRIVATE ${ORIL_WARNINGS})
-target_link_libraries(oril_dataset ${PROJECT_NAME}_bag CLI11::CLI11)
+target_link_libraries(oril_dataset ${PROJECT_NAME}_bag ${PROJECT_NAME}_preview
+  CLI11::CLI11)
 
 # Operator tool for real robots: node with services + command line.
 add_executable(episode_operator src/episode_operator_main.cpp)
@@ -126,19 +143,19 @@ if(CATKIN_ENABLE_TESTING)
     ${catkin_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_core_test oril_msgs_generate_messages_cpp)
 
-  catkin_add_gtest(${PROJECT_NAME}_bag_test test/bag_recovery_test.cpp)
+  catkin_add_gtest(${PROJECT_NAME}_bag_test test/bag_recovery_test.cpp
+    test/signal_stats_test.cpp test/episode_preview_test.cpp)
   target_include_directories(${PROJECT_NAME}_bag_test SYSTEM PRIVATE
     ${catkin_INCLUDE_DIRS})
   target_compile_options(${PROJECT_NAME}_bag_test PRIVATE ${ORIL_WARNINGS})
-  target_link_libraries(${PROJECT_NAME}_bag_test ${PROJECT_NAME}_bag GTest::gtest_main
-    ${catkin_LIBRARIES})
+  target_include_directories(${PROJECT_NAME}_bag_test SYSTEM PRIVATE
+    ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_bag_test ${PROJECT_NAME}_bag
+    ${PROJECT_NAME}_preview GTest::gtest_main ${catkin_LIBRARIES} ${OpenCV_LIBS})
 
   # rostests: a stream of known counts, the recorder node, checks on bags.
   find_package(rostest REQUIRED)
-  find_package(sensor_msgs REQUIRED)
-  find_package(std_msgs REQUIRED)
-  set(test_include_dirs ${catkin_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS}
-    ${std_msgs_INCLUDE_DIRS})
+  set(test_include_dirs ${catkin_INCLUDE_DIRS})
 
   add_library(${PROJECT_NAME}_test_support STATIC
     test/bag_checks.cpp test/stream_publisher.cpp)

@@ -25,7 +25,11 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
-  <test_depend>sensor_msgs</test_depend>
-  <test_depend>std_msgs</test_depend>
+  <!-- oril_dataset inspect: per-dimension statistics of joint states,
+       commands and images -->
+  <depend>sensor_msgs</depend>
+  <!-- oril_dataset preview: camera frames decoded, the PNG drawn -->
+  <depend>libopencv-dev</depend>
+  <depend>std_msgs</depend>
   <test_depend>rosbag</test_depend>
 </package>

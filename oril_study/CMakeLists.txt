@@ -62,6 +62,13 @@ if(CATKIN_ENABLE_TESTING)
     ${PROJECT_NAME}_sim_evaluation GTest::gtest_main)
   target_compile_definitions(${PROJECT_NAME}_scripted_evaluation_test PRIVATE
     ORIL_DEPLOY_YAML="${CMAKE_CURRENT_SOURCE_DIR}/../oril_bringup/config/deploy.yaml")
+  # Actions inferred from joint positions against the simulator's commands.
+  catkin_add_gtest(${PROJECT_NAME}_inferred_actions_test
+    test/inferred_actions_test.cpp)
+  target_compile_options(${PROJECT_NAME}_inferred_actions_test PRIVATE
+    ${ORIL_WARNINGS})
+  target_link_libraries(${PROJECT_NAME}_inferred_actions_test
+    ${PROJECT_NAME}_sim_evaluation GTest::gtest_main)
   # evaluate_in_sim gives evaluate.launch's returns, episode by episode.
   add_rostest(test/evaluation_matches_ros.test)
   # Tables and the claims check from synthetic run records.

@@ -6,8 +6,20 @@
 # checked against the driver's). Also accepted: oril_msgs/ActionCommand
 # (our policy/teleop nodes), std_msgs/Float64MultiArray (ros_control
 # JointGroupVelocityController, one value per joint in `action.joints`
-# order), sensor_msgs/JointState. Finger commands (the driver's finger
-# goals) are not read yet: the actions are the 6 arm joints.
+# order), sensor_msgs/JointState. The fingers move through the driver's
+# finger-position goals, not velocities: their actions are inferred from the
+# joint state's finger positions (action.inferred_joints), so the policy
+# commands all 9 joints (jaco_driver_bridge turns finger velocities back
+# into goals).
+# Joystick bags (the Kinova joystick drives the arm inside its controller:
+# no command topic): infer every action from the joint state instead,
+#   action: {topic: j2n6s300_driver/out/joint_state, type: sensor_msgs/JointState,
+#            joint_state_field: inferred_velocity, joints: [<all 9 joints>],
+#            position_rate_joints: [<the 3 fingers>]}
+# The action at a joint state is then the velocity reached over the next
+# one (measured there; from position differences for the fingers). On the
+# simulator, where the true command is known, that matches it at a lag of
+# 0 steps (oril_study's inferred_actions_test prints the error).
 demonstrations:
   bags: [/data/jaco/demos/*.bag]
   # Or select by who acted, e.g. [teleop], across all bags.
@@ -39,6 +51,13 @@ action:
   # joint1..joint6 of the message, in this order (joint7 is unused).
   joints: [j2n6s300_joint_1, j2n6s300_joint_2, j2n6s300_joint_3,
            j2n6s300_joint_4, j2n6s300_joint_5, j2n6s300_joint_6]
+  # Appended to the action: the velocity the fingers reached over the joint
+  # state period holding the step [rad/s].
+  inferred_joints: [j2n6s300_joint_finger_1, j2n6s300_joint_finger_2,
+                    j2n6s300_joint_finger_3]
+  # The driver reports finger velocities as 0: from position differences.
+  position_rate_joints: [j2n6s300_joint_finger_1, j2n6s300_joint_finger_2,
+                         j2n6s300_joint_finger_3]
 # The driver's joint state at 10 Hz is older than a 100 Hz command by up
 # to 0.1 s.
 alignment_tolerance: 0.12

@@ -130,6 +130,8 @@ class RecordMultiRobot(unittest.TestCase):
                 expected = {ns + t: self.length for t in STEP_TOPICS}
                 expected[ns + "episode"] = 2
                 expected["/tf"] = self.length
+                # The robot's latched fixed frames, once in every bag.
+                expected["/tf_static"] = 1
                 self.assertEqual(counts, expected, path)
                 summary = self.summary[os.path.basename(path)[:-4]]
                 self.assertEqual(summary["messages"], sum(counts.values()))

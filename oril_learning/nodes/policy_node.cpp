@@ -160,7 +160,7 @@ class PolicyNode {
       }
     }
     const PolicySpec& spec = policy_->spec();
-    if (config.action.joints != spec.action_names) {
+    if (config.action.names() != spec.action_names) {
       throw std::invalid_argument(yaml +
                                   ": action.joints differ from the policy's "
                                   "action names in policy.json");

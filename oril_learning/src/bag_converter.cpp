@@ -10,6 +10,7 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <set>
@@ -46,6 +47,66 @@ struct Stream {
     *this = std::move(sorted);
   }
 };
+
+// Inferred actions, from joint states (a joystick bag has no command topic;
+// the kinova driver's fingers take position goals): at each joint state k,
+// the velocity a joint reached over the next control period, i.e. the
+// velocity measured at joint state k+1, or for a joint in `position_rate`
+// (whose velocity is not measured) (q[k+1] - q[k]) / (t[k+1] - t[k]). The
+// last message has no successor and a repeated stamp no period: neither
+// gives an action. A sample is [positions..., velocities...] (JointSample).
+Stream<std::vector<float>> InferredVelocities(
+    const Stream<std::vector<float>>& samples,
+    const std::vector<bool>& position_rate) {
+  const size_t n = position_rate.size();
+  Stream<std::vector<float>> out;
+  for (size_t k = 0; k + 1 < samples.stamps.size(); ++k) {
+    const int64_t dt = samples.stamps[k + 1] - samples.stamps[k];
+    if (dt <= 0) continue;
+    const std::vector<float>& now = samples.values[k];
+    const std::vector<float>& next = samples.values[k + 1];
+    std::vector<float> velocity(n);
+    for (size_t j = 0; j < n; ++j) {
+      velocity[j] =
+          position_rate[j]
+              ? static_cast<float>((static_cast<double>(next[j]) - now[j]) /
+                                   (dt * 1e-9))
+              : next[n + j];
+    }
+    out.Add(samples.stamps[k], std::move(velocity));
+  }
+  return out;
+}
+
+// [positions..., velocities...] of `joints` in one joint state; velocities
+// only where measured (!position_rate), else 0.
+std::vector<float> JointSample(const sensor_msgs::JointState& msg,
+                               const std::vector<std::string>& joints,
+                               const std::vector<bool>& position_rate) {
+  std::vector<float> sample = ActionFromJointState(msg, joints, "position");
+  std::vector<std::string> measured;
+  for (size_t j = 0; j < joints.size(); ++j) {
+    if (!position_rate[j]) measured.push_back(joints[j]);
+  }
+  const std::vector<float> v =
+      measured.empty() ? std::vector<float>{}
+                       : ActionFromJointState(msg, measured, "velocity");
+  for (size_t j = 0, m = 0; j < joints.size(); ++j) {
+    sample.push_back(position_rate[j] ? 0.0f : v[m++]);
+  }
+  return sample;
+}
+
+std::vector<bool> PositionRateMask(const std::vector<std::string>& joints,
+                                   const ActionConfig& action) {
+  std::vector<bool> mask;
+  for (const std::string& joint : joints) {
+    mask.push_back(std::find(action.position_rate_joints.begin(),
+                             action.position_rate_joints.end(),
+                             joint) != action.position_rate_joints.end());
+  }
+  return mask;
+}
 
 std::string StripSlash(const std::string& topic) {
   return !topic.empty() && topic[0] == '/' ? topic.substr(1) : topic;
@@ -316,7 +377,12 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
     // (a recorder may write a whole lockstep episode within one clock tick).
     tf2::BufferCore tf_buffer{ros::Duration(kTfCacheSeconds)};
 
-    Stream<std::vector<float>> proprio, actions;
+    // inferred_samples: of action.inferred_joints, from the proprio topic.
+    Stream<std::vector<float>> proprio, actions, inferred_samples;
+    const std::vector<bool> action_mask =
+        PositionRateMask(config.action.joints, config.action);
+    const std::vector<bool> appended_mask =
+        PositionRateMask(config.action.inferred_joints, config.action);
     Stream<float> rewards;
     Stream<std::vector<uint8_t>> images;
     std::vector<Stream<std::vector<float>>> vectors(config.vectors.size());
@@ -331,51 +397,66 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
     rosbag::View view(bag, rosbag::TopicQuery(wanted));
     for (const rosbag::MessageInstance& m : view) {
       const std::string& topic = m.getTopic();
-      if (topic == proprio_topic) {
-        const auto msg = m.instantiate<sensor_msgs::JointState>();
-        const int64_t t = StampOf(*msg, m);
-        proprio.Add(t, Converted(path, topic, t, [&] {
-                      return JointStateToVector(*msg, config.proprio.joints,
-                                                config.proprio.fields);
-                    }));
-      } else if (topic == action_topic) {
-        const ActionConfig& a = config.action;
-        if (a.type == "oril_msgs/ActionCommand") {
-          const auto msg = m.instantiate<oril_msgs::ActionCommand>();
-          const int64_t t = StampOf(*msg, m);
-          actions.Add(t, Converted(path, topic, t, [&] {
-                        return ActionFromCommand(*msg, a.joints);
-                      }));
-        } else if (a.type == kJointVelocityType) {
-          // No kinova_msgs here: the bytes, checked by the type's md5sum.
-          const int64_t t = Nanoseconds(m.getTime());
-          if (m.getMD5Sum() != kJointVelocityMd5) {
-            throw BagConversionError(
-                path, topic,
-                "kinova_msgs/JointVelocity with md5sum " + m.getMD5Sum() +
-                    ", expected the kinova-ros driver's " + kJointVelocityMd5);
-          }
-          std::vector<uint8_t> bytes(m.size());
-          ros::serialization::OStream stream(bytes.data(),
-                                             static_cast<uint32_t>(m.size()));
-          m.write(stream);
-          actions.Add(t, Converted(path, topic, t, [&] {
-                        return ActionFromKinovaJointVelocity(bytes,
-                                                             a.joints.size());
-                      }));
-        } else if (a.type == "sensor_msgs/JointState") {
+      if (topic == proprio_topic || topic == action_topic) {
+        // One topic may be both (actions inferred from joint states).
+        if (topic == proprio_topic) {
           const auto msg = m.instantiate<sensor_msgs::JointState>();
           const int64_t t = StampOf(*msg, m);
-          actions.Add(t, Converted(path, topic, t, [&] {
-                        return ActionFromJointState(*msg, a.joints,
-                                                    a.joint_state_field);
+          proprio.Add(t, Converted(path, topic, t, [&] {
+                        return JointStateToVector(*msg, config.proprio.joints,
+                                                  config.proprio.fields);
                       }));
-        } else {
-          const auto msg = m.instantiate<std_msgs::Float64MultiArray>();
-          const int64_t t = Nanoseconds(m.getTime());
-          actions.Add(t, Converted(path, topic, t, [&] {
-                        return ActionFromMultiArray(*msg, a.joints);
-                      }));
+          if (!config.action.inferred_joints.empty()) {
+            inferred_samples.Add(t, Converted(path, topic, t, [&] {
+                                   return JointSample(
+                                       *msg, config.action.inferred_joints,
+                                       appended_mask);
+                                 }));
+          }
+        }
+        if (topic == action_topic) {
+          const ActionConfig& a = config.action;
+          if (a.type == "oril_msgs/ActionCommand") {
+            const auto msg = m.instantiate<oril_msgs::ActionCommand>();
+            const int64_t t = StampOf(*msg, m);
+            actions.Add(t, Converted(path, topic, t, [&] {
+                          return ActionFromCommand(*msg, a.joints);
+                        }));
+          } else if (a.type == kJointVelocityType) {
+            // No kinova_msgs here: the bytes, checked by the type's md5sum.
+            const int64_t t = Nanoseconds(m.getTime());
+            if (m.getMD5Sum() != kJointVelocityMd5) {
+              throw BagConversionError(
+                  path, topic,
+                  "kinova_msgs/JointVelocity with md5sum " + m.getMD5Sum() +
+                      ", expected the kinova-ros driver's " +
+                      kJointVelocityMd5);
+            }
+            std::vector<uint8_t> bytes(m.size());
+            ros::serialization::OStream stream(bytes.data(),
+                                               static_cast<uint32_t>(m.size()));
+            m.write(stream);
+            actions.Add(t, Converted(path, topic, t, [&] {
+                          return ActionFromKinovaJointVelocity(bytes,
+                                                               a.joints.size());
+                        }));
+          } else if (a.type == "sensor_msgs/JointState") {
+            const auto msg = m.instantiate<sensor_msgs::JointState>();
+            const int64_t t = StampOf(*msg, m);
+            actions.Add(t, Converted(path, topic, t, [&] {
+                          // Inferred: samples now, velocities below.
+                          return a.inferred()
+                                     ? JointSample(*msg, a.joints, action_mask)
+                                     : ActionFromJointState(
+                                           *msg, a.joints, a.joint_state_field);
+                        }));
+          } else {
+            const auto msg = m.instantiate<std_msgs::Float64MultiArray>();
+            const int64_t t = Nanoseconds(m.getTime());
+            actions.Add(t, Converted(path, topic, t, [&] {
+                          return ActionFromMultiArray(*msg, a.joints);
+                        }));
+          }
         }
       } else if (topic == image_topic &&
                  m.getDataType() == "sensor_msgs/CompressedImage") {
@@ -438,6 +519,12 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
 
     proprio.Sort();
     actions.Sort();
+    if (config.action.inferred()) {
+      actions = InferredVelocities(actions, action_mask);
+    }
+    inferred_samples.Sort();
+    const Stream<std::vector<float>> inferred_rates =
+        InferredVelocities(inferred_samples, appended_mask);
     images.Sort();
     rewards.Sort();
     for (auto& v : vectors) v.Sort();
@@ -480,6 +567,19 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
         ConvertedStep step;
         step.stamp = t;
         step.action = actions.values[a];
+        if (!config.action.inferred_joints.empty()) {
+          // The joint-state period [t_k, t_k+1) holding the step.
+          const int64_t r = LatestAtOrBefore(
+              inferred_rates.stamps, t, std::numeric_limits<int64_t>::max());
+          if (r < 0 || t >= inferred_samples.stamps.back()) {
+            drop("no " + proprio_topic +
+                 " period around the step for action.inferred_joints");
+            continue;
+          }
+          step.action.insert(step.action.end(),
+                             inferred_rates.values[r].begin(),
+                             inferred_rates.values[r].end());
+        }
         const int64_t p = LatestAtOrBefore(proprio.stamps, t, tolerance);
         if (p < 0) {
           drop("no " + proprio_topic + " within tolerance");

@@ -95,6 +95,8 @@ std::string ConversionSettings(const DatasetConfig& c) {
   out << c.action.topic << ',' << c.action.type << ','
       << c.action.joint_state_field << ';';
   list(c.action.joints);
+  list(c.action.inferred_joints);
+  list(c.action.position_rate_joints);
   list(c.demonstrations.sources);
   list(c.unlabeled.sources);
   out << c.alignment_tolerance << ';' << c.reward_topic;
@@ -213,7 +215,7 @@ CachedDataset LoadBagDataset(const DatasetConfig& config,
       }
       if (!writer) {
         writer.emplace(cache_dir, key, SpecFor(config, vector_sizes),
-                       config.action.joints, !config.reward_topic.empty());
+                       config.action.names(), !config.reward_topic.empty());
       }
       for (const ConvertedEpisode& episode : episodes) {
         if (demonstration_set.count(bag) &&
@@ -262,6 +264,21 @@ CachedDataset LoadBagDataset(const DatasetConfig& config,
         "dataset: no unlabeled episode (check "
         "'unlabeled.bags' and '.sources')");
   }
+  const ActionConfig& a = config.action;
+  cached->action_source =
+      a.inferred()
+          ? "inferred from " + a.topic +
+                ": the velocity reached over the next joint state, "
+                "measured there (position differences for " +
+                std::to_string(a.position_rate_joints.size()) + " joints)"
+          : "commanded, " + a.topic + " (" + a.type + ")" +
+                (a.inferred_joints.empty()
+                     ? ""
+                     : "; " + std::to_string(a.inferred_joints.size()) +
+                           " joints inferred from the joint states (the "
+                           "velocity over the joint-state period holding "
+                           "the step)");
+  log("dataset: actions " + cached->action_source);
   log("dataset: " + std::to_string(demos) + " demonstration and " +
       std::to_string(others) + " unlabeled episodes, " +
       std::to_string(cached->dataset.num_steps()) + " steps, " +

@@ -446,8 +446,12 @@ std::optional<CachedDataset> LoadDatasetCache(const std::string& cache_dir,
     at::Tensor stamps = MapTensor(dir + "/" + kStampsFile, {steps}, at::kLong);
     Dataset dataset(spec, action_names, std::move(infos), state, image, actions,
                     rewards);
-    return CachedDataset{std::move(dataset), std::move(records),
-                         std::move(skipped), stamps, dir};
+    return CachedDataset{std::move(dataset),
+                         std::move(records),
+                         std::move(skipped),
+                         stamps,
+                         dir,
+                         ""};
   } catch (const YAML::Exception& error) {
     throw std::runtime_error("corrupt dataset cache '" + meta_path +
                              "': " + error.what() + " (delete the folder)");

@@ -6,6 +6,17 @@
 #include "yaml_map_reader.h"
 
 namespace oril_learning {
+
+bool ActionConfig::inferred() const {
+  return type == "sensor_msgs/JointState" &&
+         joint_state_field == kInferredVelocityField;
+}
+
+std::vector<std::string> ActionConfig::names() const {
+  std::vector<std::string> all = joints;
+  all.insert(all.end(), inferred_joints.begin(), inferred_joints.end());
+  return all;
+}
 namespace {
 
 const std::vector<std::string> kJointStateFields = {"position", "velocity",
@@ -120,6 +131,8 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
     action.Read("type", &config.action.type);
     action.Read("joints", &config.action.joints);
     action.Read("joint_state_field", &config.action.joint_state_field);
+    action.Read("inferred_joints", &config.action.inferred_joints);
+    action.Read("position_rate_joints", &config.action.position_rate_joints);
     if (!Contains(kActionTypes, config.action.type)) {
       throw action.KeyError("type", "is '" + config.action.type +
                                         "', expected " + Joined(kActionTypes));
@@ -134,9 +147,39 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
           "names joint1.. of kinova_msgs/JointVelocity in order: at "
           "most 7 (the fingers are not in it)");
     }
-    if (!Contains(kJointStateFields, config.action.joint_state_field)) {
+    if (!Contains(kJointStateFields, config.action.joint_state_field) &&
+        config.action.joint_state_field != kInferredVelocityField) {
       throw action.KeyError("joint_state_field",
-                            "expected " + Joined(kJointStateFields));
+                            "expected " + Joined(kJointStateFields) + " or " +
+                                kInferredVelocityField);
+    }
+    if (config.action.inferred() && !config.action.inferred_joints.empty()) {
+      throw action.KeyError("inferred_joints",
+                            "must be empty when the whole action is "
+                            "inferred (joint_state_field: " +
+                                std::string(kInferredVelocityField) + ")");
+    }
+    for (const std::string& joint : config.action.inferred_joints) {
+      if (!Contains(config.proprio.joints, joint)) {
+        throw action.KeyError("inferred_joints",
+                              "names '" + joint +
+                                  "', which observation.proprio.joints "
+                                  "does not");
+      }
+      if (Contains(config.action.joints, joint)) {
+        throw action.KeyError("inferred_joints",
+                              "names '" + joint + "', also in action.joints");
+      }
+    }
+    for (const std::string& joint : config.action.position_rate_joints) {
+      const bool inferred =
+          Contains(config.action.inferred_joints, joint) ||
+          (config.action.inferred() && Contains(config.action.joints, joint));
+      if (!inferred) {
+        throw action.KeyError(
+            "position_rate_joints",
+            "names '" + joint + "', which is not an inferred joint");
+      }
     }
     action.Finish();
   }
@@ -202,6 +245,10 @@ std::string DatasetConfigToYaml(const DatasetConfig& c) {
   out << YAML::Key << "topic" << YAML::Value << c.action.topic;
   out << YAML::Key << "type" << YAML::Value << c.action.type;
   out << YAML::Key << "joints" << YAML::Value << YAML::Flow << c.action.joints;
+  out << YAML::Key << "inferred_joints" << YAML::Value << YAML::Flow
+      << c.action.inferred_joints;
+  out << YAML::Key << "position_rate_joints" << YAML::Value << YAML::Flow
+      << c.action.position_rate_joints;
   out << YAML::Key << "joint_state_field" << YAML::Value
       << c.action.joint_state_field;
   out << YAML::EndMap;

@@ -57,6 +57,9 @@ std::string DatasetReport(const CachedDataset& data) {
   out << YAML::BeginMap;
   out << YAML::Key << "cache" << YAML::Value << data.path;
   out << YAML::Key << "steps" << YAML::Value << data.dataset.num_steps();
+  if (!data.action_source.empty()) {
+    out << YAML::Key << "actions" << YAML::Value << data.action_source;
+  }
   out << YAML::Key << "episodes" << YAML::Value << YAML::BeginSeq;
   for (const EpisodeRecord& e : data.episodes) {
     out << YAML::Flow << YAML::BeginMap;

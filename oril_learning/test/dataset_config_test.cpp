@@ -110,6 +110,36 @@ TEST(ParseDatasetConfig, RejectsUnsupportedActionType) {
   EXPECT_NE(ErrorOf(yaml).find("action.type"), std::string::npos);
 }
 
+// Inferred joints must be observed, not also commanded; position-rate
+// joints must be inferred ones. Each error names its key.
+TEST(ParseDatasetConfig, InferredJointsAreCheckedAgainstTheProprioJoints) {
+  std::string yaml = kFull;
+  const std::string observed = "joints: [a, b], fields";
+  yaml.replace(yaml.find(observed), observed.size(),
+               "joints: [a, b, f], fields");
+  const std::string fingers = yaml + "  inferred_joints: [f]\n";
+  const DatasetConfig ok = ParseDatasetConfig(
+      fingers + "  position_rate_joints: [f]\n", "jaco.yaml");
+  EXPECT_EQ(ok.action.names(), (std::vector<std::string>{"a", "b", "f"}));
+  EXPECT_FALSE(ok.action.inferred());
+  EXPECT_NE(
+      ErrorOf(yaml + "  inferred_joints: [g]\n").find("action.inferred_joints"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf(yaml + "  inferred_joints: [a]\n").find("also in"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(fingers + "  position_rate_joints: [a]\n")
+                .find("action.position_rate_joints"),
+            std::string::npos);
+  // A whole inferred action: its joints may be position-rate joints.
+  std::string joystick = yaml;
+  joystick.replace(joystick.find("std_msgs/Float64MultiArray"), 26,
+                   "sensor_msgs/JointState");
+  joystick +=
+      "  joint_state_field: inferred_velocity\n"
+      "  position_rate_joints: [b]\n";
+  EXPECT_TRUE(ParseDatasetConfig(joystick, "joystick.yaml").action.inferred());
+}
+
 TEST(ParseDatasetConfig, RequiresBagsOfBothLabels) {
   EXPECT_NE(
       ErrorOf("observation: {proprio: {joints: [a]}}\naction: {joints: [a]}\n")

@@ -562,7 +562,7 @@ std::shared_ptr<const CachedDataset> PointCache() {
   }
   const at::Tensor stamps = at::arange(dataset.num_steps(), at::kLong);
   return std::make_shared<CachedDataset>(
-      CachedDataset{std::move(dataset), records, {}, stamps, "<memory>"});
+      CachedDataset{std::move(dataset), records, {}, stamps, "<memory>", ""});
 }
 
 // One TrainingRun per rank (rank r in dirs[r], asked to stop when

@@ -360,21 +360,29 @@ TEST_F(PolicyNodeTest, LockstepSpecMismatchIsRefusedClearlyWithZeros) {
 }
 
 TEST_F(PolicyNodeTest, LockstepFramePrefixLooksUpTheRobotsFrames) {
-  // The simulator's /tf as one robot of several publishes it (the bridge's
-  // ~frame_prefix): every frame named robot_1/<frame>.
+  // The simulator's /tf and /tf_static as one robot of several publishes
+  // them (the bridge's ~frame_prefix): every frame named robot_1/<frame>.
+  const auto prefix = [](tf2_msgs::TFMessage out) {
+    for (geometry_msgs::TransformStamped& t : out.transforms) {
+      t.header.frame_id = "robot_1/" + t.header.frame_id;
+      t.child_frame_id = "robot_1/" + t.child_frame_id;
+    }
+    return out;
+  };
   ros::Publisher prefixed =
       nh_.advertise<tf2_msgs::TFMessage>("/prefixed_tf", 100);
+  ros::Publisher prefixed_static = nh_.advertise<tf2_msgs::TFMessage>(
+      "/prefixed_tf_static", 10, /*latch=*/true);
   ros::Subscriber tf = nh_.subscribe<tf2_msgs::TFMessage>(
       "/tf", 100, [&](const tf2_msgs::TFMessage::ConstPtr& m) {
-        tf2_msgs::TFMessage out = *m;
-        for (geometry_msgs::TransformStamped& t : out.transforms) {
-          t.header.frame_id = "robot_1/" + t.header.frame_id;
-          t.child_frame_id = "robot_1/" + t.child_frame_id;
-        }
-        prefixed.publish(out);
+        prefixed.publish(prefix(*m));
       });
-  NodeProcess node(
-      {"_trigger:=observation", "_frame_prefix:=robot_1", "/tf:=/prefixed_tf"});
+  ros::Subscriber tf_static = nh_.subscribe<tf2_msgs::TFMessage>(
+      "/tf_static", 10, [&](const tf2_msgs::TFMessage::ConstPtr& m) {
+        prefixed_static.publish(prefix(*m));
+      });
+  NodeProcess node({"_trigger:=observation", "_frame_prefix:=robot_1",
+                    "/tf:=/prefixed_tf", "/tf_static:=/prefixed_tf_static"});
   constexpr size_t kWanted = 30;
   ASSERT_TRUE(SpinUntil([&] { return Count() >= kWanted; }, kStartupTimeout))
       << "commands: " << Count() << " (the node found no robot_1/ frames?)";

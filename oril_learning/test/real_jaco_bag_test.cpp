@@ -35,8 +35,11 @@ constexpr double kCommandHz = 100.0;
 constexpr double kJointHz = 10.0;
 constexpr double kCameraHz = 30.0;
 
-// Joint 1's commanded velocity at time t [rad/s].
+// Joint 1's commanded velocity at time t [rad/s], and the position it
+// gives (its integral from START).
 double Velocity(double t) { return 0.2 * std::sin(t); }
+double Position(double t) { return 0.2 * (std::cos(kStart) - std::cos(t)); }
+constexpr double kFingerSpeed = 0.3;  // finger 1 closes [rad/s]
 
 void WriteDriverBag(const std::string& path) {
   rosbag::Bag bag(path, rosbag::bagmode::Write);
@@ -60,8 +63,10 @@ void WriteDriverBag(const std::string& path) {
     js.header.stamp = t;
     js.name = names;
     js.position.assign(9, 0.5);
-    js.position[0] = 0.01 * k;
-    js.velocity.assign(9, 0.0);  // fingers: the driver reports 0
+    js.position[0] = Position(t.toSec());
+    js.position[6] = kFingerSpeed * (t.toSec() - kStart);
+    js.velocity.assign(9, 0.0);            // fingers: the driver reports 0
+    js.velocity[0] = Velocity(t.toSec());  // the arm's, measured
     js.effort.assign(9, 0.0);
     bag.write("/j2n6s300_driver/out/joint_state", t, js);
     tf2_msgs::TFMessage tf;
@@ -115,21 +120,67 @@ TEST(RealJacoBag, DriverFormatsConvertWithTheShippedTemplate) {
   ASSERT_EQ(episodes.size(), 1u);
   const ConvertedEpisode& e = episodes[0];
   // One step per 100 Hz command, but for the commands after the last 10 Hz
-  // transform: tf is interpolated, never extrapolated, so up to one tf
-  // period (9 commands) at the end is dropped, and the reason says so.
-  // (A known limit with a slow tf; the fix is a conversion rule of its own.)
+  // joint state and transform: the fingers' velocity needs the joint state
+  // period holding the step, and tf is interpolated, never extrapolated, so
+  // up to one period (10 commands) at the end is dropped, and the reason
+  // says so. (A known limit with a slow joint state.)
   const size_t commands = static_cast<size_t>(kSeconds * kCommandHz);
-  EXPECT_LE(e.dropped_steps, 9) << e.drop_reason;
+  EXPECT_LE(e.dropped_steps, 10) << e.drop_reason;
   EXPECT_EQ(e.steps.size() + static_cast<size_t>(e.dropped_steps), commands);
   if (e.dropped_steps > 0) {
-    EXPECT_NE(e.drop_reason.find("extrapolation"), std::string::npos)
+    EXPECT_TRUE(e.drop_reason.find("extrapolation") != std::string::npos ||
+                e.drop_reason.find("inferred_joints") != std::string::npos)
         << e.drop_reason;
   }
   for (const ConvertedStep& step : e.steps) {
-    ASSERT_EQ(step.action.size(), 6u);
+    ASSERT_EQ(step.action.size(), 9u);  // 6 commanded, 3 fingers inferred
     EXPECT_NEAR(step.action[0], Velocity(step.stamp * 1e-9), 1e-5)
         << "deg/s -> rad/s at " << step.stamp;
+    EXPECT_NEAR(step.action[6], kFingerSpeed, 1e-4) << "finger 1";
+    EXPECT_NEAR(step.action[7], 0.0, 1e-6) << "finger 2 holds";
     EXPECT_EQ(step.observation.image.size(), 64u * 64u * 3u);
+  }
+  fs::remove_all(dir);
+}
+
+// A joystick bag: no command topic, only what the driver measured. With
+// `joint_state_field: inferred_velocity` the action at each joint state is
+// the velocity reached over the next one: measured there for the arm, from
+// position differences for the fingers (whose reported velocity is 0).
+TEST(RealJacoBag, JoystickBagInfersActionsFromTheNextJointPositions) {
+  char pattern[] = "/tmp/oril_real_jaco_XXXXXX";
+  ASSERT_NE(mkdtemp(pattern), nullptr);
+  const std::string dir = pattern;
+  WriteDriverBag(dir + "/jaco_0.bag");
+  DatasetConfig config = LoadDatasetConfig(ORIL_BRINGUP_SOURCE_DIR
+                                           "/config/dataset_real_jaco.yaml");
+  config.cache_dir = dir + "/cache";
+  config.action.topic = config.proprio.topic;
+  config.action.type = "sensor_msgs/JointState";
+  config.action.joint_state_field = kInferredVelocityField;
+  config.action.joints = config.proprio.joints;
+  config.action.inferred_joints.clear();
+  // The fingers' velocities are not measured: from their positions.
+  config.action.position_rate_joints = {"j2n6s300_joint_finger_1",
+                                        "j2n6s300_joint_finger_2",
+                                        "j2n6s300_joint_finger_3"};
+  // The field survives the artifact's dataset.yaml round trip.
+  EXPECT_TRUE(ParseDatasetConfig(DatasetConfigToYaml(config), "round trip")
+                  .action.inferred());
+  std::vector<int64_t> sizes;
+  const auto episodes = ConvertBag(dir + "/jaco_0.bag", config, &sizes);
+  ASSERT_EQ(episodes.size(), 1u);
+  const ConvertedEpisode& e = episodes[0];
+  // One step per 10 Hz joint state but the last (no next one).
+  EXPECT_EQ(e.steps.size(), static_cast<size_t>(kSeconds * kJointHz) - 1);
+  EXPECT_EQ(e.dropped_steps, 0) << e.drop_reason;
+  for (const ConvertedStep& step : e.steps) {
+    ASSERT_EQ(step.action.size(), 9u);
+    const double t = step.stamp * 1e-9, dt = 1.0 / kJointHz;
+    // The arm: the velocity measured at the next joint state.
+    EXPECT_NEAR(step.action[0], Velocity(t + dt), 1e-5) << "at " << t;
+    EXPECT_NEAR(step.action[6], kFingerSpeed, 1e-5) << "finger 1 at " << t;
+    EXPECT_NEAR(step.action[1], 0.0, 1e-6);
   }
   fs::remove_all(dir);
 }

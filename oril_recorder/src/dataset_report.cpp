@@ -68,8 +68,10 @@ std::string FormatReport(const DatasetReport& r, const std::string& dir) {
   }
   out << "length: duration [s] min " << r.duration_s.min << " mean "
       << r.duration_s.mean << " max " << r.duration_s.max << " (over "
-      << r.duration_s.n << " ended episodes); messages min " << r.messages.min
-      << " mean " << r.messages.mean << " max " << r.messages.max << "\n";
+      << r.duration_s.n << " ended episodes); messages min "
+      << static_cast<int64_t>(r.messages.min) << " mean "
+      << std::setprecision(1) << r.messages.mean << std::setprecision(2)
+      << " max " << static_cast<int64_t>(r.messages.max) << "\n";
   out << "topic rates [Hz] (min / mean / max over episodes):\n";
   for (const auto& [topic, s] : r.topic_rate_hz) {
     out << "  " << std::left << std::setw(28) << topic << std::right << s.min

@@ -120,7 +120,7 @@ class InProcessPolicyNode {
     config_ = ol::LoadDatasetConfig(yaml);
     CheckTopics(config_, yaml);
     const ol::PolicySpec& spec = policy_->spec();
-    if (config_.action.joints != spec.action_names) {
+    if (config_.action.names() != spec.action_names) {
       throw std::invalid_argument(yaml +
                                   ": action.joints differ from the policy's "
                                   "action names in policy.json");

@@ -46,6 +46,8 @@ struct CachedDataset {
   std::vector<SkippedBag> skipped;
   at::Tensor stamps;  // [N] int64: ROS time of each step's action [ns]
   std::string path;   // the cache folder
+  // Where the actions came from, for the dataset report (LoadBagDataset).
+  std::string action_source;
 };
 
 // 64-bit FNV-1a over a file's 64-bit words (throws std::runtime_error

@@ -77,9 +77,31 @@ struct ActionConfig {
   // the names of data[0..n-1] in that order. kinova_msgs/JointVelocity:
   // the names of joint1..jointN (N <= 7) in that order.
   std::vector<std::string> joints;
-  // sensor_msgs/JointState only: the field holding the command.
+  // sensor_msgs/JointState only: the field holding the command, or
+  // kInferredVelocityField for a bag with no command topic (joystick
+  // teleoperation drives the arm inside its controller): the action at a
+  // joint state is the velocity each joint reached over the next control
+  // period, i.e. the velocity measured at the next joint state (for
+  // position_rate_joints, (q[k+1] - q[k]) / (t[k+1] - t[k])). `topic` is
+  // then the joint state's.
   std::string joint_state_field = "velocity";
+  // Joints appended to the action, inferred from the proprio topic while
+  // `joints` come from the command: the kinova-ros driver moves the fingers
+  // through position goals, not velocities. Their action is the velocity
+  // reached over the joint-state period that holds the step (as above).
+  std::vector<std::string> inferred_joints;
+  // Inferred joints whose velocity the robot does not measure (the driver
+  // reports finger velocities as 0): their inferred action comes from
+  // position differences instead.
+  std::vector<std::string> position_rate_joints;
+
+  // The whole action is inferred from joint states (joint_state_field).
+  bool inferred() const;
+  // The action vector's names: joints, then inferred_joints.
+  std::vector<std::string> names() const;
 };
+
+constexpr char kInferredVelocityField[] = "inferred_velocity";
 
 struct DatasetConfig {
   BagSelection demonstrations;
