@@ -133,6 +133,18 @@ target_compile_options(jaco_driver_bridge PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(jaco_driver_bridge ${PROJECT_NAME}_safety
   ${catkin_LIBRARIES})
 add_dependencies(jaco_driver_bridge ${catkin_EXPORTED_TARGETS})
+# With kinova_msgs installed (kinova-ros built in a workspace on
+# CMAKE_PREFIX_PATH), the bridge checks its md5sums against the driver's and
+# takes its definitions; without it (Debian has none), our constants.
+find_path(KINOVA_MSGS_INCLUDE_DIR kinova_msgs/JointVelocity.h)
+if(KINOVA_MSGS_INCLUDE_DIR)
+  message(STATUS "jaco_driver_bridge: built against kinova_msgs in ${KINOVA_MSGS_INCLUDE_DIR}")
+  target_compile_definitions(jaco_driver_bridge PRIVATE ORIL_HAVE_KINOVA_MSGS)
+  target_include_directories(jaco_driver_bridge SYSTEM PRIVATE ${KINOVA_MSGS_INCLUDE_DIR})
+  if(TARGET kinova_msgs_generate_messages_cpp)
+    add_dependencies(jaco_driver_bridge kinova_msgs_generate_messages_cpp)
+  endif()
+endif()
 
 # Prints inference latency p50/p99 (state, 64x64 pixels) and 20 Hz loop
 # jitter (not a test).

@@ -9,6 +9,9 @@
 //   <driver>/out/joint_state: where the finger targets start.
 // Types are published by name, md5sum and definition (kinova_msgs is not
 // in Debian); a driver built from kinova-ros receives them as its own.
+// Built where kinova_msgs is installed (ORIL_HAVE_KINOVA_MSGS), the
+// bridge takes the definitions from the package and refuses to start if
+// its md5sums differ from the driver's that the wire format here follows.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <oril_msgs/ActionCommand.h>
 #include <ros/ros.h>
@@ -27,6 +30,11 @@
 
 #include "oril_learning/jaco_driver_command.h"
 
+#ifdef ORIL_HAVE_KINOVA_MSGS
+#include <kinova_msgs/JointVelocity.h>
+#include <kinova_msgs/SetFingersPositionActionGoal.h>
+#endif
+
 namespace {
 
 using oril_learning::kFingerGoalDefinition;
@@ -37,6 +45,37 @@ using oril_learning::kJointVelocityMd5;
 using oril_learning::kJointVelocityType;
 
 double Steady() { return ros::SteadyTime::now().toSec(); }
+
+// The driver's type: our constants, or with kinova_msgs installed its own
+// definition after checking its md5sum equals ours.
+struct DriverType {
+  std::string name, md5, definition;
+};
+
+template <typename Installed>
+DriverType Checked(const char* name, const char* md5, const char* definition) {
+#ifdef ORIL_HAVE_KINOVA_MSGS
+  namespace traits = ros::message_traits;
+  const std::string installed = traits::MD5Sum<Installed>::value();
+  if (installed != md5) {
+    throw std::runtime_error(std::string("the installed ") + name +
+                             " has md5sum " + installed +
+                             ", the kinova-ros driver's is " + md5 +
+                             ": rebuild against the driver's kinova_msgs");
+  }
+  return {name, md5, traits::Definition<Installed>::value()};
+#else
+  return {name, md5, definition};
+#endif
+}
+
+#ifdef ORIL_HAVE_KINOVA_MSGS
+using InstalledJointVelocity = kinova_msgs::JointVelocity;
+using InstalledFingerGoal = kinova_msgs::SetFingersPositionActionGoal;
+#else
+using InstalledJointVelocity = void;
+using InstalledFingerGoal = void;
+#endif
 
 // A publisher of a type known by name, md5sum and definition only: the
 // morphed message is kept and refilled with each message's bytes.
@@ -74,12 +113,16 @@ class JacoDriverBridge {
       throw std::invalid_argument("parameter " + pnh.resolveName("rate") +
                                   " must be > 0 [Hz]");
     }
+    const DriverType velocity = Checked<InstalledJointVelocity>(
+        kJointVelocityType, kJointVelocityMd5, kJointVelocityDefinition);
+    const DriverType finger = Checked<InstalledFingerGoal>(
+        kFingerGoalType, kFingerGoalMd5, kFingerGoalDefinition);
     velocity_pub_ =
-        RawPublisher(nh, driver + "/in/joint_velocity", kJointVelocityType,
-                     kJointVelocityMd5, kJointVelocityDefinition);
+        RawPublisher(nh, driver + "/in/joint_velocity", velocity.name,
+                     velocity.md5, velocity.definition);
     finger_pub_ =
         RawPublisher(nh, driver + "/fingers_action/finger_positions/goal",
-                     kFingerGoalType, kFingerGoalMd5, kFingerGoalDefinition);
+                     finger.name, finger.md5, finger.definition);
     command_sub_ =
         nh.subscribe("command", 10, &JacoDriverBridge::OnCommand, this);
     joint_state_sub_ = nh.subscribe(driver + "/out/joint_state", 10,
