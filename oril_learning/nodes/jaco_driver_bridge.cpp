@@ -55,6 +55,7 @@ struct DriverType {
 template <typename Installed>
 DriverType Checked(const char* name, const char* md5, const char* definition) {
 #ifdef ORIL_HAVE_KINOVA_MSGS
+  (void)definition;  // the package's own is used
   namespace traits = ros::message_traits;
   const std::string installed = traits::MD5Sum<Installed>::value();
   if (installed != md5) {
