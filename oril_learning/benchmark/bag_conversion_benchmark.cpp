@@ -1,5 +1,6 @@
 // Prints bag -> dataset conversion throughput against plain rosbag::View
-// iteration over the same bags in the same run, and the cache load rate.
+// iteration over the same bags in the same run, and the cache load rate
+// (keyed by file identity, and with --verify-cache's full content check).
 // Bags: synthetic episodes like the simulator's (64x64 rgb8 camera and
 // commands at 20 Hz, joint states at 100 Hz, tf at 50 Hz), or --bags.
 //
@@ -25,6 +26,15 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// Reads every byte of a (mapped) tensor: pages it in, as training would.
+uint64_t TouchBytes(const at::Tensor& t) {
+  const auto* p = static_cast<const uint8_t*>(t.data_ptr());
+  const size_t n = static_cast<size_t>(t.numel()) * t.element_size();
+  uint64_t sum = 0;
+  for (size_t i = 0; i < n; ++i) sum += p[i];
+  return sum;
 }
 
 double Median(std::vector<double> values) {
@@ -63,7 +73,9 @@ int main(int argc, char** argv) {
   const double megabytes = bytes / 1e6;
   std::printf("%d bags, %d steps each, %.1f MB\n", episodes, steps, megabytes);
 
-  std::vector<double> view_s, convert_s, load_s;
+  std::vector<double> view_s, convert_s, map_s, touch_s, verified_s;
+  DatasetConfig verify = config;
+  verify.verify_cache = true;
   for (int r = 0; r < repeats; ++r) {
     // 1. Plain iteration: read and deserialise every message.
     Clock::time_point start = Clock::now();
@@ -90,13 +102,26 @@ int main(int argc, char** argv) {
         LoadBagDataset(config, [](const std::string&) {});
     convert_s.push_back(Seconds(start));
 
-    // 3. Restart: map the cache and touch every byte of it.
+    // 3. Restart: find and map the cache (the key: file identities), then
+    // touch every byte of it (what training pages in anyway).
     start = Clock::now();
     const CachedDataset loaded =
         LoadBagDataset(config, [](const std::string&) {});
-    const double checksum = loaded.dataset.state().sum().item<double>() +
-                            loaded.dataset.image().sum().item<double>();
-    load_s.push_back(Seconds(start));
+    map_s.push_back(Seconds(start));
+    start = Clock::now();
+    const double checksum =
+        static_cast<double>(TouchBytes(loaded.dataset.state()) +
+                            TouchBytes(loaded.dataset.image()));
+    touch_s.push_back(Seconds(start));
+
+    // 4. The same restart with a full content check (--verify-cache, the
+    // key before issue #18): its own key, so its cache is written once.
+    if (r == 0) LoadBagDataset(verify, [](const std::string&) {});
+    start = Clock::now();
+    const CachedDataset verified =
+        LoadBagDataset(verify, [](const std::string&) {});
+    verified_s.push_back(Seconds(start));
+    if (verified.dataset.num_steps() != loaded.dataset.num_steps()) return 1;
     if (r == 0) {
       std::printf(
           "%zu messages, %lld steps converted, checksum %.0f\n", messages,
@@ -104,18 +129,28 @@ int main(int argc, char** argv) {
     }
   }
   const double view = Median(view_s), convert = Median(convert_s),
-               load = Median(load_s);
-  std::printf("median of %d runs           seconds    MB/s (bag bytes)\n",
+               map = Median(map_s), touch = Median(touch_s),
+               verified = Median(verified_s);
+  std::printf("median of %d runs              seconds    MB/s (bag bytes)\n",
               repeats);
-  std::printf("rosbag::View iteration     %8.3f  %8.1f\n", view,
+  std::printf("rosbag::View iteration        %8.3f  %8.1f\n", view,
               megabytes / view);
   std::printf(
-      "bag -> dataset conversion  %8.3f  %8.1f   (%.2fx the iteration time)\n",
+      "bag -> dataset conversion     %8.3f  %8.1f   (%.2fx the iteration "
+      "time)\n",
       convert, megabytes / convert, convert / view);
   std::printf(
-      "cache load (mmap + touch)  %8.3f  %8.1f   (%.1fx faster than "
+      "restart: map the cache        %8.3f  %8.1f   (%.1fx faster than "
+      "converting; key: path, size, time, inode)\n",
+      map, megabytes / map, convert / map);
+  std::printf(
+      "restart: map + touch all      %8.3f  %8.1f   (%.1fx faster than "
       "converting)\n",
-      load, megabytes / load, convert / load);
+      map + touch, megabytes / (map + touch), convert / (map + touch));
+  std::printf(
+      "restart, --verify-cache       %8.3f  %8.1f   (%.1fx faster than "
+      "converting; every bag's bytes hashed)\n",
+      verified, megabytes / verified, convert / verified);
   fs::remove_all(dir);
   return 0;
 }

@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
                  "unlabeled bag globs (override dataset unlabeled.bags)");
   app.add_flag("--fresh", fresh,
                "ignore an existing checkpoint and start over");
+  bool verify_cache = false;
+  app.add_flag("--verify-cache", verify_cache,
+               "key the dataset cache by every bag's content (a full check) "
+               "instead of path, size, time and inode");
   oril_learning::DistributedOptions dist;
   CLI::Option* rank = app.add_option(
       "--rank", dist.rank, "data-parallel rank of this process (env RANK)");
@@ -67,6 +71,7 @@ int main(int argc, char** argv) {
     if (!demonstrations.empty())
       job.dataset.demonstrations.bags = demonstrations;
     if (!unlabeled.empty()) job.dataset.unlabeled.bags = unlabeled;
+    if (verify_cache) job.dataset.verify_cache = true;
     // Config file < environment < flags.
     job.distributed =
         oril_learning::ApplyDistributedEnvironment(job.distributed);

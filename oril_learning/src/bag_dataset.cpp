@@ -1,11 +1,14 @@
 #include "oril_learning/bag_dataset.h"
 
 #include <glob.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -148,19 +151,45 @@ std::vector<std::string> ExpandBagGlobs(
   return {paths.begin(), paths.end()};
 }
 
+namespace {
+
+// A file as the cache key names it: size, modification time [ns], inode and
+// device; and its content hash when asked (`verify`) or when its time is in
+// whole seconds (a coarse filesystem: two writes within a second would
+// look alike).
+std::string FileIdentity(const std::string& path, bool verify) {
+  struct stat info {};
+  if (stat(path.c_str(), &info) != 0) {
+    throw std::runtime_error("dataset: cannot stat '" + path +
+                             "': " + std::strerror(errno));
+  }
+  const int64_t mtime_ns =
+      static_cast<int64_t>(info.st_mtim.tv_sec) * 1000000000 +
+      info.st_mtim.tv_nsec;
+  const bool untrusted = info.st_mtim.tv_nsec == 0;
+  std::string id =
+      std::to_string(info.st_size) + ":" + std::to_string(mtime_ns) + ":" +
+      std::to_string(info.st_ino) + ":" + std::to_string(info.st_dev);
+  if (verify || untrusted) id += ":" + std::to_string(HashFileContent(path));
+  return id;
+}
+
+}  // namespace
+
 std::string DatasetCacheKey(const DatasetConfig& config,
                             const std::vector<std::string>& demonstration_bags,
                             const std::vector<std::string>& unlabeled_bags) {
   uint64_t hash = HashString(ConversionSettings(config));
+  if (config.verify_cache) hash = HashString("verified", hash);
   for (const auto* bags : {&demonstration_bags, &unlabeled_bags}) {
     hash = HashString(bags == &demonstration_bags ? "D_E" : "D_U", hash);
     for (const std::string& bag : *bags) {
       hash = HashString(bag, hash);
-      hash = HashString(std::to_string(HashFileContent(bag)), hash);
+      hash = HashString(FileIdentity(bag, config.verify_cache), hash);
       // The summary decides whether the bag is used (recovery rewrites it).
       const std::string summary = RecorderSummaryPath(bag);
       if (!summary.empty()) {
-        hash = HashString(std::to_string(HashFileContent(summary)), hash);
+        hash = HashString(FileIdentity(summary, config.verify_cache), hash);
       }
     }
   }

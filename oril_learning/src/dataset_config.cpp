@@ -61,6 +61,7 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
   top.Read("alignment_tolerance", &config.alignment_tolerance);
   top.Read("reward_topic", &config.reward_topic);
   top.Read("cache_dir", &config.cache_dir);
+  top.Read("verify_cache", &config.verify_cache);
   top.Read("strict", &config.strict);
 
   YamlMapReader observation = top.Child("observation");
@@ -256,6 +257,7 @@ std::string DatasetConfigToYaml(const DatasetConfig& c) {
       << c.alignment_tolerance;
   out << YAML::Key << "reward_topic" << YAML::Value << c.reward_topic;
   out << YAML::Key << "cache_dir" << YAML::Value << c.cache_dir;
+  out << YAML::Key << "verify_cache" << YAML::Value << c.verify_cache;
   out << YAML::Key << "strict" << YAML::Value << c.strict;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

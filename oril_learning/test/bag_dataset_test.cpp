@@ -5,7 +5,9 @@
 #include "oril_learning/bag_dataset.h"
 
 #include <ATen/ATen.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -321,7 +323,35 @@ TEST_F(BagDatasetTest, LabelsBuildsTheCacheAndMapsItOnRestart) {
   EXPECT_TRUE(at::equal(first.dataset.image(), second.dataset.image()));
   EXPECT_TRUE(at::equal(first.dataset.actions(), second.dataset.actions()));
 
+  // The key names bags by path, size, time and inode, not by content:
+  // the same bytes copied elsewhere and back keep nothing stale, but a byte
+  // changed in place behind a restored time is seen only by a full check.
+  {
+    const std::string path = Bag("other_1");
+    struct stat before {};
+    ASSERT_EQ(stat(path.c_str(), &before), 0);
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(before.st_size / 2));
+    f.put('\x5a');
+    f.close();
+    const timespec times[2] = {before.st_atim, before.st_mtim};
+    ASSERT_EQ(utimensat(AT_FDCWD, path.c_str(), times, 0), 0);
+    log_.clear();
+    EXPECT_EQ(LoadBagDataset(config, Log()).path, first.path);
+    DatasetConfig verify = config;
+    verify.verify_cache = true;
+    log_.clear();
+    try {
+      EXPECT_NE(LoadBagDataset(verify, Log()).path, first.path);
+    } catch (const std::exception&) {
+      // The changed byte may break the bag: converting found it.
+    }
+    EXPECT_NE(log_.front().find("converting"), std::string::npos)
+        << log_.front();
+  }
+
   // A changed bag is a new key: converted again, never a stale cache.
+  WriteBag(Bag("other_1"), {"u1", "scripted/random"});
   WriteBag(Bag("other_2"), {"u2", "scripted/noisy_0.5", true, "rgb8"});
   log_.clear();
   const CachedDataset third = LoadBagDataset(config, Log());

@@ -121,6 +121,12 @@ struct DatasetConfig {
   // Converted-dataset cache folder; empty = `.oril_cache` beside the first
   // demonstration bag.
   std::string cache_dir;
+  // The cache key names each bag (and its recorder summary) by path, size,
+  // modification time and inode, and hashes the content only of a file
+  // whose time cannot be trusted (whole seconds, as on a coarse
+  // filesystem). true: hash every byte of every bag (a full check; train
+  // --verify-cache).
+  bool verify_cache = false;
   // A bag that fails to convert: false = skip it and report, true = refuse
   // the whole dataset before training.
   bool strict = false;
