@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
 #include "../test/synthetic_bags.h"
 #include "oril_learning/bag_dataset.h"
@@ -76,6 +77,9 @@ int main(int argc, char** argv) {
   std::vector<double> view_s, convert_s, map_s, touch_s, verified_s;
   DatasetConfig verify = config;
   verify.verify_cache = true;
+  DatasetConfig serial = config;
+  serial.conversion_threads = 1;
+  std::vector<double> serial_s;
   for (int r = 0; r < repeats; ++r) {
     // 1. Plain iteration: read and deserialise every message.
     Clock::time_point start = Clock::now();
@@ -95,7 +99,12 @@ int main(int argc, char** argv) {
     }
     view_s.push_back(Seconds(start));
 
-    // 2. Conversion into a fresh cache (alignment, tf, images, writing).
+    // 2. Conversion into a fresh cache (alignment, tf, images, writing):
+    // one bag at a time, then one per core (the default).
+    fs::remove_all(dir + "/cache");
+    start = Clock::now();
+    LoadBagDataset(serial, [](const std::string&) {});
+    serial_s.push_back(Seconds(start));
     fs::remove_all(dir + "/cache");
     start = Clock::now();
     const CachedDataset converted =
@@ -130,15 +139,20 @@ int main(int argc, char** argv) {
   }
   const double view = Median(view_s), convert = Median(convert_s),
                map = Median(map_s), touch = Median(touch_s),
-               verified = Median(verified_s);
+               verified = Median(verified_s), one = Median(serial_s);
   std::printf("median of %d runs              seconds    MB/s (bag bytes)\n",
               repeats);
   std::printf("rosbag::View iteration        %8.3f  %8.1f\n", view,
               megabytes / view);
   std::printf(
-      "bag -> dataset conversion     %8.3f  %8.1f   (%.2fx the iteration "
+      "conversion, 1 thread          %8.3f  %8.1f   (%.2fx the iteration "
       "time)\n",
-      convert, megabytes / convert, convert / view);
+      one, megabytes / one, one / view);
+  std::printf(
+      "conversion, %u threads         %8.3f  %8.1f   (%.2fx the iteration "
+      "time, %.2fx faster than 1)\n",
+      std::max(1u, std::thread::hardware_concurrency()), convert,
+      megabytes / convert, convert / view, one / convert);
   std::printf(
       "restart: map the cache        %8.3f  %8.1f   (%.1fx faster than "
       "converting; key: path, size, time, inode)\n",

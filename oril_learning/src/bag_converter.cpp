@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <numeric>
 #include <set>
 
@@ -106,6 +108,29 @@ std::vector<bool> PositionRateMask(const std::vector<std::string>& joints,
                              joint) != action.position_rate_joints.end());
   }
   return mask;
+}
+
+// rosbag::Bag loads its encryptor through pluginlib, whose class loader
+// registry is not thread-safe: the bags of a parallel conversion are
+// constructed, opened and destroyed under one lock, and read without it.
+std::mutex& BagPluginMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+struct LockedBagDeleter {
+  void operator()(rosbag::Bag* bag) const {
+    std::lock_guard<std::mutex> lock(BagPluginMutex());
+    delete bag;
+  }
+};
+
+std::unique_ptr<rosbag::Bag, LockedBagDeleter> OpenBagLocked(
+    const std::string& path) {
+  std::lock_guard<std::mutex> lock(BagPluginMutex());
+  auto bag = std::make_unique<rosbag::Bag>();
+  bag->open(path, rosbag::bagmode::Read);  // throws: deleted under the lock
+  return std::unique_ptr<rosbag::Bag, LockedBagDeleter>(bag.release());
 }
 
 std::string StripSlash(const std::string& topic) {
@@ -318,8 +343,9 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
     if ((*vector_sizes)[i] == 0) (*vector_sizes)[i] = config.vectors[i].size;
   }
   try {
-    rosbag::Bag bag;
-    bag.open(path, rosbag::bagmode::Read);
+    const std::unique_ptr<rosbag::Bag, LockedBagDeleter> owned =
+        OpenBagLocked(path);
+    rosbag::Bag& bag = *owned;
 
     std::map<std::string, std::string> types;
     {
@@ -515,7 +541,6 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
         }
       }
     }
-    bag.close();
 
     proprio.Sort();
     actions.Sort();

@@ -9,10 +9,13 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <filesystem>
+#include <future>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "oril_learning/bag_converter.h"
 
@@ -199,6 +202,36 @@ std::string DatasetCacheKey(const DatasetConfig& config,
   return text;
 }
 
+namespace {
+
+struct BagResult {
+  std::string bag;
+  std::vector<ConvertedEpisode> episodes;
+  std::vector<int64_t> vector_sizes;
+  std::string error;  // a BagConversionError's text; empty = converted
+};
+
+BagResult ConvertOneBag(const std::string& bag, const DatasetConfig& config) {
+  BagResult result;
+  result.bag = bag;
+  try {
+    CheckRecorderSummary(bag);
+    result.episodes = ConvertBag(bag, config, &result.vector_sizes);
+  } catch (const BagConversionError& error) {
+    result.error = error.what();
+  }
+  return result;
+}
+
+size_t ConversionThreads(const DatasetConfig& config) {
+  if (config.conversion_threads > 0) {
+    return static_cast<size_t>(config.conversion_threads);
+  }
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+}  // namespace
+
 CachedDataset LoadBagDataset(const DatasetConfig& config,
                              const LogFunction& log) {
   const std::vector<std::string> demonstrations =
@@ -224,22 +257,47 @@ CachedDataset LoadBagDataset(const DatasetConfig& config,
     std::vector<int64_t> vector_sizes;
     std::vector<SkippedBag> skipped;
     std::optional<DatasetCacheWriter> writer;
-    size_t done = 0;
-    for (const std::string& bag : all) {
+    // Bags convert in parallel (one per core, at most `threads` in flight)
+    // and are written in order, so the cache is the same for any count.
+    const std::vector<std::string> ordered(all.begin(), all.end());
+    const size_t threads = ConversionThreads(config);
+    std::deque<std::future<BagResult>> in_flight;
+    size_t next = 0, done = 0;
+    const auto launch = [&] {
+      while (next < ordered.size() && in_flight.size() < threads) {
+        const std::string bag = ordered[next++];
+        in_flight.push_back(std::async(std::launch::async, [bag, &config] {
+          return ConvertOneBag(bag, config);
+        }));
+      }
+    };
+    launch();
+    while (!in_flight.empty()) {
+      BagResult result = in_flight.front().get();
+      in_flight.pop_front();
+      launch();
+      const std::string& bag = result.bag;
       ++done;
-      std::vector<ConvertedEpisode> episodes;
-      try {
-        CheckRecorderSummary(bag);
-        std::vector<int64_t> sizes = vector_sizes;
-        episodes = ConvertBag(bag, config, &sizes);
-        vector_sizes = sizes;
-      } catch (const BagConversionError& error) {
+      std::vector<ConvertedEpisode> episodes = std::move(result.episodes);
+      std::string error = result.error;
+      // Vector sizes learned from a bag must hold for every other one (a
+      // bag that gave no episode has learned nothing).
+      if (error.empty() && episodes.empty()) {
+        // nothing to check
+      } else if (error.empty() && vector_sizes.empty()) {
+        vector_sizes = result.vector_sizes;
+      } else if (error.empty() && result.vector_sizes != vector_sizes) {
+        error = BagConversionError(bag, "",
+                                   "its vector observations differ in size "
+                                   "from the earlier bags'")
+                    .what();
+      }
+      if (!error.empty()) {
         if (config.strict) {
-          throw std::runtime_error(std::string(error.what()) +
-                                   " (strict: refusing the dataset)");
+          throw std::runtime_error(error + " (strict: refusing the dataset)");
         }
-        log(std::string("dataset: skipping ") + error.what());
-        skipped.push_back({bag, error.what()});
+        log("dataset: skipping " + error);
+        skipped.push_back({bag, error});
         continue;
       }
       if (!writer) {

@@ -62,6 +62,10 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
   top.Read("reward_topic", &config.reward_topic);
   top.Read("cache_dir", &config.cache_dir);
   top.Read("verify_cache", &config.verify_cache);
+  top.Read("conversion_threads", &config.conversion_threads);
+  if (config.conversion_threads < 0) {
+    throw top.KeyError("conversion_threads", "must be >= 0 (0: one per core)");
+  }
   top.Read("strict", &config.strict);
 
   YamlMapReader observation = top.Child("observation");
@@ -258,6 +262,8 @@ std::string DatasetConfigToYaml(const DatasetConfig& c) {
   out << YAML::Key << "reward_topic" << YAML::Value << c.reward_topic;
   out << YAML::Key << "cache_dir" << YAML::Value << c.cache_dir;
   out << YAML::Key << "verify_cache" << YAML::Value << c.verify_cache;
+  out << YAML::Key << "conversion_threads" << YAML::Value
+      << c.conversion_threads;
   out << YAML::Key << "strict" << YAML::Value << c.strict;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

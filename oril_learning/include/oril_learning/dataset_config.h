@@ -127,6 +127,9 @@ struct DatasetConfig {
   // filesystem). true: hash every byte of every bag (a full check; train
   // --verify-cache).
   bool verify_cache = false;
+  // Bags converted at once (one thread each); 0 = one per core. The cache
+  // is the same for any count.
+  int conversion_threads = 0;
   // A bag that fails to convert: false = skip it and report, true = refuse
   // the whole dataset before training.
   bool strict = false;
