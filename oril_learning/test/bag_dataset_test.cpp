@@ -380,6 +380,34 @@ TEST_F(BagDatasetTest, LabelsBuildsTheCacheAndMapsItOnRestart) {
   converted_again(rotation, "transforms[0].rotation");
 }
 
+// Bags convert in parallel but are written in order: one thread or one per
+// bag give the same cache, episode by episode and byte for byte.
+TEST_F(BagDatasetTest, ParallelConversionGivesTheSerialCache) {
+  WriteBag(Bag("demo_0"), {"d0"});
+  for (int i = 1; i <= 5; ++i) {
+    WriteBag(Bag("other_" + std::to_string(i)),
+             {"u" + std::to_string(i), "scripted/random"});
+  }
+  DatasetConfig serial = Config(dir_);
+  serial.conversion_threads = 1;
+  serial.cache_dir = dir_ + "/serial_cache";
+  DatasetConfig parallel = Config(dir_);
+  parallel.conversion_threads = 6;
+  parallel.cache_dir = dir_ + "/parallel_cache";
+  const CachedDataset a = LoadBagDataset(serial, Log());
+  const CachedDataset b = LoadBagDataset(parallel, Log());
+  ASSERT_EQ(a.episodes.size(), 6u);
+  ASSERT_EQ(b.episodes.size(), a.episodes.size());
+  for (size_t e = 0; e < a.episodes.size(); ++e) {
+    EXPECT_EQ(a.episodes[e].id, b.episodes[e].id);
+    EXPECT_EQ(a.episodes[e].bag, b.episodes[e].bag);
+  }
+  EXPECT_TRUE(at::equal(a.dataset.state(), b.dataset.state()));
+  EXPECT_TRUE(at::equal(a.dataset.image(), b.dataset.image()));
+  EXPECT_TRUE(at::equal(a.dataset.actions(), b.dataset.actions()));
+  EXPECT_TRUE(at::equal(a.stamps, b.stamps));
+}
+
 TEST_F(BagDatasetTest, RobotOfEachEpisodeSurvivesTheCache) {
   BagOptions robot;
   robot.episode_id = "r2";
