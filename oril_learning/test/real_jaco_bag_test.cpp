@@ -107,14 +107,24 @@ void WriteDriverBag(const std::string& path) {
   bag.write("/episode", event.header.stamp, event);
 }
 
-TEST(RealJacoBag, DriverFormatsConvertWithTheShippedTemplate) {
-  char pattern[] = "/tmp/oril_real_jaco_XXXXXX";
-  ASSERT_NE(mkdtemp(pattern), nullptr);
-  const std::string dir = pattern;
-  WriteDriverBag(dir + "/jaco_0.bag");
-  DatasetConfig config = LoadDatasetConfig(ORIL_BRINGUP_SOURCE_DIR
-                                           "/config/dataset_real_jaco.yaml");
-  config.cache_dir = dir + "/cache";
+// A driver bag in a fresh folder and the shipped template, cached there.
+class RealJacoBag : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/oril_real_jaco_XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    dir = pattern;
+    WriteDriverBag(dir + "/jaco_0.bag");
+    config = LoadDatasetConfig(ORIL_BRINGUP_SOURCE_DIR
+                               "/config/dataset_real_jaco.yaml");
+    config.cache_dir = dir + "/cache";
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string dir;
+  DatasetConfig config;
+};
+
+TEST_F(RealJacoBag, DriverFormatsConvertWithTheShippedTemplate) {
   std::vector<int64_t> sizes;
   const auto episodes = ConvertBag(dir + "/jaco_0.bag", config, &sizes);
   ASSERT_EQ(episodes.size(), 1u);
@@ -140,21 +150,13 @@ TEST(RealJacoBag, DriverFormatsConvertWithTheShippedTemplate) {
     EXPECT_NEAR(step.action[7], 0.0, 1e-6) << "finger 2 holds";
     EXPECT_EQ(step.observation.image.size(), 64u * 64u * 3u);
   }
-  fs::remove_all(dir);
 }
 
 // A joystick bag: no command topic, only what the driver measured. With
 // `joint_state_field: inferred_velocity` the action at each joint state is
 // the velocity reached over the next one: measured there for the arm, from
 // position differences for the fingers (whose reported velocity is 0).
-TEST(RealJacoBag, JoystickBagInfersActionsFromTheNextJointPositions) {
-  char pattern[] = "/tmp/oril_real_jaco_XXXXXX";
-  ASSERT_NE(mkdtemp(pattern), nullptr);
-  const std::string dir = pattern;
-  WriteDriverBag(dir + "/jaco_0.bag");
-  DatasetConfig config = LoadDatasetConfig(ORIL_BRINGUP_SOURCE_DIR
-                                           "/config/dataset_real_jaco.yaml");
-  config.cache_dir = dir + "/cache";
+TEST_F(RealJacoBag, JoystickBagInfersActionsFromTheNextJointPositions) {
   config.action.topic = config.proprio.topic;
   config.action.type = "sensor_msgs/JointState";
   config.action.joint_state_field = kInferredVelocityField;
@@ -182,7 +184,6 @@ TEST(RealJacoBag, JoystickBagInfersActionsFromTheNextJointPositions) {
     EXPECT_NEAR(step.action[6], kFingerSpeed, 1e-5) << "finger 1 at " << t;
     EXPECT_NEAR(step.action[1], 0.0, 1e-6);
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -20,6 +20,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "oril_recorder/kinova_bytes.h"
+
 namespace oril_recorder {
 namespace {
 
@@ -190,15 +192,10 @@ PreviewContents WriteEpisodePreview(const std::string& bag_path,
           for (size_t j = 0; j < msg->data.size(); ++j) {
             command.Add("data[" + std::to_string(j) + "]", t, msg->data[j]);
           }
-        } else if (m.size() == 7 * sizeof(float)) {  // kinova, deg/s
-          std::vector<uint8_t> bytes(m.size());
-          ros::serialization::OStream out(bytes.data(),
-                                          static_cast<uint32_t>(bytes.size()));
-          m.write(out);
-          for (int j = 0; j < 7; ++j) {
-            float v;
-            std::memcpy(&v, &bytes[4 * j], sizeof(v));
-            command.Add("joint" + std::to_string(j + 1) + " [deg/s]", t, v);
+        } else if (const auto deg = KinovaJointVelocityDeg(m)) {
+          for (size_t j = 0; j < deg->size(); ++j) {
+            command.Add("joint" + std::to_string(j + 1) + " [deg/s]", t,
+                        (*deg)[j]);
           }
         }
       } else if ((topic == "reward" || topic == "/reward") &&

@@ -14,6 +14,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "oril_recorder/kinova_bytes.h"
+
 namespace oril_recorder {
 namespace {
 
@@ -91,23 +93,10 @@ void AddBagSignals(const std::string& bag_path, SignalStats* stats) {
       } else if (topic.type == "std_msgs/Float64MultiArray") {
         const auto msg = m.instantiate<std_msgs::Float64MultiArray>();
         AddValues({}, msg->data, "value", &topic);
-      } else if (topic.type == "kinova_msgs/JointVelocity" &&
-                 m.size() == 7 * sizeof(float)) {
-        // kinova-ros's joint1..joint7 float32 [deg/s], read from the bytes
-        // (kinova_msgs need not be installed).
-        std::vector<uint8_t> bytes(m.size());
-        ros::serialization::OStream out(bytes.data(),
-                                        static_cast<uint32_t>(bytes.size()));
-        m.write(out);
-        std::vector<double> values(7);
-        for (int j = 0; j < 7; ++j) {
-          float v;
-          std::memcpy(&v, &bytes[4 * j], sizeof(v));
-          values[j] = v;
-        }
+      } else if (const auto deg = KinovaJointVelocityDeg(m)) {
         AddValues({"joint1", "joint2", "joint3", "joint4", "joint5", "joint6",
                    "joint7"},
-                  values, "velocity [deg/s]", &topic);
+                  *deg, "velocity [deg/s]", &topic);
       } else if (topic.type == "sensor_msgs/Image") {
         const auto msg = m.instantiate<sensor_msgs::Image>();
         ++topic.image_sizes[std::to_string(msg->width) + "x" +
