@@ -6,6 +6,10 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED)
 
+# The Python package oril_bringup (src/oril_bringup, setup.py): what run_demo
+# and oril_study's run_study share. Must come before catkin_package().
+catkin_python_setup()
+
 catkin_package()
 
 # The demo pipeline (record -> split -> train -> evaluate in simulation).
@@ -49,4 +53,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/demo_pipeline.test)
   # A jpeg camera (CompressedImage) recorded, trained on and deployed.
   add_rostest(test/compressed_camera.test)
+  # The Python package of run_demo and run_study: the D_E split rule, the
+  # symlink splits, logged commands (pure Python; rostest only hosts it).
+  add_rostest(test/pipeline_module.test)
 endif()

@@ -16,6 +16,8 @@
   <exec_depend>oril_sim_bridge</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>rosbash</exec_depend>
+  <!-- run_demo reads its settings and the recorder's summaries. -->
+  <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>oril_msgs</test_depend>
   <test_depend>roscpp</test_depend>

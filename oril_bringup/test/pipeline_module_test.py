@@ -1,0 +1,135 @@
+#!/usr/bin/env python3
+"""oril_bringup's Python package, which run_demo and run_study share: the
+D_E count rule, the seeded draw of demonstrations, split.csv, the folders
+of bag symlinks, and a command run into a log. Pure Python (temporary
+folders only)."""
+
+import contextlib
+import io
+import os
+import shutil
+import sys
+import tempfile
+import unittest
+from unittest import mock
+
+import rostest
+from oril_bringup import paths, process, splits
+
+
+class PipelineModule(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="oril_pipeline_module_")
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def test_demo_count_rule(self):
+        # README "Measured": 36 successes at 1/16 would be 2; at least 6.
+        self.assertEqual(splits.demo_count(36, 0.0625, 6), 6)
+        # The paper's size: 1/16 of about 2000 successes.
+        self.assertEqual(splits.demo_count(2000, 0.0625, 6), 125)
+        # round() halves to even: 12.5 -> 12.
+        self.assertEqual(splits.demo_count(200, 0.0625, 6), 12)
+        # Never more than the successes.
+        self.assertEqual(splits.demo_count(3, 0.0625, 6), 3)
+        # --demo-fraction 0 --min-demos N (the closed-loop test): N.
+        self.assertEqual(splits.demo_count(20, 0.0, 4), 4)
+
+    def test_rule_as_run_demo_prints_it(self):
+        self.assertEqual(splits.rule(0.0625, 6),
+                         "min(successes, max(6, round(0.0625 x successes)))")
+
+    def test_demonstrations_drawn_with_the_seed(self):
+        ids = ["ep_%03d" % i for i in range(40)]
+        picked = splits.pick_demos(ids, 6, 0)
+        # The draw of every dataset split so far: a change here re-splits
+        # recorded datasets.
+        self.assertEqual(sorted(picked), ["ep_002", "ep_016", "ep_024",
+                                          "ep_026", "ep_031", "ep_032"])
+        self.assertEqual(splits.pick_demos(ids[::-1], 6, 0), picked)
+        self.assertNotEqual(splits.pick_demos(ids, 6, 1), picked)
+        self.assertEqual(splits.pick_demos(ids, 40, 0), set(ids))
+
+    def test_split_table_round_trip(self):
+        rows = [["ep_000", "expert", "success", splits.DEMONSTRATION],
+                ["ep_001", "random", "failure", splits.UNLABELED]]
+        text = splits.table_text(rows)
+        self.assertEqual(text, "episode_id,source,outcome,label\n"
+                               "ep_000,expert,success,demonstration\n"
+                               "ep_001,random,failure,unlabeled\n")
+        with open(os.path.join(self.dir, splits.TABLE), "w") as f:
+            f.write(text)
+        self.assertEqual(splits.read_table(self.dir), [
+            {"episode_id": "ep_000", "source": "expert",
+             "outcome": "success", "label": "demonstration"},
+            {"episode_id": "ep_001", "source": "random",
+             "outcome": "failure", "label": "unlabeled"}])
+
+    def bags(self, *names):
+        folder = os.path.join(self.dir, "data", "bags")
+        os.makedirs(folder, exist_ok=True)
+        paths = []
+        for name in names:
+            paths.append(os.path.join(folder, name))
+            open(paths[-1], "w").close()
+        return paths
+
+    def test_relative_links_made_again_in_place(self):
+        a, b, c = self.bags("a.bag", "b.bag", "c.bag")
+        split = os.path.join(self.dir, "split")
+        splits.link_split(split, [a], [b, c], relative=True)
+        self.assertEqual(os.readlink(os.path.join(split, "demos", "a.bag")),
+                         os.path.join("..", "..", "data", "bags", "a.bag"))
+        self.assertEqual(sorted(os.listdir(os.path.join(split, "unlabeled"))),
+                         ["b.bag", "c.bag"])
+        # Again with another split: the old links go, the learner's cache
+        # stays.
+        os.makedirs(os.path.join(split, "demos", ".oril_cache"))
+        splits.remove_links(split)
+        splits.link_split(split, [b], [a, c], relative=True)
+        self.assertEqual(sorted(os.listdir(os.path.join(split, "demos"))),
+                         [".oril_cache", "b.bag"])
+        self.assertTrue(os.path.samefile(
+            os.path.join(split, "unlabeled", "a.bag"), a))
+        self.assertEqual(splits.learner_args(split), [
+            "-d", os.path.join(split, "demos", "*.bag"),
+            "-u", os.path.join(split, "unlabeled", "*.bag")])
+
+    def test_absolute_links(self):
+        a, b = self.bags("a.bag", "b.bag")
+        split = os.path.join(self.dir, "splits", "variant")
+        splits.link_split(split, [a], [b])
+        self.assertEqual(os.readlink(os.path.join(split, "unlabeled",
+                                                  "b.bag")), b)
+
+    def test_run_logged_writes_or_appends_and_echoes(self):
+        log = os.path.join(self.dir, "logs", "x.log")
+        command = ["/bin/sh", "-c", "echo one; echo two"]
+        printed = io.StringIO()
+        with contextlib.redirect_stdout(printed):
+            rc = process.run_logged(command, log,
+                                    echo=lambda line: "two" in line)
+        self.assertEqual(rc, 0)
+        self.assertEqual(printed.getvalue(), "    two\n")
+        self.assertEqual(process.run_logged(["/bin/sh", "-c", "exit 3"], log,
+                                            append=True), 3)
+        with open(log) as f:
+            self.assertEqual(f.read(), "$ %s\none\ntwo\n$ /bin/sh -c exit 3\n"
+                             % " ".join(command))
+
+    def test_work_folder(self):
+        with mock.patch.dict(os.environ, {"ORIL_X_DIR": "/x",
+                                          "ROS_HOME": "/ros"}):
+            self.assertEqual(paths.work_folder("ORIL_X_DIR", "x"), "/x")
+            del os.environ["ORIL_X_DIR"]
+            self.assertEqual(paths.work_folder("ORIL_X_DIR", "x"), "/ros/x")
+
+    def test_strip_colour(self):
+        self.assertEqual(process.strip_colour("\x1b[31mERROR\x1b[0m x"),
+                         "ERROR x")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("oril_bringup", "pipeline_module", PipelineModule,
+                   sys.argv)
