@@ -37,6 +37,7 @@ add_library(${PROJECT_NAME}_core
   src/dataset_config.cpp
   src/distributed.cpp
   src/losses.cpp
+  src/network_input.cpp
   src/networks.cpp
   src/policy.cpp
   src/reward_diagnostics.cpp
@@ -48,6 +49,9 @@ add_library(${PROJECT_NAME}_core
   src/training_run.cpp
 )
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
+# oril_msgs/robot_frames.h only (header-only, no ROS libraries).
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE
+  ${oril_msgs_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${ORIL_WARNINGS})
 # c10d's Gloo process group (in libtorch_cpu) compiles only with this set;
 # one file uses it.
@@ -114,10 +118,13 @@ add_library(${PROJECT_NAME}_safety
 target_include_directories(${PROJECT_NAME}_safety PUBLIC include)
 target_compile_options(${PROJECT_NAME}_safety PRIVATE ${ORIL_WARNINGS})
 
-# Live topics -> observation, as the bag converter builds it (no roscpp).
-add_library(${PROJECT_NAME}_deploy src/observation_assembler.cpp)
+# The deployed loop without roscpp: live messages -> observation (as the bag
+# converter builds it), the trigger, watchdog and safety (PolicyRunner).
+add_library(${PROJECT_NAME}_deploy src/observation_assembler.cpp
+  src/policy_runner.cpp)
 target_compile_options(${PROJECT_NAME}_deploy PRIVATE ${ORIL_WARNINGS})
-target_link_libraries(${PROJECT_NAME}_deploy PUBLIC ${PROJECT_NAME}_ros)
+target_link_libraries(${PROJECT_NAME}_deploy PUBLIC ${PROJECT_NAME}_ros
+  ${PROJECT_NAME}_safety)
 
 # `rosrun oril_learning policy_node _policy:=<artifact dir>`.
 add_executable(policy_node nodes/policy_node.cpp)
@@ -213,11 +220,13 @@ if(CATKIN_ENABLE_TESTING)
     ${PROJECT_NAME}_safety yaml-cpp
     GTest::gtest_main)
 
-  # Policy node: safety math and live observation assembly (no master).
+  # Policy node: safety math, live observation assembly and the deployed
+  # loop's rules (no master).
   catkin_add_gtest(${PROJECT_NAME}_deploy_test
     test/command_safety_test.cpp
     test/jaco_driver_command_test.cpp
     test/observation_assembler_test.cpp
+    test/policy_runner_test.cpp
   )
   target_compile_options(${PROJECT_NAME}_deploy_test PRIVATE ${ORIL_WARNINGS})
   target_link_libraries(${PROJECT_NAME}_deploy_test ${PROJECT_NAME}_deploy

@@ -12,11 +12,18 @@ add_message_files(FILES
 add_service_files(FILES ResetEpisode.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
-catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
+# include/: oril_msgs/robot_frames.h, the multi-robot naming rule
+# (header-only, as sensor_msgs ships image_encodings.h).
+catkin_package(INCLUDE_DIRS include CATKIN_DEPENDS message_runtime std_msgs)
+
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(roscpp_serialization REQUIRED)
-  catkin_add_gtest(oril_msgs_serialization_test test/serialization_test.cpp)
+  catkin_add_gtest(oril_msgs_serialization_test test/serialization_test.cpp
+    test/robot_frames_test.cpp)
+  target_include_directories(oril_msgs_serialization_test PRIVATE include)
   target_include_directories(oril_msgs_serialization_test SYSTEM PRIVATE
     ${catkin_INCLUDE_DIRS} ${roscpp_serialization_INCLUDE_DIRS})
   target_compile_options(oril_msgs_serialization_test PRIVATE

@@ -40,6 +40,9 @@ add_library(${PROJECT_NAME}_core
   src/topic_stats.cpp
 )
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
+# oril_msgs/robot_frames.h only (header-only, no ROS libraries).
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE
+  ${oril_msgs_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_core yaml-cpp)
 

@@ -33,18 +33,20 @@ set(ORIL_WARNINGS -Wall -Wextra -Werror)
 
 # ROS-free simulation core: model, tasks, rewards, scripted agents.
 add_library(${PROJECT_NAME}_core
-  src/agents.cpp
+  src/scripted_agents.cpp
   src/arm_urdf.cpp
   src/command.cpp
   src/episode_plan.cpp
   src/evaluation_report.cpp
-  src/frames.cpp
   src/kinematics.cpp
   src/mujoco_model.cpp
   src/scene.cpp
   src/simulator.cpp
 )
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
+# oril_msgs/robot_frames.h only (header-only, no ROS libraries).
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE
+  ${oril_msgs_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC mujoco::mujoco
   PRIVATE nlohmann_json::nlohmann_json)
@@ -107,7 +109,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_core_test
     test/mujoco_model_test.cpp
     test/simulator_test.cpp
-    test/agents_test.cpp
+    test/scripted_agents_test.cpp
     test/msg_conversion_test.cpp
     src/msg_conversion.cpp
   )

@@ -1,7 +1,7 @@
 # rosdep keys the suite needs that rosdistro does not define (checked
 # against ros/rosdistro rosdep/base.yaml and python.yaml, 2024-2025): each
 # maps to the Debian 12 (bookworm) package of the same name, the platform
-# the suite is built and tested on (../shared/PLATFORM.md). To use them:
+# the suite is built and tested on (Debian 12, as README.md says). To use them:
 #   echo "yaml file://$(pwd)/rosdep/oril.yaml" | \
 #     sudo tee /etc/ros/rosdep/sources.list.d/50-oril.list
 #   rosdep update && rosdep install --from-paths . --ignore-src -y
@@ -11,7 +11,7 @@ libtorch-dev:  # LibTorch 1.13 (CPU); no apt key in rosdistro, only pip
 libgloo-dev:  # c10d's Gloo backend headers (data-parallel training)
   debian:
     bookworm: [libgloo-dev]
-libopenblas0-pthread:  # the threaded OpenBLAS LibTorch runs on (PLATFORM.md)
+libopenblas0-pthread:  # the threaded OpenBLAS LibTorch runs on
   debian:
     bookworm: [libopenblas0-pthread]
 libmujoco-dev:  # MuJoCo 2.2

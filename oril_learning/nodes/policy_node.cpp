@@ -1,9 +1,8 @@
-// Wires a policy artifact to live topics: parameters -> options, the
-// artifact + its dataset.yaml -> Policy, ObservationAssembler and
-// CommandSafety, topics in -> `command` out. Everything it decides is in
-// those three cores; this file only connects them (oril_learning/README.md,
-// "Policy node", lists the interface).
-#include <c10/core/GradMode.h>
+// Wires a policy artifact to live topics: parameters -> options, topics ->
+// PolicyRunner (policy_runner.h: observation assembly, the trigger, the
+// watchdog and the safety filter, all ROS-free), its commands -> `command`,
+// its status -> /diagnostics. oril_learning/README.md, "Policy node", lists
+// the interface.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <oril_msgs/ActionCommand.h>
 #include <ros/ros.h>
@@ -12,19 +11,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
-#include <cmath>
-#include <filesystem>
-#include <limits>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "oril_learning/command_safety.h"
-#include "oril_learning/dataset_config.h"
-#include "oril_learning/latency_stats.h"
-#include "oril_learning/observation_assembler.h"
-#include "oril_learning/policy.h"
+#include "oril_learning/msg_conversion.h"
+#include "oril_learning/policy_runner.h"
 #include "oril_learning/torch_runtime.h"
 
 namespace oril_learning {
@@ -34,31 +26,14 @@ constexpr char kCommandTopic[] = "command";  // relative, to be remapped
 constexpr char kTfTopic[] = "/tf";
 constexpr char kTfStaticTopic[] = "/tf_static";
 constexpr int kQueue = 10;              // subscriber/publisher queues [msgs]
-constexpr size_t kLatencyWindow = 200;  // samples for p50/p99 [steps]
-// Timer mode: older joint_states tried when the newest cannot be assembled
-// yet (its image or poses still in flight) [messages].
-constexpr int kTimerSearchDepth = 5;
+constexpr size_t kLatencyWindow = 200;  // loop period samples [ticks]
 constexpr double kErrorThrottle = 5.0;  // [s] between repeated errors
 // /diagnostics period [s, wall]: a lockstep simulator's clock runs far
 // faster than the wall, so the updater's own (ROS time) period is not used.
 constexpr double kDiagnosticsPeriod = 1.0;
-
-// Every parameter of the node, read once (config/deploy.yaml documents
-// each with unit and default).
-struct PolicyNodeOptions {
-  std::string policy_dir;           // ~policy, required
-  std::string trigger = "timer";    // ~trigger: timer | observation
-  double rate = 20.0;               // ~rate [Hz]
-  bool deterministic = true;        // ~deterministic
-  int intra_op_threads = 1;         // ~intra_op_threads [count]
-  int seed = 0;                     // ~seed (sampled actions)
-  std::string device = "cpu";       // ~device
-  bool enabled = true;              // ~enabled: state at start
-  double alignment_tolerance = -1;  // ~alignment_tolerance [s], < 0 = yaml
-  std::string frame_prefix;         // ~frame_prefix: tf_prefix of the robot
-  SafetyOptions safety;             // ~max_velocity, ~max_delta,
-                                    // ~observation_timeout
-};
+using diagnostic_msgs::DiagnosticStatus;
+static_assert(int{RunnerHealth::kWarn} == DiagnosticStatus::WARN &&
+              int{RunnerHealth::kError} == DiagnosticStatus::ERROR);
 
 // A list of numbers (ints or doubles) or `fallback` when absent; throws
 // naming the parameter when it is there but not such a list.
@@ -85,29 +60,33 @@ std::vector<double> NumberList(const ros::NodeHandle& pnh,
     throw std::invalid_argument(error);
   }
   for (int i = 0; i < value.size(); ++i) {
-    if (value[i].getType() == XmlRpc::XmlRpcValue::TypeInt) {
-      out.push_back(static_cast<int>(value[i]));
-    } else if (value[i].getType() == XmlRpc::XmlRpcValue::TypeDouble) {
-      out.push_back(static_cast<double>(value[i]));
-    } else {
+    const bool is_int = value[i].getType() == XmlRpc::XmlRpcValue::TypeInt;
+    if (!is_int && value[i].getType() != XmlRpc::XmlRpcValue::TypeDouble) {
       throw std::invalid_argument(error);
     }
+    out.push_back(is_int ? static_cast<int>(value[i])
+                         : static_cast<double>(value[i]));
   }
   return out;
 }
 
-PolicyNodeOptions LoadOptions(const ros::NodeHandle& pnh) {
-  PolicyNodeOptions o;
+// Every parameter of the node, read once (config/deploy.yaml documents
+// each with unit and default); ~intra_op_threads is the process's.
+PolicyRunnerOptions LoadOptions(const ros::NodeHandle& pnh,
+                                int* intra_op_threads) {
+  PolicyRunnerOptions o;
   if (!pnh.getParam("policy", o.policy_dir) || o.policy_dir.empty()) {
     throw std::invalid_argument(
         "parameter '" + pnh.resolveName("policy") +
         "' (the policy artifact directory) is required");
   }
-  pnh.param("trigger", o.trigger, o.trigger);
+  std::string trigger = ToString(o.trigger);
+  int seed = static_cast<int>(o.seed);
+  pnh.param("trigger", trigger, trigger);
   pnh.param("rate", o.rate, o.rate);
   pnh.param("deterministic", o.deterministic, o.deterministic);
-  pnh.param("intra_op_threads", o.intra_op_threads, o.intra_op_threads);
-  pnh.param("seed", o.seed, o.seed);
+  pnh.param("intra_op_threads", *intra_op_threads, 1);
+  pnh.param("seed", seed, seed);
   pnh.param("device", o.device, o.device);
   pnh.param("enabled", o.enabled, o.enabled);
   pnh.param("alignment_tolerance", o.alignment_tolerance,
@@ -118,15 +97,18 @@ PolicyNodeOptions LoadOptions(const ros::NodeHandle& pnh) {
   pnh.param("max_delta", o.safety.max_delta, o.safety.max_delta);
   pnh.param("observation_timeout", o.safety.observation_timeout,
             o.safety.observation_timeout);
-  if (o.trigger != "timer" && o.trigger != "observation") {
+  o.seed = static_cast<uint64_t>(seed);
+  try {
+    o.trigger = ParseTrigger(trigger);
+  } catch (const std::invalid_argument& error) {
     throw std::invalid_argument("parameter '" + pnh.resolveName("trigger") +
-                                "' must be 'timer' or 'observation', got '" +
-                                o.trigger + "'");
+                                "' " + error.what());
   }
   if (!(o.rate > 0.0)) {
     throw std::invalid_argument("parameter '" + pnh.resolveName("rate") +
                                 "' must be > 0 [Hz]");
   }
+  o.origin = "parameters of " + pnh.getNamespace() + ": ";
   return o;
 }
 
@@ -136,440 +118,169 @@ double SteadySeconds() {
       .count();
 }
 
-int64_t Ns(const ros::Time& t) { return static_cast<int64_t>(t.toNSec()); }
+RunnerTime Now() {
+  return {SteadySeconds(), static_cast<int64_t>(ros::Time::now().toNSec())};
+}
+
+void LogToRosout(PolicyRunner::Severity severity, const std::string& text) {
+  if (severity == PolicyRunner::Severity::kFatal) {
+    ROS_FATAL("policy_node: %s", text.c_str());
+    return;
+  }
+  ROS_ERROR_THROTTLE(kErrorThrottle, "policy_node: %s", text.c_str());
+}
 
 class PolicyNode {
  public:
   PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : nh_(nh), pnh_(pnh), options_(LoadOptions(pnh)), updater_(nh, pnh) {
-    ConfigureRuntime({options_.device, options_.intra_op_threads, 1});
-    policy_ = std::make_unique<Policy>(options_.policy_dir, options_.device,
-                                       static_cast<uint64_t>(options_.seed));
-    const std::string yaml =
-        (std::filesystem::path(options_.policy_dir) / kPolicyDatasetFile)
-            .string();
-    DatasetConfig config = LoadDatasetConfig(yaml);
-    if (options_.alignment_tolerance >= 0.0) {
-      config.alignment_tolerance = options_.alignment_tolerance;
+      : nh_(nh), pnh_(pnh), updater_(nh, pnh) {
+    int threads = 1;
+    const PolicyRunnerOptions options = LoadOptions(pnh, &threads);
+    ConfigureRuntime({options.device, threads, 1});
+    runner_ = std::make_unique<PolicyRunner>(
+        options, LogToRosout,
+        [this](const std::string& topic) { return nh_.resolveName(topic); });
+    for (const TransformConfig& t : runner_->config().transforms) {
+      if (options.frame_prefix.empty()) break;
+      ROS_INFO("policy_node: %s = %s in %s (~frame_prefix)", t.key.c_str(),
+               t.child.c_str(), t.parent.c_str());
     }
-    // One robot of several on the one /tf: look up its prefixed frames.
-    if (PrefixTransformFrames(options_.frame_prefix, &config)) {
-      for (const TransformConfig& t : config.transforms) {
-        ROS_INFO("policy_node: %s = %s in %s (~frame_prefix)", t.key.c_str(),
-                 t.child.c_str(), t.parent.c_str());
-      }
-    }
-    const PolicySpec& spec = policy_->spec();
-    if (config.action.names() != spec.action_names) {
-      throw std::invalid_argument(yaml +
-                                  ": action.joints differ from the policy's "
-                                  "action names in policy.json");
-    }
-    joints_ = spec.action_names;
-    assembler_ =
-        std::make_unique<ObservationAssembler>(config, spec.observation);
-    SafetyOptions safety = options_.safety;
-    safety.action_low.assign(spec.action_low.begin(), spec.action_low.end());
-    safety.action_high.assign(spec.action_high.begin(), spec.action_high.end());
-    try {
-      safety_ = std::make_unique<CommandSafety>(safety, joints_.size());
-    } catch (const std::invalid_argument& error) {
-      throw std::invalid_argument("parameters of " + pnh_.getNamespace() +
-                                  ": " + error.what());
-    }
-    enabled_ = options_.enabled;
-    Subscribe(config, spec.observation);
+    Subscribe();
     command_pub_ =
         nh_.advertise<oril_msgs::ActionCommand>(kCommandTopic, kQueue);
     enable_srv_ = pnh_.advertiseService("enable", &PolicyNode::OnEnable, this);
-    updater_.setHardwareID("oril_policy:" + options_.policy_dir);
+    updater_.setHardwareID("oril_policy:" + options.policy_dir);
     updater_.add("policy", this, &PolicyNode::Diagnose);
-    const ros::WallDuration period(1.0 / options_.rate);
     // Steady (wall) timers: a stopped /clock must not stop the watchdog.
-    timer_ = nh_.createSteadyTimer(period, &PolicyNode::OnTimer, this);
+    timer_ = nh_.createSteadyTimer(ros::WallDuration(1.0 / options.rate),
+                                   &PolicyNode::OnTimer, this);
+    const PolicySpec& spec = runner_->spec();
     ROS_INFO(
         "policy_node: %s policy (%s, step %ld) from %s; trigger %s at "
         "%.1f Hz, %s actions, %d thread(s); publishing %s",
-        spec.agent.c_str(), DescribeSpec(spec.observation).c_str(),
-        static_cast<long>(spec.step), options_.policy_dir.c_str(),
-        options_.trigger.c_str(), options_.rate,
-        options_.deterministic ? "deterministic" : "sampled",
-        options_.intra_op_threads, nh_.resolveName(kCommandTopic).c_str());
+        spec.agent.c_str(), Describe(spec.observation).c_str(),
+        static_cast<long>(spec.step), options.policy_dir.c_str(),
+        ToString(options.trigger).c_str(), options.rate,
+        options.deterministic ? "deterministic" : "sampled", threads,
+        nh_.resolveName(kCommandTopic).c_str());
   }
 
  private:
-  static std::string DescribeSpec(const ObservationSpec& spec) {
-    std::string out;
-    for (const auto& [key, size] : spec.vector_keys) {
-      out += (out.empty() ? "" : " + ") + key + " " + std::to_string(size);
-    }
-    if (spec.has_image()) {
-      out += " + image " + std::to_string(spec.image_width) + "x" +
-             std::to_string(spec.image_height);
-    }
-    return out;
+  // Subscribes `topic` with `queue` and hands each message to `feed`
+  // (a PolicyRunner method), publishing what it returns.
+  template <typename M, typename Fn>
+  void Feed(const std::string& topic, int queue, Fn feed) {
+    subs_.push_back(nh_.subscribe<M>(
+        topic, queue, [this, feed](const typename M::ConstPtr& m) {
+          Publish(feed(*m, Now()));
+        }));
   }
 
   // One subscription per topic the spec needs, nothing else.
-  void Subscribe(const DatasetConfig& config, const ObservationSpec& spec) {
-    streams_.push_back({config.proprio.topic, NAN});
-    subs_.push_back(nh_.subscribe<sensor_msgs::JointState>(
-        config.proprio.topic, kQueue,
-        [this](const sensor_msgs::JointState::ConstPtr& m) { OnJoints(*m); }));
+  void Subscribe() {
+    PolicyRunner& r = *runner_;
+    const DatasetConfig& config = r.config();
+    Feed<sensor_msgs::JointState>(config.proprio.topic, kQueue,
+                                  [&r](const auto& m, const RunnerTime& t) {
+                                    return r.OnJointState(m, t);
+                                  });
     for (size_t i = 0; i < config.vectors.size(); ++i) {
+      const auto vector = [&r, i](const auto& m, const RunnerTime& t) {
+        return r.OnVector(i, m, t);
+      };
       const VectorTopicConfig& v = config.vectors[i];
-      const size_t stream = streams_.size();
-      streams_.push_back({v.topic, NAN});
       if (v.type == "geometry_msgs/PoseArray") {
-        subs_.push_back(nh_.subscribe<geometry_msgs::PoseArray>(
-            v.topic, kQueue,
-            [this, i, stream](const geometry_msgs::PoseArray::ConstPtr& m) {
-              Guarded(stream, [&](int64_t receipt) {
-                assembler_->AddPoseArray(i, *m, receipt);
-              });
-            }));
+        Feed<geometry_msgs::PoseArray>(v.topic, kQueue, vector);
       } else if (v.type == "std_msgs/Float64MultiArray") {
-        subs_.push_back(nh_.subscribe<std_msgs::Float64MultiArray>(
-            v.topic, kQueue,
-            [this, i, stream](const std_msgs::Float64MultiArray::ConstPtr& m) {
-              Guarded(stream, [&](int64_t receipt) {
-                assembler_->AddMultiArray(i, *m, receipt);
-              });
-            }));
+        Feed<std_msgs::Float64MultiArray>(v.topic, kQueue, vector);
       } else {
-        subs_.push_back(nh_.subscribe<std_msgs::Float32MultiArray>(
-            v.topic, kQueue,
-            [this, i, stream](const std_msgs::Float32MultiArray::ConstPtr& m) {
-              Guarded(stream, [&](int64_t receipt) {
-                assembler_->AddMultiArray(i, *m, receipt);
-              });
-            }));
+        Feed<std_msgs::Float32MultiArray>(v.topic, kQueue, vector);
       }
     }
     if (!config.transforms.empty()) {
-      const size_t stream = streams_.size();
-      streams_.push_back({kTfTopic, NAN});
-      subs_.push_back(nh_.subscribe<tf2_msgs::TFMessage>(
+      Feed<tf2_msgs::TFMessage>(
           kTfTopic, kQueue * 10,
-          [this, stream](const tf2_msgs::TFMessage::ConstPtr& m) {
-            Guarded(stream, [&](int64_t) { assembler_->AddTf(*m, false); });
-          }));
+          [&r](const auto& m, const RunnerTime& t) { return r.OnTf(m, t); });
       subs_.push_back(nh_.subscribe<tf2_msgs::TFMessage>(
           kTfStaticTopic, kQueue,
-          [this](const tf2_msgs::TFMessage::ConstPtr& m) {
-            tf_static_seen_ = true;
-            assembler_->AddTf(*m, true);  // static: never stale
-          }));
+          [&r](const tf2_msgs::TFMessage::ConstPtr& m) { r.OnTfStatic(*m); }));
     }
-    if (spec.has_image()) {
-      const size_t stream = streams_.size();
-      streams_.push_back({config.image.topic, NAN});
+    if (r.spec().observation.has_image()) {
       // Raw sensor_msgs/Image or CompressedImage (jpeg, png: a camera's
       // image_raw/compressed), whichever the topic carries.
-      subs_.push_back(nh_.subscribe<topic_tools::ShapeShifter>(
+      Feed<topic_tools::ShapeShifter>(
           config.image.topic, 2,
-          [this, stream, topic = config.image.topic](
-              const topic_tools::ShapeShifter::ConstPtr& m) {
-            Guarded(stream, [&](int64_t receipt) {
-              if (m->getDataType() == "sensor_msgs/CompressedImage") {
-                assembler_->AddCompressedImage(
-                    *m->instantiate<sensor_msgs::CompressedImage>(), receipt);
-              } else if (m->getDataType() == "sensor_msgs/Image") {
-                assembler_->AddImage(*m->instantiate<sensor_msgs::Image>(),
-                                     receipt);
-              } else {
-                throw oril_learning::SpecMismatch(
-                    topic, "sensor_msgs/Image or sensor_msgs/CompressedImage",
-                    m->getDataType());
-              }
-            });
-          }));
+          [&r](const topic_tools::ShapeShifter& m, const RunnerTime& t) {
+            if (m.getDataType() == "sensor_msgs/CompressedImage") {
+              return r.OnImage(*m.instantiate<sensor_msgs::CompressedImage>(),
+                               t);
+            }
+            if (m.getDataType() == "sensor_msgs/Image") {
+              return r.OnImage(*m.instantiate<sensor_msgs::Image>(), t);
+            }
+            return r.OnWrongImageType(m.getDataType(), t);
+          });
     }
   }
 
-  // Stores a message, notes its arrival, and turns a mismatch into the
-  // refusal. In observation mode a pending step may now be complete.
-  template <typename Add>
-  void Guarded(size_t stream, Add&& add) {
-    streams_[stream].last_receipt = SteadySeconds();
-    if (refused_) return;
-    try {
-      add(Ns(ros::Time::now()));
-    } catch (const SpecMismatch& mismatch) {
-      Refuse("topic '" + nh_.resolveName(mismatch.topic()) +
-             "' does not match the policy: expected " + mismatch.expected() +
-             ", got " + mismatch.got());
-      return;
+  void Publish(const RunnerCommands& commands) {
+    for (const RunnerCommand& c : commands) {
+      oril_msgs::ActionCommand command =
+          ToActionCommand(c.safe.velocity, runner_->spec().action_names);
+      command.header.stamp.fromNSec(static_cast<uint64_t>(c.stamp));
+      command_pub_.publish(command);
     }
-    if (pending_ && options_.trigger == "observation") AnswerPending();
-  }
-
-  void OnJoints(const sensor_msgs::JointState& m) {
-    const int64_t stamp =
-        m.header.stamp.isZero() ? Ns(ros::Time::now()) : Ns(m.header.stamp);
-    if (options_.trigger == "observation" && !pending_ && last_answered_ &&
-        *last_answered_ == stamp) {
-      // The simulator re-sent a step: our answer was lost. Send it again.
-      streams_[0].last_receipt = SteadySeconds();
-      command_pub_.publish(last_command_);
-      return;
-    }
-    Guarded(0, [&](int64_t receipt) { assembler_->AddJointState(m, receipt); });
-    if (options_.trigger != "observation") return;
-    if (pending_ && *pending_ != stamp) SettleSuperseded();
-    pending_ = stamp;
-    if (refused_) {
-      Publish(
-          safety_->Filter(std::nullopt, ZeroReason::kRefused, 0.0, enabled_),
-          stamp);
-      return;
-    }
-    AnswerPending();
-  }
-
-  // Observation mode: answer the newest joint_states once everything it
-  // needs (same stamp within the tolerance, tf at it) has arrived.
-  void AnswerPending() {
-    if (!pending_) return;
-    AssemblyFailure failure;
-    std::string detail;
-    const auto observation = assembler_->Assemble(*pending_, &failure, &detail);
-    if (!observation && failure == AssemblyFailure::kMissing) {
-      waiting_for_ = detail;
-      return;  // the rest of this step is still in flight
-    }
-    const int64_t stamp = *pending_;
-    Act(observation, failure, detail, stamp);
-  }
-
-  // A newer step arrived while the pending one still waited for a stream
-  // (messages of two steps crossing on their connections, e.g. a replayed
-  // bag on a loaded machine): every observation gets its one answer, the
-  // policy's if the step is whole by now, else a zero naming what was
-  // missing.
-  void SettleSuperseded() {
-    AssemblyFailure failure;
-    std::string detail;
-    const auto observation = assembler_->Assemble(*pending_, &failure, &detail);
-    Act(observation, failure, detail, *pending_);
-  }
-
-  // Runs the policy on `observation` (or records why there is none) and
-  // publishes the safe command stamped `stamp`.
-  void Act(const std::optional<AssembledObservation>& observation,
-           AssemblyFailure failure, const std::string& detail, int64_t stamp) {
-    std::optional<std::vector<float>> action;
-    ZeroReason why = ZeroReason::kNone;
-    double age = ObservationAge();
-    if (!observation) {
-      why = failure == AssemblyFailure::kNonFinite ? ZeroReason::kNonFinite
-                                                   : ZeroReason::kNoObservation;
-      problem_ = detail;
-    } else {
-      const ros::Time now = ros::Time::now();
-      if (!now.isZero()) {
-        age = std::max(age, (Ns(now) - observation->oldest_stamp) * 1e-9);
-      }
-      const auto start = std::chrono::steady_clock::now();
-      try {
-        c10::NoGradGuard no_grad;
-        action = policy_->Act(observation->observation, options_.deterministic);
-      } catch (const std::exception& error) {
-        why = ZeroReason::kInferenceFailed;
-        problem_ = error.what();
-        ROS_ERROR_THROTTLE(kErrorThrottle, "policy_node: inference failed: %s",
-                           error.what());
-      }
-      latency_.Add(std::chrono::duration<double>(
-                       std::chrono::steady_clock::now() - start)
-                       .count());
-    }
-    last_age_ = age;
-    Publish(safety_->Filter(action, why, age, enabled_), stamp);
-  }
-
-  // `answers`: the command answers the observation stamped `stamp` (false
-  // for the watchdog's zeros, which leave a pending step pending).
-  void Publish(const SafeCommand& safe, int64_t stamp, bool answers = true) {
-    oril_msgs::ActionCommand command;
-    command.header.stamp.fromNSec(static_cast<uint64_t>(stamp));
-    command.name = joints_;
-    command.velocity = safe.velocity;
-    command_pub_.publish(command);
-    if (answers) {
-      last_command_ = command;
-      last_answered_ = stamp;
-      pending_.reset();
-      waiting_for_.clear();
-    }
-    last_reason_ = safe.reason;
-    ++published_;
-    if (safe.reason != ZeroReason::kNone) ++zeros_;
-    last_publish_ = SteadySeconds();
-  }
-
-  // Age of the oldest stream [s, steady clock since its last message];
-  // +inf before every stream has delivered once.
-  double ObservationAge() const {
-    const double now = SteadySeconds();
-    double age = 0.0;
-    for (const Stream& s : streams_) {
-      // Transforms between static frames may come on /tf_static alone; a
-      // /tf that has delivered once and stopped is stale, though.
-      if (std::isnan(s.last_receipt) && s.topic == kTfTopic &&
-          tf_static_seen_) {
-        continue;
-      }
-      if (std::isnan(s.last_receipt)) {
-        return std::numeric_limits<double>::infinity();
-      }
-      age = std::max(age, now - s.last_receipt);
-    }
-    return age;
   }
 
   void OnTimer(const ros::SteadyTimerEvent& event) {
     if (!event.last_real.isZero()) {
       period_.Add((event.current_real - event.last_real).toSec());
     }
-    if (options_.trigger == "timer") {
-      TimerStep();
-    } else {
-      Watchdog();
-    }
+    Publish(runner_->Tick(Now()));
     if (SteadySeconds() - last_diagnostics_ >= kDiagnosticsPeriod) {
       last_diagnostics_ = SteadySeconds();
       updater_.force_update();
     }
   }
 
-  // Timer mode: the newest observation that can be assembled.
-  void TimerStep() {
-    if (refused_) {
-      Publish(
-          safety_->Filter(std::nullopt, ZeroReason::kRefused, 0.0, enabled_),
-          Ns(ros::Time::now()));
-      return;
-    }
-    const std::vector<int64_t> stamps = assembler_->ProprioStamps();
-    AssemblyFailure failure = AssemblyFailure::kMissing;
-    std::string detail = "no " + assembler_->proprio_topic() + " yet";
-    std::optional<AssembledObservation> observation;
-    int tried = 0;
-    for (auto s = stamps.rbegin();
-         s != stamps.rend() && tried < kTimerSearchDepth && !observation;
-         ++s, ++tried) {
-      observation = assembler_->Assemble(*s, &failure, &detail);
-      if (!observation && failure == AssemblyFailure::kNonFinite) break;
-    }
-    const int64_t stamp = observation      ? observation->stamp
-                          : stamps.empty() ? Ns(ros::Time::now())
-                                           : stamps.back();
-    Act(observation, failure, detail, stamp);
-  }
-
-  // Observation mode: zeros at the rate while the observations are stale
-  // (or refused), so a stopped source still stops the arm. They carry the
-  // stamp of the last observation answered: a lockstep simulator, which
-  // only takes the stamp of its pending step, is never answered by them.
-  void Watchdog() {
-    const double age = ObservationAge();
-    const double period = 1.0 / options_.rate;
-    if (SteadySeconds() - last_publish_ < period * 0.5) return;  // not quiet
-    const int64_t stamp =
-        last_answered_ ? *last_answered_ : Ns(ros::Time::now());
-    if (refused_) {
-      Publish(
-          safety_->Filter(std::nullopt, ZeroReason::kRefused, 0.0, enabled_),
-          stamp, false);
-    } else if (age > options_.safety.observation_timeout && published_ > 0) {
-      last_age_ = age;
-      Publish(safety_->Filter(std::nullopt, ZeroReason::kStale, age, enabled_),
-              stamp, false);
-    }
-  }
-
-  void Refuse(const std::string& why) {
-    refused_ = true;
-    problem_ = why;
-    ROS_FATAL(
-        "policy_node: refusing to run %s: %s. Publishing zero "
-        "velocity only; fix the topics or the policy and restart.",
-        options_.policy_dir.c_str(), why.c_str());
-  }
-
   bool OnEnable(std_srvs::SetBool::Request& request,
                 std_srvs::SetBool::Response& response) {
-    enabled_ = request.data;
-    response.success = !refused_ || !request.data;
-    response.message = refused_   ? "refused: " + problem_
-                       : enabled_ ? "policy enabled"
-                                  : "policy disabled: publishing zero velocity";
+    bool accepted = false;
+    response.message = runner_->SetEnabled(request.data, &accepted);
+    response.success = accepted;
     ROS_INFO("policy_node: %s", response.message.c_str());
     return true;
   }
 
   void Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
     constexpr double kMs = 1e3;
-    if (refused_) {
-      status.summary(diagnostic_msgs::DiagnosticStatus::ERROR,
-                     "refused: " + problem_);
-    } else if (last_reason_ == ZeroReason::kStale ||
-               last_reason_ == ZeroReason::kNoObservation ||
-               last_reason_ == ZeroReason::kNonFinite ||
-               last_reason_ == ZeroReason::kInferenceFailed) {
-      status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
-                     "zero command: " + ToString(last_reason_) +
-                         (problem_.empty() ? "" : " (" + problem_ + ")"));
-    } else if (!enabled_) {
-      status.summary(diagnostic_msgs::DiagnosticStatus::OK,
-                     "disabled: zero commands");
-    } else {
-      status.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
-    }
-    status.add("enabled", enabled_);
-    status.add("trigger", options_.trigger);
-    status.add("inference latency last [ms]", latency_.last() * kMs);
-    status.add("inference latency p50 [ms]", latency_.Percentile(0.5) * kMs);
-    status.add("inference latency p99 [ms]", latency_.Percentile(0.99) * kMs);
+    const RunnerStatus& s = runner_->status();
+    const RunnerHealth health = runner_->Health();
+    status.summary(health.level, health.message);  // the same level values
+    const LatencyWindow& latency = runner_->inference_latency();
+    status.add("enabled", s.enabled);
+    status.add("trigger", ToString(runner_->options().trigger));
+    status.add("inference latency last [ms]", latency.last() * kMs);
+    status.add("inference latency p50 [ms]", latency.Percentile(0.5) * kMs);
+    status.add("inference latency p99 [ms]", latency.Percentile(0.99) * kMs);
     status.add("loop period p50 [ms]", period_.Percentile(0.5) * kMs);
     status.add("loop period p99 [ms]", period_.Percentile(0.99) * kMs);
-    status.add("observation age [s]", last_age_);
-    status.add("commands published", published_);
-    status.add("zero commands", zeros_);
-    status.add("last zero reason", ToString(last_reason_));
-    if (!waiting_for_.empty()) status.add("waiting for", waiting_for_);
+    status.add("observation age [s]", s.last_age);
+    status.add("commands published", s.published);
+    status.add("zero commands", s.zeros);
+    status.add("last zero reason", ToString(s.last_reason));
+    if (!s.waiting_for.empty()) status.add("waiting for", s.waiting_for);
   }
 
-  struct Stream {
-    std::string topic;
-    double last_receipt;  // [s, steady]; NaN = never
-  };
-
   ros::NodeHandle nh_, pnh_;
-  PolicyNodeOptions options_;
   diagnostic_updater::Updater updater_;
-  std::unique_ptr<Policy> policy_;
-  std::unique_ptr<ObservationAssembler> assembler_;
-  std::unique_ptr<CommandSafety> safety_;
-  std::vector<std::string> joints_;
-  std::vector<Stream> streams_;
+  std::unique_ptr<PolicyRunner> runner_;
   std::vector<ros::Subscriber> subs_;
   ros::Publisher command_pub_;
   ros::ServiceServer enable_srv_;
   ros::SteadyTimer timer_;
-  bool enabled_ = true;
-  bool refused_ = false;
-  bool tf_static_seen_ = false;
-  std::string problem_, waiting_for_;
-  std::optional<int64_t> pending_, last_answered_;
-  oril_msgs::ActionCommand last_command_;
-  ZeroReason last_reason_ = ZeroReason::kNoObservation;
-  LatencyWindow latency_{kLatencyWindow}, period_{kLatencyWindow};
-  double last_age_ = 0.0;
-  double last_publish_ = 0.0;
+  LatencyWindow period_{kLatencyWindow};
   double last_diagnostics_ = 0.0;  // [s, steady]
-  int published_ = 0, zeros_ = 0;
 };
 
 }  // namespace

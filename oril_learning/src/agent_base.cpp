@@ -45,7 +45,8 @@ uint64_t MixSeed(uint64_t seed, uint64_t rank, uint64_t step) {
 AgentBase::AgentBase(const AgentConfig& config,
                      std::shared_ptr<const Dataset> dataset,
                      std::shared_ptr<DataParallel> parallel)
-    : name_(CanonicalAgentName(config.agent)),
+    : kind_(AgentKindOf(config.agent)),
+      name_(kind_.name),
       parallel_(std::move(parallel)),
       rank_(parallel_ ? parallel_->rank() : 0),
       world_size_(parallel_ ? parallel_->world_size() : 1),
@@ -350,14 +351,14 @@ std::unique_ptr<Agent> MakeAgent(const AgentConfig& config,
                                  std::shared_ptr<DataParallel> parallel) {
   ValidateAgentConfig(config);
   if (parallel && parallel->world_size() == 1) parallel.reset();
-  const std::string name = CanonicalAgentName(config.agent);
+  const AgentKind kind = AgentKindOf(config.agent);
   std::unique_ptr<AgentBase> agent;
   {
     // Initialisation seeds LibTorch's global generator and draws from it:
     // agents built at once (e.g. ranks as threads) must not interleave.
     static std::mutex init_mutex;
     std::lock_guard<std::mutex> lock(init_mutex);
-    agent = name == "BC_pos" || name == "BC_all"
+    agent = kind.learner == AgentKind::Learner::kBc
                 ? MakeBcAgent(config, std::move(dataset), parallel)
                 : MakeCrrAgent(config, std::move(dataset), parallel);
   }

@@ -64,6 +64,7 @@ class AgentBase : public Agent {
   // The hook for parts that step their own optimiser (the reward model).
   std::function<void(const std::vector<at::Tensor>&)> GradientHook();
 
+  AgentKind kind_;  // from the name, once
   std::string name_;
   std::shared_ptr<DataParallel> parallel_;  // null: single process
   int rank_ = 0, world_size_ = 1;

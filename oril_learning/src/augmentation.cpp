@@ -8,15 +8,6 @@
 
 namespace oril_learning {
 
-NetworkInput PrepareInput(const ObservationBatch& batch,
-                          const Normalization& normalization,
-                          const c10::Device& device) {
-  NetworkInput input;
-  input.state = normalization.NormalizeState(batch.state.to(device));
-  if (batch.image.defined()) input.image = ImageToFloat(batch.image.to(device));
-  return input;
-}
-
 NetworkInput Augment(const NetworkInput& input,
                      const AugmentationConfig& config,
                      at::Generator host_generator, at::Generator generator) {

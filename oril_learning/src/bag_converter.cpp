@@ -2,6 +2,7 @@
 
 #include <oril_msgs/EpisodeEvent.h>
 #include <oril_msgs/TaskStatus.h>
+#include <oril_msgs/robot_frames.h>
 #include <ros/serialization.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -178,9 +179,6 @@ std::string NamespaceOf(const std::string& resolved,
   return found.substr(0, found.size() - name.size() - 1);
 }
 
-// A configured frame as this bag names it: "<ns>/<frame>" when the bag's tf
-// holds it (a robot recorded in namespace ns with tf_prefix-style frames,
-// e.g. "robot_1/base_link"), else the frame as configured.
 // The remedy beside the error: a bag cut short (crash, full disk, killed
 // recorder) still holds every closed chunk.
 std::string UnreadableBag(const std::string& path, const std::string& what) {
@@ -192,10 +190,12 @@ std::string UnreadableBag(const std::string& path, const std::string& what) {
          "<id>.bag.active: `rosrun oril_recorder oril_dataset recover <dir>`";
 }
 
+// A configured frame as this bag names it: the robot's frame
+// (oril_msgs::RobotFrame, e.g. "robot_1/base_link") when the bag's tf holds
+// it, else the frame as configured (one shared by all robots, "world").
 std::string ResolveFrame(const tf2::BufferCore& buffer, const std::string& ns,
                          const std::string& frame) {
-  if (ns.empty()) return frame;
-  const std::string prefixed = ns + "/" + StripSlash(frame);
+  const std::string prefixed = oril_msgs::RobotFrame(ns, frame);
   return buffer._frameExists(prefixed) ? prefixed : frame;
 }
 

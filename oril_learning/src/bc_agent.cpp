@@ -20,7 +20,7 @@ class BcAgent : public AgentBase {
   BcAgent(const AgentConfig& config, std::shared_ptr<const Dataset> dataset,
           std::shared_ptr<DataParallel> parallel)
       : AgentBase(config, std::move(dataset), std::move(parallel)) {
-    if (name_ == "BC_pos") {
+    if (kind_.demonstrations_only) {
       if (pools_.expert.numel() == 0) {
         throw std::invalid_argument(
             "agent BC_pos needs demonstrations: D_E is empty");

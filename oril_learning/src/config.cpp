@@ -27,16 +27,30 @@ void Require(bool ok, const std::string& key, const std::string& rule) {
 
 }  // namespace
 
-std::string CanonicalAgentName(const std::string& name,
-                               const std::string& parameter) {
-  if (name == "ORIL") return "ORIL_P";
-  for (const char* known :
-       {"FR", "ORIL_R", "ORIL_P", "ORIL_T", "CRR_GT", "BC_pos", "BC_all"}) {
-    if (name == known) return name;
+AgentKind AgentKindOf(const std::string& name, const std::string& parameter) {
+  using Learner = AgentKind::Learner;
+  using Reward = AgentKind::Reward;
+  static const std::vector<AgentKind> kKinds = {
+      {"FR", Learner::kCrr, Reward::kFlat, false},
+      {"ORIL_R", Learner::kCrr, Reward::kClassifier, false},
+      {"ORIL_P", Learner::kCrr, Reward::kPositiveUnlabeled, false},
+      {"ORIL_T", Learner::kCrr, Reward::kTrail, false},
+      {"CRR_GT", Learner::kCrr, Reward::kGroundTruth, false},
+      {"BC_pos", Learner::kBc, Reward::kNone, true},
+      {"BC_all", Learner::kBc, Reward::kNone, false},
+  };
+  const std::string canonical = name == "ORIL" ? "ORIL_P" : name;
+  for (const AgentKind& kind : kKinds) {
+    if (kind.name == canonical) return kind;
   }
   throw std::invalid_argument(
       "parameter '" + parameter + "': unknown agent '" + name +
       "' (expected FR, ORIL_R, ORIL_P, ORIL, ORIL_T, CRR_GT, BC_pos, BC_all)");
+}
+
+std::string CanonicalAgentName(const std::string& name,
+                               const std::string& parameter) {
+  return AgentKindOf(name, parameter).name;
 }
 
 AgentConfig AgentConfigFromYaml(const std::string& yaml,

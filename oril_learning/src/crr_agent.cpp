@@ -1,5 +1,6 @@
-// CRR with a categorical critic (DESIGN.md §6) and the rewards of FR,
-// ORIL_R/P/T (learned, joint Algorithm 1 or two-phase) or CRR_GT.
+// CRR with a categorical critic (oril_learning/README.md, "The learning core")
+// and the rewards of FR, ORIL_R/P/T (learned, joint Algorithm 1 or two-phase)
+// or CRR_GT.
 #include <ATen/ATen.h>
 #include <torch/optim/adam.h>
 #include <torch/types.h>
@@ -18,6 +19,26 @@ namespace {
 
 enum class RewardSource { kFlat, kLearned, kGroundTruth };
 
+RewardSource SourceOf(const AgentKind& kind) {
+  if (kind.reward == AgentKind::Reward::kFlat) return RewardSource::kFlat;
+  if (kind.reward == AgentKind::Reward::kGroundTruth) {
+    return RewardSource::kGroundTruth;
+  }
+  return RewardSource::kLearned;
+}
+
+// The reward model's loss of an agent that learns its reward.
+RewardLoss LossOf(const AgentKind& kind) {
+  switch (kind.reward) {
+    case AgentKind::Reward::kClassifier:
+      return RewardLoss::kClassifier;
+    case AgentKind::Reward::kTrail:
+      return RewardLoss::kTrail;
+    default:
+      return RewardLoss::kPositiveUnlabeled;
+  }
+}
+
 // Transitions per annotation forward pass (two-phase schedule).
 constexpr int64_t kAnnotationBatch = 256;
 
@@ -28,17 +49,11 @@ class CrrAgent : public AgentBase {
       : AgentBase(config, std::move(dataset), std::move(parallel)) {
     const int64_t action_size = dataset_->action_size();
     const int64_t features = encoder_->output_size();
-    if (name_ == "FR") {
-      source_ = RewardSource::kFlat;
-    } else if (name_ == "CRR_GT") {
-      source_ = RewardSource::kGroundTruth;
-      if (!dataset_->has_rewards()) {
-        throw std::invalid_argument(
-            "agent CRR_GT needs ground-truth rewards in the dataset; it has "
-            "none");
-      }
-    } else {
-      source_ = RewardSource::kLearned;
+    source_ = SourceOf(kind_);
+    if (source_ == RewardSource::kGroundTruth && !dataset_->has_rewards()) {
+      throw std::invalid_argument(
+          "agent CRR_GT needs ground-truth rewards in the dataset; it has "
+          "none");
     }
     if (source_ == RewardSource::kGroundTruth) {
       // The upper bound learns from all data alike.
@@ -67,10 +82,7 @@ class CrrAgent : public AgentBase {
                            "B_U^2 (D_U^2)");
     }
     if (source_ == RewardSource::kLearned) {
-      const RewardLoss loss = name_ == "ORIL_R" ? RewardLoss::kClassifier
-                              : name_ == "ORIL_T"
-                                  ? RewardLoss::kTrail
-                                  : RewardLoss::kPositiveUnlabeled;
+      const RewardLoss loss = LossOf(kind_);
       reward_.emplace(loss, config.reward, dataset_->spec(), config.network,
                       device_, GradientHook());
       if (loss == RewardLoss::kTrail) {

@@ -1,5 +1,7 @@
 #include "oril_learning/dataset_config.h"
 
+#include <oril_msgs/robot_frames.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -280,17 +282,10 @@ DatasetConfig LoadDatasetConfig(const std::string& path) {
 }
 
 bool PrefixTransformFrames(const std::string& prefix, DatasetConfig* config) {
-  const size_t begin = prefix.find_first_not_of('/');
-  if (begin == std::string::npos) return false;
-  const size_t end = prefix.find_last_not_of('/');
-  const std::string stem = prefix.substr(begin, end - begin + 1) + "/";
-  auto prefixed = [&](const std::string& frame) {
-    const size_t first = frame.find_first_not_of('/');
-    return stem + (first == std::string::npos ? "" : frame.substr(first));
-  };
+  if (oril_msgs::RobotId(prefix).empty()) return false;
   for (TransformConfig& t : config->transforms) {
-    t.parent = prefixed(t.parent);
-    t.child = prefixed(t.child);
+    t.parent = oril_msgs::RobotFrame(prefix, t.parent);
+    t.child = oril_msgs::RobotFrame(prefix, t.child);
   }
   return !config->transforms.empty();
 }

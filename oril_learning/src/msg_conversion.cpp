@@ -267,7 +267,7 @@ std::vector<float> ActionFromJointState(const sensor_msgs::JointState& command,
 }
 
 oril_msgs::ActionCommand ToActionCommand(
-    const std::vector<float>& values, const std::vector<std::string>& joints) {
+    const std::vector<double>& values, const std::vector<std::string>& joints) {
   if (values.size() != joints.size()) {
     throw std::invalid_argument("action has " + std::to_string(values.size()) +
                                 " values for " + std::to_string(joints.size()) +
@@ -275,7 +275,7 @@ oril_msgs::ActionCommand ToActionCommand(
   }
   oril_msgs::ActionCommand command;
   command.name = joints;
-  command.velocity.assign(values.begin(), values.end());
+  command.velocity = values;
   return command;
 }
 

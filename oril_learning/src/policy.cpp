@@ -13,8 +13,8 @@
 #include <stdexcept>
 
 #include "oril_learning/artifact_manifest.h"
-#include "oril_learning/augmentation.h"
 #include "oril_learning/dataset_config.h"
+#include "oril_learning/network_input.h"
 #include "oril_learning/torch_runtime.h"
 
 namespace oril_learning {
@@ -116,6 +116,18 @@ void CheckValues(const std::vector<float>& values, size_t size,
 }
 
 }  // namespace
+
+std::string Describe(const ObservationSpec& spec) {
+  std::string out;
+  for (const auto& [key, size] : spec.vector_keys) {
+    out += (out.empty() ? "" : " + ") + key + " " + std::to_string(size);
+  }
+  if (spec.has_image()) {
+    out += " + image " + std::to_string(spec.image_width) + "x" +
+           std::to_string(spec.image_height);
+  }
+  return out;
+}
 
 std::string PolicySpecToJson(const PolicySpec& spec) {
   json vectors = json::array();

@@ -93,15 +93,15 @@ AgentConfig PerRankBatch(const AgentConfig& config, int world_size) {
   }
   AgentConfig per_rank = config;
   if (world_size == 1) return per_rank;
-  const std::string agent = CanonicalAgentName(config.agent);
-  if (agent == "BC_pos" || agent == "BC_all") {
+  const AgentKind kind = AgentKindOf(config.agent);
+  if (kind.learner == AgentKind::Learner::kBc) {
     DivideBatch(&per_rank.bc.batch_size, "bc.batch_size", world_size);
     return per_rank;
   }
   DivideBatch(&per_rank.batch.expert, "batch.expert", world_size);
   DivideBatch(&per_rank.batch.unlabeled_1, "batch.unlabeled_1", world_size);
   DivideBatch(&per_rank.batch.unlabeled_2, "batch.unlabeled_2", world_size);
-  if (agent == "ORIL_T") {
+  if (kind.reward == AgentKind::Reward::kTrail) {
     DivideBatch(&per_rank.batch.early, "batch.early", world_size);
   }
   return per_rank;

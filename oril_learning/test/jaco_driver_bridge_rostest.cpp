@@ -1,9 +1,10 @@
 // rostest: this test plays the kinova-ros driver of a j2n6s300 against the
 // real jaco_driver_bridge node (launched by the .test file). It subscribes
 // as the driver would, checks the type names and md5sums as constants
-// (../shared/REFERENCE.md), the units (deg/s), the 100 Hz re-send and its
-// hold, zeros within two driver periods after the command timeout, the
-// enable switch, and the finger-position goals.
+// (the kinova-ros driver's JointVelocity interface, oril_learning/README.md),
+// the units (deg/s), the 100 Hz re-send and its hold, zeros within two driver
+// periods after the command timeout, the enable switch, and the finger-position
+// goals.
 #include <gtest/gtest.h>
 #include <oril_msgs/ActionCommand.h>
 #include <ros/ros.h>

@@ -122,7 +122,9 @@ TEST(ActionFromMultiArray, LengthMustMatchTheJoints) {
 TEST(ToActionCommand, RoundTripsThroughActionFromCommand) {
   const std::vector<std::string> joints = {"x", "y", "z"};
   const std::vector<float> values = {0.5f, -0.25f, 0.0f};
-  EXPECT_EQ(ActionFromCommand(ToActionCommand(values, joints), joints), values);
+  const std::vector<double> velocity(values.begin(), values.end());
+  EXPECT_EQ(ActionFromCommand(ToActionCommand(velocity, joints), joints),
+            values);
 }
 
 // q and -q are the same rotation; both give the qw >= 0 vector, in a pose

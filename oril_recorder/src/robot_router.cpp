@@ -1,5 +1,7 @@
 #include "oril_recorder/robot_router.h"
 
+#include <oril_msgs/robot_frames.h>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -30,14 +32,14 @@ RobotRouter::RobotRouter(const std::vector<std::string>& namespaces) {
       }
     }
     namespaces_.push_back(ns);
-    ids_.push_back(ns.substr(1));
+    ids_.push_back(oril_msgs::RobotId(ns));
   }
 }
 
 std::optional<size_t> RobotRouter::RobotOfTopic(
     const std::string& topic) const {
   for (size_t i = 0; i < namespaces_.size(); ++i) {
-    if (StartsWith(topic, namespaces_[i] + "/")) return i;
+    if (oril_msgs::IsRobotTopic(namespaces_[i], topic)) return i;
   }
   return std::nullopt;
 }
@@ -46,10 +48,8 @@ std::vector<size_t> RobotRouter::RobotsOfFrames(
     const std::vector<std::string>& frames) const {
   std::vector<size_t> robots;
   for (const std::string& frame : frames) {
-    const std::string name =
-        !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame;
     for (size_t i = 0; i < ids_.size(); ++i) {
-      if (StartsWith(name, ids_[i] + "/")) robots.push_back(i);
+      if (oril_msgs::IsRobotFrame(ids_[i], frame)) robots.push_back(i);
     }
   }
   std::sort(robots.begin(), robots.end());

@@ -1,5 +1,7 @@
 #include "oril_sim_bridge/arm_urdf.h"
 
+#include <oril_msgs/robot_frames.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -124,7 +126,7 @@ class UrdfWriter {
 
  private:
   std::string Link(const char* name) const {
-    return PrefixedFrame(prefix_, name);
+    return oril_msgs::RobotFrame(prefix_, name);
   }
 
   void WriteLink(int body) {

@@ -14,10 +14,10 @@
 #include <set>
 
 #include "oril_recorder/listener_wait.h"
-#include "oril_sim_bridge/agents.h"
 #include "oril_sim_bridge/episode_plan.h"
 #include "oril_sim_bridge/evaluation_report.h"
 #include "oril_sim_bridge/msg_conversion.h"
+#include "oril_sim_bridge/scripted_agents.h"
 
 namespace oril_sim_bridge {
 namespace {

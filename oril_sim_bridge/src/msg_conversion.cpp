@@ -61,7 +61,7 @@ sensor_msgs::JointState ToJointState(const AgentObservation& obs,
                                      const std::string& frame_prefix) {
   sensor_msgs::JointState msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = PrefixedFrame(frame_prefix, kBaseFrame);
+  msg.header.frame_id = oril_msgs::RobotFrame(frame_prefix, kBaseFrame);
   msg.name.assign(kJointNames.begin(), kJointNames.end());
   msg.position.assign(obs.position.begin(), obs.position.end());
   msg.velocity.assign(obs.velocity.begin(), obs.velocity.end());
@@ -73,7 +73,7 @@ geometry_msgs::PoseArray ToPoseArray(const std::vector<Pose>& objects,
                                      const std::string& frame_prefix) {
   geometry_msgs::PoseArray msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = PrefixedFrame(frame_prefix, kWorldFrame);
+  msg.header.frame_id = oril_msgs::RobotFrame(frame_prefix, kWorldFrame);
   for (const Pose& p : objects) {
     geometry_msgs::Pose pose;
     pose.position.x = p.position[0];
@@ -124,7 +124,7 @@ sensor_msgs::Image ToImage(const std::vector<std::uint8_t>& rgb, int width,
                            const std::string& frame_prefix) {
   sensor_msgs::Image msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = PrefixedFrame(frame_prefix, kCameraFrame);
+  msg.header.frame_id = oril_msgs::RobotFrame(frame_prefix, kCameraFrame);
   msg.width = width;
   msg.height = height;
   msg.encoding = "rgb8";
@@ -150,7 +150,7 @@ sensor_msgs::CompressedImage ToCompressedImage(
   cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
   sensor_msgs::CompressedImage msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = PrefixedFrame(frame_prefix, kCameraFrame);
+  msg.header.frame_id = oril_msgs::RobotFrame(frame_prefix, kCameraFrame);
   // As image_transport's compressed plugin names it.
   msg.format = "rgb8; " + format + " compressed bgr8";
   const std::vector<int> params =
@@ -169,7 +169,7 @@ sensor_msgs::CameraInfo ToCameraInfo(double fovy_deg, int width, int height,
                                      const std::string& frame_prefix) {
   sensor_msgs::CameraInfo msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = PrefixedFrame(frame_prefix, kCameraFrame);
+  msg.header.frame_id = oril_msgs::RobotFrame(frame_prefix, kCameraFrame);
   msg.width = width;
   msg.height = height;
   msg.distortion_model = "plumb_bob";
@@ -197,8 +197,8 @@ void Prefix(const std::string& frame_prefix,
             std::vector<geometry_msgs::TransformStamped>* tfs) {
   if (frame_prefix.empty()) return;
   for (geometry_msgs::TransformStamped& t : *tfs) {
-    t.header.frame_id = PrefixedFrame(frame_prefix, t.header.frame_id);
-    t.child_frame_id = PrefixedFrame(frame_prefix, t.child_frame_id);
+    t.header.frame_id = oril_msgs::RobotFrame(frame_prefix, t.header.frame_id);
+    t.child_frame_id = oril_msgs::RobotFrame(frame_prefix, t.child_frame_id);
   }
 }
 
@@ -277,8 +277,8 @@ std::vector<geometry_msgs::TransformStamped> SimulatorTransforms(
         std::pair<const char*, Pose>{kGoalFrame, sim.GoalPose()}}) {
     geometry_msgs::TransformStamped t;
     t.header.stamp = stamp;
-    t.header.frame_id = PrefixedFrame(frame_prefix, kWorldFrame);
-    t.child_frame_id = PrefixedFrame(frame_prefix, frame);
+    t.header.frame_id = oril_msgs::RobotFrame(frame_prefix, kWorldFrame);
+    t.child_frame_id = oril_msgs::RobotFrame(frame_prefix, frame);
     t.transform.translation.x = pose.position[0];
     t.transform.translation.y = pose.position[1];
     t.transform.translation.z = pose.position[2];

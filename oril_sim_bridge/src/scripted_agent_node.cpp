@@ -12,9 +12,9 @@
 
 #include <memory>
 
-#include "oril_sim_bridge/agents.h"
 #include "oril_sim_bridge/episode_plan.h"
 #include "oril_sim_bridge/msg_conversion.h"
+#include "oril_sim_bridge/scripted_agents.h"
 
 namespace oril_sim_bridge {
 namespace {
@@ -58,7 +58,7 @@ class ScriptedAgentNode {
                error.what());
       return;
     }
-    agent_ = MakeAgent(event.source);
+    agent_ = MakeScriptedAgent(event.source);
     agent_->Reset(task_, SeedOfEpisodeId(event.episode_id));
     start_ = event.header.stamp;
     steps_answered_ = 0;
@@ -107,7 +107,7 @@ class ScriptedAgentNode {
   ros::Subscriber episode_sub_, joints_sub_, poses_sub_, image_sub_;
   bool use_image_ = false;
   ros::Time image_stamp_;
-  std::unique_ptr<Agent> agent_;
+  std::unique_ptr<ScriptedAgent> agent_;
   Task task_ = Task::kReach;
   std::string episode_id_;
   bool active_ = false;

@@ -11,8 +11,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "oril_sim_bridge/agents.h"
 #include "oril_sim_bridge/renderer.h"
+#include "oril_sim_bridge/scripted_agents.h"
 
 using oril_sim_bridge::AllTasks;
 using Clock = std::chrono::steady_clock;

@@ -1,6 +1,6 @@
 // Wires the simulation core to ROS topics: observations out, velocity
 // commands in, episodes through the reset service. Lockstep or real time
-// (DESIGN.md section 4). See README.md for topics and parameters.
+// (README.md of this package). See README.md for topics and parameters.
 #include <oril_msgs/ActionCommand.h>
 #include <oril_msgs/EpisodeEvent.h>
 #include <oril_msgs/ResetEpisode.h>
@@ -70,8 +70,9 @@ class SimBridge {
              options_.sim.scene.image_height, sim_.substeps(),
              options_.sim.scene.timestep);
     if (!options_.frame_prefix.empty()) {
-      ROS_INFO("sim_bridge: frames prefixed by ~frame_prefix: %s",
-               PrefixedFrame(options_.frame_prefix, kBaseFrame).c_str());
+      ROS_INFO(
+          "sim_bridge: frames prefixed by ~frame_prefix: %s",
+          oril_msgs::RobotFrame(options_.frame_prefix, kBaseFrame).c_str());
       if (use_sim_time_) {
         ROS_WARN(
             "sim_bridge: /use_sim_time is true with ~frame_prefix '%s': with "

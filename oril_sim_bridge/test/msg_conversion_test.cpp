@@ -6,7 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
-#include "oril_sim_bridge/agents.h"
+#include "oril_sim_bridge/scripted_agents.h"
 
 namespace oril_sim_bridge {
 namespace {
@@ -75,10 +75,11 @@ TEST(MsgConversion, CompressedImageDecodesToTheRenderedPixels) {
 }
 
 TEST(MsgConversion, FramePrefixNamesEveryFrameOfOneRobot) {
-  EXPECT_EQ(PrefixedFrame("", "base_link"), "base_link");
-  EXPECT_EQ(PrefixedFrame("robot_1", "base_link"), "robot_1/base_link");
-  EXPECT_EQ(PrefixedFrame("/robot_1/", "base_link"), "robot_1/base_link");
-  EXPECT_EQ(PrefixedFrame("/", "base_link"), "base_link");
+  EXPECT_EQ(oril_msgs::RobotFrame("", "base_link"), "base_link");
+  EXPECT_EQ(oril_msgs::RobotFrame("robot_1", "base_link"), "robot_1/base_link");
+  EXPECT_EQ(oril_msgs::RobotFrame("/robot_1/", "base_link"),
+            "robot_1/base_link");
+  EXPECT_EQ(oril_msgs::RobotFrame("/", "base_link"), "base_link");
   Simulator sim;
   sim.Reset(Task::kReach, 0);
   const auto plain = ArmTransforms(sim.model(), sim.data(), ros::Time(3));

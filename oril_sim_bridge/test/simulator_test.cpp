@@ -7,8 +7,8 @@
 #include <limits>
 #include <string>
 
-#include "oril_sim_bridge/agents.h"
 #include "oril_sim_bridge/command.h"
+#include "oril_sim_bridge/scripted_agents.h"
 
 namespace oril_sim_bridge {
 namespace {
@@ -151,8 +151,8 @@ TEST(Simulator, SameSeedSameActionsSameTrajectory) {
   SimOptions options;
   options.episode_length = 120;
   Simulator a(options), b(options);
-  auto agent_a = MakeAgent("scripted/noisy_0.3");
-  auto agent_b = MakeAgent("scripted/noisy_0.3");
+  auto agent_a = MakeScriptedAgent("scripted/noisy_0.3");
+  auto agent_b = MakeScriptedAgent("scripted/noisy_0.3");
   RunEpisode(a, *agent_a, Task::kStack, 11);
   RunEpisode(b, *agent_b, Task::kStack, 11);
   const mjData* da = a.data();

@@ -13,14 +13,13 @@
 #include <stdexcept>
 
 #include "oril_learning/dataset_config.h"
-#include "oril_learning/observation_assembler.h"
-#include "oril_learning/policy.h"
+#include "oril_learning/policy_runner.h"
 #include "oril_learning/torch_runtime.h"
-#include "oril_sim_bridge/agents.h"
 #include "oril_sim_bridge/command.h"
 #include "oril_sim_bridge/episode_plan.h"
 #include "oril_sim_bridge/msg_conversion.h"
 #include "oril_sim_bridge/renderer.h"
+#include "oril_sim_bridge/scripted_agents.h"
 
 namespace oril_study {
 namespace {
@@ -105,46 +104,31 @@ sim::EpisodeResult Result(const SimEvaluationOptions& options, int index,
   return r;
 }
 
-// The policy node of one evaluation: observation assembly, inference and
-// the safety filter, fed the bridge's messages of each step.
-class InProcessPolicyNode {
+// The deployed loop of one evaluation: the policy node's PolicyRunner in
+// observation mode, fed the bridge's messages of each step as they arrive
+// over ROS (tf, poses, image, then joint_states, which releases the answer).
+// Time is the step's: every message arrives at its stamp, so no
+// observation is ever stale.
+class InProcessPolicy {
  public:
-  InProcessPolicyNode(const std::string& dir,
-                      const SimEvaluationOptions& options)
-      : deterministic_(options.deterministic) {
-    ol::ConfigureRuntime({options.device, 1, 1});
-    policy_ =
-        std::make_unique<ol::Policy>(dir, options.device, options.policy_seed);
-    const std::string yaml =
-        (std::filesystem::path(dir) / ol::kPolicyDatasetFile).string();
-    config_ = ol::LoadDatasetConfig(yaml);
-    CheckTopics(config_, yaml);
-    const ol::PolicySpec& spec = policy_->spec();
-    if (config_.action.names() != spec.action_names) {
-      throw std::invalid_argument(yaml +
-                                  ": action.joints differ from the policy's "
-                                  "action names in policy.json");
-    }
-    ol::SafetyOptions safety = options.safety;
-    safety.action_low.assign(spec.action_low.begin(), spec.action_low.end());
-    safety.action_high.assign(spec.action_high.begin(), spec.action_high.end());
-    // One filter for the whole run, as the deployed node keeps one: the
-    // change limit carries over from one episode's last command.
-    safety_ =
-        std::make_unique<ol::CommandSafety>(safety, spec.action_names.size());
+  InProcessPolicy(const std::string& dir, const SimEvaluationOptions& options)
+      : runner_(RunnerOptions(dir, options)) {
+    CheckTopics(runner_.config(),
+                (std::filesystem::path(dir) / ol::kPolicyDatasetFile).string());
   }
 
-  const ol::PolicySpec& spec() const { return policy_->spec(); }
+  const ol::PolicySpec& spec() const { return runner_.spec(); }
   // The state vector of the last observation acted on (for the trace).
-  const std::vector<float>& last_state() const { return last_state_; }
+  const std::vector<float>& last_state() const { return runner_.last_state(); }
   bool needs_image() const { return spec().observation.has_image(); }
 
   // A fresh observation history per episode (the clock never goes back),
-  // with the bridge's latched fixed frames.
+  // with the bridge's latched fixed frames. The safety filter is kept for
+  // the whole run, as the deployed node keeps one: the change limit carries
+  // over from one episode's last command.
   void StartEpisode(const tf2_msgs::TFMessage& tf_static) {
-    assembler_ =
-        std::make_unique<ol::ObservationAssembler>(config_, spec().observation);
-    if (!config_.transforms.empty()) assembler_->AddTf(tf_static, true);
+    runner_.ClearObservations();
+    if (!runner_.config().transforms.empty()) runner_.OnTfStatic(tf_static);
   }
 
   // The command answering the step stamped `stamp` [ns].
@@ -152,39 +136,38 @@ class InProcessPolicyNode {
                              const geometry_msgs::PoseArray& poses,
                              const tf2_msgs::TFMessage& tf,
                              const sensor_msgs::Image* image, int64_t stamp) {
-    if (!config_.transforms.empty()) assembler_->AddTf(tf, false);
-    for (size_t i = 0; i < config_.vectors.size(); ++i) {
-      assembler_->AddPoseArray(i, poses, stamp);
+    const ol::RunnerTime now{stamp * 1e-9, stamp};
+    if (!runner_.config().transforms.empty()) runner_.OnTf(tf, now);
+    for (size_t i = 0; i < runner_.config().vectors.size(); ++i) {
+      runner_.OnVector(i, poses, now);
     }
-    if (image != nullptr) assembler_->AddImage(*image, stamp);
-    assembler_->AddJointState(joints, stamp);
-    ol::AssemblyFailure failure = ol::AssemblyFailure::kNone;
-    std::string detail;
-    const auto observation = assembler_->Assemble(stamp, &failure, &detail);
-    std::optional<std::vector<float>> action;
-    ol::ZeroReason why = ol::ZeroReason::kNone;
-    if (!observation) {
-      why = failure == ol::AssemblyFailure::kNonFinite
-                ? ol::ZeroReason::kNonFinite
-                : ol::ZeroReason::kNoObservation;
-    } else {
-      action = policy_->Act(observation->observation, deterministic_);
-      last_state_.clear();
-      for (const auto& [key, size] : spec().observation.vector_keys) {
-        const auto& values = observation->observation.vectors.at(key);
-        last_state_.insert(last_state_.end(), values.begin(), values.end());
-      }
+    if (image != nullptr) runner_.OnImage(*image, now);
+    ol::RunnerCommands commands = runner_.OnJointState(joints, now);
+    // Everything of the step has been fed: a step still incomplete is
+    // answered with the zero that names what it lacks.
+    if (commands.empty()) commands = runner_.Settle(now);
+    if (commands.size() != 1 || commands.back().stamp != stamp) {
+      throw std::logic_error("the policy runner did not answer step " +
+                             std::to_string(stamp));
     }
-    return safety_->Filter(action, why, 0.0, true).velocity;
+    return commands.back().safe.velocity;
   }
 
  private:
-  bool deterministic_;
-  std::unique_ptr<ol::Policy> policy_;
-  ol::DatasetConfig config_;
-  std::unique_ptr<ol::CommandSafety> safety_;
-  std::unique_ptr<ol::ObservationAssembler> assembler_;
-  std::vector<float> last_state_;
+  static ol::PolicyRunnerOptions RunnerOptions(
+      const std::string& dir, const SimEvaluationOptions& options) {
+    ol::ConfigureRuntime({options.device, 1, 1});
+    ol::PolicyRunnerOptions o;
+    o.policy_dir = dir;
+    o.trigger = ol::Trigger::kObservation;
+    o.deterministic = options.deterministic;
+    o.seed = options.policy_seed;
+    o.device = options.device;
+    o.safety = options.safety;
+    return o;
+  }
+
+  ol::PolicyRunner runner_;
 };
 
 }  // namespace
@@ -209,7 +192,7 @@ void ReadDeployConfig(const std::string& path, SimEvaluationOptions* options) {
 std::vector<sim::EpisodeResult> EvaluatePolicyInSim(
     const std::string& policy_dir, const std::string& name,
     const SimEvaluationOptions& options, const EpisodeCallback& on_episode) {
-  InProcessPolicyNode node(policy_dir, options);
+  InProcessPolicy node(policy_dir, options);
   const sim::Task task = sim::ParseTask(options.task);
   sim::SimOptions sim_options = options.sim;
   sim_options.episode_length = options.episode_length;
@@ -310,7 +293,7 @@ std::vector<sim::EpisodeResult> EvaluateScriptedInSim(
   std::vector<sim::EpisodeResult> results;
   for (int index = 0; index < options.episodes; ++index) {
     const auto seed = static_cast<std::uint32_t>(options.base_seed + index);
-    std::unique_ptr<sim::Agent> agent = sim::MakeAgent(source);
+    std::unique_ptr<sim::ScriptedAgent> agent = sim::MakeScriptedAgent(source);
     simulator.Reset(task, seed);
     agent->Reset(task, seed);
     double episode_return = 0.0;

@@ -20,8 +20,8 @@
 
 #include "oril_learning/bag_converter.h"
 #include "oril_learning/dataset_config.h"
-#include "oril_sim_bridge/agents.h"
 #include "oril_sim_bridge/msg_conversion.h"
+#include "oril_sim_bridge/scripted_agents.h"
 #include "oril_sim_bridge/simulator.h"
 
 namespace oril_study {
@@ -43,7 +43,7 @@ void WriteSimBag(const std::string& path, sim::Task task,
   double now = 1.0;
   for (size_t e = 0; e < sources.size(); ++e) {
     simulator.Reset(task, static_cast<std::uint32_t>(7 + e));
-    auto agent = sim::MakeAgent(sources[e]);
+    auto agent = sim::MakeScriptedAgent(sources[e]);
     agent->Reset(task, static_cast<std::uint32_t>(7 + e));
     oril_msgs::EpisodeEvent event;
     event.header.stamp = ros::Time(now);

@@ -1,5 +1,5 @@
-// Network inputs from raw observation batches, and the reward model's data
-// augmentation (image shift/crop + colour jitter, state noise).
+// The reward model's data augmentation (image shift/crop + colour jitter,
+// state noise) of network inputs (network_input.h).
 #ifndef ORIL_LEARNING_AUGMENTATION_H_
 #define ORIL_LEARNING_AUGMENTATION_H_
 
@@ -8,19 +8,9 @@
 #include <c10/core/Device.h>
 
 #include "oril_learning/config.h"
-#include "oril_learning/dataset.h"
+#include "oril_learning/network_input.h"
 
 namespace oril_learning {
-
-struct NetworkInput {
-  at::Tensor state;  // normalised [B, D]
-  at::Tensor image;  // float [B, 3, H, W] in [0, 1], undefined without
-};
-
-// Moves a raw batch to `device`, normalises the state, converts the image.
-NetworkInput PrepareInput(const ObservationBatch& batch,
-                          const Normalization& normalization,
-                          const c10::Device& device);
 
 // Augmented copy of `input`. Shifts are drawn from `host_generator` (CPU),
 // noise from `generator` (on the input's device).

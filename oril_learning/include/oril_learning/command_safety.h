@@ -1,8 +1,8 @@
 // The policy node's safety layer: what turns a policy's raw action into the
 // velocity command that is actually published. ROS-free. Every outcome is a
 // command: the Jaco keeps moving on its buffered commands unless it is
-// actively sent zero (REFERENCE.md), so a refusal is a zero command, never
-// silence.
+// actively sent zero (as the kinova-ros driver documents), so a refusal is a
+// zero command, never silence.
 #ifndef ORIL_LEARNING_COMMAND_SAFETY_H_
 #define ORIL_LEARNING_COMMAND_SAFETY_H_
 

@@ -1,7 +1,7 @@
 // Configuration of the learner: one struct per part with documented
-// defaults (DESIGN.md §6, REFERENCE.md "CRR defaults"), read from YAML.
-// Every key is optional; unknown keys are errors (a typo must not silently
-// fall back to a default).
+// defaults (the paper's CRR defaults; oril_learning/README.md,
+// "Configuration"), read from YAML. Every key is optional; unknown keys are
+// errors (a typo must not silently fall back to a default).
 #ifndef ORIL_LEARNING_CONFIG_H_
 #define ORIL_LEARNING_CONFIG_H_
 
@@ -91,7 +91,33 @@ struct AgentConfig {
   BcConfig bc;
 };
 
-// The agent names above; throws std::invalid_argument naming `parameter`.
+// What an agent name stands for, decided once from the name (agent.h has
+// the table): how it learns and, for CRR, where its reward comes from.
+struct AgentKind {
+  enum class Learner { kBc, kCrr };
+  enum class Reward {
+    kNone,               // BC: no reward
+    kFlat,               // FR: 1 on D_E, 0 on D_U
+    kGroundTruth,        // CRR_GT: the dataset's rewards
+    kClassifier,         // ORIL_R: learned, D_E vs D_U
+    kPositiveUnlabeled,  // ORIL_P: learned, PU risk
+    kTrail,              // ORIL_T: learned, PU with early-state constraint
+  };
+  std::string name;  // canonical: FR, ORIL_R, ORIL_P, ORIL_T, CRR_GT, BC_*
+  Learner learner = Learner::kCrr;
+  Reward reward = Reward::kNone;
+  bool demonstrations_only = false;  // BC_pos: imitates D_E alone
+  bool learns_reward() const {
+    return reward == Reward::kClassifier ||
+           reward == Reward::kPositiveUnlabeled || reward == Reward::kTrail;
+  }
+};
+
+// The kind of agent `name` (ORIL is ORIL_P); throws std::invalid_argument
+// naming `parameter` for an unknown name.
+AgentKind AgentKindOf(const std::string& name,
+                      const std::string& parameter = "agent");
+// AgentKindOf(name, parameter).name.
 std::string CanonicalAgentName(const std::string& name,
                                const std::string& parameter = "agent");
 

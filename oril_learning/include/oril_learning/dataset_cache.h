@@ -1,4 +1,5 @@
-// The converted-dataset cache (DESIGN.md §5): one folder per dataset,
+// The converted-dataset cache (oril_learning/README.md, "From bags to a trained
+// policy"): one folder per dataset,
 // `<cache_dir>/<key>/`, holding raw little-endian arrays (state.f32,
 // actions.f32, rewards.f32, image.u8) and meta.yaml (layout, episodes,
 // skipped bags). The key hashes the bags' content and the conversion

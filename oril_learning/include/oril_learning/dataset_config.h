@@ -1,8 +1,9 @@
 // How a dataset is made from episode bags: which bags are demonstrations and
 // which are unlabeled, and how observations and actions are built from their
-// topics (DESIGN.md §5). Loaded from YAML; every key is documented in
-// oril_learning/README.md and oril_bringup/config/dataset_template.yaml.
-// ROS-free: this is the plain options struct the converter consumes.
+// topics (oril_learning/README.md, "From bags to a trained policy"). Loaded
+// from YAML; every key is documented in oril_learning/README.md and
+// oril_bringup/config/dataset_template.yaml. ROS-free: this is the plain
+// options struct the converter consumes.
 #ifndef ORIL_LEARNING_DATASET_CONFIG_H_
 #define ORIL_LEARNING_DATASET_CONFIG_H_
 
@@ -147,10 +148,10 @@ DatasetConfig LoadDatasetConfig(const std::string& path);
 DatasetConfig ParseDatasetConfig(const std::string& yaml,
                                  const std::string& origin);
 
-// tf_prefix-style frames of one robot among several (the bridge's
-// ~frame_prefix): every transform's parent and child become
-// "<prefix>/<frame>". Slashes around `prefix` are ignored; an empty prefix
-// (or "/") changes nothing. Unlike the converter, which falls back frame by
+// The frames of one robot among several (the bridge's ~frame_prefix): every
+// transform's parent and child become oril_msgs::RobotFrame(prefix, frame)
+// (oril_msgs/robot_frames.h, "<prefix>/<frame>"); an empty prefix (or "/")
+// changes nothing. Unlike the converter, which falls back frame by
 // frame to the unprefixed name when a bag lacks the prefixed one, this
 // prefixes every frame: a frame shared by all robots (an unprefixed
 // "world") must not be one of the policy's transform frames. Returns

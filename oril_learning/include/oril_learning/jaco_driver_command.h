@@ -6,7 +6,7 @@
 // it is actively sent zeros, so staleness and disable give zeros, never
 // silence. kinova_msgs is not in Debian: the wire format and the types'
 // md5sums and definitions live here, so the node can publish the driver's
-// exact types without the package (see ../shared/REFERENCE.md).
+// exact types without the package (as kinova-ros defines them).
 #ifndef ORIL_LEARNING_JACO_DRIVER_COMMAND_H_
 #define ORIL_LEARNING_JACO_DRIVER_COMMAND_H_
 

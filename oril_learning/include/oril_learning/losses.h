@@ -1,8 +1,9 @@
-// The learner's math as free functions on tensors (DESIGN.md §6): the
-// categorical critic's projection, the Gaussian-mixture policy's density and
-// sampling, the reward models' losses (classifier, positive-unlabeled,
-// TRAIL) and CRR's advantage weights. No state, no modules: each function is
-// tested against hand-computed values in test/losses_test.cpp.
+// The learner's math as free functions on tensors (oril_learning/README.md,
+// "The learning core"): the categorical critic's projection, the
+// Gaussian-mixture policy's density and sampling, the reward models' losses
+// (classifier, positive-unlabeled, TRAIL) and CRR's advantage weights. No
+// state, no modules: each function is tested against hand-computed values in
+// test/losses_test.cpp.
 #ifndef ORIL_LEARNING_LOSSES_H_
 #define ORIL_LEARNING_LOSSES_H_
 
@@ -76,8 +77,9 @@ at::Tensor PuLoss(const at::Tensor& expert_logits,
 // The TRAIL indicator as a float scalar without gradient: 1 when the model
 // rates the early expert states higher on average than the early unlabeled
 // states (it is then telling episodes apart by something every episode's
-// start shares, not by task progress), else 0. DESIGN.md §6: the paper's
-// equation writes the sides the other way round; its text is the intent.
+// start shares, not by task progress), else 0. oril_learning/README.md, "Reward
+// model": the paper's equation writes the sides the other way round; its text
+// is the intent.
 at::Tensor TrailIndicator(const at::Tensor& early_expert_logits,
                           const at::Tensor& early_unlabeled_logits);
 

@@ -71,9 +71,10 @@ std::vector<float> ActionFromJointState(const sensor_msgs::JointState& command,
                                         const std::vector<std::string>& joints,
                                         const std::string& field);
 
-// The command message a policy publishes for action `values` [rad/s].
+// The command message a policy publishes for velocities `values` [rad/s]
+// (unstamped).
 oril_msgs::ActionCommand ToActionCommand(
-    const std::vector<float>& values, const std::vector<std::string>& joints);
+    const std::vector<double>& values, const std::vector<std::string>& joints);
 
 }  // namespace oril_learning
 

@@ -1,7 +1,7 @@
-// Network blocks of the learner (DESIGN.md §6). Each block: a constructor
-// from sizes, `forward`, and ForwardFlops() = floating-point operations of
-// one forward pass per sample (2 per multiply-add of Linear and Conv layers;
-// used by the benchmark to report achieved GFLOP/s).
+// Network blocks of the learner (oril_learning/README.md, "The learning core").
+// Each block: a constructor from sizes, `forward`, and ForwardFlops() =
+// floating-point operations of one forward pass per sample (2 per multiply-add
+// of Linear and Conv layers; used by the benchmark to report achieved GFLOP/s).
 //
 //   state [B, D] --Linear-LN-tanh------------------------.
 //                                                         concat -> features

@@ -34,6 +34,8 @@ struct PolicySpec {
 };
 
 std::string PolicySpecToJson(const PolicySpec& spec);
+// "proprio 18 + object_poses 7 + image 64x64": what a policy reads, for logs.
+std::string Describe(const ObservationSpec& spec);
 // Throws std::runtime_error naming `source` and the field on bad input.
 PolicySpec PolicySpecFromJson(const std::string& text,
                               const std::string& source);

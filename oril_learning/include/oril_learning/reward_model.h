@@ -1,7 +1,8 @@
 // Learned reward models R(s) in (0, 1) contrasting demonstration states
-// with unlabeled ones (DESIGN.md §6): ORIL_R (classifier), ORIL_P
-// (positive-unlabeled, eta, optionally non-negative), ORIL_T (TRAIL early
-// state constraint). FR has no model (the agent labels by episode).
+// with unlabeled ones (oril_learning/README.md, "The learning core"): ORIL_R
+// (classifier), ORIL_P (positive-unlabeled, eta, optionally non-negative),
+// ORIL_T (TRAIL early state constraint). FR has no model (the agent labels by
+// episode).
 #ifndef ORIL_LEARNING_REWARD_MODEL_H_
 #define ORIL_LEARNING_REWARD_MODEL_H_
 

@@ -1,7 +1,8 @@
-// Time alignment of observation streams to control steps (DESIGN.md §5):
-// the observation of the step at stamp t is the latest message of each
-// stream stamped in [t - tolerance, t]. ROS-free; stamps in nanoseconds so
-// equal ROS stamps compare equal.
+// Time alignment of observation streams to control steps
+// (oril_learning/README.md, "From bags to a trained policy"): the observation
+// of the step at stamp t is the latest message of each stream stamped in [t -
+// tolerance, t]. ROS-free; stamps in nanoseconds so equal ROS stamps compare
+// equal.
 #ifndef ORIL_LEARNING_STEP_ALIGNMENT_H_
 #define ORIL_LEARNING_STEP_ALIGNMENT_H_
 

@@ -1,8 +1,8 @@
-// One training run in an output folder (DESIGN.md §5): resolved config,
-// metrics CSV, atomic checkpoints for exact resume, the policy artifact and
-// learned-reward annotations per episode. The learner CLI and the learner
-// node both drive this class; it is ROS-free (ROS-side outputs such as the
-// annotated bags hang off the callbacks).
+// One training run in an output folder (oril_learning/README.md, "From bags to
+// a trained policy"): resolved config, metrics CSV, atomic checkpoints for
+// exact resume, the policy artifact and learned-reward annotations per episode.
+// The learner CLI and the learner node both drive this class; it is ROS-free
+// (ROS-side outputs such as the annotated bags hang off the callbacks).
 //
 // clang-format off
 //   <output_dir>/

@@ -1,7 +1,6 @@
-// Multi-robot recording: which robot's episode a message belongs to. Each
-// robot lives in a namespace of its own ("/robot_1": its topics, its
-// EpisodeEvents) and names its tf frames with its id as prefix
-// ("robot_1/base_link") on the shared /tf and /tf_static. ROS-free.
+// Multi-robot recording: which robot's episode a message belongs to, by the
+// suite's naming rule (oril_msgs/robot_frames.h: topics in "/robot_1",
+// frames "robot_1/base_link" on the shared /tf and /tf_static). ROS-free.
 #ifndef ORIL_RECORDER_ROBOT_ROUTER_H_
 #define ORIL_RECORDER_ROBOT_ROUTER_H_
 

@@ -1,6 +1,6 @@
-// The simulated robot's tf frame names and the one rule that prefixes them
-// for several robots on one /tf. ROS-free: the URDF writer (core) and the
-// message conversions share them.
+// The simulated robot's tf frame names. ROS-free: the URDF writer (core) and
+// the message conversions share them. Several robots on one /tf prefix them
+// by the suite's rule, oril_msgs/robot_frames.h (RobotFrame).
 #ifndef ORIL_SIM_BRIDGE_FRAMES_H_
 #define ORIL_SIM_BRIDGE_FRAMES_H_
 
@@ -16,11 +16,6 @@ constexpr char kBasketFrame[] = "basket";
 // The task's frames of progress (Simulator::ObjectPose / GoalPose).
 constexpr char kObjectFrame[] = "object";
 constexpr char kGoalFrame[] = "goal";
-
-// tf_prefix-style frame name for several robots on one /tf: "robot_1" (or
-// "/robot_1/") and "base_link" give "robot_1/base_link"; an empty prefix
-// leaves the frame as it is.
-std::string PrefixedFrame(const std::string& prefix, const std::string& frame);
 
 }  // namespace oril_sim_bridge
 

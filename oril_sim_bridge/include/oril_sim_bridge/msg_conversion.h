@@ -5,6 +5,7 @@
 
 #include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/TransformStamped.h>
+#include <oril_msgs/robot_frames.h>
 #include <ros/time.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/CompressedImage.h>
@@ -31,9 +32,9 @@ constexpr char kCommandTopic[] = "command";
 constexpr char kEpisodeTopic[] = "episode";
 constexpr char kTaskStatusTopic[] = "task_status";
 constexpr char kResetService[] = "reset_episode";
-// Frame names and PrefixedFrame: frames.h.
+// Frame names: frames.h; the multi-robot prefix: oril_msgs/robot_frames.h.
 
-// Every frame_id below is PrefixedFrame(frame_prefix, <default name>).
+// Every frame_id below is oril_msgs::RobotFrame(frame_prefix, <default name>).
 
 // All 9 joints: position [rad], velocity [rad/s]; effort empty.
 sensor_msgs::JointState ToJointState(const AgentObservation& obs,

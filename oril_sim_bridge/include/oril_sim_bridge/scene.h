@@ -48,7 +48,7 @@ struct SceneOptions {
   // Offscreen framebuffer / camera image size [px].
   int image_width = 64;
   int image_height = 64;
-  // true: no shadows, no multisampling (PLATFORM.md item 6; ~40x faster
+  // true: no shadows, no multisampling (Mesa's software rasteriser; ~40x faster
   // software rendering). false: MuJoCo's default quality.
   bool fast_render = true;
   // Physics timestep [s].

@@ -2,10 +2,10 @@
 // process: the study evaluates hundreds of policy snapshots, and a roslaunch
 // per evaluation would cost more than the episodes themselves.
 //
-// The loop is the deployed one, piece by piece: each step the simulator's
-// state becomes the bridge's messages (oril_sim_bridge/msg_conversion.h),
-// the policy node's ObservationAssembler builds the observation from them,
-// Policy::Act infers, CommandSafety filters (deploy.yaml's limits), and the
+// The loop is the deployed one: each step the simulator's state becomes the
+// bridge's messages (oril_sim_bridge/msg_conversion.h), the policy node's
+// own PolicyRunner (oril_learning/policy_runner.h, observation trigger)
+// assembles, infers and filters them (deploy.yaml's limits), and the
 // bridge's ParseCommand applies the command. The demo pipeline's system
 // test checks that it gives the same returns as evaluate.launch.
 #ifndef ORIL_STUDY_SIM_EVALUATION_H_

@@ -2,8 +2,8 @@
 // the data sources of generated datasets. An agent sees only an
 // AgentObservation, so the same code runs in-process and in the
 // scripted-agent node. ROS-free and deterministic given the seed.
-#ifndef ORIL_SIM_BRIDGE_AGENTS_H_
-#define ORIL_SIM_BRIDGE_AGENTS_H_
+#ifndef ORIL_SIM_BRIDGE_SCRIPTED_AGENTS_H_
+#define ORIL_SIM_BRIDGE_SCRIPTED_AGENTS_H_
 
 #include <cstdint>
 #include <map>
@@ -16,9 +16,9 @@
 
 namespace oril_sim_bridge {
 
-class Agent {
+class ScriptedAgent {
  public:
-  virtual ~Agent() = default;
+  virtual ~ScriptedAgent() = default;
   // Starts an episode of `task`; `seed` drives any randomness.
   virtual void Reset(Task task, std::uint32_t seed) = 0;
   // Joint velocities [rad/s] for this step (within the limits).
@@ -29,7 +29,7 @@ class Agent {
 // state machine (for `slide`, a push state machine). With `other_task` it
 // performs a different task in the same scene (lift and hold the object; for
 // `lift` carry it low to another spot; for `reach` reach another point).
-class ExpertAgent : public Agent {
+class ExpertAgent : public ScriptedAgent {
  public:
   explicit ExpertAgent(bool other_task = false) : other_task_(other_task) {}
   void Reset(Task task, std::uint32_t seed) override;
@@ -48,9 +48,33 @@ class ExpertAgent : public Agent {
   Phase phase() const { return phase_; }
 
  private:
+  // What the expert does with the object of a task.
+  struct Plan {
+    bool hold = false;            // lift and hold at carry height (no placing)
+    double carry_z = 0.15;        // object centre while carrying [m]
+    double place[3] = {0, 0, 0};  // object centre at release [m]
+    double grasp_dz = 0;          // grasp point above the object centre [m]
+    bool square = true;           // cube: grasp yaw modulo 90 deg
+    bool align_to_goal = false;   // turn the object's faces to the goal's
+  };
+
   void SetPhase(Phase phase);
+  double Uniform(double lo, double hi);  // from rng_
+  // Reach: the target, or with other_task a point drawn once per episode.
+  void ReachGoal(const AgentObservation& obs, double goal[3]);
   // The slide expert: pushes the block into the zone; returns "close".
   bool Push(const AgentObservation& obs, const double* tool, double goal[3]);
+  // The per-task plan of the grasp/place tasks: where the object goes.
+  Plan PickAndPlacePlan(const AgentObservation& obs);
+  // The wrist yaw to grasp with: chosen while approaching (the object's
+  // face with the most room, nearest the tool's yaw), then held.
+  double GraspYaw(const Kinematics& kin, const AgentObservation& obs,
+                  const Plan& plan) const;
+  // One step of the grasp/place phase machine: the tool's goal, its yaw and
+  // whether the fingers close.
+  void PickAndPlaceStep(Kinematics& kin, const AgentObservation& obs,
+                        const Plan& plan, double goal[3], double* yaw,
+                        bool* close);
   Kinematics& KinematicsFor(Task task);
 
   bool other_task_;
@@ -71,7 +95,7 @@ class ExpertAgent : public Agent {
 // Gaussian noise of level x the joint limit on every joint, and with
 // probability 0.03 x level per step a pause of 5-40 steps (all velocities
 // zero, so a held object slips).
-class NoisyExpertAgent : public Agent {
+class NoisyExpertAgent : public ScriptedAgent {
  public:
   explicit NoisyExpertAgent(double level) : level_(level) {}
   void Reset(Task task, std::uint32_t seed) override;
@@ -85,7 +109,7 @@ class NoisyExpertAgent : public Agent {
 };
 
 // Smoothly varying random joint velocities (an Ornstein-Uhlenbeck process).
-class RandomAgent : public Agent {
+class RandomAgent : public ScriptedAgent {
  public:
   void Reset(Task task, std::uint32_t seed) override;
   JointVector Act(const AgentObservation& observation) override;
@@ -99,14 +123,15 @@ class RandomAgent : public Agent {
 // "scripted/noisy_<level>" (level in [0, 1], e.g. "scripted/noisy_0.5"),
 // "scripted/other_task", "scripted/random". Throws std::invalid_argument
 // naming the accepted forms.
-std::unique_ptr<Agent> MakeAgent(const std::string& source);
-// True when `source` names a scripted agent MakeAgent() accepts.
+std::unique_ptr<ScriptedAgent> MakeScriptedAgent(const std::string& source);
+// True when `source` names a scripted agent MakeScriptedAgent() accepts.
 bool IsScriptedSource(const std::string& source);
 
 // Runs one episode in `sim` with `agent`; returns the number of rewarded
 // steps. The outcome is sim.Succeeded() afterwards.
-int RunEpisode(Simulator& sim, Agent& agent, Task task, std::uint32_t seed);
+int RunEpisode(Simulator& sim, ScriptedAgent& agent, Task task,
+               std::uint32_t seed);
 
 }  // namespace oril_sim_bridge
 
-#endif  // ORIL_SIM_BRIDGE_AGENTS_H_
+#endif  // ORIL_SIM_BRIDGE_SCRIPTED_AGENTS_H_

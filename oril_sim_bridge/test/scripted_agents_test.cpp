@@ -1,6 +1,6 @@
 // Scripted agents: expert success rate over 50 seeds per task (reported and
 // at least 80%), the random agent almost never succeeds, the source strings.
-#include "oril_sim_bridge/agents.h"
+#include "oril_sim_bridge/scripted_agents.h"
 
 #include <gtest/gtest.h>
 
@@ -26,7 +26,7 @@ std::vector<Rate> RunAll(const std::string& source, int seeds) {
     Simulator sim;
     for (std::size_t t = first; t < tasks.size(); t += 2) {
       for (int seed = 0; seed < seeds; ++seed) {
-        auto agent = MakeAgent(source);
+        auto agent = MakeScriptedAgent(source);
         rates[t].rewarded += RunEpisode(sim, *agent, tasks[t], 1000 + seed);
         rates[t].successes += sim.Succeeded() ? 1 : 0;
       }
@@ -79,7 +79,7 @@ TEST(Agents, SourcesParse) {
     EXPECT_FALSE(IsScriptedSource(source)) << source;
   }
   try {
-    MakeAgent("scripted/wizard");
+    MakeScriptedAgent("scripted/wizard");
     FAIL();
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("scripted/wizard"),
@@ -91,7 +91,7 @@ TEST(Agents, ExpertActionsStayWithinTheLimits) {
   Simulator sim;
   for (const char* source :
        {"scripted/expert", "scripted/noisy_1", "scripted/random"}) {
-    auto agent = MakeAgent(source);
+    auto agent = MakeScriptedAgent(source);
     sim.Reset(Task::kBox, 5);
     agent->Reset(Task::kBox, 5);
     for (int i = 0; i < 100; ++i) {

@@ -1,4 +1,4 @@
-#include "oril_sim_bridge/agents.h"
+#include "oril_sim_bridge/scripted_agents.h"
 
 #include <algorithm>
 #include <cmath>
@@ -53,16 +53,6 @@ double Norm3(const double a[3], const double b[3]) {
                    (a[1] - b[1]) * (a[1] - b[1]) +
                    (a[2] - b[2]) * (a[2] - b[2]));
 }
-
-// What the expert does with the object of a task.
-struct Plan {
-  bool hold = false;            // lift and hold at carry height (no placing)
-  double carry_z = 0.15;        // object centre while carrying [m]
-  double place[3] = {0, 0, 0};  // object centre at release [m]
-  double grasp_dz = 0;          // grasp point above the object centre [m]
-  bool square = true;           // cube: grasp yaw modulo 90 deg
-  bool align_to_goal = false;   // turn the object's faces to the goal's
-};
 
 // Angle reduced to [-pi/4, pi/4] (square symmetry).
 double WrapQuarter(double a) {
@@ -206,6 +196,11 @@ bool ExpertAgent::Push(const AgentObservation& obs, const double* tool,
   return true;  // fingers closed throughout
 }
 
+double ExpertAgent::Uniform(double lo, double hi) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  return lo + (hi - lo) * unit(rng_);
+}
+
 JointVector ExpertAgent::Act(const AgentObservation& obs) {
   Kinematics& kin = KinematicsFor(obs.task);
   kin.SetJoints(obs.position);
@@ -217,198 +212,17 @@ JointVector ExpertAgent::Act(const AgentObservation& obs) {
     start_yaw_ = kin.ToolYaw();
     start_yaw_known_ = true;
   }
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  auto uniform = [&](double lo, double hi) {
-    return lo + (hi - lo) * unit(rng_);
-  };
-
   double goal[3] = {tool[0], tool[1], tool[2]};
   double yaw = start_yaw_;
   bool close = false;
-
   if (obs.task == Task::kReach) {
-    const auto& target = obs.objects.at(0).position;
-    if (other_task_) {
-      if (other_goal_[2] < 0) {
-        do {
-          other_goal_ = {kBasketX + uniform(-0.08, 0.08),
-                         kBasketY + uniform(-0.08, 0.08), uniform(0.05, 0.2)};
-        } while (Norm3(other_goal_.data(), target.data()) < 0.1);
-      }
-      std::copy(other_goal_.begin(), other_goal_.end(), goal);
-    } else {
-      std::copy(target.begin(), target.end(), goal);
-    }
+    ReachGoal(obs, goal);
   } else if (obs.task == Task::kSlide && !other_task_) {
     close = Push(obs, tool, goal);
   } else {
-    const Pose& object = obs.objects.at(0);
-    const double* o = object.position.data();
-    Plan plan;
-    plan.grasp_dz = kBlockGraspDz;
-    const Pose* target = obs.objects.size() > 1 ? &obs.objects[1] : nullptr;
-    auto place_at = [&](double x, double y, double z, double carry) {
-      plan.place[0] = x;
-      plan.place[1] = y;
-      plan.place[2] = z;
-      plan.carry_z = carry;
-    };
-    switch (obs.task) {
-      case Task::kReach:
-        break;
-      case Task::kLift:
-        if (other_task_) {
-          if (other_goal_[2] < 0) {
-            do {
-              other_goal_ = {kBasketX + uniform(-0.06, 0.06),
-                             kBasketY + uniform(-0.06, 0.06),
-                             kBlockHalf + 0.004};
-            } while (std::hypot(other_goal_[0] - o[0], other_goal_[1] - o[1]) <
-                     0.06);
-          }
-          place_at(other_goal_[0], other_goal_[1], other_goal_[2], 0.06);
-        } else {
-          plan.hold = true;
-        }
-        break;
-      case Task::kSlide:
-        place_at(target->position[0], target->position[1], kBlockHalf + 0.003,
-                 0.1);
-        break;
-      case Task::kBox:
-        place_at(target->position[0], target->position[1], kBlockHalf + 0.012,
-                 0.12);
-        break;
-      case Task::kInsertion:
-        // Released square to the hole and 5 mm above the fixture (the
-        // fingertips stay clear of its walls), the peg drops in.
-        place_at(target->position[0], target->position[1],
-                 kPegHalfLength + kFixtureHeight + 0.005, 0.15);
-        plan.align_to_goal = true;
-        break;
-      case Task::kStack:
-        place_at(target->position[0], target->position[1],
-                 target->position[2] + kBaseBlockHalf + kBlockHalf + 0.004,
-                 0.13);
-        break;
-    }
-    if (other_task_ && obs.task != Task::kLift) {
-      plan.hold = true;
-      plan.carry_z = 0.15;
-    }
-
-    const double grasp[3] = {o[0], o[1], o[2] + plan.grasp_dz};
-    // Grasp yaw: the object's yaw modulo 90 deg nearest the tool's.
-    double grasp_yaw = start_yaw_;
-    if (plan.square && phase_ == Phase::kApproach) {
-      // Close along the face normal with more room to the walls, from the
-      // side nearest the tool's yaw.
-      const double current = kin.ToolYaw();
-      const double base = Yaw(object);
-      auto room = [&](double a) {
-        double r = Room(o[0], o[1], a);
-        if (target != nullptr && GoalRadius(obs.task) > 0) {
-          r = std::min(r, RoomToDisc(o, target->position.data(),
-                                     GoalRadius(obs.task), a));
-        }
-        return r;
-      };
-      const double axis =
-          room(base) >= room(base + kPi / 2) - 0.005 ? base : base + kPi / 2;
-      const double a = Wrap(axis - current);
-      const double b = Wrap(axis + kPi - current);
-      grasp_yaw = current + (std::abs(a) < std::abs(b) ? a : b);
-    } else if (plan.square) {
-      grasp_yaw = yaw_;
-    }
-    const bool lost = Norm3(tool, grasp) > kLostGraspDistance;
-    // While carrying: the wrist yaw that turns the object square to the goal.
-    double carry_yaw = yaw_;
-    if (plan.align_to_goal && target != nullptr) {
-      carry_yaw = kin.ToolYaw() + WrapQuarter(Yaw(*target) - Yaw(object));
-    }
-    ++phase_steps_;
-    switch (phase_) {
-      case Phase::kApproach: {
-        goal[0] = grasp[0];
-        goal[1] = grasp[1];
-        goal[2] = grasp[2] + kApproachClearance;
-        yaw = yaw_ = grasp_yaw;
-        if (Norm3(tool, goal) < kApproachTolerance &&
-            std::abs(Wrap(kin.ToolYaw() - yaw)) < kYawTolerance) {
-          SetPhase(Phase::kDescend);
-        }
-        break;
-      }
-      case Phase::kDescend:
-        std::copy(grasp, grasp + 3, goal);
-        // Go down only while centred over the grasp point.
-        if (std::hypot(tool[0] - grasp[0], tool[1] - grasp[1]) >
-            kCentredTolerance) {
-          goal[2] = std::max(tool[2], grasp[2]);
-        }
-        yaw = yaw_;
-        if (Norm3(tool, goal) < kDescendTolerance ||
-            phase_steps_ > kMaxDescendSteps) {
-          SetPhase(Phase::kGrasp);
-        }
-        break;
-      case Phase::kGrasp:
-        std::copy(grasp, grasp + 3, goal);
-        yaw = yaw_;
-        close = true;
-        if (phase_steps_ >= kGraspSteps) SetPhase(Phase::kLift);
-        break;
-      case Phase::kLift:
-        close = true;
-        yaw = yaw_;
-        goal[2] = tool[2] + (plan.carry_z - o[2]);
-        if (lost) {
-          SetPhase(Phase::kApproach);
-        } else if (!plan.hold && o[2] > plan.carry_z - 0.01) {
-          SetPhase(Phase::kCarry);
-        }
-        break;
-      case Phase::kCarry:
-        close = true;
-        yaw = carry_yaw;
-        goal[0] = tool[0] + plan.place[0] - o[0];
-        goal[1] = tool[1] + plan.place[1] - o[1];
-        goal[2] = tool[2] + plan.carry_z - o[2];
-        if (lost) {
-          SetPhase(Phase::kApproach);
-        } else if (std::hypot(plan.place[0] - o[0], plan.place[1] - o[1]) <
-                   kPlaceTolerance) {
-          SetPhase(Phase::kLower);
-        }
-        break;
-      case Phase::kLower: {
-        close = true;
-        yaw = carry_yaw;
-        goal[0] = tool[0] + plan.place[0] - o[0];
-        goal[1] = tool[1] + plan.place[1] - o[1];
-        goal[2] = tool[2] + plan.place[2] - o[2];
-        const double error = std::abs(plan.place[2] - o[2]);
-        stalled_steps_ = error > last_error_ - 5e-4 ? stalled_steps_ + 1 : 0;
-        last_error_ = std::min(last_error_, error);
-        if (lost) {
-          SetPhase(Phase::kApproach);
-        } else if (error < kPlaceTolerance || stalled_steps_ >= kStallSteps) {
-          SetPhase(Phase::kRelease);
-        }
-        break;
-      }
-      case Phase::kRelease:
-        yaw = yaw_;
-        if (phase_steps_ >= kReleaseSteps) SetPhase(Phase::kRetreat);
-        break;
-      case Phase::kRetreat:
-        yaw = yaw_;
-        goal[2] = kRetreatHeight;
-        break;
-    }
+    const Plan plan = PickAndPlacePlan(obs);
+    PickAndPlaceStep(kin, obs, plan, goal, &yaw, &close);
   }
-
   double linear[3], angular[3];
   Kinematics::PointDownTwist(tool, kin.ToolRotation(), goal, yaw, linear,
                              angular);
@@ -422,6 +236,200 @@ JointVector ExpertAgent::Act(const AgentObservation& obs) {
                                  -kVelocityLimits[i], kVelocityLimits[i]);
   }
   return action;
+}
+
+void ExpertAgent::ReachGoal(const AgentObservation& obs, double goal[3]) {
+  const auto& target = obs.objects.at(0).position;
+  if (!other_task_) {
+    std::copy(target.begin(), target.end(), goal);
+    return;
+  }
+  if (other_goal_[2] < 0) {  // drawn once per episode
+    do {
+      other_goal_ = {kBasketX + Uniform(-0.08, 0.08),
+                     kBasketY + Uniform(-0.08, 0.08), Uniform(0.05, 0.2)};
+    } while (Norm3(other_goal_.data(), target.data()) < 0.1);
+  }
+  std::copy(other_goal_.begin(), other_goal_.end(), goal);
+}
+
+ExpertAgent::Plan ExpertAgent::PickAndPlacePlan(const AgentObservation& obs) {
+  const double* o = obs.objects.at(0).position.data();
+  const Pose* target = obs.objects.size() > 1 ? &obs.objects[1] : nullptr;
+  Plan plan;
+  plan.grasp_dz = kBlockGraspDz;
+  auto place_at = [&](double x, double y, double z, double carry) {
+    plan.place[0] = x;
+    plan.place[1] = y;
+    plan.place[2] = z;
+    plan.carry_z = carry;
+  };
+  switch (obs.task) {
+    case Task::kReach:
+      break;
+    case Task::kLift:
+      if (other_task_) {
+        if (other_goal_[2] < 0) {  // drawn once per episode
+          do {
+            other_goal_ = {kBasketX + Uniform(-0.06, 0.06),
+                           kBasketY + Uniform(-0.06, 0.06), kBlockHalf + 0.004};
+          } while (std::hypot(other_goal_[0] - o[0], other_goal_[1] - o[1]) <
+                   0.06);
+        }
+        place_at(other_goal_[0], other_goal_[1], other_goal_[2], 0.06);
+      } else {
+        plan.hold = true;
+      }
+      break;
+    case Task::kSlide:
+      place_at(target->position[0], target->position[1], kBlockHalf + 0.003,
+               0.1);
+      break;
+    case Task::kBox:
+      place_at(target->position[0], target->position[1], kBlockHalf + 0.012,
+               0.12);
+      break;
+    case Task::kInsertion:
+      // Released square to the hole and 5 mm above the fixture (the
+      // fingertips stay clear of its walls), the peg drops in.
+      place_at(target->position[0], target->position[1],
+               kPegHalfLength + kFixtureHeight + 0.005, 0.15);
+      plan.align_to_goal = true;
+      break;
+    case Task::kStack:
+      place_at(target->position[0], target->position[1],
+               target->position[2] + kBaseBlockHalf + kBlockHalf + 0.004, 0.13);
+      break;
+  }
+  if (other_task_ && obs.task != Task::kLift) {
+    plan.hold = true;
+    plan.carry_z = 0.15;
+  }
+  return plan;
+}
+
+double ExpertAgent::GraspYaw(const Kinematics& kin, const AgentObservation& obs,
+                             const Plan& plan) const {
+  if (!plan.square) return start_yaw_;
+  if (phase_ != Phase::kApproach) return yaw_;  // chosen while approaching
+  // The object's yaw modulo 90 deg nearest the tool's: close along the face
+  // normal with more room to the walls, from the side nearest the tool's
+  // yaw.
+  const Pose& object = obs.objects.at(0);
+  const double* o = object.position.data();
+  const Pose* target = obs.objects.size() > 1 ? &obs.objects[1] : nullptr;
+  const double current = kin.ToolYaw();
+  const double base = Yaw(object);
+  auto room = [&](double a) {
+    double r = Room(o[0], o[1], a);
+    if (target != nullptr && GoalRadius(obs.task) > 0) {
+      r = std::min(
+          r, RoomToDisc(o, target->position.data(), GoalRadius(obs.task), a));
+    }
+    return r;
+  };
+  const double axis =
+      room(base) >= room(base + kPi / 2) - 0.005 ? base : base + kPi / 2;
+  const double a = Wrap(axis - current);
+  const double b = Wrap(axis + kPi - current);
+  return current + (std::abs(a) < std::abs(b) ? a : b);
+}
+
+void ExpertAgent::PickAndPlaceStep(Kinematics& kin, const AgentObservation& obs,
+                                   const Plan& plan, double goal[3],
+                                   double* yaw, bool* close) {
+  const double* tool = kin.ToolPosition();
+  const Pose& object = obs.objects.at(0);
+  const double* o = object.position.data();
+  const Pose* target = obs.objects.size() > 1 ? &obs.objects[1] : nullptr;
+  const double grasp[3] = {o[0], o[1], o[2] + plan.grasp_dz};
+  const double grasp_yaw = GraspYaw(kin, obs, plan);
+  const bool lost = Norm3(tool, grasp) > kLostGraspDistance;
+  // While carrying: the wrist yaw that turns the object square to the goal.
+  double carry_yaw = yaw_;
+  if (plan.align_to_goal && target != nullptr) {
+    carry_yaw = kin.ToolYaw() + WrapQuarter(Yaw(*target) - Yaw(object));
+  }
+  ++phase_steps_;
+  switch (phase_) {
+    case Phase::kApproach: {
+      goal[0] = grasp[0];
+      goal[1] = grasp[1];
+      goal[2] = grasp[2] + kApproachClearance;
+      *yaw = yaw_ = grasp_yaw;
+      if (Norm3(tool, goal) < kApproachTolerance &&
+          std::abs(Wrap(kin.ToolYaw() - *yaw)) < kYawTolerance) {
+        SetPhase(Phase::kDescend);
+      }
+      break;
+    }
+    case Phase::kDescend:
+      std::copy(grasp, grasp + 3, goal);
+      // Go down only while centred over the grasp point.
+      if (std::hypot(tool[0] - grasp[0], tool[1] - grasp[1]) >
+          kCentredTolerance) {
+        goal[2] = std::max(tool[2], grasp[2]);
+      }
+      *yaw = yaw_;
+      if (Norm3(tool, goal) < kDescendTolerance ||
+          phase_steps_ > kMaxDescendSteps) {
+        SetPhase(Phase::kGrasp);
+      }
+      break;
+    case Phase::kGrasp:
+      std::copy(grasp, grasp + 3, goal);
+      *yaw = yaw_;
+      *close = true;
+      if (phase_steps_ >= kGraspSteps) SetPhase(Phase::kLift);
+      break;
+    case Phase::kLift:
+      *close = true;
+      *yaw = yaw_;
+      goal[2] = tool[2] + (plan.carry_z - o[2]);
+      if (lost) {
+        SetPhase(Phase::kApproach);
+      } else if (!plan.hold && o[2] > plan.carry_z - 0.01) {
+        SetPhase(Phase::kCarry);
+      }
+      break;
+    case Phase::kCarry:
+      *close = true;
+      *yaw = carry_yaw;
+      goal[0] = tool[0] + plan.place[0] - o[0];
+      goal[1] = tool[1] + plan.place[1] - o[1];
+      goal[2] = tool[2] + plan.carry_z - o[2];
+      if (lost) {
+        SetPhase(Phase::kApproach);
+      } else if (std::hypot(plan.place[0] - o[0], plan.place[1] - o[1]) <
+                 kPlaceTolerance) {
+        SetPhase(Phase::kLower);
+      }
+      break;
+    case Phase::kLower: {
+      *close = true;
+      *yaw = carry_yaw;
+      goal[0] = tool[0] + plan.place[0] - o[0];
+      goal[1] = tool[1] + plan.place[1] - o[1];
+      goal[2] = tool[2] + plan.place[2] - o[2];
+      const double error = std::abs(plan.place[2] - o[2]);
+      stalled_steps_ = error > last_error_ - 5e-4 ? stalled_steps_ + 1 : 0;
+      last_error_ = std::min(last_error_, error);
+      if (lost) {
+        SetPhase(Phase::kApproach);
+      } else if (error < kPlaceTolerance || stalled_steps_ >= kStallSteps) {
+        SetPhase(Phase::kRelease);
+      }
+      break;
+    }
+    case Phase::kRelease:
+      *yaw = yaw_;
+      if (phase_steps_ >= kReleaseSteps) SetPhase(Phase::kRetreat);
+      break;
+    case Phase::kRetreat:
+      *yaw = yaw_;
+      goal[2] = kRetreatHeight;
+      break;
+  }
 }
 
 void NoisyExpertAgent::Reset(Task task, std::uint32_t seed) {
@@ -469,7 +477,7 @@ namespace {
 constexpr char kNoisyPrefix[] = "scripted/noisy_";
 }
 
-std::unique_ptr<Agent> MakeAgent(const std::string& source) {
+std::unique_ptr<ScriptedAgent> MakeScriptedAgent(const std::string& source) {
   if (source == "scripted/expert") return std::make_unique<ExpertAgent>();
   if (source == "scripted/other_task")
     return std::make_unique<ExpertAgent>(true);
@@ -496,14 +504,15 @@ std::unique_ptr<Agent> MakeAgent(const std::string& source) {
 
 bool IsScriptedSource(const std::string& source) {
   try {
-    MakeAgent(source);
+    MakeScriptedAgent(source);
     return true;
   } catch (const std::invalid_argument&) {
     return false;
   }
 }
 
-int RunEpisode(Simulator& sim, Agent& agent, Task task, std::uint32_t seed) {
+int RunEpisode(Simulator& sim, ScriptedAgent& agent, Task task,
+               std::uint32_t seed) {
   sim.Reset(task, seed);
   agent.Reset(task, seed);
   while (!sim.Done()) sim.Step(agent.Act(sim.Observe()));
