@@ -13,8 +13,11 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
+# Headers sit beside their sources in one folder per library
+# (oril_learning/{core,ros,safety,deploy}/); the package root is the include
+# root: #include "oril_learning/core/policy.h".
 catkin_package(
-  INCLUDE_DIRS include
+  INCLUDE_DIRS .
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_safety
     ${PROJECT_NAME}_deploy
   CATKIN_DEPENDS diagnostic_updater geometry_msgs oril_msgs rosbag_storage roscpp
@@ -26,36 +29,36 @@ set(ORIL_WARNINGS -Wall -Wextra -Werror)
 
 # ROS-free learning core.
 add_library(${PROJECT_NAME}_core
-  src/agent_base.cpp
-  src/artifact_manifest.cpp
-  src/augmentation.cpp
-  src/bc_agent.cpp
-  src/config.cpp
-  src/crr_agent.cpp
-  src/dataset.cpp
-  src/dataset_cache.cpp
-  src/dataset_config.cpp
-  src/distributed.cpp
-  src/losses.cpp
-  src/network_input.cpp
-  src/networks.cpp
-  src/policy.cpp
-  src/reward_diagnostics.cpp
-  src/reward_model.cpp
-  src/sharding.cpp
-  src/step_alignment.cpp
-  src/torch_runtime.cpp
-  src/training_config.cpp
-  src/training_run.cpp
+  oril_learning/core/agent_base.cpp
+  oril_learning/core/artifact_manifest.cpp
+  oril_learning/core/augmentation.cpp
+  oril_learning/core/bc_agent.cpp
+  oril_learning/core/config.cpp
+  oril_learning/core/crr_agent.cpp
+  oril_learning/core/dataset.cpp
+  oril_learning/core/dataset_cache.cpp
+  oril_learning/core/dataset_config.cpp
+  oril_learning/core/distributed.cpp
+  oril_learning/core/losses.cpp
+  oril_learning/core/network_input.cpp
+  oril_learning/core/networks.cpp
+  oril_learning/core/policy.cpp
+  oril_learning/core/reward_diagnostics.cpp
+  oril_learning/core/reward_model.cpp
+  oril_learning/core/sharding.cpp
+  oril_learning/core/step_alignment.cpp
+  oril_learning/core/torch_runtime.cpp
+  oril_learning/core/training_config.cpp
+  oril_learning/core/training_run.cpp
 )
-target_include_directories(${PROJECT_NAME}_core PUBLIC include)
+target_include_directories(${PROJECT_NAME}_core PUBLIC .)
 # oril_msgs/robot_frames.h only (header-only, no ROS libraries).
 target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE
   ${oril_msgs_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${ORIL_WARNINGS})
 # c10d's Gloo process group (in libtorch_cpu) compiles only with this set;
 # one file uses it.
-set_source_files_properties(src/distributed.cpp PROPERTIES
+set_source_files_properties(oril_learning/core/distributed.cpp PROPERTIES
   COMPILE_DEFINITIONS USE_C10D_GLOO)
 target_link_libraries(${PROJECT_NAME}_core
   PUBLIC ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS}
@@ -65,11 +68,11 @@ target_link_libraries(${PROJECT_NAME}_core
 # ROS layer without roscpp: messages and bags -> dataset, annotated bags,
 # the learner shared by the CLI and the node. No master needed.
 add_library(${PROJECT_NAME}_ros
-  src/annotated_bag.cpp
-  src/bag_converter.cpp
-  src/bag_dataset.cpp
-  src/learner.cpp
-  src/msg_conversion.cpp
+  oril_learning/ros/annotated_bag.cpp
+  oril_learning/ros/bag_converter.cpp
+  oril_learning/ros/bag_dataset.cpp
+  oril_learning/ros/learner.cpp
+  oril_learning/ros/msg_conversion.cpp
 )
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PUBLIC
   ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
@@ -94,7 +97,7 @@ target_compile_options(bag_conversion_benchmark PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(bag_conversion_benchmark ${PROJECT_NAME}_ros CLI11::CLI11)
 
 # Prints update steps/s, GFLOP/s and peak RSS of every agent (not a test).
-add_executable(${PROJECT_NAME}_benchmark src/learning_benchmark.cpp
+add_executable(${PROJECT_NAME}_benchmark benchmark/learning_benchmark.cpp
   benchmark/synthetic_dataset.cpp)
 target_compile_options(${PROJECT_NAME}_benchmark PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_benchmark
@@ -111,17 +114,17 @@ target_link_libraries(distributed_benchmark ${PROJECT_NAME}_core CLI11::CLI11)
 # Policy node safety core (clip, per-step change, stale/disabled/NaN -> zero)
 # and latency percentiles: ROS-free, no LibTorch.
 add_library(${PROJECT_NAME}_safety
-  src/command_safety.cpp
-  src/jaco_driver_command.cpp
-  src/latency_stats.cpp
+  oril_learning/safety/command_safety.cpp
+  oril_learning/safety/jaco_driver_command.cpp
+  oril_learning/safety/latency_stats.cpp
 )
-target_include_directories(${PROJECT_NAME}_safety PUBLIC include)
+target_include_directories(${PROJECT_NAME}_safety PUBLIC .)
 target_compile_options(${PROJECT_NAME}_safety PRIVATE ${ORIL_WARNINGS})
 
 # The deployed loop without roscpp: live messages -> observation (as the bag
 # converter builds it), the trigger, watchdog and safety (PolicyRunner).
-add_library(${PROJECT_NAME}_deploy src/observation_assembler.cpp
-  src/policy_runner.cpp)
+add_library(${PROJECT_NAME}_deploy oril_learning/deploy/observation_assembler.cpp
+  oril_learning/deploy/policy_runner.cpp)
 target_compile_options(${PROJECT_NAME}_deploy PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_deploy PUBLIC ${PROJECT_NAME}_ros
   ${PROJECT_NAME}_safety)
@@ -172,8 +175,9 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_benchma
 catkin_install_python(PROGRAMS scripts/plot_training
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(DIRECTORY include/${PROJECT_NAME}/
+install(DIRECTORY ${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+  FILES_MATCHING PATTERN "*.h"
 )
 install(DIRECTORY config
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}

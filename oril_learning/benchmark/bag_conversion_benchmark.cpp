@@ -17,7 +17,7 @@
 #include <thread>
 
 #include "../test/synthetic_bags.h"
-#include "oril_learning/bag_dataset.h"
+#include "oril_learning/ros/bag_dataset.h"
 
 namespace {
 

@@ -17,9 +17,9 @@
 #include <thread>
 #include <vector>
 
-#include "oril_learning/agent.h"
-#include "oril_learning/distributed.h"
-#include "oril_learning/torch_runtime.h"
+#include "oril_learning/core/agent.h"
+#include "oril_learning/core/distributed.h"
+#include "oril_learning/core/torch_runtime.h"
 #include "synthetic_dataset.h"
 
 namespace oril_learning {

@@ -13,13 +13,13 @@
 #include <filesystem>
 #include <thread>
 
-#include "oril_learning/command_safety.h"
-#include "oril_learning/latency_stats.h"
-#include "oril_learning/msg_conversion.h"
-#include "oril_learning/network_config.h"
-#include "oril_learning/networks.h"
-#include "oril_learning/policy.h"
-#include "oril_learning/torch_runtime.h"
+#include "oril_learning/core/network_config.h"
+#include "oril_learning/core/networks.h"
+#include "oril_learning/core/policy.h"
+#include "oril_learning/core/torch_runtime.h"
+#include "oril_learning/ros/msg_conversion.h"
+#include "oril_learning/safety/command_safety.h"
+#include "oril_learning/safety/latency_stats.h"
 
 namespace oril_learning {
 namespace {

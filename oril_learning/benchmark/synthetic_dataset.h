@@ -7,7 +7,7 @@
 
 #include <memory>
 
-#include "oril_learning/dataset.h"
+#include "oril_learning/core/dataset.h"
 
 namespace oril_learning {
 

@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/jaco_driver_command.h"
+#include "oril_learning/safety/jaco_driver_command.h"
 
 #ifdef ORIL_HAVE_KINOVA_MSGS
 #include <kinova_msgs/JointVelocity.h>

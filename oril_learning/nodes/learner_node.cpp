@@ -19,8 +19,8 @@
 #include <sstream>
 #include <thread>
 
-#include "oril_learning/distributed.h"
-#include "oril_learning/learner.h"
+#include "oril_learning/core/distributed.h"
+#include "oril_learning/ros/learner.h"
 
 namespace {
 

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/msg_conversion.h"
-#include "oril_learning/policy_runner.h"
-#include "oril_learning/torch_runtime.h"
+#include "oril_learning/core/torch_runtime.h"
+#include "oril_learning/deploy/policy_runner.h"
+#include "oril_learning/ros/msg_conversion.h"
 
 namespace oril_learning {
 namespace {

@@ -6,8 +6,8 @@
 #include <csignal>
 #include <iostream>
 
-#include "oril_learning/distributed.h"
-#include "oril_learning/learner.h"
+#include "oril_learning/core/distributed.h"
+#include "oril_learning/ros/learner.h"
 
 namespace {
 

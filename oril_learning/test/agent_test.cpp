@@ -1,6 +1,6 @@
 // Agents end to end on small data: every agent steps, exact resume from a
 // checkpoint, the policy artifact, and bad input.
-#include "oril_learning/agent.h"
+#include "oril_learning/core/agent.h"
 
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
@@ -15,10 +15,10 @@
 #include <memory>
 #include <sstream>
 
-#include "oril_learning/artifact_manifest.h"
-#include "oril_learning/dataset_config.h"
-#include "oril_learning/networks.h"
-#include "oril_learning/policy.h"
+#include "oril_learning/core/artifact_manifest.h"
+#include "oril_learning/core/dataset_config.h"
+#include "oril_learning/core/networks.h"
+#include "oril_learning/core/policy.h"
 #include "test_data.h"
 
 namespace oril_learning {

@@ -2,7 +2,7 @@
 // joint-state stamps at 100 Hz, a 640x480 bgr8 camera and commands at 20 Hz,
 // tf at 50 Hz, ground-truth status; then the exact transitions are checked,
 // and every kind of bad input gets an error naming bag and topic.
-#include "oril_learning/bag_dataset.h"
+#include "oril_learning/ros/bag_dataset.h"
 
 #include <ATen/ATen.h>
 #include <fcntl.h>
@@ -17,7 +17,7 @@
 #include <fstream>
 #include <limits>
 
-#include "oril_learning/bag_converter.h"
+#include "oril_learning/ros/bag_converter.h"
 #include "synthetic_bags.h"
 
 namespace oril_learning {

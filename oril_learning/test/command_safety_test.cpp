@@ -1,12 +1,12 @@
 // The policy node's safety math and latency window, without ROS.
-#include "oril_learning/command_safety.h"
+#include "oril_learning/safety/command_safety.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "oril_learning/latency_stats.h"
+#include "oril_learning/safety/latency_stats.h"
 
 namespace oril_learning {
 namespace {

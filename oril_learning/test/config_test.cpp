@@ -1,4 +1,4 @@
-#include "oril_learning/config.h"
+#include "oril_learning/core/config.h"
 
 #include <gtest/gtest.h>
 

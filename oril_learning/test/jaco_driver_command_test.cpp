@@ -1,6 +1,6 @@
 // The Jaco driver bridge's core: units, hold and timeout, refusals, finger
 // goals, and the wire format of the driver's messages.
-#include "oril_learning/jaco_driver_command.h"
+#include "oril_learning/safety/jaco_driver_command.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "oril_learning/losses.h"
+#include "oril_learning/core/losses.h"
 
 #include <ATen/ATen.h>
 #include <ATen/CPUGeneratorImpl.h>

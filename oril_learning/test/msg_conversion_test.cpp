@@ -1,4 +1,4 @@
-#include "oril_learning/msg_conversion.h"
+#include "oril_learning/ros/msg_conversion.h"
 
 #include <gtest/gtest.h>
 

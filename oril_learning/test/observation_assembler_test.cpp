@@ -1,7 +1,7 @@
 // Deployment sees what training saw: the observations the assembler builds
 // from a bag's messages, fed one by one as the policy node gets them, equal
 // the steps the bag converter makes of the same bag.
-#include "oril_learning/observation_assembler.h"
+#include "oril_learning/deploy/observation_assembler.h"
 
 #include <geometry_msgs/PoseArray.h>
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <limits>
 
-#include "oril_learning/bag_converter.h"
+#include "oril_learning/ros/bag_converter.h"
 #include "synthetic_bags.h"
 
 namespace oril_learning {

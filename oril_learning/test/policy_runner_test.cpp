@@ -2,7 +2,7 @@
 // it answers, and the zeros of the watchdog, the refusal and the switch.
 // An untrained policy of the real architecture reads joint_states (2 joints)
 // and one object pose; time is given, never read.
-#include "oril_learning/policy_runner.h"
+#include "oril_learning/deploy/policy_runner.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,9 +10,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "oril_learning/bag_converter.h"
-#include "oril_learning/network_config.h"
-#include "oril_learning/networks.h"
+#include "oril_learning/core/network_config.h"
+#include "oril_learning/core/networks.h"
+#include "oril_learning/ros/bag_converter.h"
 
 namespace oril_learning {
 namespace {

@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/bag_converter.h"
-#include "oril_learning/dataset_config.h"
-#include "oril_learning/jaco_driver_command.h"
+#include "oril_learning/core/dataset_config.h"
+#include "oril_learning/ros/bag_converter.h"
+#include "oril_learning/safety/jaco_driver_command.h"
 
 namespace oril_learning {
 namespace {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/config.h"
-#include "oril_learning/dataset.h"
+#include "oril_learning/core/config.h"
+#include "oril_learning/core/dataset.h"
 
 namespace oril_learning {
 namespace testing {

@@ -1,6 +1,6 @@
 // A training run end to end on bags written here: dataset through the
 // cache, updates, metrics, checkpoints, resume, artifact, annotations.
-#include "oril_learning/training_run.h"
+#include "oril_learning/core/training_run.h"
 
 #include <gtest/gtest.h>
 #include <rosbag/view.h>
@@ -15,11 +15,11 @@
 #include <map>
 #include <memory>
 
-#include "oril_learning/agent.h"
-#include "oril_learning/annotated_bag.h"
-#include "oril_learning/bag_converter.h"
-#include "oril_learning/bag_dataset.h"
-#include "oril_learning/policy.h"
+#include "oril_learning/core/agent.h"
+#include "oril_learning/core/policy.h"
+#include "oril_learning/ros/annotated_bag.h"
+#include "oril_learning/ros/bag_converter.h"
+#include "oril_learning/ros/bag_dataset.h"
 #include "synthetic_bags.h"
 
 namespace oril_learning {

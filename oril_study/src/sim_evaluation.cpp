@@ -12,9 +12,9 @@
 #include <optional>
 #include <stdexcept>
 
-#include "oril_learning/dataset_config.h"
-#include "oril_learning/policy_runner.h"
-#include "oril_learning/torch_runtime.h"
+#include "oril_learning/core/dataset_config.h"
+#include "oril_learning/core/torch_runtime.h"
+#include "oril_learning/deploy/policy_runner.h"
 #include "oril_sim_bridge/command.h"
 #include "oril_sim_bridge/episode_plan.h"
 #include "oril_sim_bridge/msg_conversion.h"

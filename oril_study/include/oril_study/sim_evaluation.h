@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/command_safety.h"
+#include "oril_learning/safety/command_safety.h"
 #include "oril_sim_bridge/evaluation_report.h"
 #include "oril_sim_bridge/simulator.h"
 

@@ -1,0 +1,115 @@
+// Prints update steps/s of every agent on synthetic data, for a 40-d state
+// and for 64x64-pixel observations, with peak RSS and the achieved GFLOP/s
+// as a fraction of this machine's sgemm rate measured in the same run.
+// Not a test: figures only. Usage: oril_learning_benchmark [--help].
+#include <ATen/ATen.h>
+#include <sys/resource.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "../benchmark/synthetic_dataset.h"
+#include "oril_learning/core/agent.h"
+#include "oril_learning/core/torch_runtime.h"
+
+namespace oril_learning {
+namespace {
+
+constexpr int64_t kSgemmSize = 1024;
+constexpr int kSgemmRepeats = 20;
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
+      .count();
+}
+
+double PeakRssMiB() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: KiB
+}
+
+// GFLOP/s of a square float matrix product on the current thread setting.
+double SgemmGflops() {
+  const at::Tensor a = at::randn({kSgemmSize, kSgemmSize});
+  const at::Tensor b = at::randn({kSgemmSize, kSgemmSize});
+  at::Tensor c = at::empty({kSgemmSize, kSgemmSize});
+  at::mm_out(c, a, b);  // warm up
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < kSgemmRepeats; ++i) at::mm_out(c, a, b);
+  const double flops =
+      2.0 * kSgemmSize * kSgemmSize * kSgemmSize * kSgemmRepeats;
+  return flops / Seconds(start) / 1e9;
+}
+
+}  // namespace
+}  // namespace oril_learning
+
+int main(int argc, char** argv) {
+  using namespace oril_learning;
+  CLI::App app{"Update steps/s of the oril_learning agents (cpu preset)"};
+  int state_steps = 50;
+  int pixel_steps = 6;
+  int warmup = 3;
+  std::string preset = "cpu";
+  std::vector<std::string> agents{"BC_pos", "BC_all", "FR",    "CRR_GT",
+                                  "ORIL_R", "ORIL_P", "ORIL_T"};
+  std::vector<std::string> inputs{"state", "pixels"};
+  RuntimeOptions runtime;
+  app.add_option("--state-steps", state_steps, "timed updates, state input");
+  app.add_option("--pixel-steps", pixel_steps, "timed updates, 64x64 pixels");
+  app.add_option("--warmup", warmup, "untimed updates first");
+  app.add_option("--preset", preset, "network preset (cpu | paper)");
+  app.add_option("--agents", agents, "agents to run");
+  app.add_option("--inputs", inputs, "state and/or pixels");
+  app.add_option("--intra-op-threads", runtime.intra_op_threads,
+                 "ATen threads");
+  app.add_option("--blas-threads", runtime.blas_threads, "OpenBLAS threads");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    ConfigureRuntime(runtime);
+    const double sgemm = SgemmGflops();
+    std::printf("OpenBLAS: %s, intra-op threads %d, BLAS threads %d\n",
+                BlasIsOpenBlas() ? "yes" : "NO (reference BLAS, ~10x slower)",
+                runtime.intra_op_threads, runtime.blas_threads);
+    std::printf("sgemm %ldx%ldx%ld: %.1f GFLOP/s\n", kSgemmSize, kSgemmSize,
+                kSgemmSize, sgemm);
+    std::printf("%-7s %-7s %9s %10s %8s %8s %9s\n", "input", "agent", "steps/s",
+                "GFLOP/step", "GFLOP/s", "%sgemm", "RSS MiB");
+    for (const std::string& input : inputs) {
+      const bool pixels = input == "pixels";
+      if (!pixels && input != "state") {
+        std::fprintf(stderr, "--inputs: unknown input '%s'\n", input.c_str());
+        return 2;
+      }
+      const auto dataset = BenchmarkDataset(pixels, 20, 50);
+      const int steps = pixels ? pixel_steps : state_steps;
+      for (const std::string& agent_name : agents) {
+        AgentConfig config;
+        config.agent = agent_name;
+        config.runtime = runtime;
+        config.network_preset = preset;
+        config.network = NetworkPreset(preset, "--preset");
+        auto agent = MakeAgent(config, dataset);
+        for (int i = 0; i < warmup; ++i) agent->Step();
+        const auto start = std::chrono::steady_clock::now();
+        for (int i = 0; i < steps; ++i) agent->Step();
+        const double rate = steps / Seconds(start);
+        const double gflop = agent->FlopsPerStep() / 1e9;
+        std::printf("%-7s %-7s %9.2f %10.3f %8.2f %7.1f%% %9.0f\n",
+                    input.c_str(), agent->name().c_str(), rate, gflop,
+                    gflop * rate, 100.0 * gflop * rate / sgemm, PeakRssMiB());
+        std::fflush(stdout);
+      }
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "oril_learning_benchmark: %s\n", error.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,86 @@
+// Behaviour cloning baselines: GMM maximum likelihood on D_E (BC_pos) or on
+// D_E + D_U (BC_all).
+#include <ATen/ATen.h>
+#include <torch/optim/adam.h>
+#include <torch/types.h>
+
+// After torch/types.h: clip_grad.h uses torch::Tensor without including it.
+#include <torch/nn/utils/clip_grad.h>
+
+#include <optional>
+#include <stdexcept>
+
+#include "oril_learning/core/agent_base.h"
+
+namespace oril_learning {
+namespace {
+
+class BcAgent : public AgentBase {
+ public:
+  BcAgent(const AgentConfig& config, std::shared_ptr<const Dataset> dataset,
+          std::shared_ptr<DataParallel> parallel)
+      : AgentBase(config, std::move(dataset), std::move(parallel)) {
+    if (kind_.demonstrations_only) {
+      if (pools_.expert.numel() == 0) {
+        throw std::invalid_argument(
+            "agent BC_pos needs demonstrations: D_E is empty");
+      }
+      sampler_.emplace(pools_.expert, "D_E");
+    } else {
+      sampler_.emplace(pools_.all, "D_E + D_U");
+    }
+    std::vector<torch::Tensor> parameters = encoder_->parameters();
+    for (const torch::Tensor& p : policy_->parameters()) {
+      parameters.push_back(p);
+    }
+    optimizer_ = std::make_unique<torch::optim::Adam>(
+        parameters, torch::optim::AdamOptions(config.bc.learning_rate));
+    RegisterModule("encoder", encoder_.get());
+    RegisterModule("policy", policy_.get());
+    RegisterOptimizer("policy", optimizer_.get());
+  }
+
+  Metrics Step() override {
+    ++step_;
+    const TransitionBatch batch = dataset_->Transitions(
+        sampler_->Sample(config_.bc.batch_size, host_generator_));
+    const NetworkInput input = Prepare(batch.observation);
+    const at::Tensor action =
+        normalization_.NormalizeAction(batch.action.to(device_));
+    const GaussianMixture mixture =
+        policy_->forward(encoder_->forward(input.state, input.image));
+    const at::Tensor loss =
+        -(GmmLogProb(mixture, action) *
+          GmmNllWeights(mixture, action, config_.network.nll_beta))
+             .mean();
+    const double value = loss.item<double>();
+    CheckFinite(value, "bc loss");
+    optimizer_->zero_grad();
+    loss.backward();
+    SyncGradients(optimizer_->param_groups()[0].params());
+    torch::nn::utils::clip_grad_norm_(optimizer_->param_groups()[0].params(),
+                                      config_.bc.gradient_clip);
+    optimizer_->step();
+    return {{"step", static_cast<double>(step_)}, {"bc_loss", value}};
+  }
+
+  double FlopsPerStep() const override {
+    return 3.0 * static_cast<double>(config_.bc.batch_size) *
+           (encoder_->ForwardFlops() + policy_->ForwardFlops());
+  }
+
+ private:
+  std::optional<Sampler> sampler_;
+  std::unique_ptr<torch::optim::Adam> optimizer_;
+};
+
+}  // namespace
+
+std::unique_ptr<AgentBase> MakeBcAgent(const AgentConfig& config,
+                                       std::shared_ptr<const Dataset> dataset,
+                                       std::shared_ptr<DataParallel> parallel) {
+  return std::make_unique<BcAgent>(config, std::move(dataset),
+                                   std::move(parallel));
+}
+
+}  // namespace oril_learning

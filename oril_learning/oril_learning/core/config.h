@@ -1,0 +1,138 @@
+// Configuration of the learner: one struct per part with documented
+// defaults (the paper's CRR defaults; oril_learning/README.md,
+// "Configuration"), read from YAML. Every key is optional; unknown keys are
+// errors (a typo must not silently fall back to a default).
+#ifndef ORIL_LEARNING_CORE_CONFIG_H_
+#define ORIL_LEARNING_CORE_CONFIG_H_
+
+#include <cstdint>
+#include <string>
+
+#include "oril_learning/core/losses.h"
+#include "oril_learning/core/network_config.h"
+#include "oril_learning/core/torch_runtime.h"
+
+namespace oril_learning {
+
+// Reward-model input augmentation (ORIL_R, ORIL_P, ORIL_T).
+struct AugmentationConfig {
+  bool enabled = true;
+  int64_t image_shift = 4;      // random shift/crop, up to +/- [px]
+  double brightness = 0.1;      // per-image gain jitter, +/- [fraction]
+  double channel_shift = 0.05;  // per-image, per-channel offset, +/- [0..1]
+  double state_noise = 0.01;    // Gaussian noise on the normalised state [std]
+};
+
+// Reward models (ORIL_R, ORIL_P, ORIL_T).
+struct RewardConfig {
+  double eta = 0.5;  // ORIL_P class prior of D_E in D_U
+  // ORIL_P: clamp the negative-class risk at 0 (nnPU). Without it the PU
+  // risk is unbounded below and the reward model memorises D_E (measured:
+  // loss -> -200, R ~ 1e-4 on every unlabeled success).
+  bool non_negative = true;
+  // Adam. Every learning rate is 3e-4, not the paper's 1e-4: our budget is
+  // 1e4 updates, not 1e6, and at 1e-4 every agent alike learned less in it
+  // (README "Training budget"). Changed for all agents together.
+  double learning_rate = 3e-4;
+  double gradient_clip = 40.0;  // global norm
+  bool split_unlabeled = true;  // reward model sees only D_U^1
+  int64_t early_steps = 10;     // ORIL_T: early states are t < this
+  // Observation keys the reward model sees (vector keys and the image key);
+  // empty = all. Policy and critic always see every key. Leaving out what
+  // is constant within an episode (a target's pose) keeps a discriminator
+  // of a few demonstrations from telling them apart by it alone.
+  std::vector<std::string> observation_keys;
+  AugmentationConfig augmentation;
+};
+
+enum class AdvantageBaseline { kMean, kMax };
+enum class Schedule { kJoint, kTwoPhase };
+
+// Critic-Regularized Regression (every CRR-based agent).
+struct CrrConfig {
+  double discount = 0.99;              // gamma
+  int64_t target_update_period = 100;  // hard copy every N updates
+  int64_t action_samples = 4;          // m in the advantage baseline
+  AdvantageBaseline baseline = AdvantageBaseline::kMean;
+  WeightMode weights = WeightMode::kBinary;  // f(A): binary or exp
+  double beta = 1.0;                         // exp weights: exp(A / beta)
+  double weight_clip = 20.0;                 // exp weights: min(., clip)
+  double learning_rate = 3e-4;               // Adam, critic and policy
+  double gradient_clip = 40.0;               // global norm per network
+  Schedule schedule = Schedule::kJoint;      // Algorithm 1, or two-phase
+  int64_t reward_steps = 5000;               // two-phase: reward updates first
+};
+
+// Behaviour cloning (BC_pos, BC_all).
+struct BcConfig {
+  double learning_rate = 3e-4;  // Adam
+  double gradient_clip = 40.0;
+  int64_t batch_size = 96;  // transitions per update
+};
+
+// Batch parts of Algorithm 1: B_E + B_U^1 + B_U^2.
+struct BatchConfig {
+  int64_t expert = 32;       // from D_E
+  int64_t unlabeled_1 = 32;  // from D_U^1
+  int64_t unlabeled_2 = 32;  // from D_U^2 (from D_U without the split)
+  int64_t early = 16;        // ORIL_T: from each early-state set
+};
+
+struct AgentConfig {
+  // FR, ORIL_R, ORIL_P (alias ORIL), ORIL_T, CRR_GT, BC_pos or BC_all.
+  std::string agent = "ORIL_P";
+  uint64_t seed = 0;
+  RuntimeOptions runtime;
+  std::string network_preset = "cpu";  // base of `network` (cpu | paper)
+  NetworkConfig network;
+  BatchConfig batch;
+  RewardConfig reward;
+  CrrConfig crr;
+  BcConfig bc;
+};
+
+// What an agent name stands for, decided once from the name (agent.h has
+// the table): how it learns and, for CRR, where its reward comes from.
+struct AgentKind {
+  enum class Learner { kBc, kCrr };
+  enum class Reward {
+    kNone,               // BC: no reward
+    kFlat,               // FR: 1 on D_E, 0 on D_U
+    kGroundTruth,        // CRR_GT: the dataset's rewards
+    kClassifier,         // ORIL_R: learned, D_E vs D_U
+    kPositiveUnlabeled,  // ORIL_P: learned, PU risk
+    kTrail,              // ORIL_T: learned, PU with early-state constraint
+  };
+  std::string name;  // canonical: FR, ORIL_R, ORIL_P, ORIL_T, CRR_GT, BC_*
+  Learner learner = Learner::kCrr;
+  Reward reward = Reward::kNone;
+  bool demonstrations_only = false;  // BC_pos: imitates D_E alone
+  bool learns_reward() const {
+    return reward == Reward::kClassifier ||
+           reward == Reward::kPositiveUnlabeled || reward == Reward::kTrail;
+  }
+};
+
+// The kind of agent `name` (ORIL is ORIL_P); throws std::invalid_argument
+// naming `parameter` for an unknown name.
+AgentKind AgentKindOf(const std::string& name,
+                      const std::string& parameter = "agent");
+// AgentKindOf(name, parameter).name.
+std::string CanonicalAgentName(const std::string& name,
+                               const std::string& parameter = "agent");
+
+// Reads a config from YAML text; `source` (a file name) goes into errors.
+// Throws std::invalid_argument naming the source and key on unknown keys,
+// wrong types, or invalid values.
+AgentConfig AgentConfigFromYaml(const std::string& yaml,
+                                const std::string& source = "<string>");
+AgentConfig LoadAgentConfig(const std::string& path);
+// Every key with its value (the resolved config of a training run).
+std::string AgentConfigToYaml(const AgentConfig& config);
+
+// Throws std::invalid_argument naming the key for values out of range.
+void ValidateAgentConfig(const AgentConfig& config);
+
+}  // namespace oril_learning
+
+#endif  // ORIL_LEARNING_CORE_CONFIG_H_

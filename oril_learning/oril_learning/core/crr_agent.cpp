@@ -1,0 +1,399 @@
+// CRR with a categorical critic (oril_learning/README.md, "The learning core")
+// and the rewards of FR, ORIL_R/P/T (learned, joint Algorithm 1 or two-phase)
+// or CRR_GT.
+#include <ATen/ATen.h>
+#include <torch/optim/adam.h>
+#include <torch/types.h>
+
+// After torch/types.h: clip_grad.h uses torch::Tensor without including it.
+#include <torch/nn/utils/clip_grad.h>
+
+#include <optional>
+#include <stdexcept>
+
+#include "oril_learning/core/agent_base.h"
+#include "oril_learning/core/reward_model.h"
+
+namespace oril_learning {
+namespace {
+
+enum class RewardSource { kFlat, kLearned, kGroundTruth };
+
+RewardSource SourceOf(const AgentKind& kind) {
+  if (kind.reward == AgentKind::Reward::kFlat) return RewardSource::kFlat;
+  if (kind.reward == AgentKind::Reward::kGroundTruth) {
+    return RewardSource::kGroundTruth;
+  }
+  return RewardSource::kLearned;
+}
+
+// The reward model's loss of an agent that learns its reward.
+RewardLoss LossOf(const AgentKind& kind) {
+  switch (kind.reward) {
+    case AgentKind::Reward::kClassifier:
+      return RewardLoss::kClassifier;
+    case AgentKind::Reward::kTrail:
+      return RewardLoss::kTrail;
+    default:
+      return RewardLoss::kPositiveUnlabeled;
+  }
+}
+
+// Transitions per annotation forward pass (two-phase schedule).
+constexpr int64_t kAnnotationBatch = 256;
+
+class CrrAgent : public AgentBase {
+ public:
+  CrrAgent(const AgentConfig& config, std::shared_ptr<const Dataset> dataset,
+           std::shared_ptr<DataParallel> parallel)
+      : AgentBase(config, std::move(dataset), std::move(parallel)) {
+    const int64_t action_size = dataset_->action_size();
+    const int64_t features = encoder_->output_size();
+    source_ = SourceOf(kind_);
+    if (source_ == RewardSource::kGroundTruth && !dataset_->has_rewards()) {
+      throw std::invalid_argument(
+          "agent CRR_GT needs ground-truth rewards in the dataset; it has "
+          "none");
+    }
+    if (source_ == RewardSource::kGroundTruth) {
+      // The upper bound learns from all data alike.
+      all_.emplace(pools_.all, "D_E + D_U");
+    } else {
+      if (pools_.expert.numel() == 0) {
+        throw std::invalid_argument("agent " + name_ +
+                                    " needs demonstrations: D_E is empty");
+      }
+      if (pools_.unlabeled.numel() == 0) {
+        throw std::invalid_argument("agent " + name_ +
+                                    " needs unlabeled data: D_U is empty");
+      }
+      expert_.emplace(pools_.expert, "B_E (D_E)");
+      const bool split =
+          source_ == RewardSource::kLearned && config.reward.split_unlabeled;
+      if (split && pools_.unlabeled_2.numel() == 0) {
+        throw std::invalid_argument(
+            "agent " + name_ +
+            ": the D_U half split needs at least 2 unlabeled episodes with "
+            "transitions (or set reward.split_unlabeled: false)");
+      }
+      unlabeled_1_.emplace(split ? pools_.unlabeled_1 : pools_.unlabeled,
+                           "B_U^1 (D_U^1)");
+      unlabeled_2_.emplace(split ? pools_.unlabeled_2 : pools_.unlabeled,
+                           "B_U^2 (D_U^2)");
+    }
+    if (source_ == RewardSource::kLearned) {
+      const RewardLoss loss = LossOf(kind_);
+      reward_.emplace(loss, config.reward, dataset_->spec(), config.network,
+                      device_, GradientHook());
+      if (loss == RewardLoss::kTrail) {
+        early_expert_.emplace(pools_.early_expert, "early D_E'");
+        early_unlabeled_.emplace(pools_.early_unlabeled_1, "early D_U'");
+      }
+    }
+    critic_ = CriticNet(features, action_size, config.network);
+    target_encoder_ = ObservationEncoder(dataset_->spec(), config.network);
+    target_policy_ = PolicyNet(features, action_size, config.network);
+    target_critic_ = CriticNet(features, action_size, config.network);
+    for (torch::nn::Module* m :
+         {static_cast<torch::nn::Module*>(critic_.get()),
+          static_cast<torch::nn::Module*>(target_encoder_.get()),
+          static_cast<torch::nn::Module*>(target_policy_.get()),
+          static_cast<torch::nn::Module*>(target_critic_.get())}) {
+      m->to(device_);
+    }
+    UpdateTargets();
+    support_ = CategoricalSupport(config.network.atoms, config.network.v_min,
+                                  config.network.v_max)
+                   .to(device_);
+    // The shared encoder learns from both losses; it steps with the critic.
+    std::vector<torch::Tensor> critic_parameters = critic_->parameters();
+    for (const torch::Tensor& p : encoder_->parameters()) {
+      critic_parameters.push_back(p);
+    }
+    critic_optimizer_ = std::make_unique<torch::optim::Adam>(
+        critic_parameters, torch::optim::AdamOptions(config.crr.learning_rate));
+    policy_optimizer_ = std::make_unique<torch::optim::Adam>(
+        policy_->parameters(),
+        torch::optim::AdamOptions(config.crr.learning_rate));
+    // Critic, encoder and policy gradients: one all-reduce per update.
+    synced_parameters_ = critic_parameters;
+    for (const torch::Tensor& p : policy_->parameters()) {
+      synced_parameters_.push_back(p);
+    }
+
+    RegisterModule("encoder", encoder_.get());
+    RegisterModule("policy", policy_.get());
+    RegisterModule("critic", critic_.get());
+    RegisterModule("target_encoder", target_encoder_.get());
+    RegisterModule("target_policy", target_policy_.get());
+    RegisterModule("target_critic", target_critic_.get());
+    RegisterOptimizer("critic", critic_optimizer_.get());
+    RegisterOptimizer("policy", policy_optimizer_.get());
+    if (reward_) {
+      RegisterModule("reward", reward_->net().get());
+      RegisterModule("target_reward", reward_->target().get());
+      RegisterOptimizer("reward", &reward_->optimizer());
+      RegisterTensor("annotations", &annotations_);
+    }
+  }
+
+  Metrics Step() override {
+    try {
+      return StepUnchecked();
+    } catch (const c10::Error& error) {
+      // E.g. multinomial on NaN probabilities once the networks diverged.
+      throw std::runtime_error("agent " + name_ +
+                               ": numerical failure (non-finite values?) at "
+                               "step " +
+                               std::to_string(step_) + ": " +
+                               error.what_without_backtrace());
+    }
+  }
+
+ private:
+  Metrics StepUnchecked() {
+    const CrrConfig& crr = config_.crr;
+    const bool two_phase = reward_ && crr.schedule == Schedule::kTwoPhase;
+    ++step_;
+    Metrics metrics;
+    metrics["step"] = static_cast<double>(step_);
+    if (two_phase && step_ <= crr.reward_steps) {
+      metrics["phase"] = 1;
+      const at::Tensor expert =
+          expert_->Sample(config_.batch.expert, host_generator_);
+      const at::Tensor unlabeled =
+          unlabeled_1_->Sample(config_.batch.unlabeled_1, host_generator_);
+      Merge(metrics, UpdateReward(expert + 1, unlabeled + 1));
+      const bool update = IsTargetUpdateStep(step_, crr.target_update_period);
+      if (update) reward_->UpdateTarget();
+      metrics["target_update"] = update ? 1.0 : 0.0;
+      return metrics;
+    }
+    if (two_phase) {
+      metrics["phase"] = 2;
+      if (!annotations_.defined()) Annotate();
+    }
+    at::Tensor steps;
+    at::Tensor expert, unlabeled;
+    if (all_) {
+      steps = all_->Sample(config_.batch.expert + config_.batch.unlabeled_1 +
+                               config_.batch.unlabeled_2,
+                           host_generator_);
+    } else {
+      expert = expert_->Sample(config_.batch.expert, host_generator_);
+      unlabeled =
+          unlabeled_1_->Sample(config_.batch.unlabeled_1, host_generator_);
+      steps = at::cat(
+          {expert, unlabeled,
+           unlabeled_2_->Sample(config_.batch.unlabeled_2, host_generator_)});
+    }
+    const TransitionBatch batch = dataset_->Transitions(steps);
+    const NetworkInput next = Prepare(batch.next_observation);
+    at::Tensor rewards;
+    switch (source_) {
+      case RewardSource::kFlat:
+        rewards = batch.is_expert.to(device_);
+        break;
+      case RewardSource::kGroundTruth:
+        rewards = batch.reward.to(device_);
+        break;
+      case RewardSource::kLearned:
+        if (two_phase) {
+          rewards = annotations_.index_select(0, steps.to(device_));
+        } else {
+          // Algorithm 1: the reward model steps on the same B_E, B_U^1.
+          Merge(metrics, UpdateReward(expert + 1, unlabeled + 1));
+          rewards = reward_->Reward(next, /*use_target=*/true);
+        }
+        break;
+    }
+    Merge(metrics, UpdateCrr(batch, next, rewards));
+    const bool update = IsTargetUpdateStep(step_, crr.target_update_period);
+    if (update) {
+      UpdateTargets();
+      if (reward_ && !two_phase) reward_->UpdateTarget();
+    }
+    metrics["target_update"] = update ? 1.0 : 0.0;
+    return metrics;
+  }
+
+ public:
+  bool has_reward_model() const override { return reward_.has_value(); }
+
+  at::Tensor RewardOf(const ObservationBatch& observations) override {
+    if (!reward_) return AgentBase::RewardOf(observations);
+    CheckObservations(observations);
+    return reward_->Reward(Prepare(observations), /*use_target=*/true);
+  }
+
+  double FlopsPerStep() const override {
+    const CrrConfig& crr = config_.crr;
+    const double batch =
+        static_cast<double>(config_.batch.expert + config_.batch.unlabeled_1 +
+                            config_.batch.unlabeled_2);
+    const double encoder = encoder_->ForwardFlops();
+    const double policy = policy_->ForwardFlops();
+    const double critic = critic_->ForwardFlops();
+    // Online nets forward + backward (2x), target nets and the m sampled
+    // actions forward only.
+    double flops = 3.0 * batch * (encoder + policy + critic) +
+                   batch * (encoder + policy + critic) +
+                   crr.action_samples * batch * critic;
+    if (reward_) {
+      double reward_batch =
+          static_cast<double>(config_.batch.expert + config_.batch.unlabeled_1);
+      if (early_expert_) reward_batch += 2.0 * config_.batch.early;
+      flops += 3.0 * reward_batch * reward_->ForwardFlops() +
+               batch * reward_->ForwardFlops();
+    }
+    return flops;
+  }
+
+ private:
+  static void Merge(Metrics& into, const Metrics& from) {
+    into.insert(from.begin(), from.end());
+  }
+
+  void UpdateTargets() {
+    CopyParameters(*encoder_, *target_encoder_);
+    CopyParameters(*policy_, *target_policy_);
+    CopyParameters(*critic_, *target_critic_);
+  }
+
+  // Reward model update on the states s_{t+1} of B_E and B_U^1 (those are
+  // the states whose reward CRR asks for).
+  Metrics UpdateReward(const at::Tensor& expert_states,
+                       const at::Tensor& unlabeled_states) {
+    const NetworkInput expert = Prepare(dataset_->Observations(expert_states));
+    const NetworkInput unlabeled =
+        Prepare(dataset_->Observations(unlabeled_states));
+    NetworkInput early_expert, early_unlabeled;
+    if (early_expert_) {
+      early_expert = Prepare(dataset_->Observations(
+          early_expert_->Sample(config_.batch.early, host_generator_)));
+      early_unlabeled = Prepare(dataset_->Observations(
+          early_unlabeled_->Sample(config_.batch.early, host_generator_)));
+    }
+    return reward_->Update(expert, unlabeled, early_expert, early_unlabeled,
+                           host_generator_, generator_);
+  }
+
+  // Two-phase: after the reward phase, R(s_{t+1}) of every transition.
+  void Annotate() {
+    reward_->UpdateTarget();
+    const int64_t steps = dataset_->num_steps();
+    annotations_ = at::zeros({steps}, at::TensorOptions(device_));
+    for (int64_t begin = 0; begin + 1 < steps; begin += kAnnotationBatch) {
+      const int64_t count = std::min(kAnnotationBatch, steps - 1 - begin);
+      const at::Tensor next =
+          at::arange(begin + 1, begin + 1 + count, at::kLong);
+      annotations_.narrow(0, begin, count)
+          .copy_(reward_->Reward(Prepare(dataset_->Observations(next)), true));
+    }
+  }
+
+  Metrics UpdateCrr(const TransitionBatch& batch, const NetworkInput& next,
+                    const at::Tensor& rewards) {
+    const CrrConfig& crr = config_.crr;
+    const NetworkInput input = Prepare(batch.observation);
+    const at::Tensor action =
+        normalization_.NormalizeAction(batch.action.to(device_));
+    const int64_t size = action.size(0);
+    // TD target: r + gamma z under the target critic at a' ~ pi_target(s'),
+    // projected onto the support. Episodes are time-limited: always
+    // bootstrap.
+    at::Tensor target;
+    {
+      torch::NoGradGuard no_grad;
+      const at::Tensor next_features =
+          target_encoder_->forward(next.state, next.image);
+      const at::Tensor next_action =
+          GmmSample(target_policy_->forward(next_features), 1, generator_)[0];
+      const at::Tensor next_probs =
+          at::softmax(target_critic_->forward(next_features, next_action), -1);
+      const at::Tensor values =
+          rewards.unsqueeze(1) + crr.discount * support_.unsqueeze(0);
+      target = ProjectCategorical(values, next_probs, support_);
+    }
+    const at::Tensor features = encoder_->forward(input.state, input.image);
+    const at::Tensor q_logits = critic_->forward(features, action);
+    const at::Tensor critic_loss =
+        -(target * at::log_softmax(q_logits, -1)).sum(-1).mean();
+
+    const GaussianMixture mixture = policy_->forward(features);
+    at::Tensor weights, advantages, q_values;
+    {
+      torch::NoGradGuard no_grad;
+      q_values = CategoricalMean(q_logits.detach(), support_);
+      // All m sampled actions in one critic pass: [m * B, ...].
+      const int64_t m = crr.action_samples;
+      const GaussianMixture detached{mixture.logits.detach(),
+                                     mixture.means.detach(),
+                                     mixture.scales.detach()};
+      const at::Tensor samples = GmmSample(detached, m, generator_);
+      const at::Tensor repeated =
+          features.detach().unsqueeze(0).expand({m, size, features.size(1)});
+      const at::Tensor sampled_q =
+          CategoricalMean(critic_->forward(repeated.reshape({m * size, -1}),
+                                           samples.reshape({m * size, -1})),
+                          support_)
+              .view({m, size});
+      const at::Tensor baseline = crr.baseline == AdvantageBaseline::kMax
+                                      ? std::get<0>(sampled_q.max(0))
+                                      : sampled_q.mean(0);
+      advantages = q_values - baseline;
+      weights = CrrWeights(advantages, crr.weights, crr.beta, crr.weight_clip);
+    }
+    const at::Tensor policy_loss =
+        -(GmmLogProb(mixture, action) * weights *
+          GmmNllWeights(mixture, action, config_.network.nll_beta))
+             .mean();
+    const double critic_value = critic_loss.item<double>();
+    const double policy_value = policy_loss.item<double>();
+    CheckFinite(critic_value, "critic loss");
+    CheckFinite(policy_value, "policy loss");
+
+    critic_optimizer_->zero_grad();
+    policy_optimizer_->zero_grad();
+    (critic_loss + policy_loss).backward();
+    SyncGradients(synced_parameters_);
+    torch::nn::utils::clip_grad_norm_(
+        critic_optimizer_->param_groups()[0].params(), crr.gradient_clip);
+    torch::nn::utils::clip_grad_norm_(policy_->parameters(), crr.gradient_clip);
+    critic_optimizer_->step();
+    policy_optimizer_->step();
+
+    Metrics metrics;
+    metrics["critic_loss"] = critic_value;
+    metrics["policy_loss"] = policy_value;
+    metrics["q_mean"] = q_values.mean().item<double>();
+    metrics["advantage_mean"] = advantages.mean().item<double>();
+    metrics["weight_mean"] = weights.mean().item<double>();
+    metrics["reward_mean"] = rewards.mean().item<double>();
+    return metrics;
+  }
+
+  RewardSource source_ = RewardSource::kFlat;
+  std::optional<Sampler> expert_, unlabeled_1_, unlabeled_2_, all_;
+  std::optional<Sampler> early_expert_, early_unlabeled_;
+  std::optional<RewardModel> reward_;
+  CriticNet critic_{nullptr};
+  ObservationEncoder target_encoder_{nullptr};
+  PolicyNet target_policy_{nullptr};
+  CriticNet target_critic_{nullptr};
+  at::Tensor support_;
+  at::Tensor annotations_;  // two-phase: R(s_{t+1}) per step t
+  std::unique_ptr<torch::optim::Adam> critic_optimizer_, policy_optimizer_;
+  std::vector<at::Tensor> synced_parameters_;  // critic + encoder + policy
+};
+
+}  // namespace
+
+std::unique_ptr<AgentBase> MakeCrrAgent(
+    const AgentConfig& config, std::shared_ptr<const Dataset> dataset,
+    std::shared_ptr<DataParallel> parallel) {
+  return std::make_unique<CrrAgent>(config, std::move(dataset),
+                                    std::move(parallel));
+}
+
+}  // namespace oril_learning

@@ -1,0 +1,51 @@
+// Sizes of the learner's networks and their presets, without LibTorch
+// headers (configs and the ROS layer include this, not networks.h).
+#ifndef ORIL_LEARNING_CORE_NETWORK_CONFIG_H_
+#define ORIL_LEARNING_CORE_NETWORK_CONFIG_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace oril_learning {
+
+// The policy's deterministic action: the mean of the most likely component
+// (the paper's) or the mean of the whole mixture.
+enum class DeterministicAction { kMode, kMean };
+
+// Sizes of all networks and the policy head's settings. Defaults = the
+// `cpu` preset.
+struct NetworkConfig {
+  int64_t state_embedding = 64;  // proprio/state encoder output [units]
+  std::vector<int64_t> cnn_channels{16, 32, 32};  // IMPALA stages
+  int64_t image_embedding = 64;    // image encoder output [units]
+  int64_t torso_width = 256;       // residual MLP width [units]
+  int64_t torso_blocks = 2;        // residual blocks
+  int64_t mixture_components = 5;  // GMM policy components
+  // GMM scale floor [normalised action: 1 = one standard deviation of the
+  // data's actions]. 1e-3 let the likelihood fit the resting steps of a
+  // mostly resting arm with tiny scales (the means' gradient goes as
+  // 1 / sigma^2) and ignore the moving ones: no imitation in closed loop
+  // (oril_learning/README.md, "Policy head").
+  double min_scale = 1.0;
+  // beta-NLL (Seitzer et al. 2022): each sample's log-likelihood weighted
+  // by its variance under the mixture to the power beta, without gradient;
+  // 0 = plain maximum likelihood, 1 = the means learn as under squared error.
+  double nll_beta = 0.0;
+  DeterministicAction deterministic_action = DeterministicAction::kMode;
+  int64_t atoms = 51;    // categorical critic atoms
+  double v_min = 0.0;    // critic support lower bound [return]
+  double v_max = 100.0;  // critic support upper bound [return]
+
+  bool operator==(const NetworkConfig& other) const;
+};
+
+// "cpu" (width 256, 2 blocks; the default on this machine) or "paper"
+// (width 1024, 4 blocks, 256-wide embeddings). Throws std::invalid_argument
+// naming `parameter` for other names.
+NetworkConfig NetworkPreset(const std::string& name,
+                            const std::string& parameter = "network.preset");
+
+}  // namespace oril_learning
+
+#endif  // ORIL_LEARNING_CORE_NETWORK_CONFIG_H_

@@ -1,0 +1,75 @@
+#include "oril_learning/core/torch_runtime.h"
+
+#include <ATen/Parallel.h>
+#include <dlfcn.h>
+#include <torch/cuda.h>
+
+#include <stdexcept>
+
+namespace oril_learning {
+namespace {
+
+// OpenBLAS's thread setter, looked up at run time: LibTorch links the
+// generic libblas.so.3, which is OpenBLAS only when that alternative is set.
+using BlasSetThreads = void (*)(int);
+
+BlasSetThreads FindOpenBlasSetThreads() {
+  return reinterpret_cast<BlasSetThreads>(
+      dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+}
+
+}  // namespace
+
+c10::Device ParseDevice(const std::string& name, const std::string& parameter) {
+  if (name != "cpu" && name.rfind("cuda", 0) != 0) {
+    throw std::invalid_argument("parameter '" + parameter +
+                                "': unknown device '" + name +
+                                "' (expected cpu, cuda or cuda:N)");
+  }
+  c10::Device device(c10::kCPU);
+  try {
+    device = c10::Device(name);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("parameter '" + parameter +
+                                "': malformed device '" + name +
+                                "' (expected cpu, cuda or cuda:N)");
+  }
+  if (device.is_cuda()) {
+    if (!torch::cuda::is_available()) {
+      throw std::invalid_argument("parameter '" + parameter + "': device '" +
+                                  name +
+                                  "' requested but this LibTorch sees no CUDA "
+                                  "device; use cpu");
+    }
+    if (device.has_index() &&
+        device.index() >= static_cast<int>(torch::cuda::device_count())) {
+      throw std::invalid_argument("parameter '" + parameter + "': device '" +
+                                  name + "' does not exist");
+    }
+  }
+  return device;
+}
+
+c10::Device ConfigureRuntime(const RuntimeOptions& options) {
+  if (options.intra_op_threads < 1) {
+    throw std::invalid_argument(
+        "parameter 'intra_op_threads' must be >= 1, got " +
+        std::to_string(options.intra_op_threads));
+  }
+  if (options.blas_threads < 0) {
+    throw std::invalid_argument("parameter 'blas_threads' must be >= 0, got " +
+                                std::to_string(options.blas_threads));
+  }
+  const c10::Device device = ParseDevice(options.device);
+  at::set_num_threads(options.intra_op_threads);
+  if (options.blas_threads > 0) {
+    if (BlasSetThreads set_threads = FindOpenBlasSetThreads()) {
+      set_threads(options.blas_threads);
+    }
+  }
+  return device;
+}
+
+bool BlasIsOpenBlas() { return FindOpenBlasSetThreads() != nullptr; }
+
+}  // namespace oril_learning

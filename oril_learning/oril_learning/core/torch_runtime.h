@@ -1,0 +1,39 @@
+// Device and thread settings of the learner, parsed from parameters and
+// applied once per process. ROS-free; every tool that runs LibTorch calls
+// ConfigureRuntime before building networks.
+#ifndef ORIL_LEARNING_CORE_TORCH_RUNTIME_H_
+#define ORIL_LEARNING_CORE_TORCH_RUNTIME_H_
+
+#include <c10/core/Device.h>
+
+#include <string>
+
+namespace oril_learning {
+
+struct RuntimeOptions {
+  // "cpu", "cuda" or "cuda:N". Default cpu.
+  std::string device = "cpu";
+  // ATen intra-op threads [count, >= 1]. Default 1: on 2 cores a training
+  // step of the 1024-wide MLP is faster on 1 thread than on 2, since ATen's
+  // and OpenBLAS's thread pools oversubscribe the cores.
+  int intra_op_threads = 1;
+  // OpenBLAS threads [count, >= 1, or 0 = leave as is]. Default 1.
+  int blas_threads = 1;
+};
+
+// Parses a device name; throws std::invalid_argument naming the parameter
+// when it is malformed or names CUDA on a machine without it.
+c10::Device ParseDevice(const std::string& name,
+                        const std::string& parameter = "device");
+
+// Applies thread counts (throws std::invalid_argument on counts < 1, naming
+// the option) and returns the parsed device.
+c10::Device ConfigureRuntime(const RuntimeOptions& options);
+
+// True when the BLAS that LibTorch loaded is OpenBLAS (the reference BLAS is
+// about 10x slower; see README "Performance").
+bool BlasIsOpenBlas();
+
+}  // namespace oril_learning
+
+#endif  // ORIL_LEARNING_CORE_TORCH_RUNTIME_H_

@@ -1,0 +1,691 @@
+#include "oril_learning/ros/bag_converter.h"
+
+#include <oril_msgs/EpisodeEvent.h>
+#include <oril_msgs/TaskStatus.h>
+#include <oril_msgs/robot_frames.h>
+#include <ros/serialization.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <tf2/buffer_core.h>
+#include <tf2/exceptions.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <numeric>
+#include <set>
+
+#include "oril_learning/core/step_alignment.h"
+#include "oril_learning/ros/msg_conversion.h"
+#include "oril_learning/safety/jaco_driver_command.h"
+
+namespace oril_learning {
+namespace {
+
+constexpr char kProprioKey[] = "proprio";
+// [s] longer than any recording: the tf cache never prunes.
+constexpr double kTfCacheSeconds = 1e6;
+
+// Messages of one observation topic, in stamp order after Sort().
+template <typename Value>
+struct Stream {
+  std::vector<int64_t> stamps;  // [ns]
+  std::vector<Value> values;
+
+  void Add(int64_t stamp, Value value) {
+    stamps.push_back(stamp);
+    values.push_back(std::move(value));
+  }
+  // Header stamps need not arrive in order; stable so ties keep bag order.
+  void Sort() {
+    std::vector<size_t> order(stamps.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return stamps[a] < stamps[b]; });
+    Stream sorted;
+    for (const size_t i : order) sorted.Add(stamps[i], std::move(values[i]));
+    *this = std::move(sorted);
+  }
+};
+
+// Inferred actions, from joint states (a joystick bag has no command topic;
+// the kinova driver's fingers take position goals): at each joint state k,
+// the velocity a joint reached over the next control period, i.e. the
+// velocity measured at joint state k+1, or for a joint in `position_rate`
+// (whose velocity is not measured) (q[k+1] - q[k]) / (t[k+1] - t[k]). The
+// last message has no successor and a repeated stamp no period: neither
+// gives an action. A sample is [positions..., velocities...] (JointSample).
+Stream<std::vector<float>> InferredVelocities(
+    const Stream<std::vector<float>>& samples,
+    const std::vector<bool>& position_rate) {
+  const size_t n = position_rate.size();
+  Stream<std::vector<float>> out;
+  for (size_t k = 0; k + 1 < samples.stamps.size(); ++k) {
+    const int64_t dt = samples.stamps[k + 1] - samples.stamps[k];
+    if (dt <= 0) continue;
+    const std::vector<float>& now = samples.values[k];
+    const std::vector<float>& next = samples.values[k + 1];
+    std::vector<float> velocity(n);
+    for (size_t j = 0; j < n; ++j) {
+      velocity[j] =
+          position_rate[j]
+              ? static_cast<float>((static_cast<double>(next[j]) - now[j]) /
+                                   (dt * 1e-9))
+              : next[n + j];
+    }
+    out.Add(samples.stamps[k], std::move(velocity));
+  }
+  return out;
+}
+
+// [positions..., velocities...] of `joints` in one joint state; velocities
+// only where measured (!position_rate), else 0.
+std::vector<float> JointSample(const sensor_msgs::JointState& msg,
+                               const std::vector<std::string>& joints,
+                               const std::vector<bool>& position_rate) {
+  std::vector<float> sample = ActionFromJointState(msg, joints, "position");
+  std::vector<std::string> measured;
+  for (size_t j = 0; j < joints.size(); ++j) {
+    if (!position_rate[j]) measured.push_back(joints[j]);
+  }
+  const std::vector<float> v =
+      measured.empty() ? std::vector<float>{}
+                       : ActionFromJointState(msg, measured, "velocity");
+  for (size_t j = 0, m = 0; j < joints.size(); ++j) {
+    sample.push_back(position_rate[j] ? 0.0f : v[m++]);
+  }
+  return sample;
+}
+
+std::vector<bool> PositionRateMask(const std::vector<std::string>& joints,
+                                   const ActionConfig& action) {
+  std::vector<bool> mask;
+  for (const std::string& joint : joints) {
+    mask.push_back(std::find(action.position_rate_joints.begin(),
+                             action.position_rate_joints.end(),
+                             joint) != action.position_rate_joints.end());
+  }
+  return mask;
+}
+
+// rosbag::Bag loads its encryptor through pluginlib, whose class loader
+// registry is not thread-safe: the bags of a parallel conversion are
+// constructed, opened and destroyed under one lock, and read without it.
+std::mutex& BagPluginMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+struct LockedBagDeleter {
+  void operator()(rosbag::Bag* bag) const {
+    std::lock_guard<std::mutex> lock(BagPluginMutex());
+    delete bag;
+  }
+};
+
+std::unique_ptr<rosbag::Bag, LockedBagDeleter> OpenBagLocked(
+    const std::string& path) {
+  std::lock_guard<std::mutex> lock(BagPluginMutex());
+  auto bag = std::make_unique<rosbag::Bag>();
+  bag->open(path, rosbag::bagmode::Read);  // throws: deleted under the lock
+  return std::unique_ptr<rosbag::Bag, LockedBagDeleter>(bag.release());
+}
+
+std::string StripSlash(const std::string& topic) {
+  return !topic.empty() && topic[0] == '/' ? topic.substr(1) : topic;
+}
+
+// The bag's topic a configured (usually relative) name refers to: the same
+// name up to a leading '/', else the one topic ending in "/<name>" (a robot
+// recorded in its namespace).
+std::string ResolveTopic(const std::map<std::string, std::string>& types,
+                         const std::string& bag, const std::string& wanted,
+                         const std::string& config_key) {
+  const std::string name = StripSlash(wanted);
+  std::vector<std::string> suffix_matches;
+  for (const auto& [topic, type] : types) {
+    (void)type;
+    if (StripSlash(topic) == name) return topic;
+    const std::string stripped = StripSlash(topic);
+    if (stripped.size() > name.size() &&
+        stripped.compare(stripped.size() - name.size() - 1, name.size() + 1,
+                         "/" + name) == 0) {
+      suffix_matches.push_back(topic);
+    }
+  }
+  if (suffix_matches.size() == 1) return suffix_matches.front();
+  if (suffix_matches.empty()) {
+    throw BagConversionError(
+        bag, wanted,
+        "the bag has no such topic (configured as '" + config_key + "')");
+  }
+  std::string all;
+  for (const std::string& t : suffix_matches) all += " " + t;
+  throw BagConversionError(bag, wanted,
+                           "the name is ambiguous in this bag:" + all);
+}
+
+// The namespace a configured name was found in: "robot_1" for
+// "/robot_1/joint_states" found as "joint_states"; "" when it matched
+// as it is.
+std::string NamespaceOf(const std::string& resolved,
+                        const std::string& wanted) {
+  const std::string found = StripSlash(resolved);
+  const std::string name = StripSlash(wanted);
+  if (found.size() <= name.size() + 1) return "";
+  return found.substr(0, found.size() - name.size() - 1);
+}
+
+// The remedy beside the error: a bag cut short (crash, full disk, killed
+// recorder) still holds every closed chunk.
+std::string UnreadableBag(const std::string& path, const std::string& what) {
+  return "unreadable bag: " + what +
+         ". If it was cut short, its closed chunks can be saved: `rosbag "
+         "reindex " +
+         path +
+         "` (keeps the original as .orig.bag); a recorder's leftover "
+         "<id>.bag.active: `rosrun oril_recorder oril_dataset recover <dir>`";
+}
+
+// A configured frame as this bag names it: the robot's frame
+// (oril_msgs::RobotFrame, e.g. "robot_1/base_link") when the bag's tf holds
+// it, else the frame as configured (one shared by all robots, "world").
+std::string ResolveFrame(const tf2::BufferCore& buffer, const std::string& ns,
+                         const std::string& frame) {
+  const std::string prefixed = oril_msgs::RobotFrame(ns, frame);
+  return buffer._frameExists(prefixed) ? prefixed : frame;
+}
+
+void CheckType(const std::map<std::string, std::string>& types,
+               const std::string& bag, const std::string& topic,
+               const std::string& expected) {
+  const std::string& actual = types.at(topic);
+  if (actual != expected) {
+    throw BagConversionError(bag, topic,
+                             "has type " + actual + ", expected " + expected);
+  }
+}
+
+int64_t Nanoseconds(const ros::Time& time) {
+  return static_cast<int64_t>(time.toNSec());
+}
+
+// A message's stamp: its header's, or the bag's receive time without one.
+template <typename M>
+int64_t StampOf(const M& msg, const rosbag::MessageInstance& instance) {
+  return msg.header.stamp.isZero() ? Nanoseconds(instance.getTime())
+                                   : Nanoseconds(msg.header.stamp);
+}
+
+// Wraps a conversion so its std::invalid_argument names bag, topic and time.
+template <typename F>
+auto Converted(const std::string& bag, const std::string& topic, int64_t stamp,
+               F&& convert) {
+  try {
+    return convert();
+  } catch (const std::invalid_argument& error) {
+    throw BagConversionError(
+        bag, topic,
+        "message at t=" + std::to_string(stamp * 1e-9) + " s: " + error.what());
+  }
+}
+
+struct EpisodeSpan {
+  oril_msgs::EpisodeEvent start;
+  // [ns], half-open [begin, end): a step stamped at END answers the next
+  // episode's first observation (a simulator's END and the next START share
+  // a stamp, and a bag closed late holds that step too).
+  int64_t begin = 0, end = 0;
+  int outcome = -1;
+  bool complete = false;
+};
+
+// Cuts the recording at START/END events; without events, one span.
+std::vector<EpisodeSpan> EpisodeSpans(
+    std::vector<oril_msgs::EpisodeEvent> events, const std::string& bag) {
+  std::vector<EpisodeSpan> spans;
+  if (events.empty()) {
+    EpisodeSpan whole;
+    std::string stem = bag.substr(bag.find_last_of('/') + 1);
+    if (stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".bag") == 0) {
+      stem.resize(stem.size() - 4);
+    }
+    whole.start.episode_id = stem;
+    whole.begin = INT64_MIN;
+    whole.end = INT64_MAX;
+    whole.complete = true;
+    spans.push_back(whole);
+    return spans;
+  }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const auto& a, const auto& b) {
+                     return a.header.stamp < b.header.stamp;
+                   });
+  std::optional<EpisodeSpan> open;
+  for (const oril_msgs::EpisodeEvent& event : events) {
+    if (event.event == oril_msgs::EpisodeEvent::START) {
+      if (open) {  // START while open: the earlier one was cut off
+        open->end = Nanoseconds(event.header.stamp);
+        spans.push_back(*open);
+      }
+      open = EpisodeSpan{event, Nanoseconds(event.header.stamp), INT64_MAX, -1,
+                         false};
+    } else if (event.event == oril_msgs::EpisodeEvent::END && open &&
+               event.episode_id == open->start.episode_id) {
+      open->end = Nanoseconds(event.header.stamp);
+      open->outcome = event.outcome;
+      open->complete = true;
+      spans.push_back(*open);
+      open.reset();
+    }
+    // An END without its START has no steps to close: it is ignored.
+  }
+  if (open) spans.push_back(*open);
+  return spans;
+}
+
+// Percentiles of one stream's ages over an episode's kept steps.
+StreamAge SummariseAges(const std::string& topic, std::vector<int64_t> ages) {
+  StreamAge out;
+  out.topic = topic;
+  if (ages.empty()) return out;
+  std::sort(ages.begin(), ages.end());
+  const auto at = [&ages](double q) {
+    const auto i =
+        static_cast<size_t>(q * static_cast<double>(ages.size() - 1));
+    return static_cast<double>(ages[i]) * 1e-9;
+  };
+  out.p50 = at(0.5);
+  out.p99 = at(0.99);
+  out.max = static_cast<double>(ages.back()) * 1e-9;
+  return out;
+}
+
+}  // namespace
+
+BagConversionError::BagConversionError(const std::string& bag,
+                                       const std::string& topic,
+                                       const std::string& why)
+    : std::runtime_error("bag '" + bag + "'" +
+                         (topic.empty() ? "" : ", topic '" + topic + "'") +
+                         ": " + why),
+      bag_(bag),
+      topic_(topic) {}
+
+ObservationSpec SpecFor(const DatasetConfig& config,
+                        const std::vector<int64_t>& vector_sizes) {
+  ObservationSpec spec;
+  spec.vector_keys.emplace_back(
+      kProprioKey, static_cast<int64_t>(config.proprio.joints.size() *
+                                        config.proprio.fields.size()));
+  for (size_t i = 0; i < config.vectors.size(); ++i) {
+    spec.vector_keys.emplace_back(config.vectors[i].key, vector_sizes.at(i));
+  }
+  for (const TransformConfig& transform : config.transforms) {
+    spec.vector_keys.emplace_back(transform.key, transform.size());
+  }
+  if (!config.image.topic.empty()) {
+    spec.image_key = "image";
+    spec.image_height = config.image.height;
+    spec.image_width = config.image.width;
+  }
+  return spec;
+}
+
+std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
+                                         const DatasetConfig& config,
+                                         std::vector<int64_t>* vector_sizes) {
+  vector_sizes->resize(config.vectors.size(), 0);
+  for (size_t i = 0; i < config.vectors.size(); ++i) {
+    if ((*vector_sizes)[i] == 0) (*vector_sizes)[i] = config.vectors[i].size;
+  }
+  try {
+    const std::unique_ptr<rosbag::Bag, LockedBagDeleter> owned =
+        OpenBagLocked(path);
+    rosbag::Bag& bag = *owned;
+
+    std::map<std::string, std::string> types;
+    {
+      rosbag::View everything(bag);
+      for (const rosbag::ConnectionInfo* c : everything.getConnections()) {
+        types[c->topic] = c->datatype;
+      }
+    }
+    const std::string proprio_topic = ResolveTopic(
+        types, path, config.proprio.topic, "observation.proprio.topic");
+    CheckType(types, path, proprio_topic, "sensor_msgs/JointState");
+    const std::string action_topic =
+        ResolveTopic(types, path, config.action.topic, "action.topic");
+    CheckType(types, path, action_topic, config.action.type);
+    std::vector<std::string> vector_topics;
+    for (const VectorTopicConfig& v : config.vectors) {
+      vector_topics.push_back(
+          ResolveTopic(types, path, v.topic, "observation.vectors." + v.key));
+      CheckType(types, path, vector_topics.back(), v.type);
+    }
+    std::string image_topic, reward_topic, episode_topic;
+    if (!config.image.topic.empty()) {
+      image_topic = ResolveTopic(types, path, config.image.topic,
+                                 "observation.image.topic");
+      if (types.at(image_topic) != "sensor_msgs/CompressedImage") {
+        CheckType(types, path, image_topic, "sensor_msgs/Image");
+      }
+    }
+    if (!config.reward_topic.empty()) {
+      reward_topic =
+          ResolveTopic(types, path, config.reward_topic, "reward_topic");
+      CheckType(types, path, reward_topic, "oril_msgs/TaskStatus");
+    }
+    try {
+      episode_topic =
+          ResolveTopic(types, path, config.episode_topic, "episode_topic");
+      CheckType(types, path, episode_topic, "oril_msgs/EpisodeEvent");
+    } catch (const BagConversionError&) {
+      episode_topic.clear();  // no events: the bag is one episode
+    }
+    std::vector<std::string> tf_topics;
+    if (!config.transforms.empty()) {
+      for (const char* tf : {"/tf", "/tf_static"}) {
+        if (types.count(tf)) tf_topics.push_back(tf);
+      }
+      if (tf_topics.empty()) {
+        throw BagConversionError(path, "/tf",
+                                 "the bag has no /tf or /tf_static, needed by "
+                                 "observation.transforms");
+      }
+    }
+
+    // The tf cache keeps every transform of the bag. A cache sized by the
+    // bag's duration would not: its record times need not span its stamps
+    // (a recorder may write a whole lockstep episode within one clock tick).
+    tf2::BufferCore tf_buffer{ros::Duration(kTfCacheSeconds)};
+
+    // inferred_samples: of action.inferred_joints, from the proprio topic.
+    Stream<std::vector<float>> proprio, actions, inferred_samples;
+    const std::vector<bool> action_mask =
+        PositionRateMask(config.action.joints, config.action);
+    const std::vector<bool> appended_mask =
+        PositionRateMask(config.action.inferred_joints, config.action);
+    Stream<float> rewards;
+    Stream<std::vector<uint8_t>> images;
+    std::vector<Stream<std::vector<float>>> vectors(config.vectors.size());
+    std::vector<oril_msgs::EpisodeEvent> events;
+
+    std::vector<std::string> wanted = {proprio_topic, action_topic};
+    for (const std::string& t : vector_topics) wanted.push_back(t);
+    for (const std::string& t : tf_topics) wanted.push_back(t);
+    for (const std::string& t : {image_topic, reward_topic, episode_topic}) {
+      if (!t.empty()) wanted.push_back(t);
+    }
+    rosbag::View view(bag, rosbag::TopicQuery(wanted));
+    for (const rosbag::MessageInstance& m : view) {
+      const std::string& topic = m.getTopic();
+      if (topic == proprio_topic || topic == action_topic) {
+        // One topic may be both (actions inferred from joint states).
+        if (topic == proprio_topic) {
+          const auto msg = m.instantiate<sensor_msgs::JointState>();
+          const int64_t t = StampOf(*msg, m);
+          proprio.Add(t, Converted(path, topic, t, [&] {
+                        return JointStateToVector(*msg, config.proprio.joints,
+                                                  config.proprio.fields);
+                      }));
+          if (!config.action.inferred_joints.empty()) {
+            inferred_samples.Add(t, Converted(path, topic, t, [&] {
+                                   return JointSample(
+                                       *msg, config.action.inferred_joints,
+                                       appended_mask);
+                                 }));
+          }
+        }
+        if (topic == action_topic) {
+          const ActionConfig& a = config.action;
+          if (a.type == "oril_msgs/ActionCommand") {
+            const auto msg = m.instantiate<oril_msgs::ActionCommand>();
+            const int64_t t = StampOf(*msg, m);
+            actions.Add(t, Converted(path, topic, t, [&] {
+                          return ActionFromCommand(*msg, a.joints);
+                        }));
+          } else if (a.type == kJointVelocityType) {
+            // No kinova_msgs here: the bytes, checked by the type's md5sum.
+            const int64_t t = Nanoseconds(m.getTime());
+            if (m.getMD5Sum() != kJointVelocityMd5) {
+              throw BagConversionError(
+                  path, topic,
+                  "kinova_msgs/JointVelocity with md5sum " + m.getMD5Sum() +
+                      ", expected the kinova-ros driver's " +
+                      kJointVelocityMd5);
+            }
+            std::vector<uint8_t> bytes(m.size());
+            ros::serialization::OStream stream(bytes.data(),
+                                               static_cast<uint32_t>(m.size()));
+            m.write(stream);
+            actions.Add(t, Converted(path, topic, t, [&] {
+                          return ActionFromKinovaJointVelocity(bytes,
+                                                               a.joints.size());
+                        }));
+          } else if (a.type == "sensor_msgs/JointState") {
+            const auto msg = m.instantiate<sensor_msgs::JointState>();
+            const int64_t t = StampOf(*msg, m);
+            actions.Add(t, Converted(path, topic, t, [&] {
+                          // Inferred: samples now, velocities below.
+                          return a.inferred()
+                                     ? JointSample(*msg, a.joints, action_mask)
+                                     : ActionFromJointState(
+                                           *msg, a.joints, a.joint_state_field);
+                        }));
+          } else {
+            const auto msg = m.instantiate<std_msgs::Float64MultiArray>();
+            const int64_t t = Nanoseconds(m.getTime());
+            actions.Add(t, Converted(path, topic, t, [&] {
+                          return ActionFromMultiArray(*msg, a.joints);
+                        }));
+          }
+        }
+      } else if (topic == image_topic &&
+                 m.getDataType() == "sensor_msgs/CompressedImage") {
+        const auto msg = m.instantiate<sensor_msgs::CompressedImage>();
+        const int64_t t = StampOf(*msg, m);
+        images.Add(t, Converted(path, topic, t, [&] {
+                     return CompressedImageToRgb(*msg, config.image.width,
+                                                 config.image.height);
+                   }));
+      } else if (topic == image_topic) {
+        const auto msg = m.instantiate<sensor_msgs::Image>();
+        const int64_t t = StampOf(*msg, m);
+        images.Add(t, Converted(path, topic, t, [&] {
+                     return ImageToRgb(*msg, config.image.width,
+                                       config.image.height);
+                   }));
+      } else if (topic == reward_topic) {
+        const auto msg = m.instantiate<oril_msgs::TaskStatus>();
+        rewards.Add(StampOf(*msg, m), msg->reward);
+      } else if (topic == episode_topic) {
+        events.push_back(*m.instantiate<oril_msgs::EpisodeEvent>());
+      } else if (topic == "/tf" || topic == "/tf_static") {
+        const auto msg = m.instantiate<tf2_msgs::TFMessage>();
+        for (const geometry_msgs::TransformStamped& t : msg->transforms) {
+          tf_buffer.setTransform(t, "bag", topic == "/tf_static");
+        }
+      } else {
+        for (size_t i = 0; i < vector_topics.size(); ++i) {
+          if (topic != vector_topics[i]) continue;
+          int64_t t = Nanoseconds(m.getTime());
+          std::vector<float> values;
+          if (config.vectors[i].type == "geometry_msgs/PoseArray") {
+            const auto msg = m.instantiate<geometry_msgs::PoseArray>();
+            t = StampOf(*msg, m);
+            values = Converted(path, topic, t,
+                               [&] { return PoseArrayToVector(*msg); });
+          } else if (config.vectors[i].type == "std_msgs/Float64MultiArray") {
+            const auto msg = m.instantiate<std_msgs::Float64MultiArray>();
+            values = Converted(path, topic, t,
+                               [&] { return MultiArrayToVector(*msg); });
+          } else {
+            const auto msg = m.instantiate<std_msgs::Float32MultiArray>();
+            values = Converted(path, topic, t,
+                               [&] { return MultiArrayToVector(*msg); });
+          }
+          int64_t& size = (*vector_sizes)[i];
+          if (size == 0) size = static_cast<int64_t>(values.size());
+          if (static_cast<int64_t>(values.size()) != size) {
+            throw BagConversionError(
+                path, topic,
+                "message at t=" + std::to_string(t * 1e-9) + " s has " +
+                    std::to_string(values.size()) + " values, expected " +
+                    std::to_string(size));
+          }
+          vectors[i].Add(t, std::move(values));
+        }
+      }
+    }
+
+    proprio.Sort();
+    actions.Sort();
+    if (config.action.inferred()) {
+      actions = InferredVelocities(actions, action_mask);
+    }
+    inferred_samples.Sort();
+    const Stream<std::vector<float>> inferred_rates =
+        InferredVelocities(inferred_samples, appended_mask);
+    images.Sort();
+    rewards.Sort();
+    for (auto& v : vectors) v.Sort();
+    if (actions.stamps.empty()) {
+      throw BagConversionError(path, action_topic, "holds no messages");
+    }
+
+    // Frames of a namespaced robot carry its namespace as prefix.
+    const std::string robot_ns =
+        NamespaceOf(proprio_topic, config.proprio.topic);
+    std::vector<std::pair<std::string, std::string>> frames;
+    for (const TransformConfig& tc : config.transforms) {
+      frames.emplace_back(ResolveFrame(tf_buffer, robot_ns, tc.parent),
+                          ResolveFrame(tf_buffer, robot_ns, tc.child));
+    }
+
+    const int64_t tolerance =
+        static_cast<int64_t>(config.alignment_tolerance * 1e9);
+    const int64_t image_max_age =
+        static_cast<int64_t>(config.image.max_age * 1e9);
+    std::vector<ConvertedEpisode> episodes;
+    for (const EpisodeSpan& span : EpisodeSpans(events, path)) {
+      ConvertedEpisode episode;
+      episode.id = span.start.episode_id;
+      episode.bag = path;
+      episode.source = span.start.source;
+      episode.task = span.start.task;
+      episode.robot = robot_ns;
+      episode.outcome = span.outcome;
+      episode.complete = span.complete;
+      const auto drop = [&episode](const std::string& reason) {
+        if (episode.dropped_steps++ == 0) episode.drop_reason = reason;
+      };
+      // Ages of the messages used, per stream: proprio, vectors, image.
+      std::vector<std::vector<int64_t>> ages(vectors.size() + 2);
+      std::vector<int64_t> step_ages(ages.size(), 0);
+      for (size_t a = 0; a < actions.stamps.size(); ++a) {
+        const int64_t t = actions.stamps[a];
+        if (t < span.begin || t >= span.end) continue;
+        ConvertedStep step;
+        step.stamp = t;
+        step.action = actions.values[a];
+        if (!config.action.inferred_joints.empty()) {
+          // The joint-state period [t_k, t_k+1) holding the step.
+          const int64_t r = LatestAtOrBefore(
+              inferred_rates.stamps, t, std::numeric_limits<int64_t>::max());
+          if (r < 0 || t >= inferred_samples.stamps.back()) {
+            drop("no " + proprio_topic +
+                 " period around the step for action.inferred_joints");
+            continue;
+          }
+          step.action.insert(step.action.end(),
+                             inferred_rates.values[r].begin(),
+                             inferred_rates.values[r].end());
+        }
+        const int64_t p = LatestAtOrBefore(proprio.stamps, t, tolerance);
+        if (p < 0) {
+          drop("no " + proprio_topic + " within tolerance");
+          continue;
+        }
+        step.observation.vectors[kProprioKey] = proprio.values[p];
+        step_ages[0] = t - proprio.stamps[p];
+        bool ok = true;
+        for (size_t i = 0; i < vectors.size() && ok; ++i) {
+          const int64_t v = LatestAtOrBefore(vectors[i].stamps, t, tolerance);
+          if (v < 0) {
+            drop("no " + vector_topics[i] + " within tolerance");
+            ok = false;
+          } else {
+            step.observation.vectors[config.vectors[i].key] =
+                vectors[i].values[v];
+            step_ages[1 + i] = t - vectors[i].stamps[v];
+          }
+        }
+        for (size_t i = 0; i < config.transforms.size() && ok; ++i) {
+          const auto& [parent, child] = frames[i];
+          try {
+            ros::Time stamp;
+            stamp.fromNSec(static_cast<uint64_t>(t));
+            step.observation.vectors[config.transforms[i].key] =
+                TransformToVector(
+                    tf_buffer.lookupTransform(parent, child, stamp),
+                    config.transforms[i].rotation);
+          } catch (const tf2::TransformException& error) {
+            drop("tf " + parent + " -> " + child + ": " + error.what());
+            ok = false;
+          }
+        }
+        if (ok && !image_topic.empty()) {
+          const int64_t i = LatestAtOrBefore(images.stamps, t, image_max_age);
+          if (i < 0) {
+            drop("no " + image_topic + " within image.max_age");
+            ok = false;
+          } else {
+            step.observation.image = images.values[i];
+            step_ages.back() = t - images.stamps[i];
+          }
+        }
+        if (!ok) continue;
+        episode.steps.push_back(std::move(step));
+        for (size_t k = 0; k < ages.size(); ++k) {
+          ages[k].push_back(step_ages[k]);
+        }
+      }
+      episode.ages.push_back(SummariseAges(proprio_topic, ages[0]));
+      for (size_t i = 0; i < vectors.size(); ++i) {
+        episode.ages.push_back(SummariseAges(vector_topics[i], ages[1 + i]));
+      }
+      if (!image_topic.empty()) {
+        episode.ages.push_back(SummariseAges(image_topic, ages.back()));
+      }
+      // Ground truth of (s_t, a_t, s_t+1) is the status of s_t+1; the last
+      // step has no successor and keeps its own.
+      if (!reward_topic.empty()) {
+        std::vector<ConvertedStep> kept;
+        for (size_t s = 0; s < episode.steps.size(); ++s) {
+          const int64_t next =
+              episode.steps[std::min(s + 1, episode.steps.size() - 1)].stamp;
+          const int64_t r = LatestAtOrBefore(rewards.stamps, next, tolerance);
+          if (r < 0) {
+            drop("no " + reward_topic + " within tolerance");
+            continue;
+          }
+          episode.steps[s].reward = rewards.values[r];
+          kept.push_back(std::move(episode.steps[s]));
+        }
+        episode.steps = std::move(kept);
+      }
+      if (!episode.steps.empty()) episodes.push_back(std::move(episode));
+    }
+    return episodes;
+  } catch (const rosbag::BagException& error) {
+    throw BagConversionError(path, "", UnreadableBag(path, error.what()));
+  } catch (const ros::Exception& error) {
+    throw BagConversionError(path, "", UnreadableBag(path, error.what()));
+  }
+}
+
+}  // namespace oril_learning

@@ -1,0 +1,198 @@
+#include "oril_learning/safety/jaco_driver_command.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+namespace oril_learning {
+
+const char kJointVelocityDefinition[] =
+    "float32 joint1\nfloat32 joint2\nfloat32 joint3\nfloat32 joint4\n"
+    "float32 joint5\nfloat32 joint6\nfloat32 joint7\n";
+
+// As genmsg writes a full definition: the message, then every type it uses.
+const char kFingerGoalDefinition[] =
+    "Header header\nactionlib_msgs/GoalID goal_id\nSetFingersPositionGoal "
+    "goal\n"
+    "\n================================================================"
+    "================\nMSG: std_msgs/Header\nuint32 seq\ntime stamp\n"
+    "string frame_id\n"
+    "\n================================================================"
+    "================\nMSG: actionlib_msgs/GoalID\ntime stamp\nstring id\n"
+    "\n================================================================"
+    "================\nMSG: kinova_msgs/SetFingersPositionGoal\n"
+    "FingerPosition fingers\n"
+    "\n================================================================"
+    "================\nMSG: kinova_msgs/FingerPosition\nfloat32 finger1\n"
+    "float32 finger2\nfloat32 finger3\n";
+
+namespace {
+
+constexpr double kDegPerRad = 180.0 / M_PI;
+constexpr size_t kArmJoints = 6;
+constexpr size_t kFingers = 3;
+
+void CheckNames(const std::vector<std::string>& names, size_t count,
+                const std::string& what) {
+  if (names.size() != count) {
+    throw std::invalid_argument(what + ": " + std::to_string(count) +
+                                " joint names expected, got " +
+                                std::to_string(names.size()));
+  }
+}
+
+template <typename T>
+void Append(std::vector<uint8_t>* out, T value) {
+  uint8_t bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));  // ROS 1 is little-endian
+  out->insert(out->end(), bytes, bytes + sizeof(T));
+}
+
+void AppendString(std::vector<uint8_t>* out, const std::string& s) {
+  Append<uint32_t>(out, static_cast<uint32_t>(s.size()));
+  out->insert(out->end(), s.begin(), s.end());
+}
+
+void AppendTime(std::vector<uint8_t>* out, int64_t ns) {
+  Append<uint32_t>(out, static_cast<uint32_t>(ns / 1000000000));
+  Append<uint32_t>(out, static_cast<uint32_t>(ns % 1000000000));
+}
+
+}  // namespace
+
+JacoDriverCommand::JacoDriverCommand(const JacoCommandOptions& options)
+    : options_(options), arm_(kArmJoints, 0.0), finger_(kFingers, 0.0) {
+  CheckNames(options_.arm_joints, kArmJoints, "arm_joints");
+  CheckNames(options_.finger_joints, kFingers, "finger_joints");
+  std::set<std::string> unique(options_.arm_joints.begin(),
+                               options_.arm_joints.end());
+  unique.insert(options_.finger_joints.begin(), options_.finger_joints.end());
+  if (unique.size() != kArmJoints + kFingers || unique.count("")) {
+    throw std::invalid_argument("joint names must be distinct and non-empty");
+  }
+  if (!(options_.command_timeout > 0.0) ||
+      !(options_.finger_rad_per_turn > 0.0) ||
+      !(options_.finger_max_turns > 0.0) ||
+      !(options_.finger_goal_period > 0.0) ||
+      !(options_.finger_goal_min_change >= 0.0)) {
+    throw std::invalid_argument(
+        "command_timeout, finger_rad_per_turn, finger_max_turns and "
+        "finger_goal_period must be > 0, finger_goal_min_change >= 0");
+  }
+}
+
+std::string JacoDriverCommand::SetCommand(const std::vector<std::string>& names,
+                                          const std::vector<double>& velocity,
+                                          double now) {
+  if (names.size() != velocity.size()) {
+    return std::to_string(names.size()) + " names but " +
+           std::to_string(velocity.size()) + " velocities";
+  }
+  const auto find = [&](const std::string& joint, double* out) {
+    const auto it = std::find(names.begin(), names.end(), joint);
+    if (it == names.end()) return "no joint '" + joint + "'";
+    const double v = velocity[static_cast<size_t>(it - names.begin())];
+    if (!std::isfinite(v)) return "a non-finite velocity for '" + joint + "'";
+    *out = v;
+    return std::string();
+  };
+  std::vector<double> arm(kArmJoints), finger(kFingers);
+  for (size_t i = 0; i < kArmJoints; ++i) {
+    const std::string problem = find(options_.arm_joints[i], &arm[i]);
+    if (!problem.empty()) return problem;
+  }
+  for (size_t i = 0; i < kFingers; ++i) {
+    const std::string problem = find(options_.finger_joints[i], &finger[i]);
+    if (!problem.empty()) return problem;
+  }
+  arm_ = arm;
+  finger_ = finger;
+  command_time_ = now;
+  return "";
+}
+
+void JacoDriverCommand::SetFingerPositions(
+    const std::array<double, 3>& radians) {
+  if (finger_target_) return;  // the target moves by commands from here on
+  FingerTurns turns{};
+  for (size_t i = 0; i < kFingers; ++i) {
+    if (!std::isfinite(radians[i])) return;
+    turns[i] =
+        static_cast<float>(std::clamp(radians[i] / options_.finger_rad_per_turn,
+                                      0.0, options_.finger_max_turns));
+  }
+  finger_target_ = turns;
+  finger_sent_ = turns;  // where the fingers are: no goal needed yet
+}
+
+double JacoDriverCommand::CommandAge(double now) const {
+  return command_time_ ? now - *command_time_
+                       : std::numeric_limits<double>::infinity();
+}
+
+JointVelocityDeg JacoDriverCommand::Tick(double now, bool enabled) {
+  const double dt = last_tick_ ? std::max(0.0, now - *last_tick_) : 0.0;
+  last_tick_ = now;
+  JointVelocityDeg out{};
+  if (!enabled || !(CommandAge(now) <= options_.command_timeout)) return out;
+  for (size_t i = 0; i < kArmJoints; ++i) {
+    out[i] = static_cast<float>(arm_[i] * kDegPerRad);
+  }
+  if (finger_target_) {
+    for (size_t i = 0; i < kFingers; ++i) {
+      const double turns =
+          (*finger_target_)[i] + finger_[i] * dt / options_.finger_rad_per_turn;
+      (*finger_target_)[i] =
+          static_cast<float>(std::clamp(turns, 0.0, options_.finger_max_turns));
+    }
+  }
+  return out;
+}
+
+std::optional<FingerTurns> JacoDriverCommand::FingerGoal(double now) {
+  if (!finger_target_) return std::nullopt;
+  if (finger_sent_time_ &&
+      now - *finger_sent_time_ < options_.finger_goal_period) {
+    return std::nullopt;
+  }
+  double moved = 0.0;
+  bool at_bound = false;  // fully open or closed: send it even if close
+  for (size_t i = 0; i < kFingers; ++i) {
+    const double target = (*finger_target_)[i];
+    const double change = std::abs(target - (*finger_sent_)[i]);
+    moved = std::max(moved, change);
+    at_bound |=
+        change > 0.0 && (target == 0.0 || target == options_.finger_max_turns);
+  }
+  if (moved == 0.0 || (moved < options_.finger_goal_min_change && !at_bound)) {
+    return std::nullopt;
+  }
+  finger_sent_ = finger_target_;
+  finger_sent_time_ = now;
+  return finger_target_;
+}
+
+std::vector<uint8_t> SerializeJointVelocity(const JointVelocityDeg& v) {
+  std::vector<uint8_t> out;
+  for (const float value : v) Append<float>(&out, value);
+  return out;
+}
+
+std::vector<uint8_t> SerializeFingerGoal(const FingerTurns& fingers,
+                                         int64_t stamp_ns,
+                                         const std::string& frame_id,
+                                         const std::string& goal_id) {
+  std::vector<uint8_t> out;
+  Append<uint32_t>(&out, 0);  // header.seq (roscpp numbers it)
+  AppendTime(&out, stamp_ns);
+  AppendString(&out, frame_id);
+  AppendTime(&out, stamp_ns);  // goal_id.stamp
+  AppendString(&out, goal_id);
+  for (const float value : fingers) Append<float>(&out, value);
+  return out;
+}
+
+}  // namespace oril_learning
