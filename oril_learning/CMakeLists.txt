@@ -73,6 +73,7 @@ add_library(${PROJECT_NAME}_ros
   oril_learning/ros/bag_dataset.cpp
   oril_learning/ros/learner.cpp
   oril_learning/ros/msg_conversion.cpp
+  oril_learning/ros/observation_streams.cpp
 )
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PUBLIC
   ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})

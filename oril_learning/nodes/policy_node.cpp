@@ -13,11 +13,13 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "oril_learning/core/torch_runtime.h"
 #include "oril_learning/deploy/policy_runner.h"
 #include "oril_learning/ros/msg_conversion.h"
+#include "oril_learning/ros/vector_messages.h"
 
 namespace oril_learning {
 namespace {
@@ -92,11 +94,13 @@ PolicyRunnerOptions LoadOptions(const ros::NodeHandle& pnh,
   pnh.param("alignment_tolerance", o.alignment_tolerance,
             o.alignment_tolerance);
   pnh.param("frame_prefix", o.frame_prefix, o.frame_prefix);
-  o.safety.max_velocity =
-      NumberList(pnh, "max_velocity", o.safety.max_velocity);
-  pnh.param("max_delta", o.safety.max_delta, o.safety.max_delta);
-  pnh.param("observation_timeout", o.safety.observation_timeout,
-            o.safety.observation_timeout);
+  VisitSafetyKeys(o.safety, [&pnh](const char* key, auto& value) {
+    if constexpr (std::is_same_v<decltype(value), std::vector<double>&>) {
+      value = NumberList(pnh, key, value);
+    } else {
+      pnh.param(key, value, value);
+    }
+  });
   o.seed = static_cast<uint64_t>(seed);
   try {
     o.trigger = ParseTrigger(trigger);
@@ -188,14 +192,10 @@ class PolicyNode {
       const auto vector = [&r, i](const auto& m, const RunnerTime& t) {
         return r.OnVector(i, m, t);
       };
-      const VectorTopicConfig& v = config.vectors[i];
-      if (v.type == "geometry_msgs/PoseArray") {
-        Feed<geometry_msgs::PoseArray>(v.topic, kQueue, vector);
-      } else if (v.type == "std_msgs/Float64MultiArray") {
-        Feed<std_msgs::Float64MultiArray>(v.topic, kQueue, vector);
-      } else {
-        Feed<std_msgs::Float32MultiArray>(v.topic, kQueue, vector);
-      }
+      DispatchVectorType(config.vectors[i].type, [&](auto type) {
+        Feed<typename decltype(type)::Type>(config.vectors[i].topic, kQueue,
+                                            vector);
+      });
     }
     if (!config.transforms.empty()) {
       Feed<tf2_msgs::TFMessage>(

@@ -72,8 +72,8 @@ class ObservationAssemblerTest : public ::testing::Test {
         assembler->AddCompressedImage(
             *m.instantiate<sensor_msgs::CompressedImage>(), receipt);
       } else if (m.getTopic() == "/object_poses") {
-        assembler->AddPoseArray(0, *m.instantiate<geometry_msgs::PoseArray>(),
-                                receipt);
+        assembler->AddVector(0, *m.instantiate<geometry_msgs::PoseArray>(),
+                             receipt);
       } else if (m.getTopic() == "/tf") {
         assembler->AddTf(*m.instantiate<tf2_msgs::TFMessage>(), false);
       }
@@ -195,7 +195,7 @@ TEST_F(ObservationAssemblerTest, OtherObjectCountIsASpecMismatch) {
   geometry_msgs::PoseArray poses;
   poses.poses.resize(3);
   try {
-    assembler.AddPoseArray(0, poses, 0);
+    assembler.AddVector(0, poses, 0);
     FAIL() << "no mismatch";
   } catch (const SpecMismatch& e) {
     EXPECT_EQ(e.topic(), "object_poses");

@@ -4,6 +4,7 @@
 // and one object pose; time is given, never read.
 #include "oril_learning/deploy/policy_runner.h"
 
+#include <geometry_msgs/PoseArray.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -144,15 +144,9 @@ class SimBridge {
       throw std::invalid_argument("~max_step_rate must be >= 0 [steps/s]");
     }
     pnh.param("command_timeout", o.command_timeout, o.command_timeout);
-    pnh.param("control_period", o.sim.control_period, o.sim.control_period);
-    pnh.param("timestep", o.sim.scene.timestep, o.sim.scene.timestep);
-    pnh.param("episode_length", o.sim.episode_length, o.sim.episode_length);
-    pnh.param("success_fraction", o.sim.success_fraction,
-              o.sim.success_fraction);
-    pnh.param("image_width", o.sim.scene.image_width, o.sim.scene.image_width);
-    pnh.param("image_height", o.sim.scene.image_height,
-              o.sim.scene.image_height);
-    pnh.param("fast_render", o.sim.scene.fast_render, o.sim.scene.fast_render);
+    VisitSimKeys(o.sim, [&pnh](const char* key, auto& value) {
+      pnh.param(key, value, value);
+    });
     pnh.param("compressed_format", o.compressed_format, o.compressed_format);
     if (o.compressed_format != "jpeg" && o.compressed_format != "png") {
       throw std::invalid_argument(

@@ -174,19 +174,16 @@ class InProcessPolicy {
 
 void ReadSimConfig(const std::string& path, SimEvaluationOptions* options) {
   const YAML::Node root = LoadYaml(path);
-  sim::SimOptions& s = options->sim;
-  ReadKey(root, path, "control_period", &s.control_period);
-  ReadKey(root, path, "timestep", &s.scene.timestep);
-  ReadKey(root, path, "success_fraction", &s.success_fraction);
-  ReadKey(root, path, "image_width", &s.scene.image_width);
-  ReadKey(root, path, "image_height", &s.scene.image_height);
-  ReadKey(root, path, "fast_render", &s.scene.fast_render);
+  sim::VisitSimKeys(options->sim, [&](const char* key, auto& value) {
+    ReadKey(root, path, key, &value);
+  });
 }
 
 void ReadDeployConfig(const std::string& path, SimEvaluationOptions* options) {
   const YAML::Node root = LoadYaml(path);
-  ReadKey(root, path, "max_velocity", &options->safety.max_velocity);
-  ReadKey(root, path, "max_delta", &options->safety.max_delta);
+  ol::VisitSafetyKeys(options->safety, [&](const char* key, auto& value) {
+    ReadKey(root, path, key, &value);
+  });
 }
 
 std::vector<sim::EpisodeResult> EvaluatePolicyInSim(

@@ -1,18 +1,21 @@
 #include "oril_learning/deploy/observation_assembler.h"
 
-#include <tf2/exceptions.h>
-
 #include <algorithm>
 
-#include "oril_learning/core/step_alignment.h"
 #include "oril_learning/ros/bag_converter.h"
 #include "oril_learning/ros/msg_conversion.h"
+#include "oril_learning/ros/vector_messages.h"
 
 namespace oril_learning {
 namespace {
 
-constexpr char kProprioKey[] = "proprio";  // as the bag converter names it
-constexpr int64_t kPoseSize = 7;           // x y z qx qy qz qw
+// How failures name the streams: as configured (the node's relative names).
+std::vector<std::string> ConfiguredTopics(const DatasetConfig& config) {
+  std::vector<std::string> topics = {config.proprio.topic};
+  for (const VectorTopicConfig& v : config.vectors) topics.push_back(v.topic);
+  topics.push_back(config.image.topic);
+  return topics;
+}
 
 std::string Join(const std::vector<std::string>& names) {
   std::string out;
@@ -46,11 +49,7 @@ ObservationAssembler::ObservationAssembler(const DatasetConfig& config,
                                            size_t history)
     : config_(config),
       spec_(spec),
-      history_(std::max<size_t>(history, 1)),
-      tolerance_(static_cast<int64_t>(config.alignment_tolerance * 1e9)),
-      image_max_age_(static_cast<int64_t>(config.image.max_age * 1e9)),
-      vectors_(config.vectors.size()),
-      tf_(ros::Duration(kTfCacheTime)) {
+      streams_(config, ConfiguredTopics(config), history, kTfCacheTime) {
   // The spec's vector sizes for the config's vector topics, in key order.
   std::vector<int64_t> sizes;
   for (const VectorTopicConfig& v : config.vectors) {
@@ -88,18 +87,6 @@ int64_t ObservationAssembler::vector_size(size_t vector) const {
   return 0;
 }
 
-void ObservationAssembler::Insert(Stream* stream, Entry entry) {
-  // Usually in order; a late message goes to its place.
-  auto at = stream->end();
-  while (at != stream->begin() && std::prev(at)->stamp > entry.stamp) --at;
-  if (at != stream->begin() && std::prev(at)->stamp == entry.stamp) {
-    *std::prev(at) = std::move(entry);  // a republished step: same stamp
-  } else {
-    stream->insert(at, std::move(entry));
-  }
-  while (stream->size() > history_) stream->pop_front();
-}
-
 void ObservationAssembler::AddJointState(const sensor_msgs::JointState& message,
                                          int64_t receipt) {
   const std::string& topic = config_.proprio.topic;
@@ -123,99 +110,48 @@ void ObservationAssembler::AddJointState(const sensor_msgs::JointState& message,
                              std::to_string(message.name.size()) + " names");
     }
   }
-  Entry entry;
-  entry.stamp = StampOr(message.header.stamp, receipt);
+  StreamEntry entry;
   try {
     entry.values = JointStateToVector(message, config_.proprio.joints,
                                       config_.proprio.fields);
   } catch (const std::invalid_argument&) {
     entry.finite = false;  // names and sizes were checked: a NaN or inf
   }
-  Insert(&proprio_, std::move(entry));
+  streams_.AddProprio(StampOr(message.header.stamp, receipt), std::move(entry));
 }
 
-void ObservationAssembler::AddVector(size_t vector, std::vector<float> values,
-                                     bool finite, int64_t stamp) {
-  Entry entry;
-  entry.stamp = stamp;
-  entry.values = std::move(values);
-  entry.finite = finite;
-  Insert(&vectors_.at(vector), std::move(entry));
-}
-
-void ObservationAssembler::AddPoseArray(size_t vector,
-                                        const geometry_msgs::PoseArray& message,
-                                        int64_t receipt) {
+template <typename M>
+void ObservationAssembler::AddVector(size_t vector, const M& message,
+                                     int64_t receipt) {
   const int64_t expected = vector_size(vector);
-  const int64_t got = static_cast<int64_t>(message.poses.size()) * kPoseSize;
+  const int64_t got = VectorSize(message);
   if (got != expected) {
     throw SpecMismatch(config_.vectors.at(vector).topic,
-                       std::to_string(expected / kPoseSize) + " poses (" +
-                           std::to_string(expected) + " values)",
-                       std::to_string(message.poses.size()) + " poses (" +
-                           std::to_string(got) + " values)");
+                       DescribeVectorSize<M>(expected),
+                       DescribeVectorSize<M>(got));
   }
-  std::vector<float> values;
-  bool finite = true;
+  // Non-finite values are kept as such: the step goes out as a zero
+  // command, not an exception.
+  StreamEntry entry;
   try {
-    values = PoseArrayToVector(message);
+    entry.values = VectorValues(message);
   } catch (const std::invalid_argument&) {
-    finite = false;
+    entry.finite = false;
   }
-  AddVector(vector, std::move(values), finite,
-            StampOr(message.header.stamp, receipt));
+  streams_.AddVector(vector, VectorStamp(message, receipt), std::move(entry));
 }
 
-namespace {
-
-template <typename Array>
-void CheckArraySize(const Array& message, int64_t expected,
-                    const std::string& topic) {
-  const int64_t got = static_cast<int64_t>(message.data.size());
-  if (got != expected) {
-    throw SpecMismatch(topic, std::to_string(expected) + " values",
-                       std::to_string(got) + " values");
-  }
-}
-
-// The array's values, or empty with *finite false when one is NaN/inf (the
-// step then goes out as a zero command, not an exception).
-template <typename Array>
-std::vector<float> FiniteOrEmpty(const Array& message, bool* finite) {
-  try {
-    return MultiArrayToVector(message);
-  } catch (const std::invalid_argument&) {
-    *finite = false;
-    return {};
-  }
-}
-
-}  // namespace
-
-void ObservationAssembler::AddMultiArray(
-    size_t vector, const std_msgs::Float64MultiArray& message,
-    int64_t receipt) {
-  CheckArraySize(message, vector_size(vector),
-                 config_.vectors.at(vector).topic);
-  bool finite = true;
-  std::vector<float> values = FiniteOrEmpty(message, &finite);
-  AddVector(vector, std::move(values), finite, receipt);
-}
-
-void ObservationAssembler::AddMultiArray(
-    size_t vector, const std_msgs::Float32MultiArray& message,
-    int64_t receipt) {
-  CheckArraySize(message, vector_size(vector),
-                 config_.vectors.at(vector).topic);
-  bool finite = true;
-  std::vector<float> values = FiniteOrEmpty(message, &finite);
-  AddVector(vector, std::move(values), finite, receipt);
-}
+template void ObservationAssembler::AddVector(size_t,
+                                              const geometry_msgs::PoseArray&,
+                                              int64_t);
+template void ObservationAssembler::AddVector(
+    size_t, const std_msgs::Float64MultiArray&, int64_t);
+template void ObservationAssembler::AddVector(
+    size_t, const std_msgs::Float32MultiArray&, int64_t);
 
 void ObservationAssembler::AddImage(const sensor_msgs::Image& message,
                                     int64_t receipt) {
-  Entry entry;
-  entry.stamp = StampOr(message.header.stamp, receipt);
+  StreamEntry entry;
   try {
     entry.image = ImageToRgb(message, static_cast<int>(spec_.image_width),
                              static_cast<int>(spec_.image_height));
@@ -228,13 +164,12 @@ void ObservationAssembler::AddImage(const sensor_msgs::Image& message,
                            std::to_string(message.height) + " '" +
                            message.encoding + "' (" + error.what() + ")");
   }
-  Insert(&image_, std::move(entry));
+  streams_.AddImage(StampOr(message.header.stamp, receipt), std::move(entry));
 }
 
 void ObservationAssembler::AddCompressedImage(
     const sensor_msgs::CompressedImage& message, int64_t receipt) {
-  Entry entry;
-  entry.stamp = StampOr(message.header.stamp, receipt);
+  StreamEntry entry;
   try {
     entry.image =
         CompressedImageToRgb(message, static_cast<int>(spec_.image_width),
@@ -246,86 +181,17 @@ void ObservationAssembler::AddCompressedImage(
                            std::to_string(spec_.image_height),
                        "'" + message.format + "' (" + error.what() + ")");
   }
-  Insert(&image_, std::move(entry));
+  streams_.AddImage(StampOr(message.header.stamp, receipt), std::move(entry));
 }
 
 void ObservationAssembler::AddTf(const tf2_msgs::TFMessage& message,
                                  bool is_static) {
-  for (const geometry_msgs::TransformStamped& t : message.transforms) {
-    try {
-      tf_.setTransform(t, "live", is_static);
-    } catch (const tf2::TransformException&) {
-      // A malformed transform is tf2's to report; the lookup then fails.
-    }
-  }
-}
-
-const ObservationAssembler::Entry* ObservationAssembler::Find(
-    const Stream& stream, int64_t t, int64_t max_age) const {
-  std::vector<int64_t> stamps;
-  stamps.reserve(stream.size());
-  for (const Entry& e : stream) stamps.push_back(e.stamp);
-  const int64_t i = LatestAtOrBefore(stamps, t, max_age);
-  return i < 0 ? nullptr : &stream[static_cast<size_t>(i)];
-}
-
-std::optional<AssembledObservation> ObservationAssembler::Assemble(
-    int64_t t, AssemblyFailure* failure, std::string* detail) const {
-  AssembledObservation out;
-  out.stamp = t;
-  out.oldest_stamp = t;
-  const auto use = [&](const Entry* entry, const std::string& topic) {
-    if (entry == nullptr) {
-      *failure = AssemblyFailure::kMissing;
-      *detail = "no " + topic + " message stamped within its maximum age";
-      return false;
-    }
-    if (!entry->finite) {
-      *failure = AssemblyFailure::kNonFinite;
-      *detail = topic + " holds NaN or inf";
-      return false;
-    }
-    out.oldest_stamp = std::min(out.oldest_stamp, entry->stamp);
-    return true;
-  };
-  const Entry* proprio = Find(proprio_, t, tolerance_);
-  if (!use(proprio, config_.proprio.topic)) return std::nullopt;
-  out.observation.vectors[kProprioKey] = proprio->values;
-  for (size_t i = 0; i < vectors_.size(); ++i) {
-    const Entry* entry = Find(vectors_[i], t, tolerance_);
-    if (!use(entry, config_.vectors[i].topic)) return std::nullopt;
-    out.observation.vectors[config_.vectors[i].key] = entry->values;
-  }
-  for (const TransformConfig& tc : config_.transforms) {
-    try {
-      ros::Time stamp;
-      stamp.fromNSec(static_cast<uint64_t>(t));
-      out.observation.vectors[tc.key] = TransformToVector(
-          tf_.lookupTransform(tc.parent, tc.child, stamp), tc.rotation);
-    } catch (const tf2::TransformException& error) {
-      *failure = AssemblyFailure::kMissing;
-      *detail = "tf " + tc.parent + " -> " + tc.child + ": " + error.what();
-      return std::nullopt;
-    } catch (const std::invalid_argument&) {
-      *failure = AssemblyFailure::kNonFinite;
-      *detail = "tf " + tc.parent + " -> " + tc.child + " holds NaN or inf";
-      return std::nullopt;
-    }
-  }
-  if (spec_.has_image()) {
-    const Entry* entry = Find(image_, t, image_max_age_);
-    if (!use(entry, config_.image.topic)) return std::nullopt;
-    out.observation.image = entry->image;
-  }
-  *failure = AssemblyFailure::kNone;
-  detail->clear();
-  return out;
+  streams_.AddTf(message, is_static);
 }
 
 std::vector<int64_t> ObservationAssembler::ProprioStamps() const {
-  std::vector<int64_t> stamps;
-  for (const Entry& e : proprio_) stamps.push_back(e.stamp);
-  return stamps;
+  const std::deque<int64_t>& stamps = streams_.proprio().stamps();
+  return std::vector<int64_t>(stamps.begin(), stamps.end());
 }
 
 }  // namespace oril_learning

@@ -1,6 +1,9 @@
 #include "oril_learning/deploy/policy_runner.h"
 
 #include <c10/core/GradMode.h>
+#include <geometry_msgs/PoseArray.h>
+#include <std_msgs/Float32MultiArray.h>
+#include <std_msgs/Float64MultiArray.h>
 
 #include <chrono>
 #include <cmath>
@@ -145,29 +148,21 @@ RunnerCommands PolicyRunner::OnJointState(
   return out;
 }
 
-RunnerCommands PolicyRunner::OnVector(size_t vector,
-                                      const geometry_msgs::PoseArray& m,
+template <typename M>
+RunnerCommands PolicyRunner::OnVector(size_t vector, const M& m,
                                       const RunnerTime& now) {
   return Receive(1 + vector, now, [&](int64_t receipt) {
-    assembler_->AddPoseArray(vector, m, receipt);
+    assembler_->AddVector(vector, m, receipt);
   });
 }
 
-RunnerCommands PolicyRunner::OnVector(size_t vector,
-                                      const std_msgs::Float64MultiArray& m,
-                                      const RunnerTime& now) {
-  return Receive(1 + vector, now, [&](int64_t receipt) {
-    assembler_->AddMultiArray(vector, m, receipt);
-  });
-}
-
-RunnerCommands PolicyRunner::OnVector(size_t vector,
-                                      const std_msgs::Float32MultiArray& m,
-                                      const RunnerTime& now) {
-  return Receive(1 + vector, now, [&](int64_t receipt) {
-    assembler_->AddMultiArray(vector, m, receipt);
-  });
-}
+template RunnerCommands PolicyRunner::OnVector(size_t,
+                                               const geometry_msgs::PoseArray&,
+                                               const RunnerTime&);
+template RunnerCommands PolicyRunner::OnVector(
+    size_t, const std_msgs::Float64MultiArray&, const RunnerTime&);
+template RunnerCommands PolicyRunner::OnVector(
+    size_t, const std_msgs::Float32MultiArray&, const RunnerTime&);
 
 RunnerCommands PolicyRunner::OnImage(const sensor_msgs::Image& m,
                                      const RunnerTime& now) {

@@ -107,12 +107,9 @@ class PolicyRunner {
   // it for good: zeros only from then on.
   RunnerCommands OnJointState(const sensor_msgs::JointState& message,
                               const RunnerTime& now);
-  RunnerCommands OnVector(size_t vector, const geometry_msgs::PoseArray& m,
-                          const RunnerTime& now);
-  RunnerCommands OnVector(size_t vector, const std_msgs::Float64MultiArray& m,
-                          const RunnerTime& now);
-  RunnerCommands OnVector(size_t vector, const std_msgs::Float32MultiArray& m,
-                          const RunnerTime& now);
+  // M: a vector message type (vector_messages.h) of config.vectors[vector].
+  template <typename M>
+  RunnerCommands OnVector(size_t vector, const M& m, const RunnerTime& now);
   RunnerCommands OnImage(const sensor_msgs::Image& m, const RunnerTime& now);
   RunnerCommands OnImage(const sensor_msgs::CompressedImage& m,
                          const RunnerTime& now);

@@ -6,8 +6,6 @@
 #include <ros/serialization.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
-#include <tf2/buffer_core.h>
-#include <tf2/exceptions.h>
 #include <tf2_msgs/TFMessage.h>
 
 #include <algorithm>
@@ -20,16 +18,19 @@
 
 #include "oril_learning/core/step_alignment.h"
 #include "oril_learning/ros/msg_conversion.h"
+#include "oril_learning/ros/observation_streams.h"
+#include "oril_learning/ros/vector_messages.h"
 #include "oril_learning/safety/jaco_driver_command.h"
 
 namespace oril_learning {
 namespace {
 
-constexpr char kProprioKey[] = "proprio";
 // [s] longer than any recording: the tf cache never prunes.
 constexpr double kTfCacheSeconds = 1e6;
 
-// Messages of one observation topic, in stamp order after Sort().
+// Messages of one action-side topic (commands, inferred samples, rewards),
+// in stamp order after Sort(). Unlike an observation stream
+// (ObservationStreams), every message is kept: each command is a step.
 template <typename Value>
 struct Stream {
   std::vector<int64_t> stamps;  // [ns]
@@ -193,10 +194,10 @@ std::string UnreadableBag(const std::string& path, const std::string& what) {
 // A configured frame as this bag names it: the robot's frame
 // (oril_msgs::RobotFrame, e.g. "robot_1/base_link") when the bag's tf holds
 // it, else the frame as configured (one shared by all robots, "world").
-std::string ResolveFrame(const tf2::BufferCore& buffer, const std::string& ns,
-                         const std::string& frame) {
+std::string ResolveFrame(const ObservationStreams& streams,
+                         const std::string& ns, const std::string& frame) {
   const std::string prefixed = oril_msgs::RobotFrame(ns, frame);
-  return buffer._frameExists(prefixed) ? prefixed : frame;
+  return streams.HasFrame(prefixed) ? prefixed : frame;
 }
 
 void CheckType(const std::map<std::string, std::string>& types,
@@ -287,6 +288,102 @@ std::vector<EpisodeSpan> EpisodeSpans(
   return spans;
 }
 
+// The bag's topics for what the config reads, each checked for its type.
+struct BagTopics {
+  std::string proprio, action, image, reward, episode;  // "" = none
+  std::vector<std::string> vectors, tf;
+};
+
+BagTopics ResolveBagTopics(const std::map<std::string, std::string>& types,
+                           const std::string& path,
+                           const DatasetConfig& config) {
+  BagTopics t;
+  t.proprio = ResolveTopic(types, path, config.proprio.topic,
+                           "observation.proprio.topic");
+  CheckType(types, path, t.proprio, "sensor_msgs/JointState");
+  t.action = ResolveTopic(types, path, config.action.topic, "action.topic");
+  CheckType(types, path, t.action, config.action.type);
+  for (const VectorTopicConfig& v : config.vectors) {
+    t.vectors.push_back(
+        ResolveTopic(types, path, v.topic, "observation.vectors." + v.key));
+    CheckType(types, path, t.vectors.back(), v.type);
+  }
+  if (!config.image.topic.empty()) {
+    t.image = ResolveTopic(types, path, config.image.topic,
+                           "observation.image.topic");
+    if (types.at(t.image) != "sensor_msgs/CompressedImage") {
+      CheckType(types, path, t.image, "sensor_msgs/Image");
+    }
+  }
+  if (!config.reward_topic.empty()) {
+    t.reward = ResolveTopic(types, path, config.reward_topic, "reward_topic");
+    CheckType(types, path, t.reward, "oril_msgs/TaskStatus");
+  }
+  try {
+    t.episode =
+        ResolveTopic(types, path, config.episode_topic, "episode_topic");
+    CheckType(types, path, t.episode, "oril_msgs/EpisodeEvent");
+  } catch (const BagConversionError&) {
+    t.episode.clear();  // no events: the bag is one episode
+  }
+  if (!config.transforms.empty()) {
+    for (const char* tf : {"/tf", "/tf_static"}) {
+      if (types.count(tf)) t.tf.push_back(tf);
+    }
+    if (t.tf.empty()) {
+      throw BagConversionError(path, "/tf",
+                               "the bag has no /tf or /tf_static, needed by "
+                               "observation.transforms");
+    }
+  }
+  return t;
+}
+
+// One message of the action topic: its stamp and action; for an action
+// inferred from joint states, the joint sample it is inferred from.
+std::pair<int64_t, std::vector<float>> ReadAction(
+    const rosbag::MessageInstance& m, const ActionConfig& a,
+    const std::vector<bool>& action_mask, const std::string& path) {
+  const std::string& topic = m.getTopic();
+  if (a.type == "oril_msgs/ActionCommand") {
+    const auto msg = m.instantiate<oril_msgs::ActionCommand>();
+    const int64_t t = StampOf(*msg, m);
+    return {t, Converted(path, topic, t,
+                         [&] { return ActionFromCommand(*msg, a.joints); })};
+  }
+  if (a.type == kJointVelocityType) {
+    // No kinova_msgs here: the bytes, checked by the type's md5sum.
+    const int64_t t = Nanoseconds(m.getTime());
+    if (m.getMD5Sum() != kJointVelocityMd5) {
+      throw BagConversionError(
+          path, topic,
+          "kinova_msgs/JointVelocity with md5sum " + m.getMD5Sum() +
+              ", expected the kinova-ros driver's " + kJointVelocityMd5);
+    }
+    std::vector<uint8_t> bytes(m.size());
+    ros::serialization::OStream stream(bytes.data(),
+                                       static_cast<uint32_t>(m.size()));
+    m.write(stream);
+    return {t, Converted(path, topic, t, [&] {
+              return ActionFromKinovaJointVelocity(bytes, a.joints.size());
+            })};
+  }
+  if (a.type == "sensor_msgs/JointState") {
+    const auto msg = m.instantiate<sensor_msgs::JointState>();
+    const int64_t t = StampOf(*msg, m);
+    return {t, Converted(path, topic, t, [&] {
+              // Inferred: samples now, velocities below.
+              return a.inferred() ? JointSample(*msg, a.joints, action_mask)
+                                  : ActionFromJointState(*msg, a.joints,
+                                                         a.joint_state_field);
+            })};
+  }
+  const auto msg = m.instantiate<std_msgs::Float64MultiArray>();
+  const int64_t t = Nanoseconds(m.getTime());
+  return {t, Converted(path, topic, t,
+                       [&] { return ActionFromMultiArray(*msg, a.joints); })};
+}
+
 // Percentiles of one stream's ages over an episode's kept steps.
 StreamAge SummariseAges(const std::string& topic, std::vector<int64_t> ages) {
   StreamAge out;
@@ -354,64 +451,34 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
         types[c->topic] = c->datatype;
       }
     }
-    const std::string proprio_topic = ResolveTopic(
-        types, path, config.proprio.topic, "observation.proprio.topic");
-    CheckType(types, path, proprio_topic, "sensor_msgs/JointState");
-    const std::string action_topic =
-        ResolveTopic(types, path, config.action.topic, "action.topic");
-    CheckType(types, path, action_topic, config.action.type);
-    std::vector<std::string> vector_topics;
-    for (const VectorTopicConfig& v : config.vectors) {
-      vector_topics.push_back(
-          ResolveTopic(types, path, v.topic, "observation.vectors." + v.key));
-      CheckType(types, path, vector_topics.back(), v.type);
-    }
-    std::string image_topic, reward_topic, episode_topic;
-    if (!config.image.topic.empty()) {
-      image_topic = ResolveTopic(types, path, config.image.topic,
-                                 "observation.image.topic");
-      if (types.at(image_topic) != "sensor_msgs/CompressedImage") {
-        CheckType(types, path, image_topic, "sensor_msgs/Image");
-      }
-    }
-    if (!config.reward_topic.empty()) {
-      reward_topic =
-          ResolveTopic(types, path, config.reward_topic, "reward_topic");
-      CheckType(types, path, reward_topic, "oril_msgs/TaskStatus");
-    }
-    try {
-      episode_topic =
-          ResolveTopic(types, path, config.episode_topic, "episode_topic");
-      CheckType(types, path, episode_topic, "oril_msgs/EpisodeEvent");
-    } catch (const BagConversionError&) {
-      episode_topic.clear();  // no events: the bag is one episode
-    }
-    std::vector<std::string> tf_topics;
-    if (!config.transforms.empty()) {
-      for (const char* tf : {"/tf", "/tf_static"}) {
-        if (types.count(tf)) tf_topics.push_back(tf);
-      }
-      if (tf_topics.empty()) {
-        throw BagConversionError(path, "/tf",
-                                 "the bag has no /tf or /tf_static, needed by "
-                                 "observation.transforms");
-      }
-    }
+    const BagTopics topics = ResolveBagTopics(types, path, config);
+    const std::string& proprio_topic = topics.proprio;
+    const std::string& action_topic = topics.action;
+    const std::vector<std::string>& vector_topics = topics.vectors;
+    const std::string& image_topic = topics.image;
+    const std::string& reward_topic = topics.reward;
+    const std::string& episode_topic = topics.episode;
+    const std::vector<std::string>& tf_topics = topics.tf;
 
-    // The tf cache keeps every transform of the bag. A cache sized by the
-    // bag's duration would not: its record times need not span its stamps
-    // (a recorder may write a whole lockstep episode within one clock tick).
-    tf2::BufferCore tf_buffer{ros::Duration(kTfCacheSeconds)};
+    // Every observation message of the bag, and the tf cache with every
+    // transform. A cache sized by the bag's duration would not do: its
+    // record times need not span its stamps (a recorder may write a whole
+    // lockstep episode within one clock tick).
+    std::vector<std::string> stream_topics = {proprio_topic};
+    stream_topics.insert(stream_topics.end(), vector_topics.begin(),
+                         vector_topics.end());
+    stream_topics.push_back(image_topic);
+    ObservationStreams streams(config, stream_topics,
+                               std::numeric_limits<size_t>::max(),
+                               kTfCacheSeconds);
 
     // inferred_samples: of action.inferred_joints, from the proprio topic.
-    Stream<std::vector<float>> proprio, actions, inferred_samples;
+    Stream<std::vector<float>> actions, inferred_samples;
     const std::vector<bool> action_mask =
         PositionRateMask(config.action.joints, config.action);
     const std::vector<bool> appended_mask =
         PositionRateMask(config.action.inferred_joints, config.action);
     Stream<float> rewards;
-    Stream<std::vector<uint8_t>> images;
-    std::vector<Stream<std::vector<float>>> vectors(config.vectors.size());
     std::vector<oril_msgs::EpisodeEvent> events;
 
     std::vector<std::string> wanted = {proprio_topic, action_topic};
@@ -428,10 +495,11 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
         if (topic == proprio_topic) {
           const auto msg = m.instantiate<sensor_msgs::JointState>();
           const int64_t t = StampOf(*msg, m);
-          proprio.Add(t, Converted(path, topic, t, [&] {
-                        return JointStateToVector(*msg, config.proprio.joints,
-                                                  config.proprio.fields);
-                      }));
+          streams.AddProprio(
+              t, StreamEntry::Values(Converted(path, topic, t, [&] {
+                return JointStateToVector(*msg, config.proprio.joints,
+                                          config.proprio.fields);
+              })));
           if (!config.action.inferred_joints.empty()) {
             inferred_samples.Add(t, Converted(path, topic, t, [&] {
                                    return JointSample(
@@ -441,93 +509,44 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
           }
         }
         if (topic == action_topic) {
-          const ActionConfig& a = config.action;
-          if (a.type == "oril_msgs/ActionCommand") {
-            const auto msg = m.instantiate<oril_msgs::ActionCommand>();
-            const int64_t t = StampOf(*msg, m);
-            actions.Add(t, Converted(path, topic, t, [&] {
-                          return ActionFromCommand(*msg, a.joints);
-                        }));
-          } else if (a.type == kJointVelocityType) {
-            // No kinova_msgs here: the bytes, checked by the type's md5sum.
-            const int64_t t = Nanoseconds(m.getTime());
-            if (m.getMD5Sum() != kJointVelocityMd5) {
-              throw BagConversionError(
-                  path, topic,
-                  "kinova_msgs/JointVelocity with md5sum " + m.getMD5Sum() +
-                      ", expected the kinova-ros driver's " +
-                      kJointVelocityMd5);
-            }
-            std::vector<uint8_t> bytes(m.size());
-            ros::serialization::OStream stream(bytes.data(),
-                                               static_cast<uint32_t>(m.size()));
-            m.write(stream);
-            actions.Add(t, Converted(path, topic, t, [&] {
-                          return ActionFromKinovaJointVelocity(bytes,
-                                                               a.joints.size());
-                        }));
-          } else if (a.type == "sensor_msgs/JointState") {
-            const auto msg = m.instantiate<sensor_msgs::JointState>();
-            const int64_t t = StampOf(*msg, m);
-            actions.Add(t, Converted(path, topic, t, [&] {
-                          // Inferred: samples now, velocities below.
-                          return a.inferred()
-                                     ? JointSample(*msg, a.joints, action_mask)
-                                     : ActionFromJointState(
-                                           *msg, a.joints, a.joint_state_field);
-                        }));
-          } else {
-            const auto msg = m.instantiate<std_msgs::Float64MultiArray>();
-            const int64_t t = Nanoseconds(m.getTime());
-            actions.Add(t, Converted(path, topic, t, [&] {
-                          return ActionFromMultiArray(*msg, a.joints);
-                        }));
-          }
+          auto [t, action] = ReadAction(m, config.action, action_mask, path);
+          actions.Add(t, std::move(action));
         }
       } else if (topic == image_topic &&
                  m.getDataType() == "sensor_msgs/CompressedImage") {
         const auto msg = m.instantiate<sensor_msgs::CompressedImage>();
         const int64_t t = StampOf(*msg, m);
-        images.Add(t, Converted(path, topic, t, [&] {
-                     return CompressedImageToRgb(*msg, config.image.width,
-                                                 config.image.height);
-                   }));
+        streams.AddImage(t, StreamEntry::Image(Converted(path, topic, t, [&] {
+                           return CompressedImageToRgb(*msg, config.image.width,
+                                                       config.image.height);
+                         })));
       } else if (topic == image_topic) {
         const auto msg = m.instantiate<sensor_msgs::Image>();
         const int64_t t = StampOf(*msg, m);
-        images.Add(t, Converted(path, topic, t, [&] {
-                     return ImageToRgb(*msg, config.image.width,
-                                       config.image.height);
-                   }));
+        streams.AddImage(t, StreamEntry::Image(Converted(path, topic, t, [&] {
+                           return ImageToRgb(*msg, config.image.width,
+                                             config.image.height);
+                         })));
       } else if (topic == reward_topic) {
         const auto msg = m.instantiate<oril_msgs::TaskStatus>();
         rewards.Add(StampOf(*msg, m), msg->reward);
       } else if (topic == episode_topic) {
         events.push_back(*m.instantiate<oril_msgs::EpisodeEvent>());
       } else if (topic == "/tf" || topic == "/tf_static") {
-        const auto msg = m.instantiate<tf2_msgs::TFMessage>();
-        for (const geometry_msgs::TransformStamped& t : msg->transforms) {
-          tf_buffer.setTransform(t, "bag", topic == "/tf_static");
-        }
+        streams.AddTf(*m.instantiate<tf2_msgs::TFMessage>(),
+                      topic == "/tf_static");
       } else {
         for (size_t i = 0; i < vector_topics.size(); ++i) {
           if (topic != vector_topics[i]) continue;
           int64_t t = Nanoseconds(m.getTime());
           std::vector<float> values;
-          if (config.vectors[i].type == "geometry_msgs/PoseArray") {
-            const auto msg = m.instantiate<geometry_msgs::PoseArray>();
-            t = StampOf(*msg, m);
-            values = Converted(path, topic, t,
-                               [&] { return PoseArrayToVector(*msg); });
-          } else if (config.vectors[i].type == "std_msgs/Float64MultiArray") {
-            const auto msg = m.instantiate<std_msgs::Float64MultiArray>();
-            values = Converted(path, topic, t,
-                               [&] { return MultiArrayToVector(*msg); });
-          } else {
-            const auto msg = m.instantiate<std_msgs::Float32MultiArray>();
-            values = Converted(path, topic, t,
-                               [&] { return MultiArrayToVector(*msg); });
-          }
+          DispatchVectorType(config.vectors[i].type, [&](auto type) {
+            using M = typename decltype(type)::Type;
+            const auto msg = m.instantiate<M>();
+            t = VectorStamp(*msg, t);
+            values =
+                Converted(path, topic, t, [&] { return VectorValues(*msg); });
+          });
           int64_t& size = (*vector_sizes)[i];
           if (size == 0) size = static_cast<int64_t>(values.size());
           if (static_cast<int64_t>(values.size()) != size) {
@@ -537,12 +556,11 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
                     std::to_string(values.size()) + " values, expected " +
                     std::to_string(size));
           }
-          vectors[i].Add(t, std::move(values));
+          streams.AddVector(i, t, StreamEntry::Values(std::move(values)));
         }
       }
     }
 
-    proprio.Sort();
     actions.Sort();
     if (config.action.inferred()) {
       actions = InferredVelocities(actions, action_mask);
@@ -550,9 +568,7 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
     inferred_samples.Sort();
     const Stream<std::vector<float>> inferred_rates =
         InferredVelocities(inferred_samples, appended_mask);
-    images.Sort();
     rewards.Sort();
-    for (auto& v : vectors) v.Sort();
     if (actions.stamps.empty()) {
       throw BagConversionError(path, action_topic, "holds no messages");
     }
@@ -562,14 +578,13 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
         NamespaceOf(proprio_topic, config.proprio.topic);
     std::vector<std::pair<std::string, std::string>> frames;
     for (const TransformConfig& tc : config.transforms) {
-      frames.emplace_back(ResolveFrame(tf_buffer, robot_ns, tc.parent),
-                          ResolveFrame(tf_buffer, robot_ns, tc.child));
+      frames.emplace_back(ResolveFrame(streams, robot_ns, tc.parent),
+                          ResolveFrame(streams, robot_ns, tc.child));
     }
+    streams.SetFrames(frames);
 
     const int64_t tolerance =
         static_cast<int64_t>(config.alignment_tolerance * 1e9);
-    const int64_t image_max_age =
-        static_cast<int64_t>(config.image.max_age * 1e9);
     std::vector<ConvertedEpisode> episodes;
     for (const EpisodeSpan& span : EpisodeSpans(events, path)) {
       ConvertedEpisode episode;
@@ -584,7 +599,8 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
         if (episode.dropped_steps++ == 0) episode.drop_reason = reason;
       };
       // Ages of the messages used, per stream: proprio, vectors, image.
-      std::vector<std::vector<int64_t>> ages(vectors.size() + 2);
+      const size_t vectors_count = config.vectors.size();
+      std::vector<std::vector<int64_t>> ages(vectors_count + 2);
       std::vector<int64_t> step_ages(ages.size(), 0);
       for (size_t a = 0; a < actions.stamps.size(); ++a) {
         const int64_t t = actions.stamps[a];
@@ -605,57 +621,29 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
                              inferred_rates.values[r].begin(),
                              inferred_rates.values[r].end());
         }
-        const int64_t p = LatestAtOrBefore(proprio.stamps, t, tolerance);
-        if (p < 0) {
-          drop("no " + proprio_topic + " within tolerance");
+        AssemblyFailure failure;
+        std::string detail;
+        std::optional<AssembledObservation> observation =
+            streams.Assemble(t, &failure, &detail);
+        if (!observation && failure == AssemblyFailure::kNonFinite) {
+          // Only a transform can be: every message was checked as read.
+          throw BagConversionError(path, "/tf", detail);
+        }
+        if (!observation) {
+          drop(detail);
           continue;
         }
-        step.observation.vectors[kProprioKey] = proprio.values[p];
-        step_ages[0] = t - proprio.stamps[p];
-        bool ok = true;
-        for (size_t i = 0; i < vectors.size() && ok; ++i) {
-          const int64_t v = LatestAtOrBefore(vectors[i].stamps, t, tolerance);
-          if (v < 0) {
-            drop("no " + vector_topics[i] + " within tolerance");
-            ok = false;
-          } else {
-            step.observation.vectors[config.vectors[i].key] =
-                vectors[i].values[v];
-            step_ages[1 + i] = t - vectors[i].stamps[v];
-          }
+        step.observation = std::move(observation->observation);
+        for (size_t k = 0; k < observation->used.size(); ++k) {
+          step_ages[k] = t - observation->used[k];
         }
-        for (size_t i = 0; i < config.transforms.size() && ok; ++i) {
-          const auto& [parent, child] = frames[i];
-          try {
-            ros::Time stamp;
-            stamp.fromNSec(static_cast<uint64_t>(t));
-            step.observation.vectors[config.transforms[i].key] =
-                TransformToVector(
-                    tf_buffer.lookupTransform(parent, child, stamp),
-                    config.transforms[i].rotation);
-          } catch (const tf2::TransformException& error) {
-            drop("tf " + parent + " -> " + child + ": " + error.what());
-            ok = false;
-          }
-        }
-        if (ok && !image_topic.empty()) {
-          const int64_t i = LatestAtOrBefore(images.stamps, t, image_max_age);
-          if (i < 0) {
-            drop("no " + image_topic + " within image.max_age");
-            ok = false;
-          } else {
-            step.observation.image = images.values[i];
-            step_ages.back() = t - images.stamps[i];
-          }
-        }
-        if (!ok) continue;
         episode.steps.push_back(std::move(step));
         for (size_t k = 0; k < ages.size(); ++k) {
           ages[k].push_back(step_ages[k]);
         }
       }
       episode.ages.push_back(SummariseAges(proprio_topic, ages[0]));
-      for (size_t i = 0; i < vectors.size(); ++i) {
+      for (size_t i = 0; i < vectors_count; ++i) {
         episode.ages.push_back(SummariseAges(vector_topics[i], ages[1 + i]));
       }
       if (!image_topic.empty()) {

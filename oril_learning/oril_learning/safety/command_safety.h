@@ -39,6 +39,17 @@ struct SafetyOptions {
   double observation_timeout = 0.25;
 };
 
+// The deploy.yaml keys of SafetyOptions, each named once: visit(key, field)
+// for every one (the recorded range is the artifact's, not a key). The
+// policy node reads them as parameters, the in-process evaluator from the
+// file.
+template <typename Visit>
+void VisitSafetyKeys(SafetyOptions& o, Visit&& visit) {
+  visit("max_velocity", o.max_velocity);
+  visit("max_delta", o.max_delta);
+  visit("observation_timeout", o.observation_timeout);
+}
+
 // The per-joint range [rad/s] a command is clipped to: the intersection of
 // [-max_velocity, max_velocity] and the recorded range (the tighter bound
 // wins on each side). A range that would not contain zero is widened to

@@ -37,6 +37,20 @@ struct SimOptions {
   double success_fraction = 0.0;
 };
 
+// The sim.yaml keys of SimOptions, each named once: visit(key, field) for
+// every one. The bridge node reads them as parameters, the in-process
+// evaluator from the file.
+template <typename Visit>
+void VisitSimKeys(SimOptions& o, Visit&& visit) {
+  visit("control_period", o.control_period);
+  visit("timestep", o.scene.timestep);
+  visit("episode_length", o.episode_length);
+  visit("success_fraction", o.success_fraction);
+  visit("image_width", o.scene.image_width);
+  visit("image_height", o.scene.image_height);
+  visit("fast_render", o.scene.fast_render);
+}
+
 // What a scripted agent may read: the joint state and the task objects.
 struct AgentObservation {
   Task task = Task::kReach;

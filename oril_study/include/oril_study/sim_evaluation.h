@@ -45,12 +45,12 @@ struct SimEvaluationOptions {
   std::string trace_path;
 };
 
-// Reads the sim keys (control_period, timestep, success_fraction,
-// image_width, image_height, fast_render) of a bridge config like
-// oril_bringup/config/sim.yaml and the safety keys (max_velocity,
-// max_delta) of a policy node config like deploy.yaml into `options`;
-// missing keys keep their values. Throws std::runtime_error naming the file
-// and key.
+// Reads the sim keys (oril_sim_bridge::VisitSimKeys, as the bridge node
+// reads them; episode_length is then the option's) of a bridge config like
+// oril_bringup/config/sim.yaml and the safety keys
+// (oril_learning::VisitSafetyKeys, as the policy node reads them) of a
+// policy node config like deploy.yaml into `options`; missing keys keep
+// their values. Throws std::runtime_error naming the file and key.
 void ReadSimConfig(const std::string& path, SimEvaluationOptions* options);
 void ReadDeployConfig(const std::string& path, SimEvaluationOptions* options);
 
