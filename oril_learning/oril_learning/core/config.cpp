@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "oril_learning/core/config_keys.h"
 #include "oril_learning/core/yaml_map_reader.h"
 
 namespace oril_learning {
@@ -23,6 +24,81 @@ void Require(bool ok, const std::string& key, const std::string& rule) {
   if (!ok) {
     throw std::invalid_argument("config key '" + key + "' must be " + rule);
   }
+}
+
+// Every key of an agent config, each named once, in file order: the reader
+// and the writer walk this table (config_keys.h). `Config` is AgentConfig
+// for reading, const AgentConfig for writing.
+template <typename Config, typename Keys>
+void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
+  keys.Key("agent", config.agent);
+  keys.Key("seed", config.seed);
+  keys.Key("device", config.runtime.device);
+  keys.Key("intra_op_threads", config.runtime.intra_op_threads);
+  keys.Key("blas_threads", config.runtime.blas_threads);
+  keys.Section("network", [&](auto& network) {
+    network.Key("preset", config.network_preset);
+    auto& n = config.network;
+    if constexpr (Keys::kReads) {
+      // The preset first; the keys below override its values.
+      n = NetworkPreset(config.network_preset, source + ": network.preset");
+    }
+    network.Key("state_embedding", n.state_embedding);
+    network.Key("cnn_channels", n.cnn_channels);
+    network.Key("image_embedding", n.image_embedding);
+    network.Key("torso_width", n.torso_width);
+    network.Key("torso_blocks", n.torso_blocks);
+    network.Key("mixture_components", n.mixture_components);
+    network.Key("min_scale", n.min_scale);
+    network.Key("nll_beta", n.nll_beta);
+    network.Choice("deterministic_action", kDeterministicActionNames,
+                   n.deterministic_action);
+    network.Key("atoms", n.atoms);
+    network.Key("v_min", n.v_min);
+    network.Key("v_max", n.v_max);
+  });
+  keys.Section("batch", [&](auto& batch) {
+    batch.Key("expert", config.batch.expert);
+    batch.Key("unlabeled_1", config.batch.unlabeled_1);
+    batch.Key("unlabeled_2", config.batch.unlabeled_2);
+    batch.Key("early", config.batch.early);
+  });
+  keys.Section("reward", [&](auto& reward) {
+    auto& r = config.reward;
+    reward.Key("eta", r.eta);
+    reward.Key("non_negative", r.non_negative);
+    reward.Key("learning_rate", r.learning_rate);
+    reward.Key("gradient_clip", r.gradient_clip);
+    reward.Key("split_unlabeled", r.split_unlabeled);
+    reward.Key("early_steps", r.early_steps);
+    reward.Key("observation_keys", r.observation_keys);
+    reward.Section("augmentation", [&](auto& augmentation) {
+      augmentation.Key("enabled", r.augmentation.enabled);
+      augmentation.Key("image_shift", r.augmentation.image_shift);
+      augmentation.Key("brightness", r.augmentation.brightness);
+      augmentation.Key("channel_shift", r.augmentation.channel_shift);
+      augmentation.Key("state_noise", r.augmentation.state_noise);
+    });
+  });
+  keys.Section("crr", [&](auto& crr) {
+    auto& c = config.crr;
+    crr.Key("discount", c.discount);
+    crr.Key("target_update_period", c.target_update_period);
+    crr.Key("action_samples", c.action_samples);
+    crr.Choice("baseline", kBaselineNames, c.baseline);
+    crr.Choice("weights", kWeightNames, c.weights);
+    crr.Key("beta", c.beta);
+    crr.Key("weight_clip", c.weight_clip);
+    crr.Key("learning_rate", c.learning_rate);
+    crr.Key("gradient_clip", c.gradient_clip);
+    crr.Choice("schedule", kScheduleNames, c.schedule);
+    crr.Key("reward_steps", c.reward_steps);
+  });
+  keys.Section("bc", [&](auto& bc) {
+    bc.Key("learning_rate", config.bc.learning_rate);
+    bc.Key("gradient_clip", config.bc.gradient_clip);
+    bc.Key("batch_size", config.bc.batch_size);
+  });
 }
 
 }  // namespace
@@ -63,78 +139,9 @@ AgentConfig AgentConfigFromYaml(const std::string& yaml,
                                 ")");
   }
   AgentConfig config;
-  MapReader top(root, "", source);
-  top.Read("agent", &config.agent);
-  top.Read("seed", &config.seed);
-  top.Read("device", &config.runtime.device);
-  top.Read("intra_op_threads", &config.runtime.intra_op_threads);
-  top.Read("blas_threads", &config.runtime.blas_threads);
-
-  MapReader network = top.Child("network");
-  network.Read("preset", &config.network_preset);
-  NetworkConfig& n = config.network;
-  n = NetworkPreset(config.network_preset, source + ": network.preset");
-  network.Read("state_embedding", &n.state_embedding);
-  network.Read("cnn_channels", &n.cnn_channels);
-  network.Read("image_embedding", &n.image_embedding);
-  network.Read("torso_width", &n.torso_width);
-  network.Read("torso_blocks", &n.torso_blocks);
-  network.Read("mixture_components", &n.mixture_components);
-  network.Read("min_scale", &n.min_scale);
-  network.Read("nll_beta", &n.nll_beta);
-  network.ReadChoice("deterministic_action", kDeterministicActionNames,
-                     &n.deterministic_action);
-  network.Read("atoms", &n.atoms);
-  network.Read("v_min", &n.v_min);
-  network.Read("v_max", &n.v_max);
-  network.Finish();
-
-  MapReader batch = top.Child("batch");
-  batch.Read("expert", &config.batch.expert);
-  batch.Read("unlabeled_1", &config.batch.unlabeled_1);
-  batch.Read("unlabeled_2", &config.batch.unlabeled_2);
-  batch.Read("early", &config.batch.early);
-  batch.Finish();
-
-  MapReader reward = top.Child("reward");
-  RewardConfig& r = config.reward;
-  reward.Read("eta", &r.eta);
-  reward.Read("non_negative", &r.non_negative);
-  reward.Read("learning_rate", &r.learning_rate);
-  reward.Read("gradient_clip", &r.gradient_clip);
-  reward.Read("split_unlabeled", &r.split_unlabeled);
-  reward.Read("early_steps", &r.early_steps);
-  reward.Read("observation_keys", &r.observation_keys);
-  MapReader augmentation = reward.Child("augmentation");
-  augmentation.Read("enabled", &r.augmentation.enabled);
-  augmentation.Read("image_shift", &r.augmentation.image_shift);
-  augmentation.Read("brightness", &r.augmentation.brightness);
-  augmentation.Read("channel_shift", &r.augmentation.channel_shift);
-  augmentation.Read("state_noise", &r.augmentation.state_noise);
-  augmentation.Finish();
-  reward.Finish();
-
-  MapReader crr = top.Child("crr");
-  CrrConfig& c = config.crr;
-  crr.Read("discount", &c.discount);
-  crr.Read("target_update_period", &c.target_update_period);
-  crr.Read("action_samples", &c.action_samples);
-  crr.ReadChoice("baseline", kBaselineNames, &c.baseline);
-  crr.ReadChoice("weights", kWeightNames, &c.weights);
-  crr.Read("beta", &c.beta);
-  crr.Read("weight_clip", &c.weight_clip);
-  crr.Read("learning_rate", &c.learning_rate);
-  crr.Read("gradient_clip", &c.gradient_clip);
-  crr.ReadChoice("schedule", kScheduleNames, &c.schedule);
-  crr.Read("reward_steps", &c.reward_steps);
-  crr.Finish();
-
-  MapReader bc = top.Child("bc");
-  bc.Read("learning_rate", &config.bc.learning_rate);
-  bc.Read("gradient_clip", &config.bc.gradient_clip);
-  bc.Read("batch_size", &config.bc.batch_size);
-  bc.Finish();
-  top.Finish();
+  KeyReader keys(MapReader(root, "", source));
+  VisitAgentKeys(config, keys, source);
+  keys.Finish();
 
   try {
     config.agent = CanonicalAgentName(config.agent, source + ": agent");
@@ -156,82 +163,9 @@ AgentConfig LoadAgentConfig(const std::string& path) {
 
 std::string AgentConfigToYaml(const AgentConfig& config) {
   YAML::Emitter out;
-  const NetworkConfig& n = config.network;
-  const RewardConfig& r = config.reward;
-  const CrrConfig& c = config.crr;
   out << YAML::BeginMap;
-  out << YAML::Key << "agent" << YAML::Value << config.agent;
-  out << YAML::Key << "seed" << YAML::Value << config.seed;
-  out << YAML::Key << "device" << YAML::Value << config.runtime.device;
-  out << YAML::Key << "intra_op_threads" << YAML::Value
-      << config.runtime.intra_op_threads;
-  out << YAML::Key << "blas_threads" << YAML::Value
-      << config.runtime.blas_threads;
-  out << YAML::Key << "network" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "preset" << YAML::Value << config.network_preset;
-  out << YAML::Key << "state_embedding" << YAML::Value << n.state_embedding;
-  out << YAML::Key << "cnn_channels" << YAML::Value << YAML::Flow
-      << n.cnn_channels;
-  out << YAML::Key << "image_embedding" << YAML::Value << n.image_embedding;
-  out << YAML::Key << "torso_width" << YAML::Value << n.torso_width;
-  out << YAML::Key << "torso_blocks" << YAML::Value << n.torso_blocks;
-  out << YAML::Key << "mixture_components" << YAML::Value
-      << n.mixture_components;
-  out << YAML::Key << "min_scale" << YAML::Value << n.min_scale;
-  out << YAML::Key << "nll_beta" << YAML::Value << n.nll_beta;
-  out << YAML::Key << "deterministic_action" << YAML::Value
-      << kDeterministicActionNames[static_cast<size_t>(n.deterministic_action)];
-  out << YAML::Key << "atoms" << YAML::Value << n.atoms;
-  out << YAML::Key << "v_min" << YAML::Value << n.v_min;
-  out << YAML::Key << "v_max" << YAML::Value << n.v_max;
-  out << YAML::EndMap;
-  out << YAML::Key << "batch" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "expert" << YAML::Value << config.batch.expert;
-  out << YAML::Key << "unlabeled_1" << YAML::Value << config.batch.unlabeled_1;
-  out << YAML::Key << "unlabeled_2" << YAML::Value << config.batch.unlabeled_2;
-  out << YAML::Key << "early" << YAML::Value << config.batch.early;
-  out << YAML::EndMap;
-  out << YAML::Key << "reward" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "eta" << YAML::Value << r.eta;
-  out << YAML::Key << "non_negative" << YAML::Value << r.non_negative;
-  out << YAML::Key << "learning_rate" << YAML::Value << r.learning_rate;
-  out << YAML::Key << "gradient_clip" << YAML::Value << r.gradient_clip;
-  out << YAML::Key << "split_unlabeled" << YAML::Value << r.split_unlabeled;
-  out << YAML::Key << "early_steps" << YAML::Value << r.early_steps;
-  out << YAML::Key << "observation_keys" << YAML::Value << YAML::Flow
-      << r.observation_keys;
-  out << YAML::Key << "augmentation" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "enabled" << YAML::Value << r.augmentation.enabled;
-  out << YAML::Key << "image_shift" << YAML::Value
-      << r.augmentation.image_shift;
-  out << YAML::Key << "brightness" << YAML::Value << r.augmentation.brightness;
-  out << YAML::Key << "channel_shift" << YAML::Value
-      << r.augmentation.channel_shift;
-  out << YAML::Key << "state_noise" << YAML::Value
-      << r.augmentation.state_noise;
-  out << YAML::EndMap << YAML::EndMap;
-  out << YAML::Key << "crr" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "discount" << YAML::Value << c.discount;
-  out << YAML::Key << "target_update_period" << YAML::Value
-      << c.target_update_period;
-  out << YAML::Key << "action_samples" << YAML::Value << c.action_samples;
-  out << YAML::Key << "baseline" << YAML::Value
-      << kBaselineNames[static_cast<size_t>(c.baseline)];
-  out << YAML::Key << "weights" << YAML::Value
-      << kWeightNames[static_cast<size_t>(c.weights)];
-  out << YAML::Key << "beta" << YAML::Value << c.beta;
-  out << YAML::Key << "weight_clip" << YAML::Value << c.weight_clip;
-  out << YAML::Key << "learning_rate" << YAML::Value << c.learning_rate;
-  out << YAML::Key << "gradient_clip" << YAML::Value << c.gradient_clip;
-  out << YAML::Key << "schedule" << YAML::Value
-      << kScheduleNames[static_cast<size_t>(c.schedule)];
-  out << YAML::Key << "reward_steps" << YAML::Value << c.reward_steps;
-  out << YAML::EndMap;
-  out << YAML::Key << "bc" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "learning_rate" << YAML::Value << config.bc.learning_rate;
-  out << YAML::Key << "gradient_clip" << YAML::Value << config.bc.gradient_clip;
-  out << YAML::Key << "batch_size" << YAML::Value << config.bc.batch_size;
-  out << YAML::EndMap;
+  KeyWriter keys(&out);
+  VisitAgentKeys(config, keys, "");
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
