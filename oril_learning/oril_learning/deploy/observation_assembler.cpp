@@ -23,10 +23,6 @@ std::string Join(const std::vector<std::string>& names) {
   return "[" + out + "]";
 }
 
-int64_t StampOr(const ros::Time& stamp, int64_t receipt) {
-  return stamp.isZero() ? receipt : static_cast<int64_t>(stamp.toNSec());
-}
-
 const std::vector<double>& Field(const sensor_msgs::JointState& state,
                                  const std::string& field) {
   if (field == "position") return state.position;

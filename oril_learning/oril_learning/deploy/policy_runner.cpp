@@ -11,6 +11,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "oril_learning/ros/msg_conversion.h"
+
 namespace oril_learning {
 namespace {
 
@@ -116,10 +118,7 @@ RunnerCommands PolicyRunner::Receive(size_t stream, const RunnerTime& now,
 
 RunnerCommands PolicyRunner::OnJointState(
     const sensor_msgs::JointState& message, const RunnerTime& now) {
-  const int64_t stamp =
-      message.header.stamp.isZero()
-          ? now.ros
-          : static_cast<int64_t>(message.header.stamp.toNSec());
+  const int64_t stamp = StampOr(message.header.stamp, now.ros);
   const bool observation_mode = options_.trigger == Trigger::kObservation;
   if (observation_mode && !pending_ && last_answered_ &&
       *last_answered_ == stamp) {

@@ -217,8 +217,7 @@ int64_t Nanoseconds(const ros::Time& time) {
 // A message's stamp: its header's, or the bag's receive time without one.
 template <typename M>
 int64_t StampOf(const M& msg, const rosbag::MessageInstance& instance) {
-  return msg.header.stamp.isZero() ? Nanoseconds(instance.getTime())
-                                   : Nanoseconds(msg.header.stamp);
+  return StampOr(msg.header.stamp, Nanoseconds(instance.getTime()));
 }
 
 // Wraps a conversion so its std::invalid_argument names bag, topic and time.

@@ -21,6 +21,13 @@
 
 namespace oril_learning {
 
+// A message's stamp [ns]: its header's, or `receipt` (a bag's receive time,
+// a live message's arrival) when the header has none. The converter and the
+// policy node stamp every observation by this one rule.
+inline int64_t StampOr(const ros::Time& stamp, int64_t receipt) {
+  return stamp.isZero() ? receipt : static_cast<int64_t>(stamp.toNSec());
+}
+
 // Image -> rgb8 HxWx3, row-major, top-left first, resized to width x height
 // [px] with cv::INTER_AREA when its size differs. Encodings: rgb8, bgr8,
 // rgba8, bgra8, mono8; anything else is rejected.

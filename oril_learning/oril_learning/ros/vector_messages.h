@@ -64,9 +64,7 @@ int64_t VectorSize(const Array& m) {
 // Its stamp [ns]: the header's; `receipt` (a bag's receive time, a live
 // message's arrival) without one. Arrays have no header.
 inline int64_t VectorStamp(const geometry_msgs::PoseArray& m, int64_t receipt) {
-  return m.header.stamp.isZero()
-             ? receipt
-             : static_cast<int64_t>(m.header.stamp.toNSec());
+  return StampOr(m.header.stamp, receipt);
 }
 template <typename Array>
 int64_t VectorStamp(const Array&, int64_t receipt) {
