@@ -17,7 +17,8 @@
 namespace oril_learning {
 
 // Reads each key into its field (absent keys keep their values); Finish()
-// then rejects the keys no one asked for.
+// then rejects the keys no one asked for. Checks of the values belong to
+// the caller, after the walk.
 class KeyReader {
  public:
   static constexpr bool kReads = true;
@@ -39,6 +40,26 @@ class KeyReader {
     KeyReader child(map_.Child(key));
     body(child);
     child.Finish();
+  }
+  // Written as a flow map ({a: 1, b: 2}); read as any map.
+  template <typename Body>
+  void FlowSection(const char* key, Body&& body) {
+    Section(key, std::forward<Body>(body));
+  }
+  // A list of maps: `body(keys, item)` for each item. A present key
+  // replaces the list; an absent one keeps it.
+  template <typename T, typename Body>
+  void List(const char* key, std::vector<T>& items, Body&& body) {
+    const bool present = map_.Has(key);
+    std::vector<T> read;
+    for (YamlMapReader item_map : map_.Children(key)) {
+      KeyReader child(std::move(item_map));
+      T item;
+      body(child, item);
+      child.Finish();
+      read.push_back(std::move(item));
+    }
+    if (present) items = std::move(read);
   }
   void Finish() const { map_.Finish(); }
 
@@ -69,6 +90,23 @@ class KeyWriter {
     out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
     body(*this);
     out_ << YAML::EndMap;
+  }
+  template <typename Body>
+  void FlowSection(const char* key, Body&& body) {
+    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap;
+    body(*this);
+    out_ << YAML::EndMap;
+  }
+  // Each item as a flow map.
+  template <typename T, typename Body>
+  void List(const char* key, const std::vector<T>& items, Body&& body) {
+    out_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+    for (const T& item : items) {
+      out_ << YAML::Flow << YAML::BeginMap;
+      body(*this, item);
+      out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndSeq;
   }
 
  private:

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "oril_learning/core/config_keys.h"
 #include "oril_learning/core/yaml_map_reader.h"
 
 namespace oril_learning {
@@ -43,12 +44,160 @@ std::string Joined(const std::vector<std::string>& names) {
   return out;
 }
 
-BagSelection ReadSelection(YamlMapReader reader) {
-  BagSelection selection;
-  reader.Read("bags", &selection.bags);
-  reader.Read("sources", &selection.sources);
-  reader.Finish();
-  return selection;
+// An error about the key at dotted `path`, worded as YamlMapReader's.
+std::invalid_argument KeyError(const std::string& origin,
+                               const std::string& path,
+                               const std::string& why) {
+  return std::invalid_argument(origin + ": key '" + path + "' " + why);
+}
+
+// Every key of a dataset config, each named once, in file order: the reader
+// and the writer walk this table (config_keys.h). `Config` is DatasetConfig
+// for reading, const DatasetConfig for writing.
+template <typename Config, typename Keys>
+void VisitDatasetKeys(Config& c, Keys& keys) {
+  const auto selection = [](auto& bags) {
+    return [&bags](auto& k) {
+      k.Key("bags", bags.bags);
+      k.Key("sources", bags.sources);
+    };
+  };
+  keys.Section("demonstrations", selection(c.demonstrations));
+  keys.Section("unlabeled", selection(c.unlabeled));
+  keys.Key("episode_topic", c.episode_topic);
+  keys.Section("observation", [&](auto& observation) {
+    observation.Section("proprio", [&](auto& proprio) {
+      proprio.Key("topic", c.proprio.topic);
+      proprio.Key("joints", c.proprio.joints);
+      proprio.Key("fields", c.proprio.fields);
+    });
+    observation.List("vectors", c.vectors, [](auto& k, auto& vector) {
+      k.Key("key", vector.key);
+      k.Key("topic", vector.topic);
+      k.Key("type", vector.type);
+      k.Key("size", vector.size);
+    });
+    observation.List("transforms", c.transforms, [](auto& k, auto& transform) {
+      k.Key("key", transform.key);
+      k.Key("parent", transform.parent);
+      k.Key("child", transform.child);
+      k.Key("rotation", transform.rotation);
+    });
+    observation.FlowSection("image", [&](auto& image) {
+      image.Key("topic", c.image.topic);
+      image.Key("width", c.image.width);
+      image.Key("height", c.image.height);
+      image.Key("max_age", c.image.max_age);
+    });
+  });
+  keys.Section("action", [&](auto& action) {
+    action.Key("topic", c.action.topic);
+    action.Key("type", c.action.type);
+    action.Key("joints", c.action.joints);
+    action.Key("inferred_joints", c.action.inferred_joints);
+    action.Key("position_rate_joints", c.action.position_rate_joints);
+    action.Key("joint_state_field", c.action.joint_state_field);
+  });
+  keys.Key("alignment_tolerance", c.alignment_tolerance);
+  keys.Key("reward_topic", c.reward_topic);
+  keys.Key("cache_dir", c.cache_dir);
+  keys.Key("verify_cache", c.verify_cache);
+  keys.Key("conversion_threads", c.conversion_threads);
+  keys.Key("strict", c.strict);
+}
+
+// The checks of the values read, each error naming its key.
+void ValidateObservation(const DatasetConfig& config,
+                         const std::string& origin) {
+  const std::string proprio = "observation.proprio.";
+  for (const std::string& field : config.proprio.fields) {
+    if (!Contains(kJointStateFields, field)) {
+      throw KeyError(
+          origin, proprio + "fields",
+          "has '" + field + "', expected " + Joined(kJointStateFields));
+    }
+  }
+  if (config.proprio.joints.empty()) {
+    throw KeyError(origin, proprio + "joints", "must list at least one joint");
+  }
+  for (size_t i = 0; i < config.vectors.size(); ++i) {
+    const VectorTopicConfig& vector = config.vectors[i];
+    const std::string item = "observation.vectors[" + std::to_string(i) + "].";
+    if (vector.key.empty()) throw KeyError(origin, item + "key", "must be set");
+    if (vector.topic.empty()) {
+      throw KeyError(origin, item + "topic", "must be set");
+    }
+    if (!Contains(kVectorTypes, vector.type)) {
+      throw KeyError(
+          origin, item + "type",
+          "is '" + vector.type + "', expected " + Joined(kVectorTypes));
+    }
+    if (vector.size < 0) throw KeyError(origin, item + "size", "must be >= 0");
+  }
+  for (size_t i = 0; i < config.transforms.size(); ++i) {
+    const TransformConfig& transform = config.transforms[i];
+    if (transform.key.empty() || transform.parent.empty() ||
+        transform.child.empty()) {
+      throw KeyError(origin,
+                     "observation.transforms[" + std::to_string(i) + "].key",
+                     "parent and child must all be set");
+    }
+  }
+  if (config.image.width <= 0 || config.image.height <= 0) {
+    throw KeyError(origin, "observation.image.width", "and height must be > 0");
+  }
+  if (!(config.image.max_age >= 0.0)) {
+    throw KeyError(origin, "observation.image.max_age", "must be >= 0 [s]");
+  }
+}
+
+void ValidateAction(const DatasetConfig& config, const std::string& origin) {
+  const ActionConfig& action = config.action;
+  const auto error = [&origin](const std::string& key, const std::string& why) {
+    return KeyError(origin, "action." + key, why);
+  };
+  if (!Contains(kActionTypes, action.type)) {
+    throw error("type",
+                "is '" + action.type + "', expected " + Joined(kActionTypes));
+  }
+  if (action.joints.empty()) {
+    throw error("joints", "must list at least one joint");
+  }
+  if (action.type == "kinova_msgs/JointVelocity" && action.joints.size() > 7) {
+    throw error("joints",
+                "names joint1.. of kinova_msgs/JointVelocity in order: at "
+                "most 7 (the fingers are not in it)");
+  }
+  if (!Contains(kJointStateFields, action.joint_state_field) &&
+      action.joint_state_field != kInferredVelocityField) {
+    throw error("joint_state_field", "expected " + Joined(kJointStateFields) +
+                                         " or " + kInferredVelocityField);
+  }
+  if (action.inferred() && !action.inferred_joints.empty()) {
+    throw error("inferred_joints",
+                "must be empty when the whole action is inferred "
+                "(joint_state_field: " +
+                    std::string(kInferredVelocityField) + ")");
+  }
+  for (const std::string& joint : action.inferred_joints) {
+    if (!Contains(config.proprio.joints, joint)) {
+      throw error(
+          "inferred_joints",
+          "names '" + joint + "', which observation.proprio.joints does not");
+    }
+    if (Contains(action.joints, joint)) {
+      throw error("inferred_joints",
+                  "names '" + joint + "', also in action.joints");
+    }
+  }
+  for (const std::string& joint : action.position_rate_joints) {
+    const bool inferred = Contains(action.inferred_joints, joint) ||
+                          (action.inferred() && Contains(action.joints, joint));
+    if (!inferred) {
+      throw error("position_rate_joints",
+                  "names '" + joint + "', which is not an inferred joint");
+    }
+  }
 }
 
 }  // namespace
@@ -56,217 +205,35 @@ BagSelection ReadSelection(YamlMapReader reader) {
 DatasetConfig ParseDatasetConfig(const std::string& yaml,
                                  const std::string& origin) {
   DatasetConfig config;
-  YamlMapReader top(YamlMapReader::Parse(yaml, origin), "", origin);
-  config.demonstrations = ReadSelection(top.Child("demonstrations"));
-  config.unlabeled = ReadSelection(top.Child("unlabeled"));
-  top.Read("episode_topic", &config.episode_topic);
-  top.Read("alignment_tolerance", &config.alignment_tolerance);
-  top.Read("reward_topic", &config.reward_topic);
-  top.Read("cache_dir", &config.cache_dir);
-  top.Read("verify_cache", &config.verify_cache);
-  top.Read("conversion_threads", &config.conversion_threads);
+  KeyReader keys(YamlMapReader(YamlMapReader::Parse(yaml, origin), "", origin));
+  VisitDatasetKeys(config, keys);
+  keys.Finish();
+
   if (config.conversion_threads < 0) {
-    throw top.KeyError("conversion_threads", "must be >= 0 (0: one per core)");
+    throw KeyError(origin, "conversion_threads",
+                   "must be >= 0 (0: one per core)");
   }
-  top.Read("strict", &config.strict);
-
-  YamlMapReader observation = top.Child("observation");
-  {
-    YamlMapReader proprio = observation.Child("proprio");
-    proprio.Read("topic", &config.proprio.topic);
-    proprio.Read("joints", &config.proprio.joints);
-    proprio.Read("fields", &config.proprio.fields);
-    for (const std::string& field : config.proprio.fields) {
-      if (!Contains(kJointStateFields, field)) {
-        throw proprio.KeyError("fields", "has '" + field + "', expected " +
-                                             Joined(kJointStateFields));
-      }
-    }
-    if (config.proprio.joints.empty()) {
-      throw proprio.KeyError("joints", "must list at least one joint");
-    }
-    proprio.Finish();
-  }
-  for (YamlMapReader item : observation.Children("vectors")) {
-    VectorTopicConfig vector;
-    item.Read("key", &vector.key);
-    item.Read("topic", &vector.topic);
-    item.Read("type", &vector.type);
-    item.Read("size", &vector.size);
-    if (vector.key.empty()) throw item.KeyError("key", "must be set");
-    if (vector.topic.empty()) throw item.KeyError("topic", "must be set");
-    if (!Contains(kVectorTypes, vector.type)) {
-      throw item.KeyError(
-          "type", "is '" + vector.type + "', expected " + Joined(kVectorTypes));
-    }
-    if (vector.size < 0) throw item.KeyError("size", "must be >= 0");
-    item.Finish();
-    config.vectors.push_back(vector);
-  }
-  for (YamlMapReader item : observation.Children("transforms")) {
-    TransformConfig transform;
-    item.Read("key", &transform.key);
-    item.Read("parent", &transform.parent);
-    item.Read("child", &transform.child);
-    item.Read("rotation", &transform.rotation);
-    if (transform.key.empty() || transform.parent.empty() ||
-        transform.child.empty()) {
-      throw item.KeyError("key", "parent and child must all be set");
-    }
-    item.Finish();
-    config.transforms.push_back(transform);
-  }
-  {
-    YamlMapReader image = observation.Child("image");
-    image.Read("topic", &config.image.topic);
-    image.Read("width", &config.image.width);
-    image.Read("height", &config.image.height);
-    image.Read("max_age", &config.image.max_age);
-    if (config.image.width <= 0 || config.image.height <= 0) {
-      throw image.KeyError("width", "and height must be > 0");
-    }
-    if (!(config.image.max_age >= 0.0)) {
-      throw image.KeyError("max_age", "must be >= 0 [s]");
-    }
-    image.Finish();
-  }
-  observation.Finish();
-
-  {
-    YamlMapReader action = top.Child("action");
-    action.Read("topic", &config.action.topic);
-    action.Read("type", &config.action.type);
-    action.Read("joints", &config.action.joints);
-    action.Read("joint_state_field", &config.action.joint_state_field);
-    action.Read("inferred_joints", &config.action.inferred_joints);
-    action.Read("position_rate_joints", &config.action.position_rate_joints);
-    if (!Contains(kActionTypes, config.action.type)) {
-      throw action.KeyError("type", "is '" + config.action.type +
-                                        "', expected " + Joined(kActionTypes));
-    }
-    if (config.action.joints.empty()) {
-      throw action.KeyError("joints", "must list at least one joint");
-    }
-    if (config.action.type == "kinova_msgs/JointVelocity" &&
-        config.action.joints.size() > 7) {
-      throw action.KeyError(
-          "joints",
-          "names joint1.. of kinova_msgs/JointVelocity in order: at "
-          "most 7 (the fingers are not in it)");
-    }
-    if (!Contains(kJointStateFields, config.action.joint_state_field) &&
-        config.action.joint_state_field != kInferredVelocityField) {
-      throw action.KeyError("joint_state_field",
-                            "expected " + Joined(kJointStateFields) + " or " +
-                                kInferredVelocityField);
-    }
-    if (config.action.inferred() && !config.action.inferred_joints.empty()) {
-      throw action.KeyError("inferred_joints",
-                            "must be empty when the whole action is "
-                            "inferred (joint_state_field: " +
-                                std::string(kInferredVelocityField) + ")");
-    }
-    for (const std::string& joint : config.action.inferred_joints) {
-      if (!Contains(config.proprio.joints, joint)) {
-        throw action.KeyError("inferred_joints",
-                              "names '" + joint +
-                                  "', which observation.proprio.joints "
-                                  "does not");
-      }
-      if (Contains(config.action.joints, joint)) {
-        throw action.KeyError("inferred_joints",
-                              "names '" + joint + "', also in action.joints");
-      }
-    }
-    for (const std::string& joint : config.action.position_rate_joints) {
-      const bool inferred =
-          Contains(config.action.inferred_joints, joint) ||
-          (config.action.inferred() && Contains(config.action.joints, joint));
-      if (!inferred) {
-        throw action.KeyError(
-            "position_rate_joints",
-            "names '" + joint + "', which is not an inferred joint");
-      }
-    }
-    action.Finish();
-  }
-  top.Finish();
-
+  ValidateObservation(config, origin);
+  ValidateAction(config, origin);
   if (config.demonstrations.bags.empty()) {
-    throw std::invalid_argument(origin +
-                                ": key 'demonstrations.bags' must list at "
-                                "least one bag or glob");
+    throw KeyError(origin, "demonstrations.bags",
+                   "must list at least one bag or glob");
   }
   if (config.unlabeled.bags.empty()) {
-    throw std::invalid_argument(
-        origin + ": key 'unlabeled.bags' must list at least one bag or glob");
+    throw KeyError(origin, "unlabeled.bags",
+                   "must list at least one bag or glob");
   }
   if (!(config.alignment_tolerance >= 0.0)) {
-    throw std::invalid_argument(origin +
-                                ": key 'alignment_tolerance' must be >= 0 [s]");
+    throw KeyError(origin, "alignment_tolerance", "must be >= 0 [s]");
   }
   return config;
 }
 
-std::string DatasetConfigToYaml(const DatasetConfig& c) {
+std::string DatasetConfigToYaml(const DatasetConfig& config) {
   YAML::Emitter out;
-  const auto selection = [&out](const char* key, const BagSelection& s) {
-    out << YAML::Key << key << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "bags" << YAML::Value << YAML::Flow << s.bags;
-    out << YAML::Key << "sources" << YAML::Value << YAML::Flow << s.sources;
-    out << YAML::EndMap;
-  };
   out << YAML::BeginMap;
-  selection("demonstrations", c.demonstrations);
-  selection("unlabeled", c.unlabeled);
-  out << YAML::Key << "episode_topic" << YAML::Value << c.episode_topic;
-  out << YAML::Key << "observation" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "proprio" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "topic" << YAML::Value << c.proprio.topic;
-  out << YAML::Key << "joints" << YAML::Value << YAML::Flow << c.proprio.joints;
-  out << YAML::Key << "fields" << YAML::Value << YAML::Flow << c.proprio.fields;
-  out << YAML::EndMap;
-  out << YAML::Key << "vectors" << YAML::Value << YAML::BeginSeq;
-  for (const VectorTopicConfig& v : c.vectors) {
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "key" << YAML::Value
-        << v.key << YAML::Key << "topic" << YAML::Value << v.topic << YAML::Key
-        << "type" << YAML::Value << v.type << YAML::Key << "size" << YAML::Value
-        << v.size << YAML::EndMap;
-  }
-  out << YAML::EndSeq;
-  out << YAML::Key << "transforms" << YAML::Value << YAML::BeginSeq;
-  for (const TransformConfig& t : c.transforms) {
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "key" << YAML::Value
-        << t.key << YAML::Key << "parent" << YAML::Value << t.parent
-        << YAML::Key << "child" << YAML::Value << t.child << YAML::Key
-        << "rotation" << YAML::Value << t.rotation << YAML::EndMap;
-  }
-  out << YAML::EndSeq;
-  out << YAML::Key << "image" << YAML::Value << YAML::Flow << YAML::BeginMap
-      << YAML::Key << "topic" << YAML::Value << c.image.topic << YAML::Key
-      << "width" << YAML::Value << c.image.width << YAML::Key << "height"
-      << YAML::Value << c.image.height << YAML::Key << "max_age" << YAML::Value
-      << c.image.max_age << YAML::EndMap;
-  out << YAML::EndMap;
-  out << YAML::Key << "action" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "topic" << YAML::Value << c.action.topic;
-  out << YAML::Key << "type" << YAML::Value << c.action.type;
-  out << YAML::Key << "joints" << YAML::Value << YAML::Flow << c.action.joints;
-  out << YAML::Key << "inferred_joints" << YAML::Value << YAML::Flow
-      << c.action.inferred_joints;
-  out << YAML::Key << "position_rate_joints" << YAML::Value << YAML::Flow
-      << c.action.position_rate_joints;
-  out << YAML::Key << "joint_state_field" << YAML::Value
-      << c.action.joint_state_field;
-  out << YAML::EndMap;
-  out << YAML::Key << "alignment_tolerance" << YAML::Value
-      << c.alignment_tolerance;
-  out << YAML::Key << "reward_topic" << YAML::Value << c.reward_topic;
-  out << YAML::Key << "cache_dir" << YAML::Value << c.cache_dir;
-  out << YAML::Key << "verify_cache" << YAML::Value << c.verify_cache;
-  out << YAML::Key << "conversion_threads" << YAML::Value
-      << c.conversion_threads;
-  out << YAML::Key << "strict" << YAML::Value << c.strict;
+  KeyWriter keys(&out);
+  VisitDatasetKeys(config, keys);
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

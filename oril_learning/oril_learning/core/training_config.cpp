@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "oril_learning/core/config_keys.h"
 #include "oril_learning/core/yaml_map_reader.h"
 
 namespace oril_learning {
@@ -62,13 +63,10 @@ TrainingJobConfig LoadTrainingJobConfig(const std::string& path) {
     glob = Resolve(dataset_base, glob);
   job.dataset.cache_dir = Resolve(dataset_base, job.dataset.cache_dir);
 
-  YamlMapReader training = top.Child("training");
-  training.Read("output_dir", &job.training.output_dir);
-  training.Read("steps", &job.training.steps);
-  training.Read("log_every", &job.training.log_every);
-  training.Read("checkpoint_every", &job.training.checkpoint_every);
-  training.Read("snapshot_every", &job.training.snapshot_every);
-  training.Read("resume", &job.training.resume);
+  KeyReader training(top.Child("training"));
+  training.Key("output_dir", job.training.output_dir);
+  VisitTrainingScheduleKeys(job.training, training);
+  training.Key("resume", job.training.resume);
   training.Finish();
   job.training.output_dir = Resolve(base, job.training.output_dir);
   top.Read("annotate_bags", &job.annotate_bags);

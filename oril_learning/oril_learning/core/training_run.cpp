@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "oril_learning/core/config_keys.h"
 #include "oril_learning/core/csv_field.h"
 #include "oril_learning/core/dataset_config.h"
 #include "oril_learning/core/distributed.h"
@@ -190,12 +191,15 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
   } else {
     WriteText(out / kMetricsFile, std::string(kMetricsHeader) + "\n");
   }
+  YAML::Emitter schedule;
+  schedule << YAML::BeginMap;
+  KeyWriter keys(&schedule);
+  keys.Section("training", [this](auto& training) {
+    VisitTrainingScheduleKeys(options_, training);
+  });
+  schedule << YAML::EndMap;
   std::string resolved =
-      AgentConfigToYaml(config_) +
-      "\ntraining:\n  steps: " + std::to_string(options_.steps) +
-      "\n  log_every: " + std::to_string(options_.log_every) +
-      "\n  checkpoint_every: " + std::to_string(options_.checkpoint_every) +
-      "\n  snapshot_every: " + std::to_string(options_.snapshot_every) + "\n";
+      AgentConfigToYaml(config_) + "\n" + schedule.c_str() + "\n";
   if (parallel_) {
     // Batch sizes above are global; each rank draws 1/world_size of them.
     resolved += "distributed:\n  world_size: " +

@@ -47,6 +47,17 @@ struct TrainingOptions {
   std::string artifact_dataset_yaml;
 };
 
+// The schedule's keys (a training config's `training:` map and the run's
+// resolved_config.yaml), each named once for reader and writer
+// (config_keys.h). The job file also reads output_dir and resume.
+template <typename Options, typename Keys>
+void VisitTrainingScheduleKeys(Options& options, Keys& keys) {
+  keys.Key("steps", options.steps);
+  keys.Key("log_every", options.log_every);
+  keys.Key("checkpoint_every", options.checkpoint_every);
+  keys.Key("snapshot_every", options.snapshot_every);
+}
+
 // annotations/<this>: the learned reward's AUC and within-episode
 // correlation against the ground truth (reward_diagnostics.h).
 constexpr char kRewardDiagnosticsFile[] = "reward_diagnostics.json";
