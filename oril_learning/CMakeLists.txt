@@ -97,12 +97,13 @@ add_executable(bag_conversion_benchmark benchmark/bag_conversion_benchmark.cpp)
 target_compile_options(bag_conversion_benchmark PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(bag_conversion_benchmark ${PROJECT_NAME}_ros CLI11::CLI11)
 
-# Prints update steps/s, GFLOP/s and peak RSS of every agent (not a test).
+# Prints update steps/s, GFLOP/s and peak RSS of every agent, or (--config)
+# the update-only rate beside the real training loop's (not a test).
 add_executable(${PROJECT_NAME}_benchmark benchmark/learning_benchmark.cpp
-  benchmark/synthetic_dataset.cpp)
+  benchmark/synthetic_dataset.cpp benchmark/training_loop_mode.cpp)
 target_compile_options(${PROJECT_NAME}_benchmark PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_benchmark
-  ${PROJECT_NAME}_core CLI11::CLI11
+  ${PROJECT_NAME}_ros CLI11::CLI11
 )
 
 # Prints data-parallel cost: gradient bytes and all-reduce time per update,

@@ -1,7 +1,10 @@
 // Prints update steps/s of every agent on synthetic data, for a 40-d state
 // and for 64x64-pixel observations, with peak RSS and the achieved GFLOP/s
 // as a fraction of this machine's sgemm rate measured in the same run.
-// Not a test: figures only. Usage: oril_learning_benchmark [--help].
+// With --config train.yaml: the real dataset of that training config instead,
+// each agent's update-only rate beside the rate of the real training loop
+// (training_loop_mode.h). Not a test: figures only.
+// Usage: oril_learning_benchmark [--help].
 #include <ATen/ATen.h>
 #include <sys/resource.h>
 
@@ -13,6 +16,7 @@
 #include <vector>
 
 #include "../benchmark/synthetic_dataset.h"
+#include "../benchmark/training_loop_mode.h"
 #include "oril_learning/core/agent.h"
 #include "oril_learning/core/torch_runtime.h"
 
@@ -69,9 +73,24 @@ int main(int argc, char** argv) {
   app.add_option("--intra-op-threads", runtime.intra_op_threads,
                  "ATen threads");
   app.add_option("--blas-threads", runtime.blas_threads, "OpenBLAS threads");
+  TrainingLoopModeOptions loop;
+  app.add_option("--config", loop.config,
+                 "training config: time the real loop on its dataset");
+  app.add_option("--update-steps", loop.update_steps,
+                 "with --config: timed update-only steps");
+  app.add_option("--loop-steps", loop.loop_steps,
+                 "with --config: steps of the real training loop");
+  CLI::Option* agents_option = app.get_option("--agents");
   CLI11_PARSE(app, argc, argv);
 
   try {
+    if (!loop.config.empty()) {
+      // The config's agent section (threads, preset) holds; --agents
+      // replaces only the agent.
+      if (agents_option->count()) loop.agents = agents;
+      loop.warmup = warmup;
+      return RunTrainingLoopMode(loop);
+    }
     ConfigureRuntime(runtime);
     const double sgemm = SgemmGflops();
     std::printf("OpenBLAS: %s, intra-op threads %d, BLAS threads %d\n",

@@ -2,6 +2,7 @@
 
 #include <ATen/Parallel.h>
 #include <dlfcn.h>
+#include <malloc.h>
 #include <torch/cuda.h>
 
 #include <stdexcept>
@@ -16,6 +17,22 @@ using BlasSetThreads = void (*)(int);
 BlasSetThreads FindOpenBlasSetThreads() {
   return reinterpret_cast<BlasSetThreads>(
       dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+}
+
+// LibTorch's CPU allocator keeps no cache: every tensor of an update is a
+// malloc and a free. With glibc's defaults a freed block above the mmap
+// threshold, or a heap top above the trim threshold, goes back to the
+// kernel, and the next update page-faults it in again. Both thresholds adapt
+// to the process's history, so whether they do is luck: `train` of ORIL_P on
+// the demo's dataset spent 18% of its time in page faults and ran at half
+// the benchmark's rate (README "Performance"). Fixed thresholds keep the
+// blocks of one update (tens of MB with pixels) in the process.
+constexpr int kMmapThreshold = 64 << 20;   // [bytes] larger blocks: mmap
+constexpr int kTrimThreshold = 512 << 20;  // [bytes] free heap top kept
+
+void RetainFreedMemory() {
+  mallopt(M_MMAP_THRESHOLD, kMmapThreshold);
+  mallopt(M_TRIM_THRESHOLD, kTrimThreshold);
 }
 
 }  // namespace
@@ -61,6 +78,7 @@ c10::Device ConfigureRuntime(const RuntimeOptions& options) {
                                 std::to_string(options.blas_threads));
   }
   const c10::Device device = ParseDevice(options.device);
+  RetainFreedMemory();
   at::set_num_threads(options.intra_op_threads);
   if (options.blas_threads > 0) {
     if (BlasSetThreads set_threads = FindOpenBlasSetThreads()) {

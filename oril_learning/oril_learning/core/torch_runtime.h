@@ -26,8 +26,9 @@ struct RuntimeOptions {
 c10::Device ParseDevice(const std::string& name,
                         const std::string& parameter = "device");
 
-// Applies thread counts (throws std::invalid_argument on counts < 1, naming
-// the option) and returns the parsed device.
+// Applies thread counts and the allocator settings (throws
+// std::invalid_argument on counts < 1, naming the option) and returns the
+// parsed device.
 c10::Device ConfigureRuntime(const RuntimeOptions& options);
 
 // True when the BLAS that LibTorch loaded is OpenBLAS (the reference BLAS is
