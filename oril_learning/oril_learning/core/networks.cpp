@@ -1,5 +1,7 @@
 #include "oril_learning/core/networks.h"
 
+#include <ATen/Context.h>
+#include <c10/core/GradMode.h>
 #include <torch/nn/functional/activation.h>
 #include <torch/nn/functional/padding.h>
 #include <torch/nn/functional/pooling.h>
@@ -20,9 +22,27 @@ double LinearFlops(int64_t in, int64_t out) {
   return kFlopsPerMultiplyAdd * static_cast<double>(in) * out;
 }
 
+constexpr int64_t kPadding = 1;  // 3x3 convolutions keep the size
+
 torch::nn::Conv2d Conv3x3(int64_t in, int64_t out) {
   return torch::nn::Conv2d(
-      torch::nn::Conv2dOptions(in, out, kKernel).padding(1));
+      torch::nn::Conv2dOptions(in, out, kKernel).padding(kPadding));
+}
+
+// ATen sends a CPU float convolution to oneDNN only when it deems the input
+// large (batch > 1 or C*H*W > 20480, its ConvParams::use_mkldnn), so the
+// batch-1 inference of the policy took the im2col + sgemm path: 1.45x the
+// time of oneDNN for this CNN on our 2-core machine (README "Benchmark").
+// Training batches get oneDNN either way; inference (no autograd) now runs
+// the same kernels.
+torch::Tensor Convolve(torch::nn::Conv2d& conv, const torch::Tensor& x) {
+  if (!c10::GradMode::is_enabled() && x.is_cpu() &&
+      x.scalar_type() == at::kFloat && at::hasMKLDNN()) {
+    return at::mkldnn_convolution(x, conv->weight, conv->bias,
+                                  {kPadding, kPadding}, /*stride=*/{1, 1},
+                                  /*dilation=*/{1, 1}, /*groups=*/1);
+  }
+  return conv->forward(x);
 }
 
 }  // namespace
@@ -90,11 +110,11 @@ ImpalaCnnImpl::ImpalaCnnImpl(const std::vector<int64_t>& channels,
 torch::Tensor ImpalaCnnImpl::forward(const torch::Tensor& image) {
   torch::Tensor x = image;
   for (Stage& stage : stages_) {
-    x = stage.conv->forward(x);
+    x = Convolve(stage.conv, x);
     x = F::max_pool2d(x, F::MaxPool2dFuncOptions(kKernel).stride(2).padding(1));
     for (int64_t r = 0; r < kResidualConvsPerStage; r += 2) {
-      torch::Tensor y = stage.residual[r]->forward(torch::relu(x));
-      y = stage.residual[r + 1]->forward(torch::relu(y));
+      torch::Tensor y = Convolve(stage.residual[r], torch::relu(x));
+      y = Convolve(stage.residual[r + 1], torch::relu(y));
       x = x + y;
     }
   }

@@ -2,6 +2,7 @@
 
 #include <ATen/ATen.h>
 #include <ATen/CPUGeneratorImpl.h>
+#include <c10/core/InferenceMode.h>
 #include <torch/serialize/input-archive.h>
 #include <torch/serialize/output-archive.h>
 
@@ -327,7 +328,8 @@ std::vector<float> Policy::Act(const StepObservation& observation,
   if (!batch.state.isfinite().all().item<bool>()) {
     throw std::invalid_argument("policy: observation has NaN or inf");
   }
-  torch::NoGradGuard no_grad;
+  // No autograd state at all (cheaper than NoGradGuard per op).
+  c10::InferenceMode inference;
   const NetworkInput input = PrepareInput(batch, normalization_, device_);
   const GaussianMixture mixture =
       policy_->forward(encoder_->forward(input.state, input.image));
