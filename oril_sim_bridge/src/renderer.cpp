@@ -3,6 +3,7 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
+#include <cstdlib>
 #include <cstring>
 
 namespace oril_sim_bridge {
@@ -52,6 +53,13 @@ Renderer::Renderer(int width, int height, const std::string& camera)
     : width_(width), height_(height), camera_name_(camera) {
   if (width <= 0 || height <= 0)
     throw RenderError("image size must be positive");
+  // Mesa's llvmpipe (the software renderer of a machine without a GPU)
+  // splits each frame into tiles for its own threads: for our small frames
+  // the two thread hand-offs per frame cost more than the work, and on 2
+  // cores those threads compete with the lockstep loop. Rendering in the
+  // calling thread gave 1.5-2x the frames/s (sim_benchmark, README). A
+  // user's own LP_NUM_THREADS wins; other drivers ignore the variable.
+  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   EGLDisplay display = OpenDisplay(&platform_);
   display_ = display;
   // Surfaceless displays offer pbuffer (or no-surface) configs only.
