@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "oril_learning/core/artifact_manifest.h"
 #include "oril_learning/core/distributed.h"
@@ -40,6 +41,21 @@ uint64_t MixSeed(uint64_t seed, uint64_t rank, uint64_t step) {
   return z ^ (z >> 31);
 }
 
+// intra_op_threads 0 (the agent default) picks by input: 2 threads (at most
+// the machine's cores) with an image, else 1. Measured on 2 cores (README
+// "Benchmark", threads): the CNN's oneDNN convolutions train 1.7-1.8x
+// faster on 2 threads, while the state MLPs are 10-15% slower.
+RuntimeOptions ResolveThreads(RuntimeOptions runtime,
+                              const std::shared_ptr<const Dataset>& dataset) {
+  if (runtime.intra_op_threads != 0 || !dataset) return runtime;
+  constexpr int kPixelThreads = 2;
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  runtime.intra_op_threads = dataset->spec().has_image()
+                                 ? std::max(1, std::min(kPixelThreads, cores))
+                                 : 1;
+  return runtime;
+}
+
 }  // namespace
 
 AgentBase::AgentBase(const AgentConfig& config,
@@ -52,7 +68,7 @@ AgentBase::AgentBase(const AgentConfig& config,
       world_size_(parallel_ ? parallel_->world_size() : 1),
       config_(PerRankBatch(config, world_size_)),
       dataset_(std::move(dataset)),
-      device_(ConfigureRuntime(config.runtime)) {
+      device_(ConfigureRuntime(ResolveThreads(config.runtime, dataset_))) {
   if (!dataset_) throw std::invalid_argument("agent: no dataset");
   if (world_size_ > 1 && !device_.is_cpu()) {
     throw std::invalid_argument(

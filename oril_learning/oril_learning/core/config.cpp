@@ -172,6 +172,8 @@ std::string AgentConfigToYaml(const AgentConfig& config) {
 
 void ValidateAgentConfig(const AgentConfig& config) {
   CanonicalAgentName(config.agent);
+  Require(config.runtime.intra_op_threads >= 0, "intra_op_threads",
+          ">= 0 (0 = by input)");
   const NetworkConfig& n = config.network;
   Require(n.state_embedding >= 1, "network.state_embedding", ">= 1");
   Require(!n.cnn_channels.empty(), "network.cnn_channels", "non-empty");

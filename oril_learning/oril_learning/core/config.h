@@ -82,7 +82,9 @@ struct AgentConfig {
   // FR, ORIL_R, ORIL_P (alias ORIL), ORIL_T, CRR_GT, BC_pos or BC_all.
   std::string agent = "ORIL_P";
   uint64_t seed = 0;
-  RuntimeOptions runtime;
+  // intra_op_threads 0 = by input: 2 with an image, 1 for state (the
+  // agent resolves it; agent_base.cpp).
+  RuntimeOptions runtime{"cpu", /*intra_op_threads=*/0, /*blas_threads=*/1};
   std::string network_preset = "cpu";  // base of `network` (cpu | paper)
   NetworkConfig network;
   BatchConfig batch;
