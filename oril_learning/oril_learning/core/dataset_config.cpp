@@ -44,13 +44,6 @@ std::string Joined(const std::vector<std::string>& names) {
   return out;
 }
 
-// An error about the key at dotted `path`, worded as YamlMapReader's.
-std::invalid_argument KeyError(const std::string& origin,
-                               const std::string& path,
-                               const std::string& why) {
-  return std::invalid_argument(origin + ": key '" + path + "' " + why);
-}
-
 // Every key of a dataset config, each named once, in file order: the reader
 // and the writer walk this table (config_keys.h). `Config` is DatasetConfig
 // for reading, const DatasetConfig for writing.
@@ -112,49 +105,54 @@ void ValidateObservation(const DatasetConfig& config,
   const std::string proprio = "observation.proprio.";
   for (const std::string& field : config.proprio.fields) {
     if (!Contains(kJointStateFields, field)) {
-      throw KeyError(
+      throw YamlMapReader::KeyError(
           origin, proprio + "fields",
           "has '" + field + "', expected " + Joined(kJointStateFields));
     }
   }
   if (config.proprio.joints.empty()) {
-    throw KeyError(origin, proprio + "joints", "must list at least one joint");
+    throw YamlMapReader::KeyError(origin, proprio + "joints",
+                                  "must list at least one joint");
   }
   for (size_t i = 0; i < config.vectors.size(); ++i) {
     const VectorTopicConfig& vector = config.vectors[i];
     const std::string item = "observation.vectors[" + std::to_string(i) + "].";
-    if (vector.key.empty()) throw KeyError(origin, item + "key", "must be set");
+    if (vector.key.empty())
+      throw YamlMapReader::KeyError(origin, item + "key", "must be set");
     if (vector.topic.empty()) {
-      throw KeyError(origin, item + "topic", "must be set");
+      throw YamlMapReader::KeyError(origin, item + "topic", "must be set");
     }
     if (!Contains(kVectorTypes, vector.type)) {
-      throw KeyError(
+      throw YamlMapReader::KeyError(
           origin, item + "type",
           "is '" + vector.type + "', expected " + Joined(kVectorTypes));
     }
-    if (vector.size < 0) throw KeyError(origin, item + "size", "must be >= 0");
+    if (vector.size < 0)
+      throw YamlMapReader::KeyError(origin, item + "size", "must be >= 0");
   }
   for (size_t i = 0; i < config.transforms.size(); ++i) {
     const TransformConfig& transform = config.transforms[i];
     if (transform.key.empty() || transform.parent.empty() ||
         transform.child.empty()) {
-      throw KeyError(origin,
-                     "observation.transforms[" + std::to_string(i) + "].key",
-                     "parent and child must all be set");
+      throw YamlMapReader::KeyError(
+          origin, "observation.transforms[" + std::to_string(i) + "].key",
+          "parent and child must all be set");
     }
   }
   if (config.image.width <= 0 || config.image.height <= 0) {
-    throw KeyError(origin, "observation.image.width", "and height must be > 0");
+    throw YamlMapReader::KeyError(origin, "observation.image.width",
+                                  "and height must be > 0");
   }
   if (!(config.image.max_age >= 0.0)) {
-    throw KeyError(origin, "observation.image.max_age", "must be >= 0 [s]");
+    throw YamlMapReader::KeyError(origin, "observation.image.max_age",
+                                  "must be >= 0 [s]");
   }
 }
 
 void ValidateAction(const DatasetConfig& config, const std::string& origin) {
   const ActionConfig& action = config.action;
   const auto error = [&origin](const std::string& key, const std::string& why) {
-    return KeyError(origin, "action." + key, why);
+    return YamlMapReader::KeyError(origin, "action." + key, why);
   };
   if (!Contains(kActionTypes, action.type)) {
     throw error("type",
@@ -210,21 +208,22 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
   keys.Finish();
 
   if (config.conversion_threads < 0) {
-    throw KeyError(origin, "conversion_threads",
-                   "must be >= 0 (0: one per core)");
+    throw YamlMapReader::KeyError(origin, "conversion_threads",
+                                  "must be >= 0 (0: one per core)");
   }
   ValidateObservation(config, origin);
   ValidateAction(config, origin);
   if (config.demonstrations.bags.empty()) {
-    throw KeyError(origin, "demonstrations.bags",
-                   "must list at least one bag or glob");
+    throw YamlMapReader::KeyError(origin, "demonstrations.bags",
+                                  "must list at least one bag or glob");
   }
   if (config.unlabeled.bags.empty()) {
-    throw KeyError(origin, "unlabeled.bags",
-                   "must list at least one bag or glob");
+    throw YamlMapReader::KeyError(origin, "unlabeled.bags",
+                                  "must list at least one bag or glob");
   }
   if (!(config.alignment_tolerance >= 0.0)) {
-    throw KeyError(origin, "alignment_tolerance", "must be >= 0 [s]");
+    throw YamlMapReader::KeyError(origin, "alignment_tolerance",
+                                  "must be >= 0 [s]");
   }
   return config;
 }

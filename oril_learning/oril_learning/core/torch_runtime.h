@@ -15,7 +15,8 @@ struct RuntimeOptions {
   std::string device = "cpu";
   // ATen intra-op threads [count, >= 1]. Default 1: on 2 cores a training
   // step of the 1024-wide MLP is faster on 1 thread than on 2, since ATen's
-  // and OpenBLAS's thread pools oversubscribe the cores.
+  // and OpenBLAS's thread pools oversubscribe the cores. (An agent config's
+  // 0 means "by input" and is resolved by the agent before it gets here.)
   int intra_op_threads = 1;
   // OpenBLAS threads [count, >= 1, or 0 = leave as is]. Default 1.
   int blas_threads = 1;

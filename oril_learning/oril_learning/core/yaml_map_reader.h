@@ -106,7 +106,14 @@ class YamlMapReader {
   // An error about `key` of this map, for checks done by the caller.
   std::invalid_argument KeyError(const std::string& key,
                                  const std::string& why) const {
-    return Error("key '" + Path(key) + "'", why);
+    return KeyError(source_, Path(key), why);
+  }
+  // The same error for the key at dotted `path` of `source`, for checks
+  // made after the reading (e.g. across sections).
+  static std::invalid_argument KeyError(const std::string& source,
+                                        const std::string& path,
+                                        const std::string& why) {
+    return std::invalid_argument(source + ": key '" + path + "' " + why);
   }
 
  private:
