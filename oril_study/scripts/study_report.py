@@ -87,6 +87,24 @@ def table2(config, results, references):
     return markdown_table(header, rows)
 
 
+def table2_success(config, results):
+    """Table 2's runs as success rates: the deterministic action (the
+    paper's protocol), then sampled actions when the study measures them."""
+    tasks = table2_tasks(config)
+    rows = []
+    for agent in config["agents"]:
+        row = [agent]
+        for task in tasks:
+            runs = [r for r in results if r["experiment"] == "table2" and
+                    r["task"] == task and r["agent"] == agent]
+            deterministic = success_cell(runs, "success")
+            sampled = success_cell(runs, "success_sampled")
+            row.append(deterministic if sampled == "-" else
+                       "%s / %s" % (deterministic, sampled))
+        rows.append(row)
+    return markdown_table(["agent"] + tasks, rows)
+
+
 def table3(config, results):
     header = ["task", "agent", "original D_U", "D_U + low-quality",
               "change"]
@@ -415,6 +433,13 @@ def write(folder, config, results, references, datasets, seconds, runs_done,
     if config.get("agents"):
         parts.append("## Table 2: agents (state, %d updates)\n\n" %
                      config["steps"] + table2(config, results, references))
+        parts.append(
+            "## Table 2 as success rates\n\nShare of evaluation episodes "
+            "that end in success, over the same snapshots and seeds: the "
+            "deterministic action (the paper's protocol)%s.\n\n" % (
+                " / actions sampled from the policy"
+                if config.get("eval_sampled") else "") +
+            table2_success(config, results))
         parts.append(
             "## Learned reward quality (diagnostic)\n\nAUC: area under the "
             "ROC curve of each D_U episode's mean learned reward, successful "
