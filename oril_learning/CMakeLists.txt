@@ -33,6 +33,7 @@ add_library(${PROJECT_NAME}_core
   oril_learning/core/artifact_manifest.cpp
   oril_learning/core/augmentation.cpp
   oril_learning/core/bc_agent.cpp
+  oril_learning/core/clipped_adam.cpp
   oril_learning/core/config.cpp
   oril_learning/core/crr_agent.cpp
   oril_learning/core/dataset.cpp
@@ -60,6 +61,10 @@ target_compile_options(${PROJECT_NAME}_core PRIVATE ${ORIL_WARNINGS})
 # one file uses it.
 set_source_files_properties(oril_learning/core/distributed.cpp PROPERTIES
   COMPILE_DEFINITIONS USE_C10D_GLOO)
+# The fused Adam loop vectorises only where sqrt need not set errno, and at
+# -O3 (a build type's -O2 comes first on the command line).
+set_source_files_properties(oril_learning/core/clipped_adam.cpp PROPERTIES
+  COMPILE_OPTIONS "-O3;-fno-math-errno")
 target_link_libraries(${PROJECT_NAME}_core
   PUBLIC ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS}
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json
@@ -174,7 +179,10 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_benchma
 )
 # `rosrun oril_learning plot_training <run dir>`: learning curves and
 # learned rewards to PNG (matplotlib).
+# `rosrun oril_learning eager_update_benchmark`: our ORIL_P update against
+# the same update in eager PyTorch (python3-torch), one run.
 catkin_install_python(PROGRAMS scripts/plot_training
+  scripts/eager_update_benchmark
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY ${PROJECT_NAME}/
@@ -188,6 +196,7 @@ install(DIRECTORY config
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_core_test
     test/agent_test.cpp
+    test/clipped_adam_test.cpp
     test/config_test.cpp
     test/dataset_config_test.cpp
     test/dataset_test.cpp

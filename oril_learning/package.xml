@@ -39,6 +39,8 @@
 
   <!-- plot_training -->
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- eager_update_benchmark: the eager-PyTorch baseline -->
+  <exec_depend>python3-torch</exec_depend>
 
   <test_depend>rosunit</test_depend>
   <!-- policy node rostests: the simulator, launched by the test files -->

@@ -8,6 +8,9 @@
 libtorch-dev:  # LibTorch 1.13 (CPU); no apt key in rosdistro, only pip
   debian:
     bookworm: [libtorch-dev]
+python3-torch:  # PyTorch for Python on the same LibTorch (eager_update_benchmark)
+  debian:
+    bookworm: [python3-torch]
 libgloo-dev:  # c10d's Gloo backend headers (data-parallel training)
   debian:
     bookworm: [libgloo-dev]

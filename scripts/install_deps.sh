@@ -28,6 +28,8 @@ PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   # tests, benchmarks, plots, tooling
   libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-yaml
+  # the eager-PyTorch baseline of eager_update_benchmark (same LibTorch)
+  python3-torch
   cmake g++ make clang-format
   # `make test-load`: CPU hogs beside the suite
   stress-ng

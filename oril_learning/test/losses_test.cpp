@@ -71,6 +71,33 @@ TEST(ProjectCategorical, TdTargetOnWideSupportKeepsMassAndMean) {
              {0.0f, 0.5f, 0.5f, 0.0f});
 }
 
+TEST(ProjectCategorical, EqualsTheHatFunctionDefinition) {
+  // The projection's definition, O(B N M): mass p at t gives atom j
+  // p max(0, 1 - |clip(t) - z_j| / dz). Random targets inside, on and
+  // outside the support, a NaN-free batch of 8 rows.
+  at::manual_seed(3);
+  const at::Tensor support = CategoricalSupport(51, 0.0, 100.0);
+  const at::Tensor targets = at::rand({8, 51}) * 140.0 - 20.0;
+  at::Tensor on_atoms = targets.narrow(1, 0, 5);
+  on_atoms.copy_(support.narrow(0, 20, 5).expand({8, 5}));
+  const at::Tensor probs = at::softmax(at::randn({8, 51}), -1);
+  const at::Tensor clipped = targets.clamp(0.0, 100.0).unsqueeze(-1);
+  const at::Tensor definition =
+      (probs.unsqueeze(-1) *
+       (1.0 - (clipped - support).abs() / 2.0).clamp_min(0.0))
+          .sum(-2);
+  EXPECT_TRUE(at::allclose(ProjectCategorical(targets, probs, support),
+                           definition, 1e-5, 1e-6));
+}
+
+TEST(ProjectCategorical, ANanTargetGivesNanMassNotACrash) {
+  const at::Tensor support = CategoricalSupport(5, 0.0, 4.0);
+  const at::Tensor targets = at::tensor({NAN, 1.0f}).view({1, 2});
+  const at::Tensor probs = at::tensor({0.5f, 0.5f}).view({1, 2});
+  EXPECT_TRUE(
+      ProjectCategorical(targets, probs, support).isnan().any().item<bool>());
+}
+
 GaussianMixture TwoComponents() {
   // Weights 0.3 / 0.7, means 0 / 2, scales 1 / 0.5, one action dimension.
   GaussianMixture mixture;

@@ -1,16 +1,13 @@
 // Behaviour cloning baselines: GMM maximum likelihood on D_E (BC_pos) or on
 // D_E + D_U (BC_all).
 #include <ATen/ATen.h>
-#include <torch/optim/adam.h>
 #include <torch/types.h>
-
-// After torch/types.h: clip_grad.h uses torch::Tensor without including it.
-#include <torch/nn/utils/clip_grad.h>
 
 #include <optional>
 #include <stdexcept>
 
 #include "oril_learning/core/agent_base.h"
+#include "oril_learning/core/clipped_adam.h"
 
 namespace oril_learning {
 namespace {
@@ -33,8 +30,9 @@ class BcAgent : public AgentBase {
     for (const torch::Tensor& p : policy_->parameters()) {
       parameters.push_back(p);
     }
-    optimizer_ = std::make_unique<torch::optim::Adam>(
-        parameters, torch::optim::AdamOptions(config.bc.learning_rate));
+    optimizer_ = std::make_unique<ClippedAdam>(
+        parameters, torch::optim::AdamOptions(config.bc.learning_rate),
+        config.bc.gradient_clip);
     RegisterModule("encoder", encoder_.get());
     RegisterModule("policy", policy_.get());
     RegisterOptimizer("policy", optimizer_.get());
@@ -55,12 +53,10 @@ class BcAgent : public AgentBase {
              .mean();
     const double value = loss.item<double>();
     CheckFinite(value, "bc loss");
-    optimizer_->zero_grad();
+    optimizer_->ClearGradients();
     loss.backward();
     SyncGradients(optimizer_->param_groups()[0].params());
-    torch::nn::utils::clip_grad_norm_(optimizer_->param_groups()[0].params(),
-                                      config_.bc.gradient_clip);
-    optimizer_->step();
+    optimizer_->ClipAndStep();
     return {{"step", static_cast<double>(step_)}, {"bc_loss", value}};
   }
 
@@ -71,7 +67,7 @@ class BcAgent : public AgentBase {
 
  private:
   std::optional<Sampler> sampler_;
-  std::unique_ptr<torch::optim::Adam> optimizer_;
+  std::unique_ptr<ClippedAdam> optimizer_;
 };
 
 }  // namespace

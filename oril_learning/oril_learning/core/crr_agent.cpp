@@ -2,16 +2,13 @@
 // and the rewards of FR, ORIL_R/P/T (learned, joint Algorithm 1 or two-phase)
 // or CRR_GT.
 #include <ATen/ATen.h>
-#include <torch/optim/adam.h>
 #include <torch/types.h>
-
-// After torch/types.h: clip_grad.h uses torch::Tensor without including it.
-#include <torch/nn/utils/clip_grad.h>
 
 #include <optional>
 #include <stdexcept>
 
 #include "oril_learning/core/agent_base.h"
+#include "oril_learning/core/clipped_adam.h"
 #include "oril_learning/core/reward_model.h"
 
 namespace oril_learning {
@@ -110,11 +107,13 @@ class CrrAgent : public AgentBase {
     for (const torch::Tensor& p : encoder_->parameters()) {
       critic_parameters.push_back(p);
     }
-    critic_optimizer_ = std::make_unique<torch::optim::Adam>(
-        critic_parameters, torch::optim::AdamOptions(config.crr.learning_rate));
-    policy_optimizer_ = std::make_unique<torch::optim::Adam>(
+    critic_optimizer_ = std::make_unique<ClippedAdam>(
+        critic_parameters, torch::optim::AdamOptions(config.crr.learning_rate),
+        config.crr.gradient_clip);
+    policy_optimizer_ = std::make_unique<ClippedAdam>(
         policy_->parameters(),
-        torch::optim::AdamOptions(config.crr.learning_rate));
+        torch::optim::AdamOptions(config.crr.learning_rate),
+        config.crr.gradient_clip);
     // Critic, encoder and policy gradients: one all-reduce per update.
     synced_parameters_ = critic_parameters;
     for (const torch::Tensor& p : policy_->parameters()) {
@@ -353,15 +352,13 @@ class CrrAgent : public AgentBase {
     CheckFinite(critic_value, "critic loss");
     CheckFinite(policy_value, "policy loss");
 
-    critic_optimizer_->zero_grad();
-    policy_optimizer_->zero_grad();
+    critic_optimizer_->ClearGradients();
+    policy_optimizer_->ClearGradients();
     (critic_loss + policy_loss).backward();
     SyncGradients(synced_parameters_);
-    torch::nn::utils::clip_grad_norm_(
-        critic_optimizer_->param_groups()[0].params(), crr.gradient_clip);
-    torch::nn::utils::clip_grad_norm_(policy_->parameters(), crr.gradient_clip);
-    critic_optimizer_->step();
-    policy_optimizer_->step();
+    // Each network's gradients clipped to crr.gradient_clip, then Adam.
+    critic_optimizer_->ClipAndStep();
+    policy_optimizer_->ClipAndStep();
 
     Metrics metrics;
     metrics["critic_loss"] = critic_value;
@@ -383,7 +380,7 @@ class CrrAgent : public AgentBase {
   CriticNet target_critic_{nullptr};
   at::Tensor support_;
   at::Tensor annotations_;  // two-phase: R(s_{t+1}) per step t
-  std::unique_ptr<torch::optim::Adam> critic_optimizer_, policy_optimizer_;
+  std::unique_ptr<ClippedAdam> critic_optimizer_, policy_optimizer_;
   std::vector<at::Tensor> synced_parameters_;  // critic + encoder + policy
 };
 

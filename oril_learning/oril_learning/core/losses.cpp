@@ -25,13 +25,23 @@ at::Tensor ProjectCategorical(const at::Tensor& targets,
   const at::Tensor v_min = support[0];
   const at::Tensor v_max = support[atoms - 1];
   const at::Tensor spacing = (v_max - v_min) / static_cast<double>(atoms - 1);
-  // Each mass at t lands on atom j with weight max(0, 1 - |t - z_j| / dz):
-  // the two neighbours of t share it linearly, a t exactly on an atom (the
-  // bounds included) gives it all of it. [B, N, 1] against [M].
-  const at::Tensor clipped = at::clamp(targets, v_min, v_max).unsqueeze(-1);
-  const at::Tensor weights =
-      (1.0 - (clipped - support).abs() / spacing).clamp_min(0.0);
-  return (probs.unsqueeze(-1) * weights).sum(-2);
+  // Each mass at t lands on its lower neighbour l = floor(b), b = (t -
+  // v_min) / dz its position in atoms, with weight 1 - (b - l), and on l + 1
+  // with weight b - l (the hat function max(0, 1 - |t - z_j| / dz) written
+  // for the two atoms it is not zero on: O(B N), not O(B N M)). A t on an
+  // atom, the bounds included, gives that atom all of it.
+  const at::Tensor position =
+      (at::clamp(targets, v_min, v_max) - v_min) / spacing;  // [B, N]
+  const at::Tensor lower = position.floor().clamp(0, atoms - 1);
+  const at::Tensor upper_weight = position - lower;
+  // A NaN target (a diverged reward) indexes atom 0 with NaN weights: the
+  // loss turns NaN and the agent's finiteness check names it.
+  const at::Tensor lower_index = at::nan_to_num(lower, 0.0).to(at::kLong);
+  const at::Tensor upper_index = (lower_index + 1).clamp_max(atoms - 1);
+  at::Tensor projected = at::zeros({probs.size(0), atoms}, probs.options());
+  projected.scatter_add_(1, lower_index, probs * (1.0 - upper_weight));
+  projected.scatter_add_(1, upper_index, probs * upper_weight);
+  return projected;
 }
 
 at::Tensor CategoricalMean(const at::Tensor& logits,

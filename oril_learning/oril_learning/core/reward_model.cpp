@@ -1,7 +1,5 @@
 #include "oril_learning/core/reward_model.h"
 
-#include <torch/nn/utils/clip_grad.h>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -66,8 +64,9 @@ RewardModel::RewardModel(RewardLoss loss, const RewardConfig& config,
   net_->to(device);
   target_->to(device);
   CopyParameters(*net_, *target_);
-  optimizer_ = std::make_unique<torch::optim::Adam>(
-      net_->parameters(), torch::optim::AdamOptions(config.learning_rate));
+  optimizer_ = std::make_unique<ClippedAdam>(
+      net_->parameters(), torch::optim::AdamOptions(config.learning_rate),
+      config.gradient_clip);
 }
 
 NetworkInput RewardModel::Select(const NetworkInput& input) const {
@@ -126,11 +125,10 @@ std::map<std::string, double> RewardModel::Update(
     throw std::runtime_error("reward model: non-finite loss " +
                              std::to_string(value));
   }
-  optimizer_->zero_grad();
+  optimizer_->ClearGradients();
   loss.backward();
   if (sync_gradients_) sync_gradients_(net_->parameters());
-  torch::nn::utils::clip_grad_norm_(net_->parameters(), config_.gradient_clip);
-  optimizer_->step();
+  optimizer_->ClipAndStep();
   std::map<std::string, double> metrics;
   metrics["reward_loss"] = value;
   // Mean R on this update's (augmented) inputs, before the step.

@@ -8,7 +8,6 @@
 
 #include <ATen/core/Generator.h>
 #include <c10/core/Device.h>
-#include <torch/optim/adam.h>
 
 #include <functional>
 #include <map>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "oril_learning/core/augmentation.h"
+#include "oril_learning/core/clipped_adam.h"
 #include "oril_learning/core/config.h"
 #include "oril_learning/core/networks.h"
 
@@ -79,7 +79,7 @@ class RewardModel {
   GradientHook sync_gradients_;
   RewardNet net_{nullptr};
   RewardNet target_{nullptr};
-  std::unique_ptr<torch::optim::Adam> optimizer_;
+  std::unique_ptr<ClippedAdam> optimizer_;
   torch::Tensor last_expert_logits_, last_unlabeled_logits_;
 };
 
