@@ -407,7 +407,7 @@ def record_invocation(folder, started, seconds, runs_done):
 
 
 def write(folder, config, results, references, datasets, seconds, runs_done,
-          final, started=0.0, settings="ws/src/oril_study/config/study.yaml"):
+          final, started=0.0, settings="oril_study/config/study.yaml"):
     os.makedirs(folder, exist_ok=True)
     write_runs_csv(os.path.join(folder, "runs.csv"), results)
     parts = ["# Study results (written by `rosrun oril_study run_study`)\n",
