@@ -60,7 +60,8 @@ def stop(proc, timeout=20):
             proc.wait()
 
 
-def run_trial(env, work, image_rate, joint_rate, duration, tag, queue):
+def run_trial(env, work, image_rate, joint_rate, duration, tag, queue,
+              extra=()):
     """One run of both recorders; returns per-recorder figures."""
     ours_dir = os.path.join(work, f"{tag}_oril")
     stock_dir = os.path.join(work, f"{tag}_rosbag")
@@ -69,7 +70,7 @@ def run_trial(env, work, image_rate, joint_rate, duration, tag, queue):
     # ~topics was set on the parameter server for this node name.
     ours = start(["rosrun", "oril_recorder", "recorder_node",
                   f"__name:=bench_recorder_{tag}", f"_dir:={ours_dir}",
-                  f"_subscriber_queue:={queue}"],
+                  f"_subscriber_queue:={queue}", *("_" + p for p in extra)],
                  env, log)
     stock = start([STOCK_RECORD, "-O", os.path.join(stock_dir, "bench.bag"),
                    *TOPICS, EPISODE_TOPIC, f"__name:=bench_rosbag_{tag}"],
@@ -144,6 +145,10 @@ def main():
                         help="oril_recorder's ~subscriber_queue; 100 is what "
                         "rosbag record uses (like for like); the node's "
                         "default is 1000")
+    parser.add_argument("--recorder-param", action="append", default=[],
+                        metavar="NAME:=VALUE",
+                        help="a private parameter of oril_recorder for every "
+                        "run (repeatable), e.g. callback_threads:=1")
     parser.add_argument("--port", type=int, default=11411,
                         help="port of the private ROS master")
     parser.add_argument("--keep", action="store_true", help="keep the bags")
@@ -168,9 +173,11 @@ def main():
 
         print(f"== main run: {args.duration:.0f} s, 64x64 rgb8 at "
               f"{args.image_rate:g} Hz + joint_states at {args.joint_rate:g} Hz"
-              f" (oril ~subscriber_queue {args.subscriber_queue}, rosbag 100)")
+              f" (oril ~subscriber_queue {args.subscriber_queue}, rosbag 100"
+              f"{''.join(', ' + p for p in args.recorder_param)})")
         r = run_trial(env, work, args.image_rate, args.joint_rate,
-                      args.duration, main_tag, args.subscriber_queue)
+                      args.duration, main_tag, args.subscriber_queue,
+                      args.recorder_param)
         for name in ("oril", "rosbag"):
             f = r[name]
             print(f"  {name:7s} CPU {f['cpu_s']:7.2f} s "
@@ -185,7 +192,8 @@ def main():
         best = {"oril": 0.0, "rosbag": 0.0}
         for rate in rates:
             s = run_trial(env, work, rate, args.joint_rate, args.sweep_duration,
-                          f"sweep{int(rate)}", args.subscriber_queue)
+                          f"sweep{int(rate)}", args.subscriber_queue,
+                          args.recorder_param)
             achieved = s["published"][TOPICS[0]] / args.sweep_duration
             line = f"  {rate:6g} Hz (published {achieved:7.1f} Hz):"
             for name in ("oril", "rosbag"):
