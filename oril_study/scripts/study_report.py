@@ -387,6 +387,86 @@ def claims(config, results):
         PAPER_CLAIMS) + "\n"
 
 
+BLOCK_TASKS = ("box", "insertion", "slide", "stack")
+
+
+def targets(config, results, references):
+    """The study's acceptance targets (issue #14), each computed from the
+    runs: met / not met / not measured yet, with the values."""
+    tasks = table2_tasks(config)
+    runs = lambda **m: [r for r in results
+                        if all(r.get(k) == v for k, v in m.items())]
+    mean_of = lambda rows, key: (statistics.mean(r[key] for r in rows)
+                                 if rows and all(r.get(key) is not None
+                                                 for r in rows) else None)
+    verdict = lambda ok: "met" if ok else "not met"
+    lines = []
+    block = [t for t in BLOCK_TASKS if t in tasks and t in references]
+    if block:
+        per_agent = []
+        all_measured = True
+        for agent in config["agents"]:
+            fractions = []
+            for t in block:
+                score = mean_of(runs(experiment="table2", task=t,
+                                     agent=agent), "score")
+                if score is None:
+                    all_measured = False
+                    continue
+                fractions.append(score / references[t])
+            reached = sum(f >= 0.1 for f in fractions)
+            per_agent.append((agent, reached, len(fractions)))
+        ok = all(r >= 3 for _, r, _ in per_agent)
+        lines.append("%s: every agent at >= 10%% of the expert's return on >= "
+                     "3 of the %d block tasks (%s)" % (
+                         verdict(ok) if all_measured else
+                         "not measured yet", len(block),
+                         ", ".join("%s %d/%d" % a for a in per_agent)))
+        above = []
+        for t in block:
+            gt = mean_of(runs(experiment="table2", task=t, agent="CRR_GT"),
+                         "score")
+            bc = mean_of(runs(experiment="table2", task=t, agent="BC_all"),
+                         "score")
+            if gt is not None and bc is not None:
+                above.append((t, gt > bc, gt, bc))
+        lines.append("%s: CRR_GT above BC_all on >= 3 block tasks (%s)" % (
+            verdict(sum(a[1] for a in above) >= 3)
+            if len(above) == len(block) else "not measured yet",
+            ", ".join("%s %.1f vs %.1f" % (t, g, b)
+                      for t, _, g, b in above) or "-"))
+    if "lift" in tasks:
+        rates = [(agent, mean_of(runs(experiment="table2", task="lift",
+                                      agent=agent), "success"))
+                 for agent in ("ORIL_P", "BC_pos")]
+        measured = all(v is not None for _, v in rates)
+        lines.append("%s: lift, ORIL_P and BC_pos at >= 60%% success (%s)" % (
+            verdict(all(v >= 0.6 for _, v in rates)) if measured else
+            "not measured yet",
+            ", ".join("%s %s" % (a, "%.0f%%" % (100 * v) if v is not None
+                                 else "-") for a, v in rates)))
+    for task in ("reach", "lift"):
+        if task not in tasks:
+            continue
+        # The verdict on ORIL_P (ORIL's reward); the other reward agents
+        # beside it.
+        per_agent = []
+        for agent in ("ORIL_P", "ORIL_T", "ORIL_R"):
+            aucs = [r["reward_auc"] for r in runs(experiment="table2",
+                                                  task=task, agent=agent)
+                    if r.get("reward_auc") is not None]
+            if aucs:
+                per_agent.append((agent, min(aucs), len(aucs)))
+        oril = [a for a in per_agent if a[0] == "ORIL_P"]
+        lines.append("%s: ORIL_P's learned-reward AUC >= 0.85 on %s in every "
+                     "run (lowest per agent: %s)" % (
+                         verdict(oril[0][1] >= 0.85) if oril else
+                         "not measured yet", task,
+                         ", ".join("%s %.2f (%d runs)" % a
+                                   for a in per_agent) or "-"))
+    return "\n".join("- " + line for line in lines) + "\n"
+
+
 def record_invocation(folder, started, seconds, runs_done):
     """Keeps one row per run_study invocation (start time, wall seconds, new
     runs) in invocations.csv; returns the total seconds and row count."""
@@ -474,6 +554,8 @@ def write(folder, config, results, references, datasets, seconds, runs_done,
     if config.get("agents"):
         parts.append("## The paper's claims here\n\n" +
                      claims(config, results))
+        parts.append("## Targets (issue #14)\n\n" +
+                     targets(config, results, references))
     total, count = record_invocation(folder, started, seconds, runs_done)
     parts.append("## Wall time\n\nThis invocation: %.0f s, %d new runs%s. "
                  "All %d invocations so far (invocations.csv): %.0f s. Runs "
