@@ -90,6 +90,33 @@ class StudyReport(unittest.TestCase):
         self.assertIn("does not hold: with 4 demonstrations ORIL 9.0 vs "
                       "BC_pos 11.0", lines[4])
 
+    def test_targets_are_computed_from_the_runs(self):
+        config = dict(CONFIG, tasks=["box", "insertion", "slide", "stack",
+                                     "lift"], agents=["BC_all", "BC_pos",
+                                                      "ORIL_P", "CRR_GT"])
+        refs = {t: 100.0 for t in config["tasks"]}
+        results = []
+        for t in ("box", "insertion", "slide", "stack"):
+            for agent, score in (("BC_all", 5.0), ("BC_pos", 20.0),
+                                 ("ORIL_P", 30.0), ("CRR_GT", 40.0)):
+                results.append(run("table2", t, agent, 0, score))
+        for agent, success in (("ORIL_P", 0.7), ("BC_pos", 0.5)):
+            r = run("table2", "lift", agent, 0, 50.0)
+            r["success"] = success
+            r["reward_auc"] = 0.9 if agent == "ORIL_P" else None
+            results.append(r)
+        text = study_report.targets(config, results, refs)
+        # BC_all is at 5% of the expert on every block task.
+        self.assertIn("- not met: every agent at >= 10%", text)
+        self.assertIn("BC_all 0/4", text)
+        self.assertIn("- met: CRR_GT above BC_all on >= 3 block tasks", text)
+        self.assertIn("not met: lift, ORIL_P and BC_pos at >= 60% success "
+                      "(ORIL_P 70%, BC_pos 50%)", text)
+        self.assertIn("- met: ORIL_P's learned-reward AUC >= 0.85 on lift", text)
+        # No runs yet: said so, not judged.
+        self.assertIn("not measured yet",
+                      study_report.targets(config, [], refs))
+
     def test_write_makes_every_file(self):
         folder = tempfile.mkdtemp(prefix="oril_study_report_")
         results = [run("table2", "box", "ORIL_P", 0, 30.0),
