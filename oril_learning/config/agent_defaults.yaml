@@ -5,7 +5,7 @@
 agent: ORIL_P            # FR | ORIL_R | ORIL_P (alias ORIL) | ORIL_T | CRR_GT | BC_pos | BC_all
 seed: 0                  # seeds the D_U split, sampling, augmentation, initialisation
 device: cpu              # cpu | cuda | cuda:N
-intra_op_threads: 0      # ATen threads [count]; 0 = by input: 2 with an image (CNN 1.7x faster), 1 for state (MLPs fastest on 1)
+intra_op_threads: 1      # ATen threads [count]; 0 = by input: 2 with an image (pixels 1.7x faster on an idle machine, 5x slower beside other load), 1 for state
 blas_threads: 1          # OpenBLAS threads [count]; 0 = leave as is
 
 network:

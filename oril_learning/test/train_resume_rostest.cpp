@@ -129,11 +129,18 @@ class TrainResume : public ::testing::Test {
         << kSteps << ", log_every: " << kLogEvery
         << ", checkpoint_every: 200}\n"
            "annotate_bags: false\n";
-    // The uninterrupted reference.
+    // The uninterrupted reference. A failure here must fail every test:
+    // gtest reports a failed SetUpTestSuite as skipped tests, which a run's
+    // count would take for passes.
     Child reference(Train("reference"), dir_ + "/reference.log");
-    ASSERT_EQ(reference.Wait(kRunTimeoutS), 0)
-        << ReadAll(dir_ + "/reference.log");
+    const int exit_code = reference.Wait(kRunTimeoutS);
+    if (exit_code != 0) {
+      setup_error_ = "the reference run exited with " +
+                     std::to_string(exit_code) + " (-1: timed out):\n" +
+                     ReadAll(dir_ + "/reference.log");
+    }
   }
+  void SetUp() override { ASSERT_TRUE(setup_error_.empty()) << setup_error_; }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
   static std::vector<std::string> Train(const std::string& out) {
@@ -181,9 +188,11 @@ class TrainResume : public ::testing::Test {
   }
 
   static std::string dir_;
+  static std::string setup_error_;
 };
 
 std::string TrainResume::dir_;
+std::string TrainResume::setup_error_;
 
 TEST_F(TrainResume, TrainCtrlCThenTheSameCommandEqualsAnUninterruptedRun) {
   InterruptMidRun(Train("cli"), "cli", /*expected_exit=*/130);

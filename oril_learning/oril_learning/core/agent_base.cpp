@@ -41,10 +41,12 @@ uint64_t MixSeed(uint64_t seed, uint64_t rank, uint64_t step) {
   return z ^ (z >> 31);
 }
 
-// intra_op_threads 0 (the agent default) picks by input: 2 threads (at most
-// the machine's cores) with an image, else 1. Measured on 2 cores (README
-// "Benchmark", threads): the CNN's oneDNN convolutions train 1.7-1.8x
-// faster on 2 threads, while the state MLPs are 10-15% slower.
+// intra_op_threads 0 (opt-in; the default is 1) picks by input: 2 threads
+// (at most the machine's cores) with an image, else 1. Measured on 2 cores
+// (README "Benchmark", threads): on an idle machine the CNN's oneDNN
+// convolutions train 1.7-1.8x faster on 2 threads, the state MLPs 10-15%
+// slower; beside other load every parallel region waits for a descheduled
+// thread and pixels train 5x slower.
 RuntimeOptions ResolveThreads(RuntimeOptions runtime,
                               const std::shared_ptr<const Dataset>& dataset) {
   if (runtime.intra_op_threads != 0 || !dataset) return runtime;

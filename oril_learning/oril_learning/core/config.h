@@ -82,9 +82,11 @@ struct AgentConfig {
   // FR, ORIL_R, ORIL_P (alias ORIL), ORIL_T, CRR_GT, BC_pos or BC_all.
   std::string agent = "ORIL_P";
   uint64_t seed = 0;
-  // intra_op_threads 0 = by input: 2 with an image, 1 for state (the
-  // agent resolves it; agent_base.cpp).
-  RuntimeOptions runtime{"cpu", /*intra_op_threads=*/0, /*blas_threads=*/1};
+  // One ATen thread: a second one is 1.7x on an idle machine's pixel
+  // training but 5x slower beside any other load (README, "Benchmark").
+  // intra_op_threads 0 = by input (2 with an image, 1 for state; the agent
+  // resolves it, agent_base.cpp).
+  RuntimeOptions runtime{"cpu", /*intra_op_threads=*/1, /*blas_threads=*/1};
   std::string network_preset = "cpu";  // base of `network` (cpu | paper)
   NetworkConfig network;
   BatchConfig batch;
