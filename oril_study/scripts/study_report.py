@@ -408,8 +408,8 @@ def targets(config, results, references):
         for agent in config["agents"]:
             fractions = []
             for t in block:
-                score = mean_of(runs(experiment="table2", task=t,
-                                     agent=agent), "score")
+                score = mean_or_none(scores(results, experiment="table2",
+                                            task=t, agent=agent))
                 if score is None:
                     all_measured = False
                     continue
@@ -424,10 +424,10 @@ def targets(config, results, references):
                          ", ".join("%s %d/%d" % a for a in per_agent)))
         above = []
         for t in block:
-            gt = mean_of(runs(experiment="table2", task=t, agent="CRR_GT"),
-                         "score")
-            bc = mean_of(runs(experiment="table2", task=t, agent="BC_all"),
-                         "score")
+            gt = mean_or_none(scores(results, experiment="table2", task=t,
+                                     agent="CRR_GT"))
+            bc = mean_or_none(scores(results, experiment="table2", task=t,
+                                     agent="BC_all"))
             if gt is not None and bc is not None:
                 above.append((t, gt > bc, gt, bc))
         lines.append("%s: CRR_GT above BC_all on >= 3 block tasks (%s)" % (

@@ -114,13 +114,14 @@ double ClippedAdam::ClipAndStep() {
   torch::NoGradGuard no_grad;
   // The norm of all gradients: per-block partial sums, added in order.
   double sum = 0.0;
+  std::vector<double> partial;  // one buffer for every parameter
   for (const auto& group : param_groups()) {
     for (const auto& p : group.params()) {
       if (!p.grad().defined()) continue;
       const float* grad = p.grad().data_ptr<float>();
       const int64_t n = p.grad().numel();
       const int64_t blocks = (n + kNormBlock - 1) / kNormBlock;
-      std::vector<double> partial(blocks, 0.0);
+      partial.assign(blocks, 0.0);
       at::parallel_for(
           0, blocks, kGrain / kNormBlock, [&](int64_t begin, int64_t end) {
             for (int64_t b = begin; b < end; ++b) {
