@@ -4,7 +4,9 @@
 Both recorders subscribe to one publisher (64x64 rgb8 images + joint_states)
 in the same run, on a private ROS master:
   1. CPU time and peak RSS of each recorder over --duration seconds
-     (images at --image-rate, joint states at --joint-rate);
+     (images at --image-rate, joint states at --joint-rate); CPU while
+     recording (from the first published message to the end) is printed
+     beside the total with start-up;
   2. the highest image rate each one records with zero drops, from a sweep
      of short runs (--sweep-duration) over --sweep-rates.
 Figures are printed, with oril/rosbag ratios. Needs a sourced workspace
@@ -13,6 +15,7 @@ Figures are printed, with oril/rosbag ratios. Needs a sourced workspace
   rosrun oril_recorder benchmark.py --duration 120
 """
 import argparse
+import json
 import os
 import re
 import shutil
@@ -32,16 +35,23 @@ TOPICS = ["/camera/image_raw", "/joint_states"]
 EPISODE_TOPIC = "/episode"
 
 
+def cpu_seconds(pid):
+    """CPU time of a whole process (every thread, exited ones included) from
+    the kernel's per-process CPU-time clock: scheduler run time in ns, not the
+    10 ms ticks of /proc/PID/stat, which made 30 s runs of a 2%-of-a-core
+    recorder vary by 2x. The clock id is Linux's MAKE_PROCESS_CPUCLOCK(pid,
+    CPUCLOCK_SCHED), what clock_getcpuclockid(3) returns."""
+    return time.clock_gettime((~pid << 3) | 2)
+
+
 def proc_stats(pid):
     """(cpu seconds, peak RSS [kB]) of a process; None once it is gone."""
     try:
-        with open(f"/proc/{pid}/stat") as f:
-            fields = f.read().rsplit(")", 1)[1].split()
-        cpu = (int(fields[11]) + int(fields[12])) / CLK_TCK
+        cpu = cpu_seconds(pid)
         with open(f"/proc/{pid}/status") as f:
             hwm = re.search(r"VmHWM:\s+(\d+)", f.read())
         return cpu, int(hwm.group(1)) if hwm else 0
-    except (FileNotFoundError, ProcessLookupError):
+    except (FileNotFoundError, ProcessLookupError, OSError):
         return None
 
 
@@ -81,12 +91,24 @@ def run_trial(env, work, image_rate, joint_rate, duration, tag, queue,
          f"_duration:={duration}", f"_image_rate:={image_rate}",
          f"_joint_rate:={joint_rate}", "_between:=0"],
         env=env, stdout=subprocess.PIPE, stderr=log, text=True)
+    recorders = (("oril", ours), ("rosbag", stock))
     peak = {"oril": [0.0, 0], "rosbag": [0.0, 0]}
-    while publisher.poll() is None:
-        for name, proc in (("oril", ours), ("rosbag", stock)):
+
+    def sample():
+        for name, proc in recorders:
             s = proc_stats(proc.pid)
             if s:
-                peak[name] = [max(peak[name][0], s[0]), max(peak[name][1], s[1])]
+                peak[name] = [s[0], max(peak[name][1], s[1])]
+
+    # The publisher prints STREAMING once both recorders are subscribed and
+    # settled, just before its first message: start-up ends there.
+    first = publisher.stdout.readline()
+    if first.strip() != "STREAMING":
+        raise RuntimeError(f"publisher failed ({tag}); see {log.name}")
+    sample()
+    at_stream = {name: peak[name][0] for name, _ in recorders}
+    while publisher.poll() is None:
+        sample()
         time.sleep(SAMPLE_PERIOD_S)
     out = publisher.stdout.read()
     m = re.search(r"PUBLISHED images=(\d+) joints=(\d+)", out)
@@ -94,10 +116,7 @@ def run_trial(env, work, image_rate, joint_rate, duration, tag, queue,
         raise RuntimeError(f"publisher failed ({tag}); see {log.name}")
     published = {TOPICS[0]: int(m.group(1)), TOPICS[1]: int(m.group(2))}
     time.sleep(1.0)  # post-roll and queues
-    for name, proc in (("oril", ours), ("rosbag", stock)):
-        s = proc_stats(proc.pid)
-        if s:
-            peak[name] = [max(peak[name][0], s[0]), max(peak[name][1], s[1])]
+    sample()
     stop(ours)
     stop(stock)
     log.close()
@@ -115,12 +134,16 @@ def run_trial(env, work, image_rate, joint_rate, duration, tag, queue,
     return {
         "published": published,
         "elapsed": duration,
-        "oril": {"cpu_s": peak["oril"][0], "rss_kb": peak["oril"][1],
+        "oril": {"cpu_s": peak["oril"][0],
+                 "stream_cpu_s": peak["oril"][0] - at_stream["oril"],
+                 "rss_kb": peak["oril"][1],
                  "counts": ours_counts,
                  "dropped": summary["dropped"] + summary["seq_missing"],
                  "lossless": ours_counts == published and
                  summary["dropped"] == 0 and summary["seq_missing"] == 0},
-        "rosbag": {"cpu_s": peak["rosbag"][0], "rss_kb": peak["rosbag"][1],
+        "rosbag": {"cpu_s": peak["rosbag"][0],
+                   "stream_cpu_s": peak["rosbag"][0] - at_stream["rosbag"],
+                   "rss_kb": peak["rosbag"][1],
                    "counts": stock_counts,
                    "lossless": stock_counts == published},
     }
@@ -152,6 +175,7 @@ def main():
     parser.add_argument("--port", type=int, default=11411,
                         help="port of the private ROS master")
     parser.add_argument("--keep", action="store_true", help="keep the bags")
+    parser.add_argument("--json", help="also write the main run's figures here")
     args = parser.parse_args()
 
     env = dict(os.environ)
@@ -180,13 +204,19 @@ def main():
                       args.recorder_param)
         for name in ("oril", "rosbag"):
             f = r[name]
-            print(f"  {name:7s} CPU {f['cpu_s']:7.2f} s "
-                  f"({100 * f['cpu_s'] / args.duration:5.1f} % of one core)  "
+            print(f"  {name:7s} CPU while recording {f['stream_cpu_s']:7.3f} s "
+                  f"({100 * f['stream_cpu_s'] / args.duration:5.2f} % of one "
+                  f"core), with start-up {f['cpu_s']:7.3f} s  "
                   f"peak RSS {f['rss_kb'] / 1024:7.1f} MiB  "
                   f"recorded {f['counts']} of {r['published']}  "
                   f"lossless {f['lossless']}")
-        print(f"  ratio oril/rosbag: CPU {ratio(r['oril']['cpu_s'], r['rosbag']['cpu_s']):.2f}  "
-              f"peak RSS {ratio(r['oril']['rss_kb'], r['rosbag']['rss_kb']):.2f}")
+        print(f"  ratio oril/rosbag: CPU while recording "
+              f"{ratio(r['oril']['stream_cpu_s'], r['rosbag']['stream_cpu_s']):.3f}"
+              f"  with start-up {ratio(r['oril']['cpu_s'], r['rosbag']['cpu_s']):.3f}"
+              f"  peak RSS {ratio(r['oril']['rss_kb'], r['rosbag']['rss_kb']):.2f}")
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(r, f, indent=1)
 
         print(f"== zero-drop sweep: {args.sweep_duration:g} s per rate")
         best = {"oril": 0.0, "rosbag": 0.0}

@@ -92,6 +92,7 @@ uint32_t FieldU32(const Fields& fields, const std::string& name) {
 struct Connection {
   std::string topic;
   boost::shared_ptr<std::map<std::string, std::string>> header;
+  std::shared_ptr<const MessageType> type;  // from the header, on first use
 };
 
 struct Recovered {
@@ -271,12 +272,16 @@ RecoveryReport RecoverActiveBag(const std::string& active_path,
         const auto c = connections.find(m.connection);
         if (c == connections.end()) continue;  // its record was lost
         RawMessage raw;
-        const auto& header = *c->second.header;
-        raw.datatype = header.count("type") ? header.at("type") : "";
-        raw.md5sum = header.count("md5sum") ? header.at("md5sum") : "";
-        raw.definition = header.count("message_definition")
-                             ? header.at("message_definition")
-                             : "";
+        if (!c->second.type) {
+          const auto& header = *c->second.header;
+          const auto field = [&header](const char* key) {
+            const auto it = header.find(key);
+            return it == header.end() ? std::string() : it->second;
+          };
+          c->second.type = MakeMessageType(field("type"), field("md5sum"),
+                                           field("message_definition"));
+        }
+        raw.type = c->second.type;
         raw.data = m.data;
         raw.connection_header = c->second.header;
         const ros::Time time(m.sec, m.nsec);
@@ -285,10 +290,10 @@ RecoveryReport RecoverActiveBag(const std::string& active_path,
 
         MessageInfo info;
         info.topic = c->second.topic;
-        info.datatype = raw.datatype;
+        info.datatype = raw.type->datatype;
         info.bytes = raw.data.size();
         info.receive_ns = static_cast<int64_t>(time.toNSec());
-        if (DefinitionStartsWithHeader(raw.definition)) {
+        if (raw.type->starts_with_header) {
           const auto prefix =
               ParseHeaderPrefix(raw.data.data(), raw.data.size());
           if (prefix) info.stamp_ns = prefix->stamp_ns;

@@ -21,6 +21,11 @@ bool DefinitionStartsWithHeader(const std::string& definition) {
   while (std::getline(lines, line)) {
     const size_t begin = line.find_first_not_of(" \t\r");
     if (begin == std::string::npos || line[begin] == '#') continue;
+    // Constants (`uint8 START=0`) are not serialized: the first field may
+    // come after them.
+    if (line.substr(0, line.find('#')).find('=') != std::string::npos) {
+      continue;
+    }
     std::istringstream words(line.substr(begin));
     std::string type, name;
     words >> type >> name;

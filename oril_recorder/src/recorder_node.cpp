@@ -267,9 +267,9 @@ void RecorderNode::Subscribe(const std::string& topic, const Route& route) {
   ops.datatype = ros::message_traits::datatype<topic_tools::ShapeShifter>();
   ops.helper = boost::make_shared<ros::SubscriptionCallbackHelperT<
       const ros::MessageEvent<topic_tools::ShapeShifter const>&>>(
-      [this, topic,
-       route](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
-        OnMessage(ev, topic, route);
+      [this, topic, route, types = std::make_shared<ConnectionTypes>()](
+          const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
+        OnMessage(ev, topic, route, types.get());
       });
   ops.transport_hints = ros::TransportHints().tcpNoDelay();
   subscribers_.push_back(nh_.subscribe(ops));
@@ -277,44 +277,53 @@ void RecorderNode::Subscribe(const std::string& topic, const Route& route) {
 
 void RecorderNode::OnMessage(
     const ros::MessageEvent<topic_tools::ShapeShifter const>& ev,
-    const std::string& topic, const Route& route) {
+    const std::string& topic, const Route& route, ConnectionTypes* types) {
   const auto& msg = ev.getConstMessage();
   auto raw = std::make_shared<RawMessage>();
-  raw->datatype = msg->getDataType();
-  raw->md5sum = msg->getMD5Sum();
-  raw->definition = msg->getMessageDefinition();
+  raw->connection_header = ev.getConnectionHeaderPtr();
+  if (raw->connection_header) {
+    constexpr size_t kMaxConnections = 256;  // publishers that reconnect
+    if (types->size() >= kMaxConnections) types->clear();
+    auto& known = (*types)[raw->connection_header.get()];
+    if (!known.second) {
+      known = {raw->connection_header,
+               MakeMessageType(msg->getDataType(), msg->getMD5Sum(),
+                               msg->getMessageDefinition())};
+    }
+    raw->type = known.second;
+  } else {
+    // Only TCP/UDP connections carry a header; make the one rosbag needs.
+    raw->type = MakeMessageType(msg->getDataType(), msg->getMD5Sum(),
+                                msg->getMessageDefinition());
+    raw->connection_header =
+        boost::make_shared<std::map<std::string, std::string>>();
+    (*raw->connection_header)["type"] = raw->type->datatype;
+    (*raw->connection_header)["md5sum"] = raw->type->md5sum;
+    (*raw->connection_header)["message_definition"] = raw->type->definition;
+  }
   raw->data.resize(msg->size());
   ros::serialization::OStream stream(raw->data.data(),
                                      static_cast<uint32_t>(raw->data.size()));
   msg->write(stream);
-  raw->connection_header = ev.getConnectionHeaderPtr();
-  if (!raw->connection_header) {
-    // Only TCP/UDP connections carry a header; make the one rosbag needs.
-    raw->connection_header =
-        boost::make_shared<std::map<std::string, std::string>>();
-    (*raw->connection_header)["type"] = raw->datatype;
-    (*raw->connection_header)["md5sum"] = raw->md5sum;
-    (*raw->connection_header)["message_definition"] = raw->definition;
-  }
 
   Item item;
   MessageInfo& info = item.message.info;
   info.topic = topic;
-  info.datatype = raw->datatype;
+  info.datatype = raw->type->datatype;
   info.publisher = ev.getPublisherName();
   info.receive_ns = static_cast<int64_t>(ev.getReceiptTime().toNSec());
   info.bytes = raw->data.size();
   const auto latching = raw->connection_header->find("latching");
   info.latched =
       latching != raw->connection_header->end() && latching->second == "1";
-  if (DefinitionStartsWithHeader(raw->definition)) {
+  if (raw->type->starts_with_header) {
     const auto prefix = ParseHeaderPrefix(raw->data.data(), raw->data.size());
     if (prefix) {
       info.stamp_ns = prefix->stamp_ns;
       info.seq_missing_before =
           seq_tracker_.Observe(topic, info.publisher, prefix->seq);
     }
-  } else if (raw->datatype == kTfMessageType) {
+  } else if (raw->type->datatype == kTfMessageType) {
     // Cut tf by its transforms' stamp, like every stamped topic.
     const auto stamp = ParseTfMessageStamp(raw->data.data(), raw->data.size());
     if (stamp) info.stamp_ns = *stamp;
@@ -328,7 +337,7 @@ void RecorderNode::OnMessage(
   }
   if (route.robot >= 0) {
     item.cutters.push_back(static_cast<size_t>(route.robot));
-  } else if (raw->datatype == kTfMessageType) {
+  } else if (raw->type->datatype == kTfMessageType) {
     // Shared /tf, /tf_static: the robot whose prefix the frames carry;
     // frames of no robot (a common world) go to every robot.
     const auto frames = ParseTfChildFrames(raw->data.data(), raw->data.size());
@@ -348,7 +357,7 @@ void RecorderNode::OnMessage(
     const auto event = msg->instantiate<oril_msgs::EpisodeEvent>();
     if (!event) {
       ROS_ERROR_STREAM_THROTTLE(kDropWarnPeriodS,
-                                topic << " carries " << raw->datatype
+                                topic << " carries " << raw->type->datatype
                                       << ", not oril_msgs/EpisodeEvent: "
                                       << "ignored");
       return;

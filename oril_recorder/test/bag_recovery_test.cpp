@@ -39,18 +39,18 @@ std::string MakeTempDir() {
 template <typename M>
 std::shared_ptr<RawMessage> ToRaw(const M& msg) {
   auto raw = std::make_shared<RawMessage>();
-  raw->datatype = ros::message_traits::datatype(msg);
-  raw->md5sum = ros::message_traits::md5sum(msg);
-  raw->definition = ros::message_traits::definition(msg);
+  raw->type = MakeMessageType(ros::message_traits::datatype(msg),
+                              ros::message_traits::md5sum(msg),
+                              ros::message_traits::definition(msg));
   raw->data.resize(ros::serialization::serializationLength(msg));
   ros::serialization::OStream stream(raw->data.data(),
                                      static_cast<uint32_t>(raw->data.size()));
   ros::serialization::serialize(stream, msg);
   raw->connection_header =
       boost::make_shared<std::map<std::string, std::string>>();
-  (*raw->connection_header)["type"] = raw->datatype;
-  (*raw->connection_header)["md5sum"] = raw->md5sum;
-  (*raw->connection_header)["message_definition"] = raw->definition;
+  (*raw->connection_header)["type"] = raw->type->datatype;
+  (*raw->connection_header)["md5sum"] = raw->type->md5sum;
+  (*raw->connection_header)["message_definition"] = raw->type->definition;
   (*raw->connection_header)["callerid"] = "/test_publisher";
   return raw;
 }
@@ -153,6 +153,19 @@ void CheckRecovery(bool lz4) {
             EpisodeStatus::kIncomplete)
       << "a bag without END is never complete";
   std::filesystem::remove_all(dir);
+}
+
+TEST(MessageType, KnowsOnceWhetherTheBodyStartsWithAHeader) {
+  const oril_msgs::EpisodeEvent event;
+  const auto stamped = MakeMessageType(ros::message_traits::datatype(event),
+                                       ros::message_traits::md5sum(event),
+                                       ros::message_traits::definition(event));
+  EXPECT_TRUE(stamped->starts_with_header);
+  EXPECT_EQ(stamped->datatype, "oril_msgs/EpisodeEvent");
+  const auto plain = MakeMessageType(
+      "std_msgs/String", "992ce8a1687cec8c8bd883ec73ca41d1", "string data\n");
+  EXPECT_FALSE(plain->starts_with_header);
+  EXPECT_EQ(plain->definition, "string data\n");
 }
 
 TEST(RecoverActiveBag, UncompressedBagKeepsEveryClosedChunk) {

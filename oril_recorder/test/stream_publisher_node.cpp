@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
   if (duration > 0.0) {
     double image_rate = 50.0;
     pnh.param("image_rate", image_rate, image_rate);
+    // The benchmark reads the recorders' CPU clocks here, so their start-up
+    // is counted apart from the recording itself.
+    std::cout << "STREAMING" << std::endl;
     const auto counts = publisher.PublishTimedEpisode(
         prefix + "_timed", duration, image_rate, options.joint_rate_hz);
     ros::WallDuration(kSettleS).sleep();

@@ -62,6 +62,12 @@ TEST(HeaderPrefix, RecognisesDefinitionsThatStartWithAHeader) {
   EXPECT_FALSE(DefinitionStartsWithHeader("time clock\n"));
   EXPECT_FALSE(DefinitionStartsWithHeader("int32 a\nHeader header\n"));
   EXPECT_FALSE(DefinitionStartsWithHeader(""));
+  // Constants are not serialized (oril_msgs/EpisodeEvent, Marker, ...).
+  EXPECT_TRUE(DefinitionStartsWithHeader(
+      "uint8 START=0\nint8 OUTCOME_UNKNOWN=-1  # why\nHeader header\n"));
+  EXPECT_TRUE(DefinitionStartsWithHeader(
+      "string NAME=a # b\nstd_msgs/Header header\n"));
+  EXPECT_FALSE(DefinitionStartsWithHeader("uint8 A=1\nuint8 a\n"));
 }
 
 TEST(HeaderPrefix, ReadsSeqAndStampLittleEndian) {

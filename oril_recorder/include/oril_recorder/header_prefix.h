@@ -21,7 +21,8 @@ struct HeaderPrefix {
 
 // True when the first field of a full message definition (as in the
 // connection header's "message_definition") is a std_msgs/Header, i.e. the
-// serialized message starts with seq, stamp.
+// serialized message starts with seq, stamp. Comments and constants before
+// it are skipped.
 bool DefinitionStartsWithHeader(const std::string& definition);
 
 // seq and stamp from the first 12 bytes (little endian); nullopt when the

@@ -1,7 +1,8 @@
 // A serialized message of any type, with the type facts rosbag needs to
 // write it (datatype, md5sum, definition) carried per instance, as
-// topic_tools::ShapeShifter does. Lets rosbag_storage write messages whose
-// type is only known at run time, without roscpp.
+// topic_tools::ShapeShifter does, but shared by a connection's messages.
+// Lets rosbag_storage write messages whose type is only known at run time,
+// without roscpp.
 #ifndef ORIL_RECORDER_RAW_MESSAGE_H_
 #define ORIL_RECORDER_RAW_MESSAGE_H_
 
@@ -12,15 +13,38 @@
 #include <cstdint>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "oril_recorder/header_prefix.h"
 
 namespace oril_recorder {
 
-struct RawMessage {
+// The type facts rosbag writes with a connection, made once per connection
+// and shared by its messages: copying the definition and scanning it for a
+// Header on every message cost more than copying the message itself.
+struct MessageType {
   std::string datatype;
   std::string md5sum;
   std::string definition;
+  // The body starts with a std_msgs/Header (seq, stamp).
+  bool starts_with_header = false;
+};
+
+inline std::shared_ptr<const MessageType> MakeMessageType(
+    std::string datatype, std::string md5sum, std::string definition) {
+  auto type = std::make_shared<MessageType>();
+  type->starts_with_header = DefinitionStartsWithHeader(definition);
+  type->datatype = std::move(datatype);
+  type->md5sum = std::move(md5sum);
+  type->definition = std::move(definition);
+  return type;
+}
+
+struct RawMessage {
+  std::shared_ptr<const MessageType> type;
   // Serialized message body (no length prefix).
   std::vector<uint8_t> data;
   // Connection header written with the bag's connection record
@@ -39,7 +63,7 @@ struct IsMessage<oril_recorder::RawMessage> : TrueType {};
 template <>
 struct MD5Sum<oril_recorder::RawMessage> {
   static const char* value(const oril_recorder::RawMessage& m) {
-    return m.md5sum.c_str();
+    return m.type->md5sum.c_str();
   }
   static const char* value() { return "*"; }
 };
@@ -47,7 +71,7 @@ struct MD5Sum<oril_recorder::RawMessage> {
 template <>
 struct DataType<oril_recorder::RawMessage> {
   static const char* value(const oril_recorder::RawMessage& m) {
-    return m.datatype.c_str();
+    return m.type->datatype.c_str();
   }
   static const char* value() { return "*"; }
 };
@@ -55,7 +79,7 @@ struct DataType<oril_recorder::RawMessage> {
 template <>
 struct Definition<oril_recorder::RawMessage> {
   static const char* value(const oril_recorder::RawMessage& m) {
-    return m.definition.c_str();
+    return m.type->definition.c_str();
   }
 };
 

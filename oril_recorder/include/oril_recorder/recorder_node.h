@@ -17,10 +17,12 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "oril_recorder/bag_sink.h"
 #include "oril_recorder/episode_cutter.h"
+#include "oril_recorder/raw_message.h"
 #include "oril_recorder/robot_router.h"
 #include "oril_recorder/topic_stats.h"
 
@@ -90,10 +92,20 @@ class RecorderNode {
     std::vector<size_t> cutters;
   };
 
+  // The type facts of a subscription's connections, by connection header
+  // (one per publisher connection; holding the header keeps its address
+  // from being reused). roscpp runs one subscription's callbacks one at a
+  // time, so each subscription's map is touched by one thread at a time.
+  using ConnectionTypes =
+      std::map<const void*,
+               std::pair<boost::shared_ptr<std::map<std::string, std::string>>,
+                         std::shared_ptr<const MessageType>>>;
+
   void RecoverLeftovers();
   void Subscribe(const std::string& topic, const Route& route);
   void OnMessage(const ros::MessageEvent<topic_tools::ShapeShifter const>& ev,
-                 const std::string& topic, const Route& route);
+                 const std::string& topic, const Route& route,
+                 ConnectionTypes* types);
   void Push(Item item, bool droppable);
   void WriterLoop();
   void CheckTopics(const ros::WallTimerEvent&);
