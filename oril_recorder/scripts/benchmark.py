@@ -5,8 +5,8 @@ Both recorders subscribe to one publisher (64x64 rgb8 images + joint_states)
 in the same run, on a private ROS master:
   1. CPU time and peak RSS of each recorder over --duration seconds
      (images at --image-rate, joint states at --joint-rate); CPU while
-     recording (from the first published message to the end) is printed
-     beside the total with start-up;
+     recording (from the first published message to the recorder's exit,
+     closing the bag included) is printed beside the total with start-up;
   2. the highest image rate each one records with zero drops, from a sweep
      of short runs (--sweep-duration) over --sweep-rates.
 Figures are printed, with oril/rosbag ratios. Needs a sourced workspace
@@ -28,7 +28,6 @@ import time
 import rosbag
 import yaml
 
-CLK_TCK = os.sysconf("SC_CLK_TCK")
 SAMPLE_PERIOD_S = 0.5
 STOCK_RECORD = "/usr/lib/rosbag/record"  # what `rosbag record` runs
 TOPICS = ["/camera/image_raw", "/joint_states"]
@@ -51,8 +50,20 @@ def proc_stats(pid):
         with open(f"/proc/{pid}/status") as f:
             hwm = re.search(r"VmHWM:\s+(\d+)", f.read())
         return cpu, int(hwm.group(1)) if hwm else 0
-    except (FileNotFoundError, ProcessLookupError, OSError):
+    except OSError:  # gone
         return None
+
+
+def executable(name, env):
+    """Path of an oril_recorder executable: started directly, not through
+    rosrun, so that no shell or `find` of rosrun counts as the recorder's CPU
+    (rosbag's worker is started directly too)."""
+    found = subprocess.run(["catkin_find", "--libexec", "oril_recorder", name],
+                           env=env, check=True, capture_output=True,
+                           text=True).stdout.split()
+    if not found:
+        raise RuntimeError(f"oril_recorder's {name} is not built")
+    return found[0]
 
 
 def start(cmd, env, log):
@@ -70,6 +81,24 @@ def stop(proc, timeout=20):
             proc.wait()
 
 
+def stop_recorder(proc, timeout=20):
+    """SIGINT (as a user stops a recorder), then the total CPU seconds of the
+    process with its shutdown (closing the bag) from its rusage, which the
+    kernel sums from the same ns run time as cpu_seconds()."""
+    proc.send_signal(signal.SIGINT)
+    deadline = time.monotonic() + timeout
+    flags = os.WNOHANG
+    while True:
+        pid, status, usage = os.wait4(proc.pid, flags)
+        if pid:
+            proc.returncode = os.waitstatus_to_exitcode(status)
+            return usage.ru_utime + usage.ru_stime
+        if time.monotonic() > deadline:
+            proc.kill()
+            flags = 0
+        time.sleep(0.05)
+
+
 def run_trial(env, work, image_rate, joint_rate, duration, tag, queue,
               extra=()):
     """One run of both recorders; returns per-recorder figures."""
@@ -78,7 +107,7 @@ def run_trial(env, work, image_rate, joint_rate, duration, tag, queue,
     os.makedirs(stock_dir)
     log = open(os.path.join(work, f"{tag}.log"), "w")
     # ~topics was set on the parameter server for this node name.
-    ours = start(["rosrun", "oril_recorder", "recorder_node",
+    ours = start([executable("recorder_node", env),
                   f"__name:=bench_recorder_{tag}", f"_dir:={ours_dir}",
                   f"_subscriber_queue:={queue}", *("_" + p for p in extra)],
                  env, log)
@@ -92,34 +121,43 @@ def run_trial(env, work, image_rate, joint_rate, duration, tag, queue,
          f"_joint_rate:={joint_rate}", "_between:=0"],
         env=env, stdout=subprocess.PIPE, stderr=log, text=True)
     recorders = (("oril", ours), ("rosbag", stock))
-    peak = {"oril": [0.0, 0], "rosbag": [0.0, 0]}
+    peak_rss = {"oril": 0, "rosbag": 0}
+    at_stream = {}
+    total_cpu = {}
+    try:
+        def sample():
+            for name, proc in recorders:
+                s = proc_stats(proc.pid)
+                if s:
+                    peak_rss[name] = max(peak_rss[name], s[1])
 
-    def sample():
-        for name, proc in recorders:
-            s = proc_stats(proc.pid)
-            if s:
-                peak[name] = [s[0], max(peak[name][1], s[1])]
-
-    # The publisher prints STREAMING once both recorders are subscribed and
-    # settled, just before its first message: start-up ends there.
-    first = publisher.stdout.readline()
-    if first.strip() != "STREAMING":
-        raise RuntimeError(f"publisher failed ({tag}); see {log.name}")
-    sample()
-    at_stream = {name: peak[name][0] for name, _ in recorders}
-    while publisher.poll() is None:
+        # The publisher prints STREAMING once both recorders are subscribed
+        # and settled, just before its first message: start-up ends there.
+        for line in publisher.stdout:
+            if line.strip() == "STREAMING":
+                break
+        else:
+            raise RuntimeError(f"publisher failed ({tag}); see {log.name}")
+        stream_start = time.monotonic()
+        at_stream = {name: cpu_seconds(proc.pid) for name, proc in recorders}
+        while publisher.poll() is None:
+            sample()
+            time.sleep(SAMPLE_PERIOD_S)
+        out = publisher.stdout.read()
+        m = re.search(r"PUBLISHED images=(\d+) joints=(\d+)", out)
+        if not m:
+            raise RuntimeError(f"publisher failed ({tag}); see {log.name}")
+        published = {TOPICS[0]: int(m.group(1)), TOPICS[1]: int(m.group(2))}
+        time.sleep(1.0)  # post-roll and queues
         sample()
-        time.sleep(SAMPLE_PERIOD_S)
-    out = publisher.stdout.read()
-    m = re.search(r"PUBLISHED images=(\d+) joints=(\d+)", out)
-    if not m:
-        raise RuntimeError(f"publisher failed ({tag}); see {log.name}")
-    published = {TOPICS[0]: int(m.group(1)), TOPICS[1]: int(m.group(2))}
-    time.sleep(1.0)  # post-roll and queues
-    sample()
-    stop(ours)
-    stop(stock)
-    log.close()
+        for name, proc in recorders:
+            total_cpu[name] = stop_recorder(proc)
+        window_s = time.monotonic() - stream_start
+    finally:
+        for _, proc in recorders:
+            stop(proc)
+        stop(publisher)
+        log.close()
 
     def counts(path):
         with rosbag.Bag(path) as bag:
@@ -131,22 +169,19 @@ def run_trial(env, work, image_rate, joint_rate, duration, tag, queue,
     with open(os.path.join(ours_dir, "stream_ep_timed.yaml")) as f:
         summary = yaml.safe_load(f)
     stock_counts = counts(os.path.join(stock_dir, "bench.bag"))
-    return {
-        "published": published,
-        "elapsed": duration,
-        "oril": {"cpu_s": peak["oril"][0],
-                 "stream_cpu_s": peak["oril"][0] - at_stream["oril"],
-                 "rss_kb": peak["oril"][1],
-                 "counts": ours_counts,
-                 "dropped": summary["dropped"] + summary["seq_missing"],
-                 "lossless": ours_counts == published and
-                 summary["dropped"] == 0 and summary["seq_missing"] == 0},
-        "rosbag": {"cpu_s": peak["rosbag"][0],
-                   "stream_cpu_s": peak["rosbag"][0] - at_stream["rosbag"],
-                   "rss_kb": peak["rosbag"][1],
-                   "counts": stock_counts,
-                   "lossless": stock_counts == published},
-    }
+    figures = {"published": published, "window_s": window_s}
+    for name in ("oril", "rosbag"):
+        figures[name] = {"cpu_s": total_cpu[name],
+                         "stream_cpu_s": total_cpu[name] - at_stream[name],
+                         "rss_kb": peak_rss[name]}
+    figures["oril"].update(
+        counts=ours_counts,
+        dropped=summary["dropped"] + summary["seq_missing"],
+        lossless=ours_counts == published and summary["dropped"] == 0 and
+        summary["seq_missing"] == 0)
+    figures["rosbag"].update(counts=stock_counts,
+                             lossless=stock_counts == published)
+    return figures
 
 
 def ratio(a, b):
@@ -205,19 +240,21 @@ def main():
         for name in ("oril", "rosbag"):
             f = r[name]
             print(f"  {name:7s} CPU while recording {f['stream_cpu_s']:7.3f} s "
-                  f"({100 * f['stream_cpu_s'] / args.duration:5.2f} % of one "
-                  f"core), with start-up {f['cpu_s']:7.3f} s  "
+                  f"({100 * f['stream_cpu_s'] / r['window_s']:5.2f} % of one "
+                  f"core), with start-up and shutdown {f['cpu_s']:7.3f} s  "
                   f"peak RSS {f['rss_kb'] / 1024:7.1f} MiB  "
                   f"recorded {f['counts']} of {r['published']}  "
                   f"lossless {f['lossless']}")
         print(f"  ratio oril/rosbag: CPU while recording "
               f"{ratio(r['oril']['stream_cpu_s'], r['rosbag']['stream_cpu_s']):.3f}"
-              f"  with start-up {ratio(r['oril']['cpu_s'], r['rosbag']['cpu_s']):.3f}"
+              f"  with start-up and shutdown {ratio(r['oril']['cpu_s'], r['rosbag']['cpu_s']):.3f}"
               f"  peak RSS {ratio(r['oril']['rss_kb'], r['rosbag']['rss_kb']):.2f}")
         if args.json:
             with open(args.json, "w") as f:
                 json.dump(r, f, indent=1)
 
+        if not rates:
+            return 0
         print(f"== zero-drop sweep: {args.sweep_duration:g} s per rate")
         best = {"oril": 0.0, "rosbag": 0.0}
         for rate in rates:

@@ -272,7 +272,21 @@ void RecorderNode::Subscribe(const std::string& topic, const Route& route) {
         OnMessage(ev, topic, route, types.get());
       });
   ops.transport_hints = ros::TransportHints().tcpNoDelay();
+  // One callback of this subscription at a time: its ConnectionTypes cache
+  // relies on it (roscpp's default, stated).
+  ops.allow_concurrent_callbacks = false;
   subscribers_.push_back(nh_.subscribe(ops));
+}
+
+// The cache then holds the only reference to a closed connection's header.
+void RecorderNode::ForgetClosedConnections(ConnectionTypes* types) {
+  for (auto it = types->begin(); it != types->end();) {
+    if (it->second.header.use_count() == 1) {
+      it = types->erase(it);
+    } else {
+      ++it;
+    }
+  }
 }
 
 void RecorderNode::OnMessage(
@@ -282,17 +296,17 @@ void RecorderNode::OnMessage(
   auto raw = std::make_shared<RawMessage>();
   raw->connection_header = ev.getConnectionHeaderPtr();
   if (raw->connection_header) {
-    constexpr size_t kMaxConnections = 256;  // publishers that reconnect
-    if (types->size() >= kMaxConnections) types->clear();
     auto& known = (*types)[raw->connection_header.get()];
-    if (!known.second) {
+    if (!known.type) {
+      ForgetClosedConnections(types);
       known = {raw->connection_header,
                MakeMessageType(msg->getDataType(), msg->getMD5Sum(),
                                msg->getMessageDefinition())};
     }
-    raw->type = known.second;
+    raw->type = known.type;
   } else {
-    // Only TCP/UDP connections carry a header; make the one rosbag needs.
+    // roscpp gives every connection a header, intraprocess ones included;
+    // should one come without, make the one rosbag needs.
     raw->type = MakeMessageType(msg->getDataType(), msg->getMD5Sum(),
                                 msg->getMessageDefinition());
     raw->connection_header =
@@ -319,7 +333,10 @@ void RecorderNode::OnMessage(
   if (raw->type->starts_with_header) {
     const auto prefix = ParseHeaderPrefix(raw->data.data(), raw->data.size());
     if (prefix) {
-      info.stamp_ns = prefix->stamp_ns;
+      // An EpisodeEvent's stamp travels in item.event; its MessageInfo keeps
+      // the receive time, which is what tells a replayed, latched START
+      // from a fresh one when the recording's start is not known yet.
+      if (!route.episode) info.stamp_ns = prefix->stamp_ns;
       info.seq_missing_before =
           seq_tracker_.Observe(topic, info.publisher, prefix->seq);
     }

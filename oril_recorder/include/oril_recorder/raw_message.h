@@ -1,7 +1,7 @@
-// A serialized message of any type, with the type facts rosbag needs to
-// write it (datatype, md5sum, definition) carried per instance, as
-// topic_tools::ShapeShifter does, but shared by a connection's messages.
-// Lets rosbag_storage write messages whose type is only known at run time,
+// A serialized message of any type with the type facts rosbag needs to
+// write it (datatype, md5sum, definition), as topic_tools::ShapeShifter
+// carries them, but shared by all messages of one connection. Lets
+// rosbag_storage write messages whose type is only known at run time,
 // without roscpp.
 #ifndef ORIL_RECORDER_RAW_MESSAGE_H_
 #define ORIL_RECORDER_RAW_MESSAGE_H_
@@ -44,6 +44,7 @@ inline std::shared_ptr<const MessageType> MakeMessageType(
 }
 
 struct RawMessage {
+  // Must be set before the message is written (the traits below read it).
   std::shared_ptr<const MessageType> type;
   // Serialized message body (no length prefix).
   std::vector<uint8_t> data;

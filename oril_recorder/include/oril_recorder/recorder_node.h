@@ -94,13 +94,19 @@ class RecorderNode {
 
   // The type facts of a subscription's connections, by connection header
   // (one per publisher connection; holding the header keeps its address
-  // from being reused). roscpp runs one subscription's callbacks one at a
-  // time, so each subscription's map is touched by one thread at a time.
+  // from being reused while it is a key). roscpp runs one subscription's
+  // callbacks one at a time, so each subscription's cache is touched by one
+  // thread at a time.
+  struct ConnectionType {
+    boost::shared_ptr<std::map<std::string, std::string>> header;
+    std::shared_ptr<const MessageType> type;
+  };
   using ConnectionTypes =
-      std::map<const void*,
-               std::pair<boost::shared_ptr<std::map<std::string, std::string>>,
-                         std::shared_ptr<const MessageType>>>;
+      std::map<const std::map<std::string, std::string>*, ConnectionType>;
 
+  // Drops the entries of connections roscpp has closed, so publishers that
+  // come and go do not grow a cache.
+  static void ForgetClosedConnections(ConnectionTypes* types);
   void RecoverLeftovers();
   void Subscribe(const std::string& topic, const Route& route);
   void OnMessage(const ros::MessageEvent<topic_tools::ShapeShifter const>& ev,
