@@ -32,4 +32,5 @@
   <depend>libopencv-dev</depend>
   <depend>std_msgs</depend>
   <test_depend>rosbag</test_depend>
+  <test_depend>rostopic</test_depend>
 </package>

@@ -5,12 +5,14 @@
 // a full write queue, topics starting late, loss upstream (header.seq), a
 // recorder started mid-episode and a START later than the pre-roll are
 // counted and make the episode incomplete; an unwritable directory is a
-// clear error.
+// clear error. Two publishers of one topic are both recorded.
 // This test publishes the stream itself and runs the recorder as a child
 // process, so it can signal and restart it.
 #include <gtest/gtest.h>
 #include <oril_msgs/EpisodeEvent.h>
 #include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
 #include <sensor_msgs/JointState.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -109,6 +111,24 @@ std::string ReadText(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// Whether the master lists `node` among the publishers of `topic`.
+bool Advertises(const std::string& node, const std::string& topic) {
+  XmlRpc::XmlRpcValue request, response, payload;
+  request[0] = ros::this_node::getName();
+  if (!ros::master::execute("getSystemState", request, response, payload,
+                            false)) {
+    return false;
+  }
+  XmlRpc::XmlRpcValue& publishers = payload[0];
+  for (int i = 0; i < publishers.size(); ++i) {
+    if (static_cast<std::string>(publishers[i][0]) != topic) continue;
+    for (int j = 0; j < publishers[i][1].size(); ++j) {
+      if (static_cast<std::string>(publishers[i][1][j]) == node) return true;
+    }
+  }
+  return false;
 }
 
 class RecordCrash : public ::testing::Test {
@@ -251,6 +271,61 @@ TEST_F(RecordCrash, QueueOverflowIsCountedNeverSilent) {
   EXPECT_NE(ReadText(log).find("write queue full"), std::string::npos);
   std::filesystem::remove_all(dir);
   std::filesystem::remove(log);
+}
+
+// Two nodes publish one topic (two connections of one subscription): both
+// are recorded, and header.seq is followed per publisher, so their
+// interleaved sequences are no loss.
+TEST_F(RecordCrash, TwoPublishersOfOneTopicAreBothRecordedWithoutFalseLoss) {
+  const std::string dir = TestDir("two_publishers");
+  const pid_t pid = SpawnRecorder(dir, false, dir + ".log");
+  ASSERT_TRUE(publisher_.WaitForSubscribers(1, kStartTimeoutS));
+  const pid_t other = fork();
+  if (other == 0) {
+    execlp("rostopic", "rostopic", "pub", "-s", "-r", "50", "/joint_states",
+           "sensor_msgs/JointState",
+           "{header: {stamp: now}, name: [other], position: [1.0]}",
+           "__name:=other_joint_publisher", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const ros::WallTime deadline =
+      ros::WallTime::now() + ros::WallDuration(kStartTimeoutS);
+  while (!Advertises("/other_joint_publisher", "/joint_states") &&
+         ros::WallTime::now() < deadline) {
+    ros::WallDuration(0.1).sleep();
+  }
+  ASSERT_TRUE(Advertises("/other_joint_publisher", "/joint_states"))
+      << "rostopic pub did not start";
+  ros::WallDuration(2.0).sleep();  // the recorder connects to it
+  publisher_.PublishEpisode("two_publishers_ep", /*send_end=*/true, 0);
+  ros::WallDuration(kDrainS).sleep();
+  kill(other, SIGINT);
+  WaitExit(other, kExitTimeoutS);
+  StopWith(pid, SIGINT);
+
+  rosbag::Bag bag(EpisodeBagPath(dir, "two_publishers_ep"));
+  int ours = 0, theirs = 0;
+  for (const rosbag::MessageInstance& m :
+       rosbag::View(bag, rosbag::TopicQuery("/joint_states"))) {
+    const auto joint = m.instantiate<sensor_msgs::JointState>();
+    ASSERT_TRUE(joint);
+    if (m.getCallerId() == "/other_joint_publisher") {
+      EXPECT_EQ(joint->name, std::vector<std::string>{"other"});
+      ++theirs;
+    } else {
+      ++ours;
+    }
+  }
+  bag.close();
+  EXPECT_EQ(ours, kJoints);
+  EXPECT_GT(theirs, 0) << "the second publisher's messages are missing";
+  const EpisodeSummary s =
+      ReadSummaryFile(EpisodeSummaryPath(dir, "two_publishers_ep"));
+  EXPECT_EQ(s.TotalSeqMissing(), 0u);
+  EXPECT_EQ(s.topics.at("/joint_states").count,
+            static_cast<uint64_t>(ours + theirs));
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(dir + ".log");
 }
 
 // Streams that start late (the first 0.2 s missing: published before the
