@@ -28,6 +28,7 @@
 #include "bag_checks.h"
 #include "oril_recorder/episode_files.h"
 #include "oril_recorder/episode_summary.h"
+#include "oril_recorder/listener_wait.h"
 #include "stream_publisher.h"
 
 namespace oril_recorder {
@@ -111,24 +112,6 @@ std::string ReadText(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-// Whether the master lists `node` among the publishers of `topic`.
-bool Advertises(const std::string& node, const std::string& topic) {
-  XmlRpc::XmlRpcValue request, response, payload;
-  request[0] = ros::this_node::getName();
-  if (!ros::master::execute("getSystemState", request, response, payload,
-                            false)) {
-    return false;
-  }
-  XmlRpc::XmlRpcValue& publishers = payload[0];
-  for (int i = 0; i < publishers.size(); ++i) {
-    if (static_cast<std::string>(publishers[i][0]) != topic) continue;
-    for (int j = 0; j < publishers[i][1].size(); ++j) {
-      if (static_cast<std::string>(publishers[i][1][j]) == node) return true;
-    }
-  }
-  return false;
 }
 
 class RecordCrash : public ::testing::Test {
@@ -288,15 +271,12 @@ TEST_F(RecordCrash, TwoPublishersOfOneTopicAreBothRecordedWithoutFalseLoss) {
            "__name:=other_joint_publisher", static_cast<char*>(nullptr));
     _exit(127);
   }
-  const ros::WallTime deadline =
-      ros::WallTime::now() + ros::WallDuration(kStartTimeoutS);
-  while (!Advertises("/other_joint_publisher", "/joint_states") &&
-         ros::WallTime::now() < deadline) {
-    ros::WallDuration(0.1).sleep();
-  }
-  ASSERT_TRUE(Advertises("/other_joint_publisher", "/joint_states"))
-      << "rostopic pub did not start";
-  ros::WallDuration(2.0).sleep();  // the recorder connects to it
+  // The second publisher is up and the recorder connected to it.
+  Listeners listeners;
+  listeners.actors = {"/other_joint_publisher"};
+  listeners.command_topic = "/joint_states";
+  listeners.command_listener = kRecorderName;
+  ASSERT_TRUE(WaitForListeners(listeners, kStartTimeoutS, "test").empty());
   publisher_.PublishEpisode("two_publishers_ep", /*send_end=*/true, 0);
   ros::WallDuration(kDrainS).sleep();
   kill(other, SIGINT);

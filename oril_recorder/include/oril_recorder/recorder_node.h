@@ -17,7 +17,6 @@
 #include <set>
 #include <string>
 #include <thread>
-#include <utility>
 #include <vector>
 
 #include "oril_recorder/bag_sink.h"
