@@ -73,6 +73,11 @@ int main(int argc, char** argv) {
   app.add_option("--intra-op-threads", runtime.intra_op_threads,
                  "ATen threads");
   app.add_option("--blas-threads", runtime.blas_threads, "OpenBLAS threads");
+  int update_threads = 1;
+  CLI::Option* update_threads_option = app.add_option(
+      "--update-threads", update_threads,
+      "CRR update threads (1 | 2; 2: %sgemm of a 2-thread sgemm); with "
+      "--config: overrides the config's");
   TrainingLoopModeOptions loop;
   app.add_option("--config", loop.config,
                  "training config: time the real loop on its dataset");
@@ -88,16 +93,29 @@ int main(int argc, char** argv) {
       // The config's agent section (threads, preset) holds; --agents
       // replaces only the agent.
       if (agents_option->count()) loop.agents = agents;
+      if (update_threads_option->count()) loop.update_threads = update_threads;
       loop.warmup = warmup;
       return RunTrainingLoopMode(loop);
     }
-    ConfigureRuntime(runtime);
+    if (update_threads < 1 || update_threads > 2) {
+      std::fprintf(stderr, "--update-threads must be 1 or 2\n");
+      return 2;
+    }
+    // Two update threads are measured against what two cores can do: the
+    // sgemm on as many BLAS threads (then the runtime as asked again).
+    RuntimeOptions sgemm_runtime = runtime;
+    sgemm_runtime.blas_threads = runtime.blas_threads * update_threads;
+    ConfigureRuntime(sgemm_runtime);
     const double sgemm = SgemmGflops();
-    std::printf("OpenBLAS: %s, intra-op threads %d, BLAS threads %d\n",
-                BlasIsOpenBlas() ? "yes" : "NO (reference BLAS, ~10x slower)",
-                runtime.intra_op_threads, runtime.blas_threads);
-    std::printf("sgemm %ldx%ldx%ld: %.1f GFLOP/s\n", kSgemmSize, kSgemmSize,
-                kSgemmSize, sgemm);
+    ConfigureRuntime(runtime);
+    std::printf(
+        "OpenBLAS: %s, intra-op threads %d, BLAS threads %d, update threads "
+        "%d\n",
+        BlasIsOpenBlas() ? "yes" : "NO (reference BLAS, ~10x slower)",
+        runtime.intra_op_threads, runtime.blas_threads, update_threads);
+    std::printf("sgemm %ldx%ldx%ld on %d BLAS thread(s): %.1f GFLOP/s\n",
+                kSgemmSize, kSgemmSize, kSgemmSize, sgemm_runtime.blas_threads,
+                sgemm);
     std::printf("%-7s %-7s %9s %10s %8s %8s %9s\n", "input", "agent", "steps/s",
                 "GFLOP/step", "GFLOP/s", "%sgemm", "RSS MiB");
     for (const std::string& input : inputs) {
@@ -112,6 +130,7 @@ int main(int argc, char** argv) {
         AgentConfig config;
         config.agent = agent_name;
         config.runtime = runtime;
+        config.update_threads = update_threads;
         config.network_preset = preset;
         config.network = NetworkPreset(preset, "--preset");
         auto agent = MakeAgent(config, dataset);

@@ -98,6 +98,8 @@ int RunTrainingLoopMode(const TrainingLoopModeOptions& options) {
   for (const std::string& name : agents) {
     AgentConfig config = job.agent;
     config.agent = name;
+    if (options.update_threads >= 0)
+      config.update_threads = options.update_threads;
     const double update = UpdateOnlyRate(config, dataset, options);
     training.output_dir = (scratch / name).string();
     const LoopTimes loop = RealLoop(config, data, training);

@@ -18,6 +18,7 @@ struct TrainingLoopModeOptions {
   int update_steps = 200;           // timed update-only steps
   int loop_steps = 600;             // steps of the real loop
   int warmup = 3;                   // untimed update-only steps first
+  int update_threads = -1;          // -1 = the config's update_threads
 };
 
 // Prints the table; returns the process exit code.

@@ -269,6 +269,71 @@ INSTANTIATE_TEST_SUITE_P(
                       ResumeCase{"ORIL_R", Schedule::kJoint, true},
                       ResumeCase{"BC_all", Schedule::kJoint, false}));
 
+// update_threads 2 runs the rewards, the TD target and the reward model's
+// step beside the critic and policy step: the same numbers as one thread,
+// bit for bit, at every step and in the trained policy.
+class UpdateThreads : public ::testing::TestWithParam<ResumeCase> {};
+
+TEST_P(UpdateThreads, TwoThreadsGiveTheNumbersOfOne) {
+  const ResumeCase& param = GetParam();
+  const auto dataset = param.pixels ? PixelData() : PointData();
+  AgentConfig config = TinyConfig(param.agent);
+  config.crr.schedule = param.schedule;
+  config.crr.reward_steps = 4;
+  config.crr.target_update_period = 3;
+  config.reward.augmentation.enabled = true;
+  config.reward.augmentation.state_noise = 0.1;
+  config.update_threads = 1;
+  AgentConfig concurrent = config;
+  concurrent.update_threads = 2;
+  auto one = MakeAgent(config, dataset);
+  auto two = MakeAgent(concurrent, dataset);
+  for (int i = 0; i < 12; ++i) {
+    EXPECT_EQ(one->Step(), two->Step()) << "step " << i + 1;
+  }
+  const auto expected = PolicyParameters(*one, "one");
+  const auto actual = PolicyParameters(*two, "two");
+  ASSERT_EQ(expected.size(), actual.size());
+  for (const auto& [key, value] : expected) {
+    EXPECT_TRUE(at::equal(value, actual.at(key))) << key;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Agents, UpdateThreads,
+    ::testing::Values(ResumeCase{"ORIL_P", Schedule::kJoint, false},
+                      ResumeCase{"ORIL_T", Schedule::kJoint, false},
+                      ResumeCase{"ORIL_P", Schedule::kTwoPhase, false},
+                      ResumeCase{"ORIL_R", Schedule::kJoint, true},
+                      ResumeCase{"CRR_GT", Schedule::kJoint, false},
+                      ResumeCase{"FR", Schedule::kJoint, false},
+                      ResumeCase{"BC_all", Schedule::kJoint, false}));
+
+TEST(UpdateThreads, ADivergingSideOrMainPartStopsWithAClearError) {
+  // The reward model (side task) or the critic (main thread) diverges; the
+  // error reaches the caller either way, and nothing waits forever.
+  AgentConfig reward = TinyConfig("ORIL_P");
+  reward.reward.learning_rate = 1e30;
+  reward.reward.gradient_clip = 1e30;
+  AgentConfig critic = TinyConfig("CRR_GT");
+  critic.crr.learning_rate = 1e12;
+  critic.crr.gradient_clip = 1e30;
+  for (AgentConfig config : {reward, critic}) {
+    config.update_threads = 2;
+    auto agent = MakeAgent(config, PointData());
+    bool stopped = false;
+    for (int i = 0; i < 50 && !stopped; ++i) {
+      try {
+        agent->Step();
+      } catch (const std::runtime_error& error) {
+        stopped = true;
+        EXPECT_TRUE(Mentions(error, "non-finite")) << error.what();
+      }
+    }
+    EXPECT_TRUE(stopped) << config.agent;
+  }
+}
+
 TEST(Checkpoint, RejectsMismatchedAndCorruptFiles) {
   const auto dataset = PointData();
   const std::string dir = TempDir("bad_checkpoint");

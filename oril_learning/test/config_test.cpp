@@ -54,6 +54,7 @@ TEST(AgentConfig, ReadsEveryPart) {
 agent: ORIL
 seed: 42
 intra_op_threads: 2
+update_threads: 1
 network: {preset: paper, torso_blocks: 3}
 batch: {expert: 8}
 reward: {non_negative: true, augmentation: {image_shift: 2}}
@@ -63,6 +64,7 @@ bc: {batch_size: 10}
   EXPECT_EQ(config.agent, "ORIL_P");
   EXPECT_EQ(config.seed, 42u);
   EXPECT_EQ(config.runtime.intra_op_threads, 2);
+  EXPECT_EQ(config.update_threads, 1);
   EXPECT_EQ(config.network.torso_width, 1024);
   EXPECT_EQ(config.network.torso_blocks, 3);
   EXPECT_EQ(config.batch.expert, 8);
@@ -95,6 +97,7 @@ TEST(AgentConfig, RejectsBadInputNamingFileAndKey) {
   ExpectRejected("network: {preset: huge}", "huge");
   ExpectRejected("network: 3", "network");
   ExpectRejected("batch: {expert: 0}", "batch.expert");
+  ExpectRejected("update_threads: 3", "update_threads");
   ExpectRejected("crr: [1, 2", "not valid YAML");
   EXPECT_THROW(LoadAgentConfig("/nonexistent/learner.yaml"),
                std::invalid_argument);

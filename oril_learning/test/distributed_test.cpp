@@ -502,6 +502,24 @@ TEST_P(DataParallelAgent, MatchesOneProcessOnTheSameGlobalBatch) {
 INSTANTIATE_TEST_SUITE_P(Agents, DataParallelAgent,
                          ::testing::Values("BC_pos", "ORIL_P"));
 
+// With ranks the reward model's and the critic's all-reduces must not run
+// at once: auto (the default) takes one update thread, an explicit 2 is
+// refused by name.
+TEST(DataParallelAgent, TwoUpdateThreadsWithRanksIsRefusedNamingTheKey) {
+  AgentConfig config = testing::TinyConfig("ORIL_P");
+  config.update_threads = 2;
+  const auto dataset =
+      std::make_shared<Dataset>(testing::PointDataset(4, 2, 6, 15, 4));
+  RunRanks(2, [&](int, std::shared_ptr<DataParallel> group) {
+    try {
+      MakeAgent(config, dataset, group);
+      ADD_FAILURE() << "update_threads 2 accepted with 2 ranks";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_TRUE(Mentions(error, "update_threads 2")) << error.what();
+    }
+  });
+}
+
 // Stop, save, load, continue on 2 ranks = the uninterrupted 2-rank run, on
 // every rank: the checkpoint holds rank 1's random stream too.
 TEST(DataParallelResume, EveryRankContinuesExactly) {

@@ -36,6 +36,7 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
   keys.Key("device", config.runtime.device);
   keys.Key("intra_op_threads", config.runtime.intra_op_threads);
   keys.Key("blas_threads", config.runtime.blas_threads);
+  keys.Key("update_threads", config.update_threads);
   keys.Section("network", [&](auto& network) {
     network.Key("preset", config.network_preset);
     auto& n = config.network;
@@ -174,6 +175,8 @@ void ValidateAgentConfig(const AgentConfig& config) {
   CanonicalAgentName(config.agent);
   Require(config.runtime.intra_op_threads >= 0, "intra_op_threads",
           ">= 0 (0 = by input)");
+  Require(config.update_threads >= 0 && config.update_threads <= 2,
+          "update_threads", "0 (auto), 1 or 2");
   const NetworkConfig& n = config.network;
   Require(n.state_embedding >= 1, "network.state_embedding", ">= 1");
   Require(!n.cnn_channels.empty(), "network.cnn_channels", "non-empty");

@@ -87,6 +87,11 @@ struct AgentConfig {
   // intra_op_threads 0 = by input (2 with an image, 1 for state; the agent
   // resolves it, agent_base.cpp).
   RuntimeOptions runtime{"cpu", /*intra_op_threads=*/1, /*blas_threads=*/1};
+  // CRR agents: 2 runs the rewards, the TD target and the reward model's
+  // step on a second thread beside the critic and policy step, with the
+  // same random draws in the same order, so the same numbers as 1. 0 =
+  // auto: 2 in a single process on >= 2 cores, else 1. BC: no effect.
+  int update_threads = 0;
   std::string network_preset = "cpu";  // base of `network` (cpu | paper)
   NetworkConfig network;
   BatchConfig batch;

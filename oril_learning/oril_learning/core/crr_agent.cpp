@@ -6,8 +6,10 @@
 
 #include <optional>
 #include <stdexcept>
+#include <thread>
 
 #include "oril_learning/core/agent_base.h"
+#include "oril_learning/core/background_task.h"
 #include "oril_learning/core/clipped_adam.h"
 #include "oril_learning/core/reward_model.h"
 
@@ -47,6 +49,22 @@ class CrrAgent : public AgentBase {
     const int64_t action_size = dataset_->action_size();
     const int64_t features = encoder_->output_size();
     source_ = SourceOf(kind_);
+    // 0 = auto: a second thread in a single process on two cores or more
+    // (ORIL_P 1.44x on an idle 2-core machine and no loss beside other
+    // load: README, "Both cores"); one with ranks.
+    int threads = config.update_threads;
+    if (threads == 0) {
+      threads =
+          world_size_ == 1 && std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+    }
+    concurrent_ = threads == 2;
+    if (concurrent_ && world_size_ > 1) {
+      // The reward model's and the critic's gradient all-reduces would run
+      // at once on one process group.
+      throw std::invalid_argument(
+          "agent " + name_ + ": update_threads 2 needs a single process (" +
+          std::to_string(world_size_) + " ranks here); use 1 with ranks");
+    }
     if (source_ == RewardSource::kGroundTruth && !dataset_->has_rewards()) {
       throw std::invalid_argument(
           "agent CRR_GT needs ground-truth rewards in the dataset; it has "
@@ -187,26 +205,34 @@ class CrrAgent : public AgentBase {
            unlabeled_2_->Sample(config_.batch.unlabeled_2, host_generator_)});
     }
     const TransitionBatch batch = dataset_->Transitions(steps);
+    const NetworkInput input = Prepare(batch.observation);
     const NetworkInput next = Prepare(batch.next_observation);
-    at::Tensor rewards;
-    switch (source_) {
-      case RewardSource::kFlat:
-        rewards = batch.is_expert.to(device_);
-        break;
-      case RewardSource::kGroundTruth:
-        rewards = batch.reward.to(device_);
-        break;
-      case RewardSource::kLearned:
-        if (two_phase) {
-          rewards = annotations_.index_select(0, steps.to(device_));
-        } else {
-          // Algorithm 1: the reward model steps on the same B_E, B_U^1.
-          Merge(metrics, UpdateReward(expert + 1, unlabeled + 1));
-          rewards = reward_->Reward(next, /*use_target=*/true);
-        }
-        break;
+    // The random draws keep the serial update's order whatever the threads:
+    // the reward model's augmentation (here), a' of the TD target (the side
+    // task), then the m actions of the advantage (UpdateCrr, after `drawn`).
+    std::optional<RewardModel::UpdateInputs> reward_inputs;
+    if (source_ == RewardSource::kLearned && !two_phase) {
+      // Algorithm 1: the reward model steps on the same B_E, B_U^1.
+      reward_inputs = RewardUpdateInputs(expert + 1, unlabeled + 1);
     }
-    Merge(metrics, UpdateCrr(batch, next, rewards));
+    // What needs neither the online critic nor the policy: the rewards,
+    // the TD target and the reward model's step.
+    SideResults side;
+    Signal drawn;
+    BackgroundTask side_task(
+        [&] {
+          try {
+            side.rewards = Rewards(batch, steps, next, two_phase);
+            side.target = TdTarget(next, side.rewards, drawn);
+            if (reward_inputs) side.metrics = reward_->Step(*reward_inputs);
+          } catch (...) {
+            drawn.Fail(std::current_exception());
+            throw;
+          }
+        },
+        concurrent_);
+    Merge(metrics, UpdateCrr(batch, input, drawn, side_task, side));
+    Merge(metrics, side.metrics);
     const bool update = IsTargetUpdateStep(step_, crr.target_update_period);
     if (update) {
       UpdateTargets();
@@ -260,9 +286,10 @@ class CrrAgent : public AgentBase {
   }
 
   // Reward model update on the states s_{t+1} of B_E and B_U^1 (those are
-  // the states whose reward CRR asks for).
-  Metrics UpdateReward(const at::Tensor& expert_states,
-                       const at::Tensor& unlabeled_states) {
+  // the states whose reward CRR asks for): its inputs, augmented (the
+  // update's random draws), and the step itself.
+  RewardModel::UpdateInputs RewardUpdateInputs(
+      const at::Tensor& expert_states, const at::Tensor& unlabeled_states) {
     const NetworkInput expert = Prepare(dataset_->Observations(expert_states));
     const NetworkInput unlabeled =
         Prepare(dataset_->Observations(unlabeled_states));
@@ -273,8 +300,12 @@ class CrrAgent : public AgentBase {
       early_unlabeled = Prepare(dataset_->Observations(
           early_unlabeled_->Sample(config_.batch.early, host_generator_)));
     }
-    return reward_->Update(expert, unlabeled, early_expert, early_unlabeled,
-                           host_generator_, generator_);
+    return reward_->Augmented(expert, unlabeled, early_expert, early_unlabeled,
+                              host_generator_, generator_);
+  }
+  Metrics UpdateReward(const at::Tensor& expert_states,
+                       const at::Tensor& unlabeled_states) {
+    return reward_->Step(RewardUpdateInputs(expert_states, unlabeled_states));
   }
 
   // Two-phase: after the reward phase, R(s_{t+1}) of every transition.
@@ -291,33 +322,59 @@ class CrrAgent : public AgentBase {
     }
   }
 
-  Metrics UpdateCrr(const TransitionBatch& batch, const NetworkInput& next,
-                    const at::Tensor& rewards) {
+  // r of each transition: FR's label, the ground truth, the two-phase
+  // annotation or R(s_{t+1}) of the target reward model.
+  at::Tensor Rewards(const TransitionBatch& batch, const at::Tensor& steps,
+                     const NetworkInput& next, bool two_phase) {
+    switch (source_) {
+      case RewardSource::kFlat:
+        return batch.is_expert.to(device_);
+      case RewardSource::kGroundTruth:
+        return batch.reward.to(device_);
+      case RewardSource::kLearned:
+        return two_phase ? annotations_.index_select(0, steps.to(device_))
+                         : reward_->Reward(next, /*use_target=*/true);
+    }
+    throw std::logic_error("unknown reward source");
+  }
+
+  // TD target: r + gamma z under the target critic at a' ~ pi_target(s'),
+  // projected onto the support. Episodes are time-limited: always
+  // bootstrap. Sets `drawn` once a' is drawn (its one use of generator_).
+  at::Tensor TdTarget(const NetworkInput& next, const at::Tensor& rewards,
+                      Signal& drawn) {
+    torch::NoGradGuard no_grad;
+    const at::Tensor next_features =
+        target_encoder_->forward(next.state, next.image);
+    const at::Tensor next_action =
+        GmmSample(target_policy_->forward(next_features), 1, generator_)[0];
+    drawn.Set();
+    const at::Tensor next_probs =
+        at::softmax(target_critic_->forward(next_features, next_action), -1);
+    const at::Tensor values =
+        rewards.unsqueeze(1) + config_.crr.discount * support_.unsqueeze(0);
+    return ProjectCategorical(values, next_probs, support_);
+  }
+
+  // The rewards, the TD target and the reward model's step metrics of one
+  // update, from its side task.
+  struct SideResults {
+    at::Tensor rewards, target;
+    Metrics metrics;
+  };
+
+  // The critic and policy step. `side_task` fills `side`; `drawn` tells
+  // that it has drawn a'.
+  Metrics UpdateCrr(const TransitionBatch& batch, const NetworkInput& input,
+                    Signal& drawn, BackgroundTask& side_task,
+                    const SideResults& side) {
     const CrrConfig& crr = config_.crr;
-    const NetworkInput input = Prepare(batch.observation);
     const at::Tensor action =
         normalization_.NormalizeAction(batch.action.to(device_));
     const int64_t size = action.size(0);
-    // TD target: r + gamma z under the target critic at a' ~ pi_target(s'),
-    // projected onto the support. Episodes are time-limited: always
-    // bootstrap.
-    at::Tensor target;
-    {
-      torch::NoGradGuard no_grad;
-      const at::Tensor next_features =
-          target_encoder_->forward(next.state, next.image);
-      const at::Tensor next_action =
-          GmmSample(target_policy_->forward(next_features), 1, generator_)[0];
-      const at::Tensor next_probs =
-          at::softmax(target_critic_->forward(next_features, next_action), -1);
-      const at::Tensor values =
-          rewards.unsqueeze(1) + crr.discount * support_.unsqueeze(0);
-      target = ProjectCategorical(values, next_probs, support_);
-    }
     const at::Tensor features = encoder_->forward(input.state, input.image);
     const at::Tensor q_logits = critic_->forward(features, action);
-    const at::Tensor critic_loss =
-        -(target * at::log_softmax(q_logits, -1)).sum(-1).mean();
+    const at::Tensor log_q = at::log_softmax(q_logits, -1);
 
     const GaussianMixture mixture = policy_->forward(features);
     at::Tensor weights, advantages, q_values;
@@ -329,6 +386,7 @@ class CrrAgent : public AgentBase {
       const GaussianMixture detached{mixture.logits.detach(),
                                      mixture.means.detach(),
                                      mixture.scales.detach()};
+      drawn.Wait();
       const at::Tensor samples = GmmSample(detached, m, generator_);
       const at::Tensor repeated =
           features.detach().unsqueeze(0).expand({m, size, features.size(1)});
@@ -347,6 +405,8 @@ class CrrAgent : public AgentBase {
         -(GmmLogProb(mixture, action) * weights *
           GmmNllWeights(mixture, action, config_.network.nll_beta))
              .mean();
+    side_task.Join();
+    const at::Tensor critic_loss = -(side.target * log_q).sum(-1).mean();
     const double critic_value = critic_loss.item<double>();
     const double policy_value = policy_loss.item<double>();
     CheckFinite(critic_value, "critic loss");
@@ -366,11 +426,12 @@ class CrrAgent : public AgentBase {
     metrics["q_mean"] = q_values.mean().item<double>();
     metrics["advantage_mean"] = advantages.mean().item<double>();
     metrics["weight_mean"] = weights.mean().item<double>();
-    metrics["reward_mean"] = rewards.mean().item<double>();
+    metrics["reward_mean"] = side.rewards.mean().item<double>();
     return metrics;
   }
 
   RewardSource source_ = RewardSource::kFlat;
+  bool concurrent_ = false;  // the side task on a second thread
   std::optional<Sampler> expert_, unlabeled_1_, unlabeled_2_, all_;
   std::optional<Sampler> early_expert_, early_unlabeled_;
   std::optional<RewardModel> reward_;

@@ -101,25 +101,29 @@ torch::Tensor RewardModel::Loss(const NetworkInput& expert,
   throw std::logic_error("unknown reward loss");
 }
 
-std::map<std::string, double> RewardModel::Update(
+RewardModel::UpdateInputs RewardModel::Augmented(
     const NetworkInput& expert, const NetworkInput& unlabeled,
     const NetworkInput& early_expert, const NetworkInput& early_unlabeled,
-    at::Generator host_generator, at::Generator generator) {
+    at::Generator host_generator, at::Generator generator) const {
   // Only what the model sees is augmented.
   const AugmentationConfig& augmentation = config_.augmentation;
-  const NetworkInput aug_expert =
+  UpdateInputs inputs;
+  inputs.expert =
       Augment(Select(expert), augmentation, host_generator, generator);
-  const NetworkInput aug_unlabeled =
+  inputs.unlabeled =
       Augment(Select(unlabeled), augmentation, host_generator, generator);
-  NetworkInput aug_early_expert, aug_early_unlabeled;
   if (loss_ == RewardLoss::kTrail) {
-    aug_early_expert =
+    inputs.early_expert =
         Augment(Select(early_expert), augmentation, host_generator, generator);
-    aug_early_unlabeled = Augment(Select(early_unlabeled), augmentation,
-                                  host_generator, generator);
+    inputs.early_unlabeled = Augment(Select(early_unlabeled), augmentation,
+                                     host_generator, generator);
   }
-  const torch::Tensor loss =
-      Loss(aug_expert, aug_unlabeled, aug_early_expert, aug_early_unlabeled);
+  return inputs;
+}
+
+std::map<std::string, double> RewardModel::Step(const UpdateInputs& inputs) {
+  const torch::Tensor loss = Loss(inputs.expert, inputs.unlabeled,
+                                  inputs.early_expert, inputs.early_unlabeled);
   const double value = loss.item<double>();
   if (!std::isfinite(value)) {
     throw std::runtime_error("reward model: non-finite loss " +

@@ -44,16 +44,32 @@ class RewardModel {
               const ObservationSpec& spec, const NetworkConfig& network,
               const c10::Device& device, GradientHook sync_gradients = {});
 
-  // One Adam step on Loss over augmented inputs; returns metrics
-  // (reward_loss, reward_expert, reward_unlabeled [mean R]). Throws
-  // std::runtime_error on a non-finite loss.
+  // The inputs of one update, augmented: the update's only random draws,
+  // kept apart from its arithmetic so that an agent can draw them in its
+  // own order and run Step on another thread (update_threads).
+  struct UpdateInputs {
+    NetworkInput expert, unlabeled, early_expert, early_unlabeled;
+  };
+  UpdateInputs Augmented(const NetworkInput& expert,
+                         const NetworkInput& unlabeled,
+                         const NetworkInput& early_expert,
+                         const NetworkInput& early_unlabeled,
+                         at::Generator host_generator,
+                         at::Generator generator) const;
+  // One Adam step on Loss over `inputs`; returns metrics (reward_loss,
+  // reward_expert, reward_unlabeled [mean R]). Throws std::runtime_error on
+  // a non-finite loss. Touches only the online network and its optimiser.
+  std::map<std::string, double> Step(const UpdateInputs& inputs);
+  // Augmented, then Step.
   std::map<std::string, double> Update(const NetworkInput& expert,
                                        const NetworkInput& unlabeled,
                                        const NetworkInput& early_expert,
                                        const NetworkInput& early_unlabeled,
                                        at::Generator host_generator,
-                                       at::Generator generator);
-
+                                       at::Generator generator) {
+    return Step(Augmented(expert, unlabeled, early_expert, early_unlabeled,
+                          host_generator, generator));
+  }
   // R(s) in (0, 1) without gradient, from the target (or online) network.
   torch::Tensor Reward(const NetworkInput& input, bool use_target);
 
