@@ -196,6 +196,7 @@ install(DIRECTORY config
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_core_test
     test/agent_test.cpp
+    test/background_task_test.cpp
     test/clipped_adam_test.cpp
     test/config_test.cpp
     test/dataset_config_test.cpp

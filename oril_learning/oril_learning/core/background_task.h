@@ -14,29 +14,30 @@
 namespace oril_learning {
 
 // Runs `work` on ATen's inter-op thread pool when `concurrent`, else at once
-// on the calling thread. Join() waits and rethrows what `work` threw. The
-// destructor waits too (without rethrowing): `work` may refer to the
-// caller's locals, so it must not outlive them when the caller unwinds.
+// on the calling thread (and then an exception leaves the constructor).
+// Join() waits and rethrows what `work` threw. The destructor waits too
+// (without rethrowing): `work` may refer to the caller's locals, so it must
+// not outlive them when the caller unwinds.
 class BackgroundTask {
  public:
   BackgroundTask(std::function<void()> work, bool concurrent) {
+    if (!concurrent) {
+      work();
+      return;
+    }
     auto done = std::make_shared<std::promise<void>>();
     future_ = done->get_future();
-    auto run = [work = std::move(work), done] {
+    // at::launch carries the caller's thread-local state (grad mode) over.
+    // The pool's threads took the intra-op thread count of the process when
+    // the pool started (ATen's init_num_threads), not any later one.
+    at::launch([work = std::move(work), done] {
       try {
         work();
         done->set_value();
       } catch (...) {
         done->set_exception(std::current_exception());
       }
-    };
-    // at::launch carries the caller's thread-local state (grad mode) over;
-    // the pool's threads run with the process's intra-op thread count.
-    if (concurrent) {
-      at::launch(std::move(run));
-    } else {
-      run();
-    }
+    });
   }
   BackgroundTask(const BackgroundTask&) = delete;
   BackgroundTask& operator=(const BackgroundTask&) = delete;
@@ -44,10 +45,13 @@ class BackgroundTask {
     if (future_.valid()) future_.wait();
   }
 
-  void Join() { future_.get(); }
+  // Once only.
+  void Join() {
+    if (future_.valid()) future_.get();
+  }
 
  private:
-  std::future<void> future_;
+  std::future<void> future_;  // invalid when run inline
 };
 
 // A one-time signal from a BackgroundTask to its caller (e.g. "my random
@@ -57,8 +61,8 @@ class Signal {
  public:
   Signal() : future_(promise_.get_future()) {}
   void Set() {
-    promise_.set_value();
     set_ = true;
+    promise_.set_value();
   }
   void Fail(std::exception_ptr error) {
     if (!set_) promise_.set_exception(std::move(error));

@@ -90,7 +90,8 @@ struct AgentConfig {
   // CRR agents: 2 runs the rewards, the TD target and the reward model's
   // step on a second thread beside the critic and policy step, with the
   // same random draws in the same order, so the same numbers as 1. 0 =
-  // auto: 2 in a single process on >= 2 cores, else 1. BC: no effect.
+  // auto: 2 in a single process when 2 x intra-op threads <= the usable
+  // cores, else 1. BC: no effect.
   int update_threads = 0;
   std::string network_preset = "cpu";  // base of `network` (cpu | paper)
   NetworkConfig network;

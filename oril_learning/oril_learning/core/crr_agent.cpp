@@ -2,6 +2,8 @@
 // and the rewards of FR, ORIL_R/P/T (learned, joint Algorithm 1 or two-phase)
 // or CRR_GT.
 #include <ATen/ATen.h>
+#include <ATen/Parallel.h>
+#include <sched.h>
 #include <torch/types.h>
 
 #include <optional>
@@ -38,6 +40,17 @@ RewardLoss LossOf(const AgentKind& kind) {
   }
 }
 
+// Cores this process may run on (its affinity mask, e.g. under taskset or a
+// container's cpuset).
+int UsableCores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) != 0) {
+    return static_cast<int>(std::thread::hardware_concurrency());
+  }
+  return CPU_COUNT(&set);
+}
+
 // Transitions per annotation forward pass (two-phase schedule).
 constexpr int64_t kAnnotationBatch = 256;
 
@@ -49,18 +62,20 @@ class CrrAgent : public AgentBase {
     const int64_t action_size = dataset_->action_size();
     const int64_t features = encoder_->output_size();
     source_ = SourceOf(kind_);
-    // 0 = auto: a second thread in a single process on two cores or more
-    // (ORIL_P 1.44x on an idle 2-core machine and no loss beside other
-    // load: README, "Both cores"); one with ranks.
+    // 0 = auto: a second thread in a single process when each of the two
+    // threads has a core of its own for its intra-op threads (`train` of
+    // ORIL_P 1.60x on an idle 2-core machine, no loss beside other load:
+    // README, "Both cores"); one with ranks.
     int threads = config.update_threads;
     if (threads == 0) {
-      threads =
-          world_size_ == 1 && std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+      threads = world_size_ == 1 && 2 * at::get_num_threads() <= UsableCores()
+                    ? 2
+                    : 1;
     }
     concurrent_ = threads == 2;
     if (concurrent_ && world_size_ > 1) {
-      // The reward model's and the critic's gradient all-reduces would run
-      // at once on one process group.
+      // Ranks already use the cores; the combination is neither measured
+      // nor tested.
       throw std::invalid_argument(
           "agent " + name_ + ": update_threads 2 needs a single process (" +
           std::to_string(world_size_) + " ranks here); use 1 with ranks");
@@ -220,7 +235,8 @@ class CrrAgent : public AgentBase {
     SideResults side;
     Signal drawn;
     BackgroundTask side_task(
-        [&] {
+        [this, &batch, &steps, &next, &reward_inputs, &side, &drawn,
+         two_phase] {
           try {
             side.rewards = Rewards(batch, steps, next, two_phase);
             side.target = TdTarget(next, side.rewards, drawn);

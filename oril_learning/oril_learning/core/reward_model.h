@@ -58,18 +58,9 @@ class RewardModel {
                          at::Generator generator) const;
   // One Adam step on Loss over `inputs`; returns metrics (reward_loss,
   // reward_expert, reward_unlabeled [mean R]). Throws std::runtime_error on
-  // a non-finite loss. Touches only the online network and its optimiser.
+  // a non-finite loss. Touches only the online network, its optimiser and
+  // the logits it keeps for these metrics (and calls the gradient hook).
   std::map<std::string, double> Step(const UpdateInputs& inputs);
-  // Augmented, then Step.
-  std::map<std::string, double> Update(const NetworkInput& expert,
-                                       const NetworkInput& unlabeled,
-                                       const NetworkInput& early_expert,
-                                       const NetworkInput& early_unlabeled,
-                                       at::Generator host_generator,
-                                       at::Generator generator) {
-    return Step(Augmented(expert, unlabeled, early_expert, early_unlabeled,
-                          host_generator, generator));
-  }
   // R(s) in (0, 1) without gradient, from the target (or online) network.
   torch::Tensor Reward(const NetworkInput& input, bool use_target);
 
