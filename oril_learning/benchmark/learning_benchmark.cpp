@@ -88,6 +88,10 @@ int main(int argc, char** argv) {
   CLI::Option* agents_option = app.get_option("--agents");
   CLI11_PARSE(app, argc, argv);
 
+  if (update_threads < 1 || update_threads > 2) {
+    std::fprintf(stderr, "--update-threads must be 1 or 2\n");
+    return 2;
+  }
   try {
     if (!loop.config.empty()) {
       // The config's agent section (threads, preset) holds; --agents
@@ -96,10 +100,6 @@ int main(int argc, char** argv) {
       if (update_threads_option->count()) loop.update_threads = update_threads;
       loop.warmup = warmup;
       return RunTrainingLoopMode(loop);
-    }
-    if (update_threads < 1 || update_threads > 2) {
-      std::fprintf(stderr, "--update-threads must be 1 or 2\n");
-      return 2;
     }
     // Two update threads are measured against what two cores can do: the
     // sgemm on as many BLAS threads (then the runtime as asked again).

@@ -217,21 +217,41 @@ std::map<std::string, at::Tensor> PolicyParameters(const Agent& agent,
   return parameters;
 }
 
+// The exported policies of `expected` and `actual` hold the same
+// parameters, bit for bit.
+void ExpectSamePolicy(const Agent& expected, const Agent& actual) {
+  const auto want = PolicyParameters(expected, "expected");
+  const auto got = PolicyParameters(actual, "actual");
+  ASSERT_EQ(want.size(), got.size());
+  for (const auto& [key, value] : want) {
+    EXPECT_TRUE(at::equal(value, got.at(key))) << key;
+  }
+}
+
+// An agent and schedule, on state or pixels.
 struct ResumeCase {
   std::string agent;
   Schedule schedule;
   bool pixels;
+
+  std::shared_ptr<const Dataset> Data() const {
+    return pixels ? PixelData() : PointData();
+  }
+  AgentConfig Config(int64_t reward_steps, int64_t target_period) const {
+    AgentConfig config = TinyConfig(agent);
+    config.crr.schedule = schedule;
+    config.crr.reward_steps = reward_steps;
+    config.crr.target_update_period = target_period;
+    return config;
+  }
 };
 
 class Resume : public ::testing::TestWithParam<ResumeCase> {};
 
 TEST_P(Resume, StopSaveLoadContinueEqualsUninterrupted) {
   const ResumeCase& param = GetParam();
-  const auto dataset = param.pixels ? PixelData() : PointData();
-  AgentConfig config = TinyConfig(param.agent);
-  config.crr.schedule = param.schedule;
-  config.crr.reward_steps = 6;
-  config.crr.target_update_period = 4;
+  const auto dataset = param.Data();
+  AgentConfig config = param.Config(/*reward_steps=*/6, /*target_period=*/4);
   constexpr int kTotal = 14;
   constexpr int kStop = 9;  // after a target update and phase switch
 
@@ -253,12 +273,7 @@ TEST_P(Resume, StopSaveLoadContinueEqualsUninterrupted) {
   for (int i = kStop; i < kTotal; ++i) resumed->Step();
   EXPECT_EQ(resumed->Step(), last);  // every metric, bit for bit
 
-  const auto expected = PolicyParameters(*uninterrupted, "a");
-  const auto actual = PolicyParameters(*resumed, "b");
-  ASSERT_EQ(expected.size(), actual.size());
-  for (const auto& [key, value] : expected) {
-    EXPECT_TRUE(at::equal(value, actual.at(key))) << key;
-  }
+  ExpectSamePolicy(*uninterrupted, *resumed);
   std::filesystem::remove_all(dir);
 }
 
@@ -276,11 +291,8 @@ class UpdateThreads : public ::testing::TestWithParam<ResumeCase> {};
 
 TEST_P(UpdateThreads, TwoThreadsGiveTheNumbersOfOne) {
   const ResumeCase& param = GetParam();
-  const auto dataset = param.pixels ? PixelData() : PointData();
-  AgentConfig config = TinyConfig(param.agent);
-  config.crr.schedule = param.schedule;
-  config.crr.reward_steps = 4;
-  config.crr.target_update_period = 3;
+  const auto dataset = param.Data();
+  AgentConfig config = param.Config(/*reward_steps=*/4, /*target_period=*/3);
   config.reward.augmentation.enabled = true;
   config.reward.augmentation.state_noise = 0.1;
   config.update_threads = 1;
@@ -291,12 +303,7 @@ TEST_P(UpdateThreads, TwoThreadsGiveTheNumbersOfOne) {
   for (int i = 0; i < 12; ++i) {
     EXPECT_EQ(one->Step(), two->Step()) << "step " << i + 1;
   }
-  const auto expected = PolicyParameters(*one, "one");
-  const auto actual = PolicyParameters(*two, "two");
-  ASSERT_EQ(expected.size(), actual.size());
-  for (const auto& [key, value] : expected) {
-    EXPECT_TRUE(at::equal(value, actual.at(key))) << key;
-  }
+  ExpectSamePolicy(*one, *two);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -13,7 +13,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "oril_learning/core/artifact_manifest.h"
 #include "oril_learning/core/distributed.h"
@@ -51,10 +50,8 @@ RuntimeOptions ResolveThreads(RuntimeOptions runtime,
                               const std::shared_ptr<const Dataset>& dataset) {
   if (runtime.intra_op_threads != 0 || !dataset) return runtime;
   constexpr int kPixelThreads = 2;
-  const int cores = static_cast<int>(std::thread::hardware_concurrency());
-  runtime.intra_op_threads = dataset->spec().has_image()
-                                 ? std::max(1, std::min(kPixelThreads, cores))
-                                 : 1;
+  runtime.intra_op_threads =
+      dataset->spec().has_image() ? std::min(kPixelThreads, UsableCores()) : 1;
   return runtime;
 }
 

@@ -3,17 +3,16 @@
 // or CRR_GT.
 #include <ATen/ATen.h>
 #include <ATen/Parallel.h>
-#include <sched.h>
 #include <torch/types.h>
 
 #include <optional>
 #include <stdexcept>
-#include <thread>
 
 #include "oril_learning/core/agent_base.h"
 #include "oril_learning/core/background_task.h"
 #include "oril_learning/core/clipped_adam.h"
 #include "oril_learning/core/reward_model.h"
+#include "oril_learning/core/torch_runtime.h"
 
 namespace oril_learning {
 namespace {
@@ -38,17 +37,6 @@ RewardLoss LossOf(const AgentKind& kind) {
     default:
       return RewardLoss::kPositiveUnlabeled;
   }
-}
-
-// Cores this process may run on (its affinity mask, e.g. under taskset or a
-// container's cpuset).
-int UsableCores() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof(set), &set) != 0) {
-    return static_cast<int>(std::thread::hardware_concurrency());
-  }
-  return CPU_COUNT(&set);
 }
 
 // Transitions per annotation forward pass (two-phase schedule).

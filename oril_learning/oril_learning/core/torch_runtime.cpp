@@ -3,9 +3,12 @@
 #include <ATen/Parallel.h>
 #include <dlfcn.h>
 #include <malloc.h>
+#include <sched.h>
 #include <torch/cuda.h>
 
+#include <algorithm>
 #include <stdexcept>
+#include <thread>
 
 namespace oril_learning {
 namespace {
@@ -86,6 +89,15 @@ c10::Device ConfigureRuntime(const RuntimeOptions& options) {
     }
   }
   return device;
+}
+
+int UsableCores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) {
+    return std::max(1, CPU_COUNT(&set));
+  }
+  return std::max(1u, std::thread::hardware_concurrency());
 }
 
 bool BlasIsOpenBlas() { return FindOpenBlasSetThreads() != nullptr; }

@@ -32,6 +32,10 @@ c10::Device ParseDevice(const std::string& name,
 // parsed device.
 c10::Device ConfigureRuntime(const RuntimeOptions& options);
 
+// Cores this process may run on: its affinity mask (taskset, a container's
+// cpuset), or the machine's cores when the mask cannot be read. >= 1.
+int UsableCores();
+
 // True when the BLAS that LibTorch loaded is OpenBLAS (the reference BLAS is
 // about 10x slower; see README "Performance").
 bool BlasIsOpenBlas();
