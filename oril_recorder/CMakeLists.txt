@@ -77,13 +77,16 @@ target_include_directories(${PROJECT_NAME}_node SYSTEM PRIVATE ${catkin_INCLUDE_
 target_compile_options(${PROJECT_NAME}_node PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_bag ${catkin_LIBRARIES})
 
-# Who listens before a START (master + bus info): the operator here, the
-# simulator's episode runner in oril_sim_bridge.
-add_library(${PROJECT_NAME}_listeners src/listener_wait.cpp)
+# Who listens before a START (master + bus info) and the recorder's
+# acknowledgements after an END: the operator here, the simulator's episode
+# runner in oril_sim_bridge.
+add_library(${PROJECT_NAME}_listeners src/listener_wait.cpp
+  src/recorder_acks.cpp)
 target_include_directories(${PROJECT_NAME}_listeners PUBLIC include)
 target_include_directories(${PROJECT_NAME}_listeners SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_listeners PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_listeners ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_listeners oril_msgs_generate_messages_cpp)
 
 add_executable(recorder_node src/recorder_main.cpp)
 target_include_directories(recorder_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})

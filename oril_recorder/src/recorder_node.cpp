@@ -179,6 +179,9 @@ RecorderNode::RecorderNode(const RecorderOptions& options, ros::NodeHandle nh)
           Log(level, tag + text);
         }));
   }
+  // Latched: a source that connects late still sees the last one.
+  events_pub_ = ros::NodeHandle("~").advertise<oril_msgs::EpisodeEvent>(
+      kRecorderEventsTopic, 100, /*latch=*/true);
   writer_ = std::thread(&RecorderNode::WriterLoop, this);
 
   nh_.setCallbackQueue(&callback_queue_);
@@ -462,8 +465,21 @@ void RecorderNode::WriterLoop() {
     } else {
       for (const size_t i : item.cutters) deliver(cutters_.at(i).get());
     }
+    if (item.kind == Item::kEvent) Acknowledge(item.event);
     lock.lock();
   }
+}
+
+void RecorderNode::Acknowledge(const EpisodeEventInfo& event) {
+  oril_msgs::EpisodeEvent ack;
+  ack.header.stamp.fromNSec(static_cast<uint64_t>(event.stamp_ns));
+  ack.event = event.start ? oril_msgs::EpisodeEvent::START
+                          : oril_msgs::EpisodeEvent::END;
+  ack.episode_id = event.episode_id;
+  ack.task = event.task;
+  ack.source = event.source;
+  ack.outcome = static_cast<int8_t>(event.outcome);
+  events_pub_.publish(ack);
 }
 
 void RecorderNode::CheckTopics(const ros::WallTimerEvent&) {

@@ -4,13 +4,16 @@
 // playable. The publishing side is a launch argument (our stream_publisher, or
 // the simulator).
 #include <gtest/gtest.h>
+#include <oril_msgs/EpisodeEvent.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <std_msgs/UInt32.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -126,6 +129,44 @@ TEST(RecordEpisodes, EveryEpisodeGivesOneExactBag) {
     EXPECT_TRUE(RosbagCheckPasses(bag, &out)) << out;
     EXPECT_EQ(PythonRosbagCount(bag), total);
   }
+}
+
+// ~events is latched: whoever connects after the last episode gets the
+// recorder's acknowledgement of its END (what an episode runner waits for).
+TEST(RecordEpisodes, RecorderAcknowledgesTheLastEnd) {
+  const Params p = Load();
+  std::vector<EpisodeSummary> episodes =
+      WaitForEpisodes(p.dir, p.episodes, p.timeout_s);
+  ASSERT_FALSE(episodes.empty());
+  const EpisodeSummary& last =
+      *std::max_element(episodes.begin(), episodes.end(),
+                        [](const EpisodeSummary& a, const EpisodeSummary& b) {
+                          return a.start_ns < b.start_ns;
+                        });
+  ros::NodeHandle nh;
+  std::mutex mutex;
+  std::vector<oril_msgs::EpisodeEvent> acks;
+  ros::Subscriber sub = nh.subscribe<oril_msgs::EpisodeEvent>(
+      "/recorder/events", 10,
+      [&](const oril_msgs::EpisodeEvent::ConstPtr& ack) {
+        std::lock_guard<std::mutex> lock(mutex);
+        acks.push_back(*ack);
+      });
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10);
+  while (ros::WallTime::now() < deadline) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!acks.empty()) break;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_FALSE(acks.empty()) << "nothing on /recorder/events";
+  EXPECT_EQ(acks.back().event, oril_msgs::EpisodeEvent::END);
+  EXPECT_EQ(acks.back().episode_id, last.episode_id);
+  EXPECT_EQ(static_cast<int>(acks.back().outcome), last.outcome);
 }
 
 TEST(RecordEpisodes, BagPlaysBack) {

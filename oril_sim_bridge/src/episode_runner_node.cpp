@@ -11,9 +11,11 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "oril_recorder/listener_wait.h"
+#include "oril_recorder/recorder_acks.h"
 #include "oril_sim_bridge/episode_plan.h"
 #include "oril_sim_bridge/evaluation_report.h"
 #include "oril_sim_bridge/msg_conversion.h"
@@ -45,6 +47,12 @@ struct RunnerOptions {
   // [s, wall] between an END and the next reset, so that a recorder which
   // is behind files the END before the next episode's first messages.
   double reset_delay = 0.0;
+  // [s, wall] After each END, wait at most this long for the recorder's
+  // acknowledgement of it (<wait_for_recorder>/events, oril_recorder) before
+  // the next reset, so a recorder that falls behind slows the runner down
+  // instead of losing an episode's beginning. Only when the recorder
+  // publishes acknowledgements (`rosbag record` does not).
+  double recorder_ack_timeout = 10.0;
 };
 
 RunnerOptions LoadOptions(ros::NodeHandle& pnh) {
@@ -64,6 +72,11 @@ RunnerOptions LoadOptions(ros::NodeHandle& pnh) {
   pnh.param("start_delay", o.start_delay, o.start_delay);
   pnh.param("shutdown_delay", o.shutdown_delay, o.shutdown_delay);
   pnh.param("reset_delay", o.reset_delay, o.reset_delay);
+  pnh.param("recorder_ack_timeout", o.recorder_ack_timeout,
+            o.recorder_ack_timeout);
+  if (!(o.recorder_ack_timeout >= 0.0)) {
+    throw std::invalid_argument("~recorder_ack_timeout must be >= 0 [s]");
+  }
   // ~mix: a list of {source: <string>, fraction: <number>} (sources hold
   // '/', which a parameter map key cannot).
   XmlRpc::XmlRpcValue mix;
@@ -157,6 +170,12 @@ int main(int argc, char** argv) {
     ROS_FATAL("episode_runner: no %s service", oril_sim_bridge::kResetService);
     return 1;
   }
+  // Subscribed now, so it connects while we wait for the listeners.
+  std::unique_ptr<oril_recorder::RecorderAcks> acks;
+  if (!options.wait_for_recorder.empty() && options.recorder_ack_timeout > 0) {
+    acks = std::make_unique<oril_recorder::RecorderAcks>(
+        options.wait_for_recorder);
+  }
   oril_recorder::Listeners listeners;
   listeners.recorder = options.wait_for_recorder;
   listeners.episode_topic = oril_sim_bridge::kEpisodeTopic;
@@ -167,6 +186,20 @@ int main(int argc, char** argv) {
                                        "episode_runner")
            .empty()) {
     return 1;
+  }
+  if (acks) {
+    if (acks->Connect(options.wait_timeout)) {
+      ROS_INFO(
+          "episode_runner: each next episode waits (at most %.1f s) for "
+          "the recorder's acknowledgement of the last END on %s",
+          options.recorder_ack_timeout, acks->topic().c_str());
+    } else {
+      ROS_INFO(
+          "episode_runner: recorder %s acknowledges no events (%s); "
+          "episodes follow each other without waiting for it",
+          options.wait_for_recorder.c_str(), acks->topic().c_str());
+      acks.reset();
+    }
   }
   if (status_sub) {
     // The bridge's task_status must reach us from the first step on.
@@ -211,6 +244,14 @@ int main(int argc, char** argv) {
                   id.c_str(), options.episode_timeout);
         return 1;
       }
+    }
+    if (acks && !acks->WaitForEnd(id, options.recorder_ack_timeout)) {
+      ROS_WARN(
+          "episode_runner: recorder %s has not acknowledged END of %s "
+          "within %.1f s; going on, but it is behind (the next "
+          "episode's beginning may be lost to it)",
+          options.wait_for_recorder.c_str(), id.c_str(),
+          options.recorder_ack_timeout);
     }
     auto& t = successes[plan[i]];
     t.first += outcome == EpisodeEvent::OUTCOME_SUCCESS ? 1 : 0;

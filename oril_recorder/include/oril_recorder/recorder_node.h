@@ -22,6 +22,7 @@
 #include "oril_recorder/bag_sink.h"
 #include "oril_recorder/episode_cutter.h"
 #include "oril_recorder/raw_message.h"
+#include "oril_recorder/recorder_acks.h"
 #include "oril_recorder/robot_router.h"
 #include "oril_recorder/topic_stats.h"
 
@@ -113,6 +114,7 @@ class RecorderNode {
                  ConnectionTypes* types);
   void Push(Item item, bool droppable);
   void WriterLoop();
+  void Acknowledge(const EpisodeEventInfo& event);
   void CheckTopics(const ros::WallTimerEvent&);
   void Log(LogLevel level, const std::string& text);
 
@@ -121,6 +123,9 @@ class RecorderNode {
   ros::CallbackQueue callback_queue_;
   std::unique_ptr<ros::AsyncSpinner> spinner_;
   std::vector<ros::Subscriber> subscribers_;
+  // ~events: every EpisodeEvent once handled (START: its bag is open; END:
+  // the episode is ended), see recorder_acks.h.
+  ros::Publisher events_pub_;
   ros::WallTimer topic_check_timer_;
   // Resolved episode topic per cutter (one cutter per robot).
   std::vector<std::string> episode_topics_;
