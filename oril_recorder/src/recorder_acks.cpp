@@ -20,8 +20,7 @@ bool Advertised(const std::string& topic) {
 }  // namespace
 
 RecorderAcks::RecorderAcks(const std::string& recorder)
-    : topic_(ros::names::append(ros::names::resolve(recorder),
-                                kRecorderEventsTopic)) {
+    : topic_(ros::names::append(ros::names::resolve(recorder), kAcksTopic)) {
   ros::SubscribeOptions ops;
   ops.init<oril_msgs::EpisodeEvent>(
       topic_, 100, [this](const oril_msgs::EpisodeEvent::ConstPtr& event) {
@@ -34,26 +33,34 @@ RecorderAcks::RecorderAcks(const std::string& recorder)
   sub_ = ros::NodeHandle().subscribe(ops);
 }
 
-bool RecorderAcks::Connect(double timeout) {
-  if (!Advertised(topic_)) return false;
+RecorderAcks::Connection RecorderAcks::WaitForConnection(double timeout) {
+  if (!Advertised(topic_)) return Connection::kNotAdvertised;
   const ros::WallTime deadline =
       ros::WallTime::now() + ros::WallDuration(timeout);
   while (ros::ok() && sub_.getNumPublishers() == 0 &&
          ros::WallTime::now() < deadline) {
     ros::WallDuration(kPollS).sleep();
   }
-  return sub_.getNumPublishers() > 0;
+  return sub_.getNumPublishers() > 0 ? Connection::kConnected
+                                     : Connection::kNotConnected;
 }
 
-bool RecorderAcks::WaitForEnd(const std::string& episode_id, double timeout) {
+RecorderAcks::Ack RecorderAcks::WaitForEnd(const std::string& episode_id,
+                                           double timeout) {
   const ros::WallTime deadline =
       ros::WallTime::now() + ros::WallDuration(timeout);
   queue_.callAvailable();
-  while (ros::ok() && ended_.count(episode_id) == 0 &&
-         ros::WallTime::now() < deadline) {
+  while (ros::ok() && ended_.count(episode_id) == 0) {
+    // What it sent before it went is in the queue already.
+    if (sub_.getNumPublishers() == 0) {
+      queue_.callAvailable();
+      break;
+    }
+    if (ros::WallTime::now() >= deadline) break;
     queue_.callAvailable(ros::WallDuration(kPollS));
   }
-  return ended_.count(episode_id) > 0;
+  if (ended_.count(episode_id) > 0) return Ack::kAcknowledged;
+  return sub_.getNumPublishers() == 0 ? Ack::kRecorderGone : Ack::kTimedOut;
 }
 
 }  // namespace oril_recorder

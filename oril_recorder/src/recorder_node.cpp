@@ -180,8 +180,8 @@ RecorderNode::RecorderNode(const RecorderOptions& options, ros::NodeHandle nh)
         }));
   }
   // Latched: a source that connects late still sees the last one.
-  events_pub_ = ros::NodeHandle("~").advertise<oril_msgs::EpisodeEvent>(
-      kRecorderEventsTopic, 100, /*latch=*/true);
+  acks_pub_ = ros::NodeHandle("~").advertise<oril_msgs::EpisodeEvent>(
+      kAcksTopic, 100, /*latch=*/true);
   writer_ = std::thread(&RecorderNode::WriterLoop, this);
 
   nh_.setCallbackQueue(&callback_queue_);
@@ -479,7 +479,7 @@ void RecorderNode::Acknowledge(const EpisodeEventInfo& event) {
   ack.task = event.task;
   ack.source = event.source;
   ack.outcome = static_cast<int8_t>(event.outcome);
-  events_pub_.publish(ack);
+  acks_pub_.publish(ack);
 }
 
 void RecorderNode::CheckTopics(const ros::WallTimerEvent&) {

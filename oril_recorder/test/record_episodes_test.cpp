@@ -5,7 +5,9 @@
 // the simulator).
 #include <gtest/gtest.h>
 #include <oril_msgs/EpisodeEvent.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/Image.h>
 #include <std_msgs/UInt32.h>
 
@@ -13,6 +15,7 @@
 #include <atomic>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -30,6 +33,7 @@ struct Params {
   std::vector<std::string> topics;
   std::vector<int> counts;
   double timeout_s = 60.0;
+  std::string recorder = "/recorder";  // node name of the recorder
 };
 
 Params Load() {
@@ -40,6 +44,7 @@ Params Load() {
   pnh.getParam("expected_topics", p.topics);
   pnh.getParam("expected_counts", p.counts);
   pnh.param("timeout", p.timeout_s, p.timeout_s);
+  pnh.param("recorder", p.recorder, p.recorder);
   return p;
 }
 
@@ -131,8 +136,39 @@ TEST(RecordEpisodes, EveryEpisodeGivesOneExactBag) {
   }
 }
 
-// ~events is latched: whoever connects after the last episode gets the
-// recorder's acknowledgement of its END (what an episode runner waits for).
+// Warnings of an episode runner that the recorder did not acknowledge an
+// END (collected from start-up on: main subscribes).
+struct RunnerWarnings {
+  std::mutex mutex;
+  std::vector<std::string> texts;
+  ros::CallbackQueue queue;  // its own, spun from start-up on
+  ros::Subscriber sub;
+  std::unique_ptr<ros::AsyncSpinner> spinner;
+  void Start() {
+    ros::NodeHandle nh;
+    nh.setCallbackQueue(&queue);
+    sub = nh.subscribe<rosgraph_msgs::Log>(
+        "/rosout", 1000, [this](const rosgraph_msgs::Log::ConstPtr& log) {
+          if (log->msg.find("has not acknowledged") == std::string::npos &&
+              log->msg.find("acknowledging END") == std::string::npos) {
+            return;
+          }
+          std::lock_guard<std::mutex> lock(mutex);
+          texts.push_back(log->name + ": " + log->msg);
+        });
+    spinner = std::make_unique<ros::AsyncSpinner>(1, &queue);
+    spinner->start();
+  }
+  void Stop() {
+    if (spinner) spinner->stop();
+    sub.shutdown();
+  }
+};
+RunnerWarnings g_runner_warnings;
+
+// ~acks is latched: whoever connects after the last episode gets the
+// recorder's acknowledgement of its END (what an episode runner waits for);
+// a runner driving the episodes (publisher:=) never waited in vain.
 TEST(RecordEpisodes, RecorderAcknowledgesTheLastEnd) {
   const Params p = Load();
   std::vector<EpisodeSummary> episodes =
@@ -147,7 +183,7 @@ TEST(RecordEpisodes, RecorderAcknowledgesTheLastEnd) {
   std::mutex mutex;
   std::vector<oril_msgs::EpisodeEvent> acks;
   ros::Subscriber sub = nh.subscribe<oril_msgs::EpisodeEvent>(
-      "/recorder/events", 10,
+      ros::names::append(p.recorder, "acks"), 10,
       [&](const oril_msgs::EpisodeEvent::ConstPtr& ack) {
         std::lock_guard<std::mutex> lock(mutex);
         acks.push_back(*ack);
@@ -163,10 +199,14 @@ TEST(RecordEpisodes, RecorderAcknowledgesTheLastEnd) {
     ros::WallDuration(0.05).sleep();
   }
   std::lock_guard<std::mutex> lock(mutex);
-  ASSERT_FALSE(acks.empty()) << "nothing on /recorder/events";
+  ASSERT_FALSE(acks.empty()) << "nothing on " << p.recorder << "/acks";
   EXPECT_EQ(acks.back().event, oril_msgs::EpisodeEvent::END);
   EXPECT_EQ(acks.back().episode_id, last.episode_id);
   EXPECT_EQ(static_cast<int>(acks.back().outcome), last.outcome);
+  std::lock_guard<std::mutex> warnings_lock(g_runner_warnings.mutex);
+  for (const std::string& text : g_runner_warnings.texts) {
+    ADD_FAILURE() << text;
+  }
 }
 
 TEST(RecordEpisodes, BagPlaysBack) {
@@ -206,7 +246,9 @@ int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "record_episodes_test");
   ros::NodeHandle nh;  // keeps the node up between tests
+  oril_recorder::g_runner_warnings.Start();
   const int result = RUN_ALL_TESTS();
+  oril_recorder::g_runner_warnings.Stop();
   // Bags of a failed run stay for inspection.
   if (result == 0) std::filesystem::remove_all(oril_recorder::Load().dir);
   return result;

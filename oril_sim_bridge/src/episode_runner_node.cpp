@@ -45,13 +45,14 @@ struct RunnerOptions {
   double start_delay = 0.0;     // [s, wall]
   double shutdown_delay = 0.0;  // [s, wall] after the last END
   // [s, wall] between an END and the next reset, so that a recorder which
-  // is behind files the END before the next episode's first messages.
+  // is behind files the END before the next episode's first messages (for
+  // a recorder without acknowledgements, `rosbag record`).
   double reset_delay = 0.0;
   // [s, wall] After each END, wait at most this long for the recorder's
-  // acknowledgement of it (<wait_for_recorder>/events, oril_recorder) before
+  // acknowledgement of it (<wait_for_recorder>/acks, oril_recorder) before
   // the next reset, so a recorder that falls behind slows the runner down
   // instead of losing an episode's beginning. Only when the recorder
-  // publishes acknowledgements (`rosbag record` does not).
+  // publishes acknowledgements; 0 = never wait.
   double recorder_ack_timeout = 10.0;
 };
 
@@ -188,17 +189,30 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (acks) {
-    if (acks->Connect(options.wait_timeout)) {
-      ROS_INFO(
-          "episode_runner: each next episode waits (at most %.1f s) for "
-          "the recorder's acknowledgement of the last END on %s",
-          options.recorder_ack_timeout, acks->topic().c_str());
-    } else {
-      ROS_INFO(
-          "episode_runner: recorder %s acknowledges no events (%s); "
-          "episodes follow each other without waiting for it",
-          options.wait_for_recorder.c_str(), acks->topic().c_str());
-      acks.reset();
+    using Connection = oril_recorder::RecorderAcks::Connection;
+    switch (acks->WaitForConnection(options.wait_timeout)) {
+      case Connection::kConnected:
+        ROS_INFO(
+            "episode_runner: each next episode waits (at most %.1f s) for "
+            "the recorder's acknowledgement of the last END on %s",
+            options.recorder_ack_timeout, acks->topic().c_str());
+        break;
+      case Connection::kNotAdvertised:
+        ROS_INFO(
+            "episode_runner: recorder %s publishes no acknowledgements (%s); "
+            "episodes follow each other without waiting for it",
+            options.wait_for_recorder.c_str(), acks->topic().c_str());
+        acks.reset();
+        break;
+      case Connection::kNotConnected:
+        ROS_WARN(
+            "episode_runner: recorder %s advertises %s, but it did not "
+            "connect within %.0f s; episodes follow each other without "
+            "waiting for the recorder",
+            options.wait_for_recorder.c_str(), acks->topic().c_str(),
+            options.wait_timeout);
+        acks.reset();
+        break;
     }
   }
   if (status_sub) {
@@ -245,13 +259,25 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
-    if (acks && !acks->WaitForEnd(id, options.recorder_ack_timeout)) {
-      ROS_WARN(
-          "episode_runner: recorder %s has not acknowledged END of %s "
-          "within %.1f s; going on, but it is behind (the next "
-          "episode's beginning may be lost to it)",
-          options.wait_for_recorder.c_str(), id.c_str(),
-          options.recorder_ack_timeout);
+    if (acks) {
+      using Ack = oril_recorder::RecorderAcks::Ack;
+      const Ack ack = acks->WaitForEnd(id, options.recorder_ack_timeout);
+      if (ack == Ack::kRecorderGone) {
+        ROS_ERROR(
+            "episode_runner: recorder %s is gone (nobody publishes %s) "
+            "before acknowledging END of %s; the episodes from now on are "
+            "not being recorded by it",
+            options.wait_for_recorder.c_str(), acks->topic().c_str(),
+            id.c_str());
+        acks.reset();
+      } else if (ack == Ack::kTimedOut && ros::ok()) {
+        ROS_WARN(
+            "episode_runner: recorder %s has not acknowledged END of %s "
+            "within %.1f s; going on, but it is behind (the next "
+            "episode's beginning may be lost to it)",
+            options.wait_for_recorder.c_str(), id.c_str(),
+            options.recorder_ack_timeout);
+      }
     }
     auto& t = successes[plan[i]];
     t.first += outcome == EpisodeEvent::OUTCOME_SUCCESS ? 1 : 0;

@@ -5,21 +5,24 @@ comes it warns, naming the episode, and goes on after ~recorder_ack_timeout.
 
 This node plays the recorder: it listens on the episode topic and on
 joint_states (its ~topics, so the runner's listener wait passes), and
-acknowledges END of the first episode 1.5 s late and of the second never."""
+acknowledges END of the first episode 1 s late, of the second never, and of
+the third at once. Only what the runner promises is asserted, never a
+duration that depends on the machine's speed beyond the generous margins."""
 
 import sys
 import threading
 import time
 import unittest
 
+import rosgraph
 import rospy
 import rostest
 from oril_msgs.msg import EpisodeEvent
 from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import JointState
 
-ACK_DELAY = 1.5    # [s, wall] late acknowledgement of the first END
-ACK_TIMEOUT = 2.0  # [s, wall] the runner's ~recorder_ack_timeout (launch)
+ACK_DELAY = 1.0    # [s, wall] late acknowledgement of the first END
+ACK_TIMEOUT = 5.0  # [s, wall] the runner's ~recorder_ack_timeout (launch)
 EPISODES = 3
 TIMEOUT = 60.0     # [s, wall]
 
@@ -28,7 +31,7 @@ class SlowRecorder(object):
     def __init__(self):
         self.lock = threading.Lock()
         self.starts, self.ends, self.acks = [], [], []  # (id, wall time)
-        self.pub = rospy.Publisher("~events", EpisodeEvent, queue_size=10,
+        self.pub = rospy.Publisher("~acks", EpisodeEvent, queue_size=10,
                                    latch=True)
         rospy.Subscriber("/episode", EpisodeEvent, self.on_event,
                          queue_size=10, tcp_nodelay=True)
@@ -55,6 +58,12 @@ class SlowRecorder(object):
         self.pub.publish(event)
 
 
+def not_acknowledged(logs, episode_id):
+    return [m for m in logs if m.name == "/episode_runner" and
+            m.level == Log.WARN and
+            "has not acknowledged END of " + episode_id in m.msg]
+
+
 class RunnerAcks(unittest.TestCase):
     def test_next_episode_waits_for_the_acknowledgement(self):
         rospy.init_node("slow_recorder")
@@ -64,24 +73,35 @@ class RunnerAcks(unittest.TestCase):
         deadline = time.time() + TIMEOUT
         while time.time() < deadline and len(recorder.ends) < EPISODES:
             time.sleep(0.05)
-        runner_log = [m for m in logs if m.name == "/episode_runner"]
+        runner_log = lambda: [m.msg for m in logs
+                              if m.name == "/episode_runner"]
         self.assertEqual(len(recorder.ends), EPISODES,
-                         "runner log: %s" % [m.msg for m in runner_log])
+                         "runner log: %s" % runner_log())
         starts, ends, acks = recorder.starts, recorder.ends, recorder.acks
         self.assertEqual([s[0] for s in starts], [e[0] for e in ends])
-        # Episode 2 started only after END 1 was acknowledged (1.5 s late).
+        # The runner subscribed to our acknowledgements (it keeps the
+        # subscription only when they connected).
+        state = rosgraph.Master("/slow_recorder").getSystemState()
+        subscribers = dict((topic, nodes) for topic, nodes in state[1])
+        self.assertIn("/episode_runner",
+                      subscribers.get("/slow_recorder/acks", []))
+        # Episode 2 started only after END 1 was acknowledged, and without a
+        # warning: the acknowledgement, not the timeout, released it.
         self.assertEqual(acks[0][0], ends[0][0])
         self.assertGreaterEqual(starts[1][1], acks[0][1])
-        self.assertGreaterEqual(starts[1][1] - ends[0][1], ACK_DELAY - 0.1)
-        # END 2 never acknowledged: the runner waited its timeout, went on,
-        # and said so naming the episode.
-        self.assertGreaterEqual(starts[2][1] - ends[1][1], ACK_TIMEOUT - 0.1)
-        warnings = [m.msg for m in runner_log if m.level == Log.WARN and
-                    "has not acknowledged END of " + ends[1][0] in m.msg]
-        self.assertTrue(warnings, "no warning naming %s; runner log: %s" % (
-            ends[1][0], [m.msg for m in runner_log]))
-        self.assertTrue(any("/slow_recorder/events" in m.msg
-                            for m in runner_log))
+        # END 2 never acknowledged: the runner waits its timeout, warns
+        # naming the episode, and goes on (the warning may come after END 3:
+        # /rosout is another connection).
+        while time.time() < deadline and not not_acknowledged(logs,
+                                                              ends[1][0]):
+            time.sleep(0.05)
+        self.assertTrue(not_acknowledged(logs, ends[1][0]),
+                        "no warning naming %s; runner log: %s" % (
+                            ends[1][0], runner_log()))
+        self.assertGreaterEqual(starts[2][1] - ends[1][1], ACK_TIMEOUT / 2)
+        # One connection, in order: had END 1 timed out, its warning would
+        # have come before END 2's.
+        self.assertEqual(not_acknowledged(logs, ends[0][0]), [])
 
 
 if __name__ == "__main__":

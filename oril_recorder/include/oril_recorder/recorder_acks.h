@@ -1,9 +1,10 @@
 // The recorder's acknowledgements, as a source of episodes sees them: the
-// recorder republishes every EpisodeEvent on its private `events` topic once
-// its writer has handled it. A source (the episode runner) that waits for
-// the acknowledgement of each END before it starts the next episode can
-// never outrun the recorder, whatever delays the recorder or its connection:
-// the backlog is bounded by one episode instead of growing with each.
+// recorder republishes every EpisodeEvent on its private `acks` topic once
+// its writer has processed it. A source (the episode runner) that waits for
+// the acknowledgement of each END before it starts the next episode keeps
+// at most one episode ahead of the recorder (or ahead by its timeout), so a
+// recorder that falls behind slows the source down instead of losing an
+// episode's beginning.
 #ifndef ORIL_RECORDER_RECORDER_ACKS_H_
 #define ORIL_RECORDER_RECORDER_ACKS_H_
 
@@ -13,27 +14,30 @@
 #include <set>
 #include <string>
 
-namespace oril_recorder {
+#include "oril_recorder/acks_topic.h"
 
-// Private topic of the recorder's acknowledgements (oril_msgs/EpisodeEvent,
-// latched).
-constexpr char kRecorderEventsTopic[] = "events";
+namespace oril_recorder {
 
 class RecorderAcks {
  public:
+  enum class Connection { kConnected, kNotAdvertised, kNotConnected };
+  enum class Ack { kAcknowledged, kTimedOut, kRecorderGone };
+
   // `recorder`: the recorder's node name, resolved in the caller's
   // namespace. Subscribes at once (on a queue of its own), so the
   // connection is made while the caller waits for other things.
   explicit RecorderAcks(const std::string& recorder);
+  RecorderAcks(const RecorderAcks&) = delete;
+  RecorderAcks& operator=(const RecorderAcks&) = delete;
 
-  // True once acknowledgements reach us; false when the recorder does not
-  // advertise them (`rosbag record`) or they do not connect within
+  // kNotAdvertised: the recorder publishes no acknowledgements (`rosbag
+  // record`); kNotConnected: it does, but they did not reach us within
   // `timeout` [s, wall].
-  bool Connect(double timeout);
+  Connection WaitForConnection(double timeout);
 
   // Waits until the recorder has acknowledged END of `episode_id`, at most
-  // `timeout` [s, wall]. True if it has.
-  bool WaitForEnd(const std::string& episode_id, double timeout);
+  // `timeout` [s, wall]; kRecorderGone as soon as it no longer publishes.
+  Ack WaitForEnd(const std::string& episode_id, double timeout);
 
   const std::string& topic() const { return topic_; }
 

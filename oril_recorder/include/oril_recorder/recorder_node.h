@@ -19,10 +19,10 @@
 #include <thread>
 #include <vector>
 
+#include "oril_recorder/acks_topic.h"
 #include "oril_recorder/bag_sink.h"
 #include "oril_recorder/episode_cutter.h"
 #include "oril_recorder/raw_message.h"
-#include "oril_recorder/recorder_acks.h"
 #include "oril_recorder/robot_router.h"
 #include "oril_recorder/topic_stats.h"
 
@@ -123,9 +123,9 @@ class RecorderNode {
   ros::CallbackQueue callback_queue_;
   std::unique_ptr<ros::AsyncSpinner> spinner_;
   std::vector<ros::Subscriber> subscribers_;
-  // ~events: every EpisodeEvent once handled (START: its bag is open; END:
-  // the episode is ended), see recorder_acks.h.
-  ros::Publisher events_pub_;
+  // ~acks: every EpisodeEvent once the writer has processed it (see
+  // recorder_acks.h).
+  ros::Publisher acks_pub_;
   ros::WallTimer topic_check_timer_;
   // Resolved episode topic per cutter (one cutter per robot).
   std::vector<std::string> episode_topics_;
