@@ -5,8 +5,8 @@ comes it warns, naming the episode, and goes on after ~recorder_ack_timeout.
 
 This node plays the recorder: it listens on the episode topic and on
 joint_states (its ~topics, so the runner's listener wait passes), and
-acknowledges END of the first episode 1 s late, of the second never, and of
-the third at once. Only what the runner promises is asserted, never a
+acknowledges END of the first episode 1 s late, of the second never, of the
+third at once, and then goes away (it stops publishing acknowledgements). Only what the runner promises is asserted, never a
 duration that depends on the machine's speed beyond the generous margins."""
 
 import sys
@@ -23,7 +23,7 @@ from sensor_msgs.msg import JointState
 
 ACK_DELAY = 1.0    # [s, wall] late acknowledgement of the first END
 ACK_TIMEOUT = 5.0  # [s, wall] the runner's ~recorder_ack_timeout (launch)
-EPISODES = 3
+EPISODES = 5
 TIMEOUT = 60.0     # [s, wall]
 
 
@@ -48,9 +48,10 @@ class SlowRecorder(object):
             index = len(self.ends) - 1
         if index == 0:
             threading.Timer(ACK_DELAY, self.acknowledge, [event]).start()
-        elif index >= 2:
+        elif index == 2:
             self.acknowledge(event)
-        # index 1: never acknowledged
+            self.pub.unregister()  # the recorder is gone from here on
+        # index 1: never acknowledged; 3, 4: nobody acknowledges
 
     def acknowledge(self, event):
         with self.lock:
@@ -102,6 +103,16 @@ class RunnerAcks(unittest.TestCase):
         # One connection, in order: had END 1 timed out, its warning would
         # have come before END 2's.
         self.assertEqual(not_acknowledged(logs, ends[0][0]), [])
+        # Gone after END 3: at END 4 the runner says so once, as an error,
+        # and waits no more (no timeout warning for END 4 or END 5).
+        gone = lambda: [m for m in logs if m.name == "/episode_runner" and
+                        m.level == Log.ERROR and "is gone" in m.msg]
+        while time.time() < deadline and not gone():
+            time.sleep(0.05)
+        self.assertEqual(len(gone()), 1, runner_log())
+        self.assertIn(ends[3][0], gone()[0].msg)
+        self.assertEqual(not_acknowledged(logs, ends[3][0]), [])
+        self.assertEqual(not_acknowledged(logs, ends[4][0]), [])
 
 
 if __name__ == "__main__":
