@@ -72,6 +72,15 @@ class RunnerAcks(unittest.TestCase):
         rospy.Subscriber("/rosout", Log, logs.append, queue_size=100)
         recorder = SlowRecorder()
         deadline = time.time() + TIMEOUT
+        while time.time() < deadline and not recorder.ends:
+            time.sleep(0.01)
+        # While the runner waits for the (late) acknowledgement of END 1 it
+        # is subscribed to them (it keeps the subscription only when they
+        # connected, and drops it once the recorder is gone, after END 3).
+        state = rosgraph.Master("/slow_recorder").getSystemState()
+        subscribers = dict((topic, nodes) for topic, nodes in state[1])
+        self.assertIn("/episode_runner",
+                      subscribers.get("/slow_recorder/acks", []))
         while time.time() < deadline and len(recorder.ends) < EPISODES:
             time.sleep(0.05)
         runner_log = lambda: [m.msg for m in logs
@@ -80,12 +89,6 @@ class RunnerAcks(unittest.TestCase):
                          "runner log: %s" % runner_log())
         starts, ends, acks = recorder.starts, recorder.ends, recorder.acks
         self.assertEqual([s[0] for s in starts], [e[0] for e in ends])
-        # The runner subscribed to our acknowledgements (it keeps the
-        # subscription only when they connected).
-        state = rosgraph.Master("/slow_recorder").getSystemState()
-        subscribers = dict((topic, nodes) for topic, nodes in state[1])
-        self.assertIn("/episode_runner",
-                      subscribers.get("/slow_recorder/acks", []))
         # Episode 2 started only after END 1 was acknowledged, and without a
         # warning: the acknowledgement, not the timeout, released it.
         self.assertEqual(acks[0][0], ends[0][0])
