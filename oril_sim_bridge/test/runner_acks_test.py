@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The episode runner starts no episode before the recorder has acknowledged
-the last END (the recorder's ~events), and when an acknowledgement never
+the last END (the recorder's ~acks), and when an acknowledgement never
 comes it warns, naming the episode, and goes on after ~recorder_ack_timeout.
 
 This node plays the recorder: it listens on the episode topic and on
