@@ -6,8 +6,9 @@ comes it warns, naming the episode, and goes on after ~recorder_ack_timeout.
 This node plays the recorder: it listens on the episode topic and on
 joint_states (its ~topics, so the runner's listener wait passes), and
 acknowledges END of the first episode 1 s late, of the second never, of the
-third at once, and then goes away (it stops publishing acknowledgements). Only what the runner promises is asserted, never a
-duration that depends on the machine's speed beyond the generous margins."""
+third at once, and then goes away (it stops publishing acknowledgements).
+Only what the runner promises is asserted, never a duration that depends on
+the machine's speed beyond the generous margins."""
 
 import sys
 import threading
