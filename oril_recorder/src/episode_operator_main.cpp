@@ -7,24 +7,13 @@
 #include <oril_recorder/StartEpisode.h>
 #include <ros/ros.h>
 
+#include "oril_recorder/episode_event_msg.h"
 #include "oril_recorder/episode_operator.h"
 #include "oril_recorder/listener_wait.h"
 
 namespace {
 
 constexpr int kQueueSize = 10;
-
-oril_msgs::EpisodeEvent ToMsg(const oril_recorder::EpisodeEventInfo& e) {
-  oril_msgs::EpisodeEvent msg;
-  msg.header.stamp.fromNSec(static_cast<uint64_t>(e.stamp_ns));
-  msg.event =
-      e.start ? oril_msgs::EpisodeEvent::START : oril_msgs::EpisodeEvent::END;
-  msg.episode_id = e.episode_id;
-  msg.task = e.task;
-  msg.source = e.source;
-  msg.outcome = static_cast<int8_t>(e.outcome);
-  return msg;
-}
 
 int64_t NowNs() { return static_cast<int64_t>(ros::Time::now().toNSec()); }
 
@@ -66,7 +55,7 @@ int main(int argc, char** argv) {
     res->message = r.message;
     res->episode_id = r.event.episode_id;
     if (r.ok) {
-      pub.publish(ToMsg(r.event));
+      pub.publish(oril_recorder::ToEpisodeEventMsg(r.event));
       ROS_INFO_STREAM(r.message);
     } else {
       ROS_WARN_STREAM("refused: " << r.message);

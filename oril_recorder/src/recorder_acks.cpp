@@ -49,16 +49,12 @@ RecorderAcks::Ack RecorderAcks::WaitForEnd(const std::string& episode_id,
                                            double timeout) {
   const ros::WallTime deadline =
       ros::WallTime::now() + ros::WallDuration(timeout);
-  queue_.callAvailable();
-  while (ros::ok() && ended_.count(episode_id) == 0) {
-    // What it sent before it went is in the queue already.
-    if (sub_.getNumPublishers() == 0) {
-      queue_.callAvailable();
-      break;
-    }
-    if (ros::WallTime::now() >= deadline) break;
+  while (ros::ok() && ended_.count(episode_id) == 0 &&
+         sub_.getNumPublishers() > 0 && ros::WallTime::now() < deadline) {
     queue_.callAvailable(ros::WallDuration(kPollS));
   }
+  // What arrived last, also from a recorder that has just gone.
+  queue_.callAvailable();
   if (ended_.count(episode_id) > 0) return Ack::kAcknowledged;
   return sub_.getNumPublishers() == 0 ? Ack::kRecorderGone : Ack::kTimedOut;
 }

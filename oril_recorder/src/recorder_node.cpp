@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "oril_recorder/bag_recovery.h"
+#include "oril_recorder/episode_event_msg.h"
 #include "oril_recorder/episode_files.h"
 #include "oril_recorder/episode_summary.h"
 #include "oril_recorder/header_prefix.h"
@@ -465,21 +466,11 @@ void RecorderNode::WriterLoop() {
     } else {
       for (const size_t i : item.cutters) deliver(cutters_.at(i).get());
     }
-    if (item.kind == Item::kEvent) Acknowledge(item.event);
+    if (item.kind == Item::kEvent) {
+      acks_pub_.publish(ToEpisodeEventMsg(item.event));
+    }
     lock.lock();
   }
-}
-
-void RecorderNode::Acknowledge(const EpisodeEventInfo& event) {
-  oril_msgs::EpisodeEvent ack;
-  ack.header.stamp.fromNSec(static_cast<uint64_t>(event.stamp_ns));
-  ack.event = event.start ? oril_msgs::EpisodeEvent::START
-                          : oril_msgs::EpisodeEvent::END;
-  ack.episode_id = event.episode_id;
-  ack.task = event.task;
-  ack.source = event.source;
-  ack.outcome = static_cast<int8_t>(event.outcome);
-  acks_pub_.publish(ack);
 }
 
 void RecorderNode::CheckTopics(const ros::WallTimerEvent&) {

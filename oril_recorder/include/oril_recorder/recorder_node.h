@@ -114,7 +114,6 @@ class RecorderNode {
                  ConnectionTypes* types);
   void Push(Item item, bool droppable);
   void WriterLoop();
-  void Acknowledge(const EpisodeEventInfo& event);
   void CheckTopics(const ros::WallTimerEvent&);
   void Log(LogLevel level, const std::string& text);
 
