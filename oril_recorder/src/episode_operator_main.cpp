@@ -1,21 +1,108 @@
 // episode_operator: starts and ends episodes on a real robot. Services
 // ~start (oril_recorder/StartEpisode) and ~end (oril_recorder/EndEpisode)
 // publish oril_msgs/EpisodeEvent on `episode`; a START waits until the
-// recorder and the actors listen. See README.md.
+// recorder and the actors listen, and until the recorder has acknowledged
+// the last END. See README.md.
 #include <oril_msgs/EpisodeEvent.h>
 #include <oril_recorder/EndEpisode.h>
 #include <oril_recorder/StartEpisode.h>
 #include <ros/ros.h>
 
+#include <memory>
+#include <sstream>
+#include <string>
+
 #include "oril_recorder/episode_event_msg.h"
 #include "oril_recorder/episode_operator.h"
 #include "oril_recorder/listener_wait.h"
+#include "oril_recorder/recorder_acks.h"
 
 namespace {
 
 constexpr int kQueueSize = 10;
 
 int64_t NowNs() { return static_cast<int64_t>(ros::Time::now().toNSec()); }
+
+// Before a START, the recorder's acknowledgement of the last END (its
+// ~acks), so that no episode starts while the recorder is still behind on
+// the last one: the new episode's beginning could be lost to it. Without
+// acknowledgements (`rosbag record`) a START does not wait.
+class PreviousEndWait {
+ public:
+  PreviousEndWait(const std::string& recorder, double timeout,
+                  double connect_timeout)
+      : recorder_(recorder),
+        timeout_(timeout),
+        connect_timeout_(connect_timeout) {
+    // Subscribed now, so it connects before the first START.
+    if (!recorder.empty() && timeout > 0) {
+      acks_ = std::make_unique<oril_recorder::RecorderAcks>(recorder);
+    }
+  }
+
+  void Ended(const std::string& episode_id) { unacknowledged_ = episode_id; }
+
+  // "" when the START may go ahead, else why not. The END is forgotten
+  // either way, so a refused START can be repeated at once: a recorder
+  // that restarted never acknowledges what its predecessor received.
+  std::string Wait() {
+    if (acks_ && !connection_checked_) CheckConnection();
+    const std::string id = unacknowledged_;
+    unacknowledged_.clear();
+    if (!acks_ || id.empty()) return "";
+    using Ack = oril_recorder::RecorderAcks::Ack;
+    switch (acks_->WaitForEnd(id, timeout_)) {
+      case Ack::kAcknowledged:
+        return "";
+      case Ack::kTimedOut: {
+        std::ostringstream why;
+        why << "recorder " << recorder_ << " has not acknowledged END of " << id
+            << " within " << timeout_
+            << " s (it is behind, or it restarted); start again to start "
+               "anyway";
+        return why.str();
+      }
+      case Ack::kRecorderGone:
+        break;
+    }
+    connection_checked_ = false;  // a new recorder may come
+    return "recorder " + recorder_ + " is gone (nobody publishes " +
+           acks_->topic() + ") before acknowledging END of " + id;
+  }
+
+ private:
+  void CheckConnection() {
+    using Connection = oril_recorder::RecorderAcks::Connection;
+    switch (acks_->WaitForConnection(connect_timeout_)) {
+      case Connection::kConnected:
+        connection_checked_ = true;
+        ROS_INFO_STREAM("each START waits (at most "
+                        << timeout_ << " s) for the recorder's "
+                        << "acknowledgement of the last END on "
+                        << acks_->topic());
+        return;
+      case Connection::kNotAdvertised:
+        ROS_INFO_STREAM("recorder "
+                        << recorder_ << " publishes no acknowledgements ("
+                        << acks_->topic() << "); STARTs do not wait for it");
+        break;
+      case Connection::kNotConnected:
+        ROS_WARN_STREAM("recorder "
+                        << recorder_ << " advertises " << acks_->topic()
+                        << ", but it did not connect within "
+                        << connect_timeout_ << " s; STARTs do not wait for it");
+        break;
+    }
+    acks_.reset();
+  }
+
+  std::string recorder_;
+  double timeout_;
+  double connect_timeout_;
+  std::unique_ptr<oril_recorder::RecorderAcks> acks_;
+  bool connection_checked_ = false;
+  std::string unacknowledged_;  // id of the last END, until a START
+};
 
 }  // namespace
 
@@ -44,6 +131,9 @@ int main(int argc, char** argv) {
   pnh.param("command_listener", listeners.command_listener,
             listeners.command_listener);
   pnh.param("wait_timeout", wait_timeout, wait_timeout);
+  double ack_timeout = 10.0;  // [s, wall]; 0 = never wait
+  pnh.param("recorder_ack_timeout", ack_timeout, ack_timeout);
+  PreviousEndWait previous_end(listeners.recorder, ack_timeout, wait_timeout);
   oril_recorder::EpisodeOperator op(
       prefix, task, source,
       dir.empty() ? 0 : oril_recorder::NextEpisodeNumber(dir, prefix));
@@ -80,6 +170,16 @@ int main(int argc, char** argv) {
               ROS_WARN_STREAM("refused: " << res.message);
               return true;
             }
+            // Not while an episode runs: that START is refused anyway.
+            if (op.running().empty()) {
+              const std::string behind = previous_end.Wait();
+              if (!behind.empty()) {
+                res.ok = false;
+                res.message = "not started: " + behind;
+                ROS_WARN_STREAM("refused: " << res.message);
+                return true;
+              }
+            }
             return reply(
                 op.Start(req.episode_id, req.task, req.source, NowNs()), &res);
           });
@@ -88,7 +188,10 @@ int main(int argc, char** argv) {
                            oril_recorder::EndEpisode::Response>(
           "end", [&](oril_recorder::EndEpisode::Request& req,
                      oril_recorder::EndEpisode::Response& res) {
-            return reply(op.End(req.outcome, req.source, NowNs()), &res);
+            const oril_recorder::OperatorResult r =
+                op.End(req.outcome, req.source, NowNs());
+            if (r.ok) previous_end.Ended(r.event.episode_id);
+            return reply(r, &res);
           });
   ROS_INFO_STREAM("episode operator ready: " << start.getService() << ", "
                                              << end.getService());
