@@ -184,7 +184,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(record_crash_test test/record_crash.test
     test/record_crash_test.cpp)
   add_rostest_gtest(operator_test test/operator.test test/operator_test.cpp)
-  add_rostest(test/operator_acks.test)
   target_link_libraries(record_crash_test ${PROJECT_NAME}_listeners)
   foreach(t record_episodes_test record_crash_test operator_test)
     target_include_directories(${t} SYSTEM PRIVATE ${test_include_dirs})
@@ -192,4 +191,5 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${t} ${PROJECT_NAME}_test_support ${PROJECT_NAME}_core
       ${catkin_LIBRARIES})
   endforeach()
+  add_rostest(test/operator_acks.test)
 endif()

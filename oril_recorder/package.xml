@@ -33,4 +33,6 @@
   <depend>std_msgs</depend>
   <test_depend>rosbag</test_depend>
   <test_depend>rostopic</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>rospy</test_depend>
 </package>

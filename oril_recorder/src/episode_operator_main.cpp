@@ -9,8 +9,10 @@
 #include <ros/ros.h>
 
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "oril_recorder/episode_event_msg.h"
 #include "oril_recorder/episode_operator.h"
@@ -23,33 +25,43 @@ constexpr int kQueueSize = 10;
 
 int64_t NowNs() { return static_cast<int64_t>(ros::Time::now().toNSec()); }
 
-// Before a START, the recorder's acknowledgement of the last END (its
-// ~acks), so that no episode starts while the recorder is still behind on
-// the last one: the new episode's beginning could be lost to it. Without
-// acknowledgements (`rosbag record`) a START does not wait.
-class PreviousEndWait {
+// Makes a START wait for the recorder's acknowledgement of the last END
+// (its ~acks), so that no episode starts while the recorder is still behind
+// on the last one: the new episode's beginning could be lost to it. A
+// recorder without acknowledgements (`rosbag record`) is not waited for.
+class LastEndAckWait {
  public:
-  PreviousEndWait(const std::string& recorder, double timeout,
-                  double connect_timeout)
-      : recorder_(recorder),
+  LastEndAckWait(const std::string& recorder, double timeout,
+                 double connect_timeout)
+      : recorder_(recorder.empty() ? "" : ros::names::resolve(recorder)),
         timeout_(timeout),
         connect_timeout_(connect_timeout) {
     // Subscribed now, so it connects before the first START.
-    if (!recorder.empty() && timeout > 0) {
-      acks_ = std::make_unique<oril_recorder::RecorderAcks>(recorder);
+    if (!recorder_.empty() && timeout > 0) {
+      acks_ = std::make_unique<oril_recorder::RecorderAcks>(recorder_);
     }
   }
 
-  void Ended(const std::string& episode_id) { unacknowledged_ = episode_id; }
+  // END of `episode_id` was published; also notes which recorder process
+  // it went to, since a restarted recorder never acknowledges it.
+  void RememberEnd(const std::string& episode_id) {
+    end_id_ = episode_id;
+    end_recorder_uri_ = oril_recorder::NodeUri(recorder_);
+  }
 
-  // "" when the START may go ahead, else why not. The END is forgotten
-  // either way, so a refused START can be repeated at once: a recorder
-  // that restarted never acknowledges what its predecessor received.
-  std::string Wait() {
-    if (acks_ && !connection_checked_) CheckConnection();
-    const std::string id = unacknowledged_;
-    unacknowledged_.clear();
-    if (!acks_ || id.empty()) return "";
+  // "" when a START may go ahead, else why not. The END is forgotten
+  // either way, so a refused START can be repeated at once.
+  std::string WaitForLastEndAck() {
+    if (!acks_ || !Connected()) return "";
+    const std::string id = end_id_;
+    end_id_.clear();
+    if (id.empty()) return "";
+    if (oril_recorder::NodeUri(recorder_) != end_recorder_uri_) {
+      ROS_WARN_STREAM("recorder " << recorder_ << " restarted after END of "
+                                  << id << ", so it cannot acknowledge it;"
+                                  << " not waiting for it");
+      return "";
+    }
     using Ack = oril_recorder::RecorderAcks::Ack;
     switch (acks_->WaitForEnd(id, timeout_)) {
       case Ack::kAcknowledged:
@@ -58,50 +70,61 @@ class PreviousEndWait {
         std::ostringstream why;
         why << "recorder " << recorder_ << " has not acknowledged END of " << id
             << " within " << timeout_
-            << " s (it is behind, or it restarted); start again to start "
-               "anyway";
+            << " s (it is behind); start again to start anyway";
         return why.str();
       }
       case Ack::kRecorderGone:
         break;
     }
-    connection_checked_ = false;  // a new recorder may come
     return "recorder " + recorder_ + " is gone (nobody publishes " +
            acks_->topic() + ") before acknowledging END of " + id;
   }
 
- private:
-  void CheckConnection() {
-    using Connection = oril_recorder::RecorderAcks::Connection;
-    switch (acks_->WaitForConnection(connect_timeout_)) {
-      case Connection::kConnected:
-        connection_checked_ = true;
-        ROS_INFO_STREAM("each START waits (at most "
-                        << timeout_ << " s) for the recorder's "
-                        << "acknowledgement of the last END on "
-                        << acks_->topic());
-        return;
-      case Connection::kNotAdvertised:
-        ROS_INFO_STREAM("recorder "
-                        << recorder_ << " publishes no acknowledgements ("
-                        << acks_->topic() << "); STARTs do not wait for it");
-        break;
-      case Connection::kNotConnected:
-        ROS_WARN_STREAM("recorder "
-                        << recorder_ << " advertises " << acks_->topic()
-                        << ", but it did not connect within "
-                        << connect_timeout_ << " s; STARTs do not wait for it");
-        break;
-    }
-    acks_.reset();
+  // Takes in the acknowledgements that arrived meanwhile (from a timer).
+  void Poll() {
+    if (acks_) acks_->Poll();
   }
 
-  std::string recorder_;
+ private:
+  using Connection = oril_recorder::RecorderAcks::Connection;
+
+  // Asked at every START (a recorder may come, go or be replaced by
+  // `rosbag record`); said once per change of the answer.
+  bool Connected() {
+    const Connection now = acks_->WaitForConnection(connect_timeout_);
+    if (now != last_connection_) {
+      last_connection_ = now;
+      switch (now) {
+        case Connection::kConnected:
+          ROS_INFO_STREAM("each START waits (at most "
+                          << timeout_ << " s) for the recorder's "
+                          << "acknowledgement of the last END on "
+                          << acks_->topic());
+          break;
+        case Connection::kNotAdvertised:
+          ROS_INFO_STREAM("recorder "
+                          << recorder_ << " publishes no acknowledgements ("
+                          << acks_->topic() << "); STARTs do not wait for it");
+          break;
+        case Connection::kNotConnected:
+          ROS_WARN_STREAM("recorder " << recorder_ << " advertises "
+                                      << acks_->topic()
+                                      << ", but it did not connect within "
+                                      << connect_timeout_
+                                      << " s; this START does not wait for it");
+          break;
+      }
+    }
+    return now == Connection::kConnected;
+  }
+
+  std::string recorder_;  // resolved; "" = none
   double timeout_;
   double connect_timeout_;
   std::unique_ptr<oril_recorder::RecorderAcks> acks_;
-  bool connection_checked_ = false;
-  std::string unacknowledged_;  // id of the last END, until a START
+  std::optional<Connection> last_connection_;
+  std::string end_id_;  // the last END, until the next START
+  std::string end_recorder_uri_;
 };
 
 }  // namespace
@@ -133,7 +156,10 @@ int main(int argc, char** argv) {
   pnh.param("wait_timeout", wait_timeout, wait_timeout);
   double ack_timeout = 10.0;  // [s, wall]; 0 = never wait
   pnh.param("recorder_ack_timeout", ack_timeout, ack_timeout);
-  PreviousEndWait previous_end(listeners.recorder, ack_timeout, wait_timeout);
+  LastEndAckWait last_end(listeners.recorder, ack_timeout, wait_timeout);
+  ros::WallTimer poll_acks = nh.createWallTimer(
+      ros::WallDuration(0.5),
+      [&last_end](const ros::WallTimerEvent&) { last_end.Poll(); });
   oril_recorder::EpisodeOperator op(
       prefix, task, source,
       dir.empty() ? 0 : oril_recorder::NextEpisodeNumber(dir, prefix));
@@ -172,7 +198,7 @@ int main(int argc, char** argv) {
             }
             // Not while an episode runs: that START is refused anyway.
             if (op.running().empty()) {
-              const std::string behind = previous_end.Wait();
+              const std::string behind = last_end.WaitForLastEndAck();
               if (!behind.empty()) {
                 res.ok = false;
                 res.message = "not started: " + behind;
@@ -190,7 +216,7 @@ int main(int argc, char** argv) {
                      oril_recorder::EndEpisode::Response& res) {
             const oril_recorder::OperatorResult r =
                 op.End(req.outcome, req.source, NowNs());
-            if (r.ok) previous_end.Ended(r.event.episode_id);
+            if (r.ok) last_end.RememberEnd(r.event.episode_id);
             return reply(r, &res);
           });
   ROS_INFO_STREAM("episode operator ready: " << start.getService() << ", "

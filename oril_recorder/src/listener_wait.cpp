@@ -39,16 +39,9 @@ std::map<std::string, std::set<std::string>> ByTopic(XmlRpcValue& list) {
 std::map<std::string, std::set<std::string>> OutgoingConnections(
     const std::string& publisher) {
   std::map<std::string, std::set<std::string>> by_topic;
-  XmlRpcValue request, response, payload;
-  request[0] = ros::this_node::getName();
-  request[1] = publisher;
   std::string host;
   uint32_t port = 0;
-  if (!ros::master::execute("lookupNode", request, response, payload, false) ||
-      payload.getType() != XmlRpcValue::TypeString ||
-      !ros::network::splitURI(static_cast<std::string>(payload), host, port)) {
-    return by_topic;
-  }
+  if (!ros::network::splitURI(NodeUri(publisher), host, port)) return by_topic;
   XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
   XmlRpcValue args, result;
   args[0] = ros::this_node::getName();
@@ -71,6 +64,17 @@ std::map<std::string, std::set<std::string>> OutgoingConnections(
 }
 
 }  // namespace
+
+std::string NodeUri(const std::string& node) {
+  XmlRpcValue request, response, payload;
+  request[0] = ros::this_node::getName();
+  request[1] = node;
+  if (!ros::master::execute("lookupNode", request, response, payload, false) ||
+      payload.getType() != XmlRpcValue::TypeString) {
+    return "";
+  }
+  return static_cast<std::string>(payload);
+}
 
 std::vector<std::string> MissingListeners(const Listeners& listeners) {
   std::vector<std::string> missing;

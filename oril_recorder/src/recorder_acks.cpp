@@ -55,8 +55,10 @@ RecorderAcks::Ack RecorderAcks::WaitForEnd(const std::string& episode_id,
   }
   // What arrived last, also from a recorder that has just gone.
   queue_.callAvailable();
-  if (ended_.count(episode_id) > 0) return Ack::kAcknowledged;
+  if (ended_.erase(episode_id) > 0) return Ack::kAcknowledged;
   return sub_.getNumPublishers() == 0 ? Ack::kRecorderGone : Ack::kTimedOut;
 }
+
+void RecorderAcks::Poll() { queue_.callAvailable(); }
 
 }  // namespace oril_recorder

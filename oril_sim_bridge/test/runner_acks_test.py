@@ -6,7 +6,8 @@ comes it warns, naming the episode, and goes on after ~recorder_ack_timeout.
 This node plays the recorder: it listens on the episode topic and on
 joint_states (its ~topics, so the runner's listener wait passes), and
 acknowledges END of the first episode 1 s late, of the second never, of the
-third at once, and then goes away (it stops publishing acknowledgements).
+third at once, and then goes away (it stops publishing acknowledgements
+when the fourth episode starts).
 Only what the runner promises is asserted, never a duration that depends on
 the machine's speed beyond the generous margins."""
 
@@ -44,6 +45,12 @@ class SlowRecorder(object):
         with self.lock:
             if event.event == EpisodeEvent.START:
                 self.starts.append((event.episode_id, now))
+                index = len(self.starts) - 1
+                if index == 3:
+                    # Gone from here on. Not right after acknowledging END
+                    # 3: an unregistered publisher may drop what it has not
+                    # sent yet, and START 4 shows that it arrived.
+                    self.pub.unregister()
                 return
             self.ends.append((event.episode_id, now))
             index = len(self.ends) - 1
@@ -51,7 +58,6 @@ class SlowRecorder(object):
             threading.Timer(ACK_DELAY, self.acknowledge, [event]).start()
         elif index == 2:
             self.acknowledge(event)
-            self.pub.unregister()  # the recorder is gone from here on
         # index 1: never acknowledged; 3, 4: nobody acknowledges
 
     def acknowledge(self, event):

@@ -27,6 +27,10 @@ struct Listeners {
   std::string command_listener;
 };
 
+// The XML-RPC URI of `node` (a resolved name) as the master knows it; ""
+// when it is not running. A restarted node gets a new one.
+std::string NodeUri(const std::string& node);
+
 // What is missing now, one line each ("recorder /recorder is not connected
 // to /sim_bridge on /joint_states"); empty when everyone listens.
 std::vector<std::string> MissingListeners(const Listeners& listeners);

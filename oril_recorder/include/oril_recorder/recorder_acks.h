@@ -37,7 +37,13 @@ class RecorderAcks {
 
   // Waits until the recorder has acknowledged END of `episode_id`, at most
   // `timeout` [s, wall]; kRecorderGone as soon as it no longer publishes.
+  // An acknowledgement counts once: it is forgotten when returned.
   Ack WaitForEnd(const std::string& episode_id, double timeout);
+
+  // Takes in what has arrived, without waiting. For a caller that waits
+  // seldom (a human-paced operator): the queue holds 100 acknowledgements,
+  // and one recorder acknowledges every robot's events.
+  void Poll();
 
   const std::string& topic() const { return topic_; }
 
