@@ -186,24 +186,21 @@ int main(int argc, char** argv) {
             const std::vector<std::string> missing =
                 oril_recorder::WaitForListeners(listeners, wait_timeout,
                                                 "episode_operator");
+            oril_recorder::OperatorResult refused;
             if (!missing.empty()) {
               std::string text;
               for (const std::string& line : missing) {
                 text += (text.empty() ? "" : "; ") + line;
               }
-              res.ok = false;
-              res.message = "not started, not everyone listens: " + text;
-              ROS_WARN_STREAM("refused: " << res.message);
-              return true;
+              refused.message = "not started, not everyone listens: " + text;
+              return reply(refused, &res);
             }
             // Not while an episode runs: that START is refused anyway.
             if (op.running().empty()) {
               const std::string behind = last_end.WaitForLastEndAck();
               if (!behind.empty()) {
-                res.ok = false;
-                res.message = "not started: " + behind;
-                ROS_WARN_STREAM("refused: " << res.message);
-                return true;
+                refused.message = "not started: " + behind;
+                return reply(refused, &res);
               }
             }
             return reply(

@@ -98,9 +98,11 @@ def wait_for(condition):
     return condition()
 
 
-def subscribers(topic):
+def registered(topic, role):
+    """Nodes the master lists for `topic`; role 0: publishers, 1:
+    subscribers."""
     state = rospy.get_master().getSystemState()[2]
-    return dict((t, nodes) for t, nodes in state[1]).get(topic, [])
+    return dict((t, nodes) for t, nodes in state[role]).get(topic, [])
 
 
 def node_uri(node):
@@ -113,7 +115,7 @@ def start_silent_recorder(replacing=""):
     registered until its successor registers)."""
     process = subprocess.Popen(["/usr/bin/python3", "-c", SILENT_RECORDER])
     if not wait_for(lambda: node_uri("/silent_recorder") not in ("", replacing)
-                    and "/silent_recorder" in subscribers("/episode_restart")):
+                    and "/silent_recorder" in registered("/episode_restart", 1)):
         raise AssertionError("the silent recorder did not come up")
     return process
 
@@ -127,8 +129,7 @@ class OperatorAcks(unittest.TestCase):
         # any test asks the operators for something.
         rosout = rospy.Subscriber("/rosout", Log, cls.logs.append,
                                   queue_size=100)
-        state = rospy.get_master().getSystemState()[2]
-        loggers = dict((t, nodes) for t, nodes in state[0]).get("/rosout")
+        loggers = registered("/rosout", 0)
         if not wait_for(lambda: rosout.get_num_connections() >= len(loggers)):
             raise AssertionError("/rosout did not connect to %s" % loggers)
 

@@ -83,7 +83,7 @@ class RunnerAcks(unittest.TestCase):
             time.sleep(0.01)
         # While the runner waits for the (late) acknowledgement of END 1 it
         # is subscribed to them (it keeps the subscription only when they
-        # connected, and drops it once the recorder is gone, after END 3).
+        # connected, and drops it once the recorder is gone, at END 4).
         state = rosgraph.Master("/slow_recorder").getSystemState()
         subscribers = dict((topic, nodes) for topic, nodes in state[1])
         self.assertIn("/episode_runner",
