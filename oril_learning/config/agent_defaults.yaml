@@ -48,6 +48,7 @@ reward:                  # ORIL_R, ORIL_P, ORIL_T
 crr:                     # FR, ORIL_*, CRR_GT
   discount: 0.99         # gamma; episodes are time-limited: always bootstrap
   target_update_period: 100  # hard copy of target networks every N updates
+  n_step: 5              # TD target r_t + ... + gamma^(n-1) r_(t+n-1) + gamma^n z, cut at the episode's end; 1 = one-step (README "n-step targets")
   action_samples: 4      # m sampled actions for the advantage baseline
   baseline: mean         # mean | max over the m samples
   weights: binary        # binary 1[A > 0] | exp min(exp(A / beta), weight_clip)

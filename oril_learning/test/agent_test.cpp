@@ -113,6 +113,41 @@ TEST(CrrOptions, ExpWeightsMaxBaselineUnboundedPuAndTwoPhase) {
   EXPECT_LT(third.at("reward_mean"), 1.0);
 }
 
+// crr.n_step > 1 sums the rewards of n transitions before bootstrapping:
+// every reward source steps with it, it changes the critic's target, and a
+// second update thread gives the same numbers as one.
+TEST(CrrOptions, NStepTargetsForEveryRewardSource) {
+  for (const std::string agent : {"CRR_GT", "FR", "ORIL_P", "ORIL_T"}) {
+    for (const Schedule schedule : {Schedule::kJoint, Schedule::kTwoPhase}) {
+      if (schedule == Schedule::kTwoPhase && agent != "ORIL_P") continue;
+      AgentConfig one_step = TinyConfig(agent);
+      one_step.crr.n_step = 1;
+      one_step.crr.schedule = schedule;
+      one_step.crr.reward_steps = 2;
+      one_step.update_threads = 1;
+      AgentConfig n_step = one_step;
+      n_step.crr.n_step = 5;
+      AgentConfig concurrent = n_step;
+      concurrent.update_threads = 2;
+      auto first = MakeAgent(one_step, PointData());
+      auto second = MakeAgent(n_step, PointData());
+      auto third = MakeAgent(concurrent, PointData());
+      Metrics a, b, c;
+      for (int i = 0; i < 4; ++i) {
+        a = first->Step();
+        b = second->Step();
+        c = third->Step();
+        EXPECT_EQ(b, c) << agent << " step " << i + 1;
+      }
+      for (const auto& [key, value] : b) {
+        EXPECT_TRUE(std::isfinite(value)) << agent << " " << key;
+      }
+      // The critic fits another target than the one-step one.
+      EXPECT_NE(a.at("critic_loss"), b.at("critic_loss")) << agent;
+    }
+  }
+}
+
 TEST(TargetNetworks, CopiedEveryPeriodUpdates) {
   AgentConfig config = TinyConfig("ORIL_P");
   config.crr.target_update_period = 4;

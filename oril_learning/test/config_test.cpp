@@ -33,6 +33,7 @@ TEST(AgentConfig, EmptyDocumentGivesTheDocumentedDefaults) {
   EXPECT_DOUBLE_EQ(config.crr.gradient_clip, 40.0);
   EXPECT_DOUBLE_EQ(config.crr.discount, 0.99);
   EXPECT_EQ(config.crr.target_update_period, 100);
+  EXPECT_EQ(config.crr.n_step, 5);
   EXPECT_EQ(config.crr.action_samples, 4);
   EXPECT_EQ(config.crr.weights, WeightMode::kBinary);
   EXPECT_DOUBLE_EQ(config.crr.weight_clip, 20.0);
@@ -98,6 +99,7 @@ TEST(AgentConfig, RejectsBadInputNamingFileAndKey) {
   ExpectRejected("network: 3", "network");
   ExpectRejected("batch: {expert: 0}", "batch.expert");
   ExpectRejected("update_threads: 3", "update_threads");
+  ExpectRejected("crr: {n_step: 0}", "crr.n_step");
   ExpectRejected("crr: [1, 2", "not valid YAML");
   EXPECT_THROW(LoadAgentConfig("/nonexistent/learner.yaml"),
                std::invalid_argument);

@@ -201,6 +201,34 @@ TEST(MakePools, TransitionsHaveSuccessorsAndEarlySetsAreEarly) {
   EXPECT_EQ(pools.early_unlabeled_1.max().item<int64_t>(), 21);
 }
 
+TEST(NStepWindows, CutAtTheEpisodesLastStateAndBootstrapFromIt) {
+  // Two episodes of 4 steps: steps 0..3 and 4..7.
+  const Dataset dataset = CountingDataset(1, 1, 4);
+  const NStepWindow window =
+      dataset.NStepWindows(at::tensor({0, 2, 4}, at::kLong), 3);
+  auto values = [](const at::Tensor& tensor) {
+    const at::Tensor flat = tensor.contiguous().to(at::kLong).view({-1});
+    return std::vector<int64_t>(flat.data_ptr<int64_t>(),
+                                flat.data_ptr<int64_t>() + flat.numel());
+  };
+  // From 0: all 3 transitions; from 2: one (state 3 ends the episode); from
+  // 4: the full window inside the second episode.
+  EXPECT_EQ(values(window.length), (std::vector<int64_t>{3, 1, 3}));
+  EXPECT_EQ(values(window.bootstrap), (std::vector<int64_t>{3, 3, 7}));
+  EXPECT_EQ(values(window.transitions),
+            (std::vector<int64_t>{0, 1, 2, 2, 2, 2, 4, 5, 6}));
+  EXPECT_EQ(values(window.valid),
+            (std::vector<int64_t>{1, 1, 1, 1, 0, 0, 1, 1, 1}));
+  // n = 1 is the one-step transition.
+  const NStepWindow one = dataset.NStepWindows(at::tensor({1}, at::kLong), 1);
+  EXPECT_EQ(values(one.bootstrap), (std::vector<int64_t>{2}));
+  // A window never starts at an episode's last state, nor has n < 1.
+  EXPECT_THROW(dataset.NStepWindows(at::tensor({3}, at::kLong), 2),
+               std::invalid_argument);
+  EXPECT_THROW(dataset.NStepWindows(at::tensor({0}, at::kLong), 0),
+               std::invalid_argument);
+}
+
 TEST(Sampler, DrawsFromItsPoolOnlyAndRejectsEmpty) {
   const at::Tensor pool = at::tensor({3L, 5L, 8L});
   Sampler sampler(pool, "B_E");

@@ -32,6 +32,19 @@ TEST(CategoricalSupport, EvenlySpacedOverTheBounds) {
   EXPECT_THROW(CategoricalSupport(5, 1.0, 1.0), std::invalid_argument);
 }
 
+TEST(NStepTargetValues, DiscountedRewardsThenTheBootstrapPerAtom) {
+  // Row 0: k = 3 of n = 3; row 1: k = 1, its other rewards ignored.
+  const at::Tensor rewards =
+      at::tensor({1.0f, 1.0f, 1.0f, 1.0f, 5.0f, 5.0f}).view({2, 3});
+  const at::Tensor valid =
+      at::tensor({1.0f, 1.0f, 1.0f, 1.0f, 0.0f, 0.0f}).view({2, 3});
+  const at::Tensor length = at::tensor({3, 1}, at::kLong);
+  const at::Tensor support = at::tensor({0.0f, 10.0f});
+  // 1 + 0.5 + 0.25 + 0.125 z and 1 + 0.5 z.
+  ExpectNear(NStepTargetValues(rewards, valid, length, 0.5, support),
+             {1.75f, 3.0f, 1.0f, 6.0f});
+}
+
 TEST(ProjectCategorical, SplitsMassBetweenNeighboursAndClipsOutside) {
   const at::Tensor support = CategoricalSupport(5, 0.0, 4.0);
   // 0.0 sits on the lower bound, 2.5 between atoms 2 and 3, 5.0 above the

@@ -85,6 +85,7 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
     auto& c = config.crr;
     crr.Key("discount", c.discount);
     crr.Key("target_update_period", c.target_update_period);
+    crr.Key("n_step", c.n_step);
     crr.Key("action_samples", c.action_samples);
     crr.Choice("baseline", kBaselineNames, c.baseline);
     crr.Choice("weights", kWeightNames, c.weights);
@@ -212,6 +213,7 @@ void ValidateAgentConfig(const AgentConfig& config) {
   const CrrConfig& c = config.crr;
   Require(c.discount >= 0.0 && c.discount < 1.0, "crr.discount", "in [0, 1)");
   Require(c.target_update_period >= 1, "crr.target_update_period", ">= 1");
+  Require(c.n_step >= 1, "crr.n_step", ">= 1");
   Require(c.action_samples >= 1, "crr.action_samples", ">= 1");
   Require(c.beta > 0.0, "crr.beta", "> 0");
   Require(c.weight_clip > 0.0, "crr.weight_clip", "> 0");

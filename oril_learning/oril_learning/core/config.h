@@ -52,7 +52,10 @@ enum class Schedule { kJoint, kTwoPhase };
 struct CrrConfig {
   double discount = 0.99;              // gamma
   int64_t target_update_period = 100;  // hard copy every N updates
-  int64_t action_samples = 4;          // m in the advantage baseline
+  // TD target over n rewards, then gamma^n z: 5 carries a sparse reward
+  // back within 1e4 updates where 1 does not (README, "n-step targets").
+  int64_t n_step = 5;
+  int64_t action_samples = 4;  // m in the advantage baseline
   AdvantageBaseline baseline = AdvantageBaseline::kMean;
   WeightMode weights = WeightMode::kBinary;  // f(A): binary or exp
   double beta = 1.0;                         // exp weights: exp(A / beta)

@@ -210,6 +210,14 @@ class CrrAgent : public AgentBase {
     const TransitionBatch batch = dataset_->Transitions(steps);
     const NetworkInput input = Prepare(batch.observation);
     const NetworkInput next = Prepare(batch.next_observation);
+    // n-step: the rewards of t .. t+k-1 and the state s_{t+k} to bootstrap
+    // from (s_{t+1} when n = 1).
+    std::optional<NStepWindow> window;
+    NetworkInput bootstrap = next;
+    if (crr.n_step > 1) {
+      window = dataset_->NStepWindows(steps, crr.n_step);
+      bootstrap = Prepare(dataset_->Observations(window->bootstrap));
+    }
     // The random draws keep the serial update's order whatever the threads:
     // the reward model's augmentation (here), a' of the TD target (the side
     // task), then the m actions of the advantage (UpdateCrr, after `drawn`).
@@ -223,11 +231,18 @@ class CrrAgent : public AgentBase {
     SideResults side;
     Signal drawn;
     BackgroundTask side_task(
-        [this, &batch, &steps, &next, &reward_inputs, &side, &drawn,
-         two_phase] {
+        [this, &batch, &steps, &next, &window, &bootstrap, &reward_inputs,
+         &side, &drawn, two_phase] {
           try {
-            side.rewards = Rewards(batch, steps, next, two_phase);
-            side.target = TdTarget(next, side.rewards, drawn);
+            if (window) {
+              const at::Tensor rewards =
+                  WindowRewards(*window, batch, two_phase);
+              side.rewards = rewards.select(1, 0);
+              side.target = NStepTdTarget(*window, rewards, bootstrap, drawn);
+            } else {
+              side.rewards = Rewards(batch, steps, next, two_phase);
+              side.target = TdTarget(next, side.rewards, drawn);
+            }
             if (reward_inputs) side.metrics = reward_->Step(*reward_inputs);
           } catch (...) {
             drawn.Fail(std::current_exception());
@@ -272,8 +287,9 @@ class CrrAgent : public AgentBase {
       double reward_batch =
           static_cast<double>(config_.batch.expert + config_.batch.unlabeled_1);
       if (early_expert_) reward_batch += 2.0 * config_.batch.early;
+      // R(s_{t+1}) of every transition of the batch's n-step windows.
       flops += 3.0 * reward_batch * reward_->ForwardFlops() +
-               batch * reward_->ForwardFlops();
+               batch * crr.n_step * reward_->ForwardFlops();
     }
     return flops;
   }
@@ -342,22 +358,66 @@ class CrrAgent : public AgentBase {
     throw std::logic_error("unknown reward source");
   }
 
+  // r of each transition of n-step windows, [B, n] (entries past a window's
+  // end repeat its last transition; NStepTdTarget masks them out).
+  at::Tensor WindowRewards(const NStepWindow& window,
+                           const TransitionBatch& batch, bool two_phase) {
+    const at::Tensor transitions = window.transitions.reshape({-1});
+    const int64_t size = window.transitions.size(0);
+    const int64_t n = window.transitions.size(1);
+    switch (source_) {
+      case RewardSource::kFlat:
+        // A window stays inside its episode, and so inside its label.
+        return batch.is_expert.to(device_).unsqueeze(1).expand({size, n});
+      case RewardSource::kGroundTruth:
+        return dataset_->rewards()
+            .index_select(0, transitions)
+            .to(device_)
+            .view({size, n});
+      case RewardSource::kLearned:
+        if (two_phase) {
+          return annotations_.index_select(0, transitions.to(device_))
+              .view({size, n});
+        }
+        return reward_
+            ->Reward(Prepare(dataset_->Observations(transitions + 1)),
+                     /*use_target=*/true)
+            .view({size, n});
+    }
+    throw std::logic_error("unknown reward source");
+  }
+
   // TD target: r + gamma z under the target critic at a' ~ pi_target(s'),
   // projected onto the support. Episodes are time-limited: always
   // bootstrap. Sets `drawn` once a' is drawn (its one use of generator_).
   at::Tensor TdTarget(const NetworkInput& next, const at::Tensor& rewards,
                       Signal& drawn) {
     torch::NoGradGuard no_grad;
+    const at::Tensor values =
+        rewards.unsqueeze(1) + config_.crr.discount * support_.unsqueeze(0);
+    return ProjectCategorical(values, BootstrapProbs(next, drawn), support_);
+  }
+
+  // The n-step TD target: sum_{i<k} gamma^i r_{t+i} + gamma^k z at
+  // s_{t+k}, projected (the one-step target for k = 1).
+  at::Tensor NStepTdTarget(const NStepWindow& window, const at::Tensor& rewards,
+                           const NetworkInput& bootstrap, Signal& drawn) {
+    torch::NoGradGuard no_grad;
+    const at::Tensor values = NStepTargetValues(
+        rewards, window.valid.to(device_), window.length.to(device_),
+        config_.crr.discount, support_);
+    return ProjectCategorical(values, BootstrapProbs(bootstrap, drawn),
+                              support_);
+  }
+
+  // The target critic's distribution at (s', a' ~ pi_target(s')).
+  at::Tensor BootstrapProbs(const NetworkInput& next, Signal& drawn) {
     const at::Tensor next_features =
         target_encoder_->forward(next.state, next.image);
     const at::Tensor next_action =
         GmmSample(target_policy_->forward(next_features), 1, generator_)[0];
     drawn.Set();
-    const at::Tensor next_probs =
-        at::softmax(target_critic_->forward(next_features, next_action), -1);
-    const at::Tensor values =
-        rewards.unsqueeze(1) + config_.crr.discount * support_.unsqueeze(0);
-    return ProjectCategorical(values, next_probs, support_);
+    return at::softmax(target_critic_->forward(next_features, next_action), -1);
   }
 
   // The rewards, the TD target and the reward model's step metrics of one

@@ -121,10 +121,13 @@ Dataset::Dataset(ObservationSpec spec, std::vector<std::string> action_names,
   CheckFinite(actions_, "action", episodes_);
   CheckFinite(rewards_, "reward", episodes_);
   is_expert_ = at::zeros({steps}, at::kFloat);
+  episode_last_ = at::empty({steps}, at::kLong);
   for (const EpisodeInfo& episode : episodes_) {
     if (episode.label == EpisodeLabel::kDemonstration) {
       is_expert_.narrow(0, episode.begin, episode.length).fill_(1.0);
     }
+    episode_last_.narrow(0, episode.begin, episode.length)
+        .fill_(episode.begin + episode.length - 1);
   }
 }
 
@@ -144,6 +147,23 @@ TransitionBatch Dataset::Transitions(const at::Tensor& steps) const {
   batch.step = steps;
   batch.is_expert = is_expert_.index_select(0, steps);
   return batch;
+}
+
+NStepWindow Dataset::NStepWindows(const at::Tensor& steps, int64_t n) const {
+  if (n < 1) throw DatasetError("n-step windows need n >= 1");
+  NStepWindow window;
+  const at::Tensor remaining = episode_last_.index_select(0, steps) - steps;
+  if (remaining.numel() > 0 && remaining.min().item<int64_t>() < 1) {
+    throw DatasetError("n-step window from a step without a successor");
+  }
+  window.length = remaining.clamp_max(n);
+  window.bootstrap = steps + window.length;
+  const at::Tensor offsets = at::arange(n, at::kLong).unsqueeze(0);
+  const at::Tensor inside = offsets < window.length.unsqueeze(1);
+  window.valid = inside.to(at::kFloat);
+  window.transitions =
+      steps.unsqueeze(1) + at::minimum(offsets, window.length.unsqueeze(1) - 1);
+  return window;
 }
 
 DatasetBuilder::DatasetBuilder(ObservationSpec spec,

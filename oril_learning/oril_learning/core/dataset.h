@@ -69,6 +69,17 @@ struct TransitionBatch {
   at::Tensor is_expert;  // [B] float 1 for D_E transitions, else 0
 };
 
+// The n transitions an n-step TD target sums rewards over, from start step
+// t: t .. t+k-1 with k = min(n, steps from t to its episode's last state),
+// then the state s_{t+k} it bootstraps from. Episodes are time-limited, so
+// a window cut at the episode's end still bootstraps (gamma^k).
+struct NStepWindow {
+  at::Tensor transitions;  // [B, n] int64 t+i, repeated as t+k-1 for i >= k
+  at::Tensor valid;        // [B, n] float 1 for i < k, else 0
+  at::Tensor bootstrap;    // [B] int64 t+k
+  at::Tensor length;       // [B] int64 k
+};
+
 class Dataset {
  public:
   // Takes the step tensors as they are (no copy): state [N, D] float,
@@ -99,12 +110,16 @@ class Dataset {
   // Transitions starting at the given step indices (each must have a
   // successor in its episode).
   TransitionBatch Transitions(const at::Tensor& steps) const;
+  // n-step windows of the transitions starting at the given step indices
+  // (each must have a successor in its episode); n >= 1.
+  NStepWindow NStepWindows(const at::Tensor& steps, int64_t n) const;
 
  private:
   ObservationSpec spec_;
   std::vector<std::string> action_names_;
   std::vector<EpisodeInfo> episodes_;
   at::Tensor state_, image_, actions_, rewards_, is_expert_;
+  at::Tensor episode_last_;  // per step: index of its episode's last step
 };
 
 // Builds a Dataset step by step, checking every entry against the spec.

@@ -17,6 +17,15 @@ at::Tensor CategoricalSupport(int64_t atoms, double v_min, double v_max) {
   return at::linspace(v_min, v_max, atoms, at::kFloat);
 }
 
+at::Tensor NStepTargetValues(const at::Tensor& rewards, const at::Tensor& valid,
+                             const at::Tensor& length, double gamma,
+                             const at::Tensor& support) {
+  const at::Tensor powers = at::arange(rewards.size(1), rewards.options());
+  const at::Tensor returns = (rewards * valid * at::pow(gamma, powers)).sum(1);
+  const at::Tensor bootstrap = at::pow(gamma, length.to(rewards.scalar_type()));
+  return returns.unsqueeze(1) + bootstrap.unsqueeze(1) * support.unsqueeze(0);
+}
+
 at::Tensor ProjectCategorical(const at::Tensor& targets,
                               const at::Tensor& probs,
                               const at::Tensor& support) {

@@ -22,6 +22,14 @@ at::Tensor CategoricalSupport(int64_t atoms, double v_min, double v_max);
 // each mass is split between its two neighbouring atoms in proportion to
 // closeness. targets, probs: [B, N]; support: [M] evenly spaced. Returns
 // [B, M], rows summing to the rows of probs.
+// The values of an n-step TD target before projection, [B, atoms]:
+// sum_{i<k} gamma^i r_i + gamma^k z_j for each atom z_j. rewards [B, n];
+// valid [B, n] float, 1 for i < k (entries past k are ignored); length [B]
+// int64, k in 1..n.
+at::Tensor NStepTargetValues(const at::Tensor& rewards, const at::Tensor& valid,
+                             const at::Tensor& length, double gamma,
+                             const at::Tensor& support);
+
 at::Tensor ProjectCategorical(const at::Tensor& targets,
                               const at::Tensor& probs,
                               const at::Tensor& support);
