@@ -14,7 +14,7 @@ import unittest
 from unittest import mock
 
 import rostest
-from oril_bringup import paths, process, splits
+from oril_bringup import learner_defaults, paths, process, splits
 
 
 class PipelineModule(unittest.TestCase):
@@ -124,6 +124,26 @@ class PipelineModule(unittest.TestCase):
             self.assertEqual(paths.work_folder("ORIL_X_DIR", "x"), "/x")
             del os.environ["ORIL_X_DIR"]
             self.assertEqual(paths.work_folder("ORIL_X_DIR", "x"), "/ros/x")
+
+    def test_learner_defaults_fingerprint_follows_values_not_comments(self):
+        config = os.path.join(self.dir, "config")
+        os.makedirs(config)
+        defaults = os.path.join(config, "agent_defaults.yaml")
+
+        def fingerprint(text):
+            with open(defaults, "w") as f:
+                f.write(text)
+            with mock.patch.object(paths, "package_path",
+                                   return_value=self.dir):
+                return learner_defaults.fingerprint()
+
+        five = fingerprint("crr:\n  n_step: 5  # five\n")
+        self.assertEqual(fingerprint("# header\ncrr: {n_step: 5}\n"), five)
+        self.assertNotEqual(fingerprint("crr: {n_step: 1}\n"), five)
+        run = os.path.join(self.dir, "run")
+        self.assertIsNone(learner_defaults.recorded(run))
+        learner_defaults.record(run, five)
+        self.assertEqual(learner_defaults.recorded(run), five)
 
     def test_strip_colour(self):
         self.assertEqual(process.strip_colour("\x1b[31mERROR\x1b[0m x"),

@@ -73,6 +73,11 @@ int main(int argc, char** argv) {
   app.add_option("--intra-op-threads", runtime.intra_op_threads,
                  "ATen threads");
   app.add_option("--blas-threads", runtime.blas_threads, "OpenBLAS threads");
+  // The update the eager-PyTorch baseline (scripts/eager_update_benchmark)
+  // writes: one-step TD targets. The learner's default is 5.
+  int n_step = 1;
+  app.add_option("--n-step", n_step,
+                 "CRR TD target steps (1 = the eager baseline's update)");
   int update_threads = 1;
   CLI::Option* update_threads_option = app.add_option(
       "--update-threads", update_threads,
@@ -131,6 +136,7 @@ int main(int argc, char** argv) {
         config.agent = agent_name;
         config.runtime = runtime;
         config.update_threads = update_threads;
+        config.crr.n_step = n_step;
         config.network_preset = preset;
         config.network = NetworkPreset(preset, "--preset");
         auto agent = MakeAgent(config, dataset);

@@ -115,7 +115,7 @@ TEST(CrrOptions, ExpWeightsMaxBaselineUnboundedPuAndTwoPhase) {
 
 // crr.n_step > 1 sums the rewards of n transitions before bootstrapping:
 // every reward source steps with it, it changes the critic's target, and a
-// second update thread gives the same numbers as one.
+// second update thread gives the same numbers as one (for n = 1 too).
 TEST(CrrOptions, NStepTargetsForEveryRewardSource) {
   for (const std::string agent : {"CRR_GT", "FR", "ORIL_P", "ORIL_T"}) {
     for (const Schedule schedule : {Schedule::kJoint, Schedule::kTwoPhase}) {
@@ -129,15 +129,19 @@ TEST(CrrOptions, NStepTargetsForEveryRewardSource) {
       n_step.crr.n_step = 5;
       AgentConfig concurrent = n_step;
       concurrent.update_threads = 2;
+      AgentConfig one_step_concurrent = one_step;
+      one_step_concurrent.update_threads = 2;
       auto first = MakeAgent(one_step, PointData());
       auto second = MakeAgent(n_step, PointData());
       auto third = MakeAgent(concurrent, PointData());
+      auto fourth = MakeAgent(one_step_concurrent, PointData());
       Metrics a, b, c;
       for (int i = 0; i < 4; ++i) {
         a = first->Step();
         b = second->Step();
         c = third->Step();
         EXPECT_EQ(b, c) << agent << " step " << i + 1;
+        EXPECT_EQ(a, fourth->Step()) << agent << " step " << i + 1;
       }
       for (const auto& [key, value] : b) {
         EXPECT_TRUE(std::isfinite(value)) << agent << " " << key;
@@ -395,6 +399,15 @@ TEST(Checkpoint, RejectsMismatchedAndCorruptFiles) {
   wider.network.torso_width = 48;
   EXPECT_THROW(MakeAgent(wider, dataset)->LoadCheckpoint(dir),
                std::runtime_error);
+  // A critic of 5-step targets is not resumed as a one-step one.
+  AgentConfig one_step = TinyConfig("ORIL_P");
+  one_step.crr.n_step = 1;
+  try {
+    MakeAgent(one_step, dataset)->LoadCheckpoint(dir);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_TRUE(Mentions(error, "n_step")) << error.what();
+  }
 
   // Corrupt weights, corrupt meta, missing directory.
   { std::ofstream(dir + "/" + kCheckpointFile) << "not a checkpoint"; }

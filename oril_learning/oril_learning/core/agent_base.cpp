@@ -155,17 +155,24 @@ std::string AgentBase::Signature() const {
     vectors.push_back({key.first, key.second});
   }
   const NetworkConfig& n = config_.network;
-  return json({{"agent", name_},
-               {"vectors", vectors},
-               {"image", {spec.image_key, spec.image_height, spec.image_width}},
-               {"actions", dataset_->action_names()},
-               {"network",
-                {n.state_embedding, n.cnn_channels, n.image_embedding,
-                 n.torso_width, n.torso_blocks, n.mixture_components,
-                 n.min_scale, n.nll_beta, n.atoms, n.v_min, n.v_max}},
-               {"schedule", static_cast<int>(config_.crr.schedule)},
-               {"reward_keys", config_.reward.observation_keys}})
-      .dump();
+  json signature =
+      json({{"agent", name_},
+            {"vectors", vectors},
+            {"image", {spec.image_key, spec.image_height, spec.image_width}},
+            {"actions", dataset_->action_names()},
+            {"network",
+             {n.state_embedding, n.cnn_channels, n.image_embedding,
+              n.torso_width, n.torso_blocks, n.mixture_components, n.min_scale,
+              n.nll_beta, n.atoms, n.v_min, n.v_max}},
+            {"schedule", static_cast<int>(config_.crr.schedule)},
+            {"reward_keys", config_.reward.observation_keys}});
+  // A critic trained on n-step targets is not resumed under another n. Only
+  // n != 1 is named, so checkpoints from before crr.n_step (one-step) load
+  // under n = 1; BC has no critic.
+  if (kind_.learner == AgentKind::Learner::kCrr && config_.crr.n_step != 1) {
+    signature["n_step"] = config_.crr.n_step;
+  }
+  return signature.dump();
 }
 
 void AgentBase::SaveCheckpoint(const std::string& dir) const {
@@ -238,8 +245,8 @@ void AgentBase::LoadCheckpoint(const std::string& dir) {
   if (signature != Signature()) {
     throw std::runtime_error(
         "checkpoint '" + meta +
-        "' was made by another agent, dataset spec or network config: it "
-        "holds " +
+        "' was made by another agent, dataset spec, network config or "
+        "crr.n_step: it holds " +
         signature + ", this agent is " + Signature());
   }
   try {

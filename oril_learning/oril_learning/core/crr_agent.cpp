@@ -287,9 +287,12 @@ class CrrAgent : public AgentBase {
       double reward_batch =
           static_cast<double>(config_.batch.expert + config_.batch.unlabeled_1);
       if (early_expert_) reward_batch += 2.0 * config_.batch.early;
-      // R(s_{t+1}) of every transition of the batch's n-step windows.
-      flops += 3.0 * reward_batch * reward_->ForwardFlops() +
-               batch * crr.n_step * reward_->ForwardFlops();
+      flops += 3.0 * reward_batch * reward_->ForwardFlops();
+      // Joint: R(s_{t+1}) of every transition of the batch's n-step windows
+      // (two-phase looks its rewards up).
+      if (crr.schedule == Schedule::kJoint) {
+        flops += batch * crr.n_step * reward_->ForwardFlops();
+      }
     }
     return flops;
   }

@@ -17,11 +17,6 @@ namespace oril_learning {
 // Atoms z_0..z_{n-1} evenly spaced over [v_min, v_max] (float, [n]).
 at::Tensor CategoricalSupport(int64_t atoms, double v_min, double v_max);
 
-// Projects the distribution that puts probs[b, i] on value targets[b, i]
-// onto `support` (C51 / D4PG): targets are clipped into [z_0, z_{n-1}] and
-// each mass is split between its two neighbouring atoms in proportion to
-// closeness. targets, probs: [B, N]; support: [M] evenly spaced. Returns
-// [B, M], rows summing to the rows of probs.
 // The values of an n-step TD target before projection, [B, atoms]:
 // sum_{i<k} gamma^i r_i + gamma^k z_j for each atom z_j. rewards [B, n];
 // valid [B, n] float, 1 for i < k (entries past k are ignored); length [B]
@@ -30,6 +25,11 @@ at::Tensor NStepTargetValues(const at::Tensor& rewards, const at::Tensor& valid,
                              const at::Tensor& length, double gamma,
                              const at::Tensor& support);
 
+// Projects the distribution that puts probs[b, i] on value targets[b, i]
+// onto `support` (C51 / D4PG): targets are clipped into [z_0, z_{n-1}] and
+// each mass is split between its two neighbouring atoms in proportion to
+// closeness. targets, probs: [B, N]; support: [M] evenly spaced. Returns
+// [B, M], rows summing to the rows of probs.
 at::Tensor ProjectCategorical(const at::Tensor& targets,
                               const at::Tensor& probs,
                               const at::Tensor& support);
