@@ -209,15 +209,13 @@ class CrrAgent : public AgentBase {
     }
     const TransitionBatch batch = dataset_->Transitions(steps);
     const NetworkInput input = Prepare(batch.observation);
-    const NetworkInput next = Prepare(batch.next_observation);
-    // n-step: the rewards of t .. t+k-1 and the state s_{t+k} to bootstrap
-    // from (s_{t+1} when n = 1).
+    // n-step: the rewards of t .. t+k-1. `next` is the state the TD target
+    // bootstraps from: s_{t+k}, or s_{t+1} when n = 1.
     std::optional<NStepWindow> window;
-    NetworkInput bootstrap = next;
-    if (crr.n_step > 1) {
-      window = dataset_->NStepWindows(steps, crr.n_step);
-      bootstrap = Prepare(dataset_->Observations(window->bootstrap));
-    }
+    if (crr.n_step > 1) window = dataset_->NStepWindows(steps, crr.n_step);
+    const NetworkInput next =
+        Prepare(window ? dataset_->Observations(window->bootstrap)
+                       : batch.next_observation);
     // The random draws keep the serial update's order whatever the threads:
     // the reward model's augmentation (here), a' of the TD target (the side
     // task), then the m actions of the advantage (UpdateCrr, after `drawn`).
@@ -231,14 +229,14 @@ class CrrAgent : public AgentBase {
     SideResults side;
     Signal drawn;
     BackgroundTask side_task(
-        [this, &batch, &steps, &next, &window, &bootstrap, &reward_inputs,
-         &side, &drawn, two_phase] {
+        [this, &batch, &steps, &next, &window, &reward_inputs, &side, &drawn,
+         two_phase] {
           try {
             if (window) {
               const at::Tensor rewards =
                   WindowRewards(*window, batch, two_phase);
               side.rewards = rewards.select(1, 0);
-              side.target = NStepTdTarget(*window, rewards, bootstrap, drawn);
+              side.target = NStepTdTarget(*window, rewards, next, drawn);
             } else {
               side.rewards = Rewards(batch, steps, next, two_phase);
               side.target = TdTarget(next, side.rewards, drawn);
