@@ -69,6 +69,41 @@ def write_runs_csv(path, results):
     os.rename(path + ".tmp", path)
 
 
+RECORDS = "runs.jsonl"
+
+
+def write_records(path, results):
+    """Every run's whole record (run_study's result.json), one JSON object
+    per line in key order. The committed record of the study: run_study
+    on another machine, with a fresh work folder, takes a run found here as
+    finished instead of training it again."""
+    with open(path + ".tmp", "w") as out:
+        for r in sorted((r for r in results if "key" in r),
+                        key=lambda r: r["key"]):
+            out.write(json.dumps(r, sort_keys=True) + "\n")
+    os.rename(path + ".tmp", path)
+
+
+def read_records(folder):
+    """{key: record} of write_records' file in the folder ({} without
+    one)."""
+    path = os.path.join(folder, RECORDS)
+    if not os.path.isfile(path):
+        return {}
+    records = {}
+    with open(path) as f:
+        for number, line in enumerate(f, 1):
+            if not line.strip():
+                continue
+            try:
+                record = json.loads(line)
+                records[record["key"]] = record
+            except (ValueError, KeyError, TypeError) as error:
+                raise ValueError("%s line %d: not a run record (%s)" % (
+                    path, number, error))
+    return records
+
+
 def table2_tasks(config):
     """Tasks of Table 2: `table2_tasks`, or every dataset task."""
     return config.get("table2_tasks") or config["tasks"]
@@ -487,9 +522,15 @@ def record_invocation(folder, started, seconds, runs_done):
 
 
 def write(folder, config, results, references, datasets, seconds, runs_done,
-          final, started=0.0, settings="oril_study/config/study.yaml"):
+          final, started=0.0, settings="oril_study/config/study.yaml",
+          other_records=()):
+    """The report of `results`; `other_records`: runs recorded before that
+    this invocation does not plan (e.g. other experiments than --only's),
+    kept in the records file only."""
     os.makedirs(folder, exist_ok=True)
     write_runs_csv(os.path.join(folder, "runs.csv"), results)
+    write_records(os.path.join(folder, RECORDS),
+                  list(results) + list(other_records))
     parts = ["# Study results (written by `rosrun oril_study run_study`)\n",
              "Score of a run: mean evaluation return over the policy "
              "snapshots of the second half of training (%d evaluation "
