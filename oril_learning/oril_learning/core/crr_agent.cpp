@@ -232,14 +232,17 @@ class CrrAgent : public AgentBase {
         [this, &batch, &steps, &next, &window, &reward_inputs, &side, &drawn,
          two_phase] {
           try {
+            // a' first: the caller waits for it before its own draw, and
+            // the rewards (n reward passes per transition) need no draw.
+            const Bootstrap bootstrap = DrawBootstrap(next, drawn);
             if (window) {
               const at::Tensor rewards =
                   WindowRewards(*window, batch, two_phase);
               side.rewards = rewards.select(1, 0);
-              side.target = NStepTdTarget(*window, rewards, next, drawn);
+              side.target = NStepTdTarget(*window, rewards, bootstrap);
             } else {
               side.rewards = Rewards(batch, steps, next, two_phase);
-              side.target = TdTarget(next, side.rewards, drawn);
+              side.target = TdTarget(bootstrap, side.rewards);
             }
             if (reward_inputs) side.metrics = reward_->Step(*reward_inputs);
           } catch (...) {
@@ -388,37 +391,47 @@ class CrrAgent : public AgentBase {
     throw std::logic_error("unknown reward source");
   }
 
-  // TD target: r + gamma z under the target critic at a' ~ pi_target(s'),
-  // projected onto the support. Episodes are time-limited: always
-  // bootstrap. Sets `drawn` once a' is drawn (its one use of generator_).
-  at::Tensor TdTarget(const NetworkInput& next, const at::Tensor& rewards,
-                      Signal& drawn) {
+  // The state a TD target bootstraps from: the target encoder's features
+  // of s' and a' ~ pi_target(s').
+  struct Bootstrap {
+    at::Tensor features, action;
+  };
+
+  // Draws a' (the side task's one use of generator_) and sets `drawn`.
+  Bootstrap DrawBootstrap(const NetworkInput& next, Signal& drawn) {
+    torch::NoGradGuard no_grad;
+    Bootstrap bootstrap;
+    bootstrap.features = target_encoder_->forward(next.state, next.image);
+    bootstrap.action = GmmSample(target_policy_->forward(bootstrap.features), 1,
+                                 generator_)[0];
+    drawn.Set();
+    return bootstrap;
+  }
+
+  // TD target: r + gamma z under the target critic at (s', a'), projected
+  // onto the support. Episodes are time-limited: always bootstrap.
+  at::Tensor TdTarget(const Bootstrap& bootstrap, const at::Tensor& rewards) {
     torch::NoGradGuard no_grad;
     const at::Tensor values =
         rewards.unsqueeze(1) + config_.crr.discount * support_.unsqueeze(0);
-    return ProjectCategorical(values, BootstrapProbs(next, drawn), support_);
+    return ProjectCategorical(values, BootstrapProbs(bootstrap), support_);
   }
 
   // The n-step TD target: sum_{i<k} gamma^i r_{t+i} + gamma^k z at
   // s_{t+k}, projected (the one-step target for k = 1).
   at::Tensor NStepTdTarget(const NStepWindow& window, const at::Tensor& rewards,
-                           const NetworkInput& bootstrap, Signal& drawn) {
+                           const Bootstrap& bootstrap) {
     torch::NoGradGuard no_grad;
     const at::Tensor values = NStepTargetValues(
         rewards, window.valid.to(device_), window.length.to(device_),
         config_.crr.discount, support_);
-    return ProjectCategorical(values, BootstrapProbs(bootstrap, drawn),
-                              support_);
+    return ProjectCategorical(values, BootstrapProbs(bootstrap), support_);
   }
 
-  // The target critic's distribution at (s', a' ~ pi_target(s')).
-  at::Tensor BootstrapProbs(const NetworkInput& next, Signal& drawn) {
-    const at::Tensor next_features =
-        target_encoder_->forward(next.state, next.image);
-    const at::Tensor next_action =
-        GmmSample(target_policy_->forward(next_features), 1, generator_)[0];
-    drawn.Set();
-    return at::softmax(target_critic_->forward(next_features, next_action), -1);
+  // The target critic's distribution at (s', a').
+  at::Tensor BootstrapProbs(const Bootstrap& bootstrap) {
+    return at::softmax(
+        target_critic_->forward(bootstrap.features, bootstrap.action), -1);
   }
 
   // The rewards, the TD target and the reward model's step metrics of one
