@@ -225,12 +225,14 @@ class CrrAgent : public AgentBase {
       reward_inputs = RewardUpdateInputs(expert + 1, unlabeled + 1);
     }
     // What needs neither the online critic nor the policy: the rewards,
-    // the TD target and the reward model's step.
+    // the TD target and the reward model's step. The caller waits for a'
+    // (`drawn`) and for the target (`targeted`), not for the reward step,
+    // which overlaps the critic and policy's backward pass and Adam.
     SideResults side;
-    Signal drawn;
+    Signal drawn, targeted;
     BackgroundTask side_task(
         [this, &batch, &steps, &next, &window, &reward_inputs, &side, &drawn,
-         two_phase] {
+         &targeted, two_phase] {
           try {
             // a' first: the caller waits for it before its own draw, and
             // the rewards (n reward passes per transition) need no draw.
@@ -244,14 +246,17 @@ class CrrAgent : public AgentBase {
               side.rewards = Rewards(batch, steps, next, two_phase);
               side.target = TdTarget(bootstrap, side.rewards);
             }
+            targeted.Set();
             if (reward_inputs) side.metrics = reward_->Step(*reward_inputs);
           } catch (...) {
             drawn.Fail(std::current_exception());
+            targeted.Fail(std::current_exception());
             throw;
           }
         },
         concurrent_);
-    Merge(metrics, UpdateCrr(batch, input, drawn, side_task, side));
+    Merge(metrics, UpdateCrr(batch, input, drawn, targeted, side));
+    side_task.Join();
     Merge(metrics, side.metrics);
     const bool update = IsTargetUpdateStep(step_, crr.target_update_period);
     if (update) {
@@ -441,11 +446,11 @@ class CrrAgent : public AgentBase {
     Metrics metrics;
   };
 
-  // The critic and policy step. `side_task` fills `side`; `drawn` tells
-  // that it has drawn a'.
+  // The critic and policy step. The side task fills `side`; `drawn` tells
+  // that it has drawn a', `targeted` that side.rewards and side.target are
+  // set.
   Metrics UpdateCrr(const TransitionBatch& batch, const NetworkInput& input,
-                    Signal& drawn, BackgroundTask& side_task,
-                    const SideResults& side) {
+                    Signal& drawn, Signal& targeted, const SideResults& side) {
     const CrrConfig& crr = config_.crr;
     const at::Tensor action =
         normalization_.NormalizeAction(batch.action.to(device_));
@@ -483,7 +488,7 @@ class CrrAgent : public AgentBase {
         -(GmmLogProb(mixture, action) * weights *
           GmmNllWeights(mixture, action, config_.network.nll_beta))
              .mean();
-    side_task.Join();
+    targeted.Wait();
     const at::Tensor critic_loss = -(side.target * log_q).sum(-1).mean();
     const double critic_value = critic_loss.item<double>();
     const double policy_value = policy_loss.item<double>();
