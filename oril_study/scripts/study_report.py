@@ -528,9 +528,11 @@ def write(folder, config, results, references, datasets, seconds, runs_done,
     this invocation does not plan (e.g. other experiments than --only's),
     kept in the records file only."""
     os.makedirs(folder, exist_ok=True)
-    write_runs_csv(os.path.join(folder, "runs.csv"), results)
+    # The records first: run_study refuses a table with more runs than
+    # records (an older report), which a kill between the two must not fake.
     write_records(os.path.join(folder, RECORDS),
                   list(results) + list(other_records))
+    write_runs_csv(os.path.join(folder, "runs.csv"), results)
     parts = ["# Study results (written by `rosrun oril_study run_study`)\n",
              "Score of a run: mean evaluation return over the policy "
              "snapshots of the second half of training (%d evaluation "

@@ -32,86 +32,133 @@ def load_run_study():
 
 run_study = load_run_study()
 CONFIG = {"tasks": ["box"], "eval_episodes": 2, "eval_base_seed": 100000,
-          "episode_length": 50}
-
-
-def job(key="box_state_d12_u228_ORIL_P_s0", steps=100):
-    return {"key": key, "steps": steps, "agent_overrides": {},
-            "reward_keys": ["tool_in_object"]}
-
-
-def record(study, key="box_state_d12_u228_ORIL_P_s0", **changes):
-    r = dict(job(key), experiment="table2", task="box", kind="state",
-             agent="ORIL_P", seed=0, variant="original", demos=12,
-             unlabeled=228, score=7.5, train_seconds=1.0,
-             evaluations=[{"step": 100, "return_mean": 7.5}],
-             learner_defaults=study.learner_defaults if study else None)
-    r.update(changes)
-    return r
+          "episode_length": 50, "network": "cpu", "eval_sampled": True}
+KEY = "box_state_d2_u3_ORIL_P_s0"
 
 
 class RunRecords(unittest.TestCase):
-    def folders(self):
+    def setUp(self):
         root = tempfile.mkdtemp(prefix="oril_run_study_test_")
-        return os.path.join(root, "work"), os.path.join(root, "results")
+        self.work = os.path.join(root, "work")
+        self.results = os.path.join(root, "results")
+        # A dataset folder as run_study's generate leaves it, and a split of
+        # its bags.
+        self.dataset = os.path.join(self.work, "datasets", "box_state")
+        os.makedirs(os.path.join(self.dataset, "data", "bags"))
+        self.mark_dataset(base_seed=0)
+        bag = lambda i: os.path.join(self.dataset, "data", "bags",
+                                     "episode_%04d.bag" % i)
+        self.split = os.path.join(self.work, "splits", "box")
+        os.makedirs(self.split)
+        with open(os.path.join(self.split, "split.json"), "w") as f:
+            json.dump({"demos": [bag(0), bag(1)],
+                       "unlabeled": [bag(2), bag(3), bag(4)]}, f)
 
-    def study(self, work, results):
-        return run_study.Study(CONFIG, work, results, "test.yaml")
+    def mark_dataset(self, **settings):
+        with open(os.path.join(self.dataset, "generated.json"), "w") as f:
+            json.dump({"settings": dict({"task": "box", "episodes": 5},
+                                        **settings)}, f)
 
-    def write_records(self, results, records):
-        os.makedirs(results, exist_ok=True)
+    def job(self, key=KEY, steps=100, agent="ORIL_P"):
+        return {"key": key, "experiment": "table2", "task": "box",
+                "kind": "state", "agent": agent, "seed": 0,
+                "variant": "original", "split": self.split, "demos": 2,
+                "unlabeled": 3, "steps": steps, "snapshot_every": 50,
+                "agent_overrides": {}, "reward_keys": ["tool_in_object"]}
+
+    def study(self, config=CONFIG):
+        return run_study.Study(config, self.work, self.results, "test.yaml")
+
+    def record(self, study, job, **changes):
+        r = dict(job, score=7.5, train_seconds=1.0,
+                 evaluations=[{"step": 100, "return_mean": 7.5}],
+                 learner_defaults=study.learner_defaults,
+                 settings=study.run_settings(job))
+        del r["split"], r["snapshot_every"]
+        r.update(changes)
+        return r
+
+    def write_records(self, records):
+        os.makedirs(self.results, exist_ok=True)
         study_report.write_records(
-            os.path.join(results, study_report.RECORDS), records)
+            os.path.join(self.results, study_report.RECORDS), records)
 
     def test_a_recorded_run_is_finished_in_a_fresh_work_folder(self):
-        work, results = self.folders()
-        probe = self.study(work, results)
-        self.write_records(results, [record(probe)])
-        study = self.study(work, results)
-        self.assertEqual(study.finished(job())["score"], 7.5)
-        self.assertIsNone(study.finished(job("box_state_d12_u228_BC_all_s0")))
-        self.assertFalse(os.path.exists(os.path.join(work, "runs")))
+        probe = self.study()
+        self.write_records([self.record(probe, self.job())])
+        study = self.study()
+        self.assertEqual(study.finished(self.job())["score"], 7.5)
+        self.assertIsNone(study.finished(self.job("box_BC_all_s0",
+                                                  agent="BC_all")))
+        self.assertFalse(os.path.exists(os.path.join(self.work, "runs")))
+
+    def test_a_work_folder_result_comes_before_a_record(self):
+        probe = self.study()
+        self.write_records([self.record(probe, self.job())])
+        run = os.path.join(self.work, "runs", KEY)
+        os.makedirs(run)
+        with open(os.path.join(run, "result.json"), "w") as f:
+            json.dump(self.record(probe, self.job(), score=9.0), f)
+        self.assertEqual(self.study().finished(self.job())["score"], 9.0)
 
     def test_a_record_of_other_defaults_or_settings_is_refused(self):
-        work, results = self.folders()
-        probe = self.study(work, results)
-        self.write_records(results, [record(probe, learner_defaults="0" * 16)])
+        probe = self.study()
+        refused = [
+            (self.record(probe, self.job(), learner_defaults="0" * 16),
+             "other learner defaults.*--results"),
+            (self.record(probe, self.job(steps=300)),
+             "steps 300, the config asks for 100"),
+            (self.record(probe, self.job(), reward_keys=[]),
+             "reward_keys \\[\\], the config asks for"),
+            (self.record(probe, self.job(), settings=None),
+             "other every setting \\(none recorded\\)"),
+        ]
+        for record, message in refused:
+            self.write_records([record])
+            with self.assertRaisesRegex(run_study.StudyError, message):
+                self.study().finished(self.job())
+        # The same record, but the study now evaluates on other seeds, or
+        # its dataset was recorded with other settings.
+        self.write_records([self.record(probe, self.job())])
         with self.assertRaisesRegex(run_study.StudyError,
-                                    "other learner defaults.*--results"):
-            self.study(work, results).finished(job())
-        self.write_records(results, [record(probe)])
-        with self.assertRaisesRegex(run_study.StudyError,
-                                    "steps 100, the config asks for 300"):
-            self.study(work, results).finished(job(steps=300))
+                                    "other evaluation than"):
+            self.study(dict(CONFIG, eval_base_seed=5)).finished(self.job())
+        self.mark_dataset(base_seed=7)
+        with self.assertRaisesRegex(run_study.StudyError, "other datasets"):
+            self.study().finished(self.job())
 
     def test_an_older_report_without_records_is_never_written_over(self):
-        work, results = self.folders()
-        os.makedirs(results)
-        with open(os.path.join(results, "runs.csv"), "w") as f:
+        os.makedirs(self.results)
+        with open(os.path.join(self.results, "runs.csv"), "w") as f:
             f.write("experiment,task\ntable2,box\n")
         with self.assertRaisesRegex(run_study.StudyError,
-                                    "holds 1 runs without their records"):
-            self.study(work, results)
+                                    "holds 1 runs, its records"):
+            self.study()
 
     def test_a_broken_records_line_names_the_file(self):
-        work, results = self.folders()
-        os.makedirs(results)
-        with open(os.path.join(results, study_report.RECORDS), "w") as f:
+        os.makedirs(self.results)
+        with open(os.path.join(self.results, study_report.RECORDS), "w") as f:
             f.write("{not json\n")
         with self.assertRaisesRegex(run_study.StudyError,
                                     "runs.jsonl line 1: not a run record"):
-            self.study(work, results)
+            self.study()
 
     def test_records_of_runs_outside_the_plan_are_kept(self):
-        folder = tempfile.mkdtemp(prefix="oril_run_study_records_")
-        planned = record(None)
-        other = record(None, key="lift_state_d12_u228_ORIL_P_s0", task="lift")
-        study_report.write(folder, CONFIG, [planned], {}, {}, 1.0, 1, True,
-                           other_records=[other])
-        kept = study_report.read_records(folder)
-        self.assertEqual(sorted(kept), sorted([other["key"], planned["key"]]))
-        with open(os.path.join(folder, "runs.csv")) as f:
+        probe = self.study()
+        planned = self.record(probe, self.job())
+        other = self.record(probe, self.job(), key="lift_ORIL_P_s0",
+                            task="lift")
+        self.write_records([planned, other])
+        study = self.study()
+        study.planned = {KEY}
+        study.report([planned], {})
+        with open(os.path.join(self.results, study_report.RECORDS)) as f:
+            keys = [json.loads(line)["key"] for line in f]
+        self.assertEqual(sorted(keys), sorted([KEY, "lift_ORIL_P_s0"]))
+        with open(os.path.join(self.results, "runs.csv")) as f:
             self.assertNotIn("lift", f.read())
+        # The next study finds the kept record beside the planned one.
+        self.assertEqual(len(self.study().records), 2)
 
 
 if __name__ == "__main__":

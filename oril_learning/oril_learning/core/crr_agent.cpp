@@ -256,6 +256,9 @@ class CrrAgent : public AgentBase {
         },
         concurrent_);
     Merge(metrics, UpdateCrr(batch, input, drawn, targeted, side));
+    // A failed reward step throws here, after the critic and policy have
+    // stepped (on one thread: before them). Either way the update throws
+    // and training stops; no caller goes on with the agent.
     side_task.Join();
     Merge(metrics, side.metrics);
     const bool update = IsTargetUpdateStep(step_, crr.target_update_period);
