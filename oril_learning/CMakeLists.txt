@@ -181,8 +181,10 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_benchma
 # learned rewards to PNG (matplotlib).
 # `rosrun oril_learning eager_update_benchmark`: our ORIL_P update against
 # the same update in eager PyTorch (python3-torch), one run.
+# `rosrun oril_learning reward_by_source <run dir>`: the learned reward by
+# episode source and outcome (a diagnostic of annotations/).
 catkin_install_python(PROGRAMS scripts/plot_training
-  scripts/eager_update_benchmark
+  scripts/eager_update_benchmark scripts/reward_by_source
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY ${PROJECT_NAME}/
@@ -281,6 +283,7 @@ if(CATKIN_ENABLE_TESTING)
   # The stop switch and diagnostics from a terminal (rosservice, rostopic,
   # rosbag) against the bridge.
   add_rostest(test/stock_tools.test DEPENDENCIES jaco_driver_bridge)
+  add_rostest(test/reward_by_source.test)
 
   # Resume through `train` (SIGINT, then the same command) and learner_node.
   add_rostest_gtest(${PROJECT_NAME}_train_resume_rostest

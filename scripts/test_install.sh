@@ -68,7 +68,7 @@ done
 for tool in oril_bringup/run_demo oril_study/run_study oril_learning/train \
     oril_recorder/oril_dataset oril_learning/plot_training \
     oril_recorder/benchmark.py oril_study/evaluate_in_sim \
-    oril_learning/eager_update_benchmark; do
+    oril_learning/eager_update_benchmark oril_learning/reward_by_source; do
   pkg=${tool%%/*}
   exe=${tool#*/}
   check "help_${exe//./_}" "[[ -x '$prefix/lib/$tool' ]] && rosrun $pkg $exe --help >/dev/null"

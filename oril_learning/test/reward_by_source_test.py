@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""reward_by_source groups a run's annotations by label, source and outcome
+(the layout TrainingRun::WriteAnnotations writes), and names a folder that
+has none."""
+
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import rospkg
+import rostest
+
+SCRIPT = os.path.join(rospkg.RosPack().get_path("oril_learning"), "scripts",
+                      "reward_by_source")
+
+
+def write_episode(folder, name, rewards):
+    with open(os.path.join(folder, name + ".csv"), "w") as f:
+        f.write("step,stamp_ns,reward\n")
+        for t, r in enumerate(rewards):
+            f.write("%d,%d,%g\n" % (t, t * 50000000, r))
+        f.write("%d,%d,\n" % (len(rewards), len(rewards) * 50000000))
+
+
+class RewardBySource(unittest.TestCase):
+    def run_tool(self, run, *extra):
+        return subprocess.run([sys.executable, SCRIPT, run] + list(extra),
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              text=True)
+
+    def test_groups_by_label_source_and_outcome(self):
+        run = tempfile.mkdtemp(prefix="oril_reward_by_source_")
+        folder = os.path.join(run, "annotations")
+        os.makedirs(folder)
+        with open(os.path.join(folder, "summary.csv"), "w") as f:
+            f.write("episode,label,source,outcome,length,mean_reward\n"
+                    "a,unlabeled,scripted/expert,1,5,0\n"
+                    "b,unlabeled,scripted/expert,1,5,0\n"
+                    "c,unlabeled,scripted/random,0,5,0\n")
+        write_episode(folder, "a", [0.0, 0.0, 1.0, 1.0])
+        write_episode(folder, "b", [0.2, 0.2, 0.6, 0.6])
+        write_episode(folder, "c", [0.5, 0.5, 0.5, 0.5])
+        out = self.run_tool(run, "--window", "2")
+        self.assertEqual(out.returncode, 0, out.stderr)
+        lines = out.stdout.splitlines()
+        # Two expert successes: means 0.5 and 0.4; first 2 steps 0.0 and 0.2;
+        # last 2 1.0 and 0.6.
+        self.assertEqual(lines[1].split(), ["unlabeled", "scripted/expert",
+                                            "success", "2", "0.45", "0.10",
+                                            "0.80"])
+        self.assertEqual(lines[2].split(), ["unlabeled", "scripted/random",
+                                            "failure", "1", "0.50", "0.50",
+                                            "0.50"])
+
+    def test_a_run_without_annotations_is_named(self):
+        run = tempfile.mkdtemp(prefix="oril_reward_by_source_")
+        out = self.run_tool(run)
+        self.assertNotEqual(out.returncode, 0)
+        self.assertIn(os.path.join(run, "annotations", "summary.csv"),
+                      out.stderr)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("oril_learning", "reward_by_source", RewardBySource,
+                   sys.argv)
