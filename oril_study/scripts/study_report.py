@@ -1,6 +1,7 @@
 """Tables, plots and the claims check of the study (run_study), written
 again after every finished run from the runs' result.json records."""
 
+import collections
 import csv
 import json
 import os
@@ -102,6 +103,19 @@ def read_records(folder):
                 raise ValueError("%s line %d: not a run record (%s)" % (
                     path, number, error))
     return records
+
+
+def provenance(results):
+    """Which learner defaults and which code made the runs: run_study
+    records both per run (`learner_defaults`, `code`: the checkout's commit,
+    "+" when its tracked files outside results/ had changes)."""
+    count = lambda key: collections.Counter(
+        r.get(key) or "unknown" for r in results)
+    line = lambda counts: ", ".join("`%s` (%d)" % kv
+                                    for kv in sorted(counts.items()))
+    return ("Runs by learner-defaults fingerprint: %s. By commit: %s.\n" %
+            (line(count("learner_defaults")) or "none",
+             line(count("code")) or "none"))
 
 
 def table2_tasks(config):
@@ -545,6 +559,7 @@ def write(folder, config, results, references, datasets, seconds, runs_done,
                   "defaults: `%s`." % json.dumps(config["agent_overrides"],
                                                 sort_keys=True))
                  if config.get("agent_overrides") else "")]
+    parts.append(provenance(results))
     if datasets:
         parts.append("## Datasets\n\n" + markdown_table(
             ["task", "episodes", "successful", "D_E"],

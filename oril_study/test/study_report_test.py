@@ -131,6 +131,14 @@ class StudyReport(unittest.TestCase):
         self.assertIn("| ORIL_P | 30.0 +/- 0.0 (1) | - |", text)
         self.assertIn("| box | 112 | 30 (27%) | 12 |", text)
 
+    def test_the_report_names_the_defaults_and_the_code_of_its_runs(self):
+        results = [dict(run("table2", "box", "ORIL_P", seed, 30.0),
+                        learner_defaults="abc", code=code)
+                   for seed, code in ((0, "1234"), (1, "1234"), (2, None))]
+        self.assertEqual(study_report.provenance(results),
+                         "Runs by learner-defaults fingerprint: `abc` (3). "
+                         "By commit: `1234` (2), `unknown` (1).\n")
+
 
 if __name__ == "__main__":
     rostest.rosrun("oril_study", "study_report", StudyReport, sys.argv)
