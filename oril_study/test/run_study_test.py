@@ -46,10 +46,15 @@ class RunRecords(unittest.TestCase):
         self.dataset = os.path.join(self.work, "datasets", "box_state")
         os.makedirs(os.path.join(self.dataset, "data", "bags"))
         self.mark_dataset(base_seed=0)
-        bag = lambda i: os.path.join(self.dataset, "data", "bags",
-                                     "episode_%04d.bag" % i)
         self.split = os.path.join(self.work, "splits", "box")
         os.makedirs(self.split)
+        self.write_split("20261222T065432")
+
+    def write_split(self, run):
+        """split.json of episodes recorded by run `run` (their ids hold it:
+        <task>_<run>_<index>_s<seed>)."""
+        bag = lambda i: os.path.join(self.dataset, "data", "bags",
+                                     "box_%s_%05d_s%d.bag" % (run, i, i))
         with open(os.path.join(self.split, "split.json"), "w") as f:
             json.dump({"demos": [bag(0), bag(1)],
                        "unlabeled": [bag(2), bag(3), bag(4)]}, f)
@@ -91,6 +96,22 @@ class RunRecords(unittest.TestCase):
         self.assertIsNone(study.finished(self.job("box_BC_all_s0",
                                                   agent="BC_all")))
         self.assertFalse(os.path.exists(os.path.join(self.work, "runs")))
+
+    def test_a_record_holds_on_a_dataset_recorded_again(self):
+        # Another machine records the same episodes at another time: the
+        # record still counts. Other episodes in the split do not.
+        probe = self.study()
+        self.write_records([self.record(probe, self.job())])
+        self.write_split("20270101T000000")
+        self.assertEqual(self.study().finished(self.job())["score"], 7.5)
+        with open(os.path.join(self.split, "split.json")) as f:
+            listing = json.load(f)
+        listing["demos"][0] = listing["demos"][0].replace("00000_s0",
+                                                          "00009_s9")
+        with open(os.path.join(self.split, "split.json"), "w") as f:
+            json.dump(listing, f)
+        with self.assertRaisesRegex(run_study.StudyError, "other split"):
+            self.study().finished(self.job())
 
     def test_a_work_folder_result_comes_before_a_record(self):
         probe = self.study()
