@@ -113,6 +113,35 @@ class RunRecords(unittest.TestCase):
         with self.assertRaisesRegex(run_study.StudyError, "other split"):
             self.study().finished(self.job())
 
+    def test_a_split_of_two_datasets_lists_them_by_content(self):
+        # Table 3's splits add a low-quality dataset's bags; the record must
+        # not depend on where either folder sits.
+        for name, kind in (("a_lowq", "zzz"), ("z_state", "aaa")):
+            folder = os.path.join(self.work, "datasets", name)
+            os.makedirs(os.path.join(folder, "data", "bags"))
+            with open(os.path.join(folder, "generated.json"), "w") as f:
+                json.dump({"settings": {"task": "box", "kind": kind}}, f)
+        bag = lambda name, i: os.path.join(self.work, "datasets", name, "data",
+                                           "bags", "box_r_%05d_s%d.bag" % (i, i))
+        with open(os.path.join(self.split, "split.json"), "w") as f:
+            json.dump({"demos": [bag("z_state", 0)],
+                       "unlabeled": [bag("z_state", 1), bag("a_lowq", 2)]}, f)
+        kinds = [d["kind"] for d in self.study().run_settings(self.job())[
+            "datasets"]]
+        self.assertEqual(kinds, ["aaa", "zzz"])
+
+    def test_a_dataset_without_recorded_settings_is_named(self):
+        with open(os.path.join(self.dataset, "generated.json"), "w") as f:
+            json.dump({"seconds": 1.0}, f)  # an older run_study's marker
+        with self.assertRaisesRegex(run_study.StudyError,
+                                    "box_state has no recorded settings"):
+            self.study().run_settings(self.job())
+        with open(os.path.join(self.dataset, "generated.json"), "w") as f:
+            f.write('{"settings": ')  # cut short
+        with self.assertRaisesRegex(run_study.StudyError,
+                                    "generated.json cannot be read"):
+            self.study().run_settings(self.job())
+
     def test_a_work_folder_result_comes_before_a_record(self):
         probe = self.study()
         self.write_records([self.record(probe, self.job())])
@@ -133,6 +162,12 @@ class RunRecords(unittest.TestCase):
              "reward_keys \\[\\], the config asks for"),
             (self.record(probe, self.job(), settings=None),
              "other every setting \\(none recorded\\)"),
+            # The simulator's settings file changed since.
+            (self.record(probe, self.job(), settings=dict(
+                probe.run_settings(self.job()), files=dict(
+                    probe.run_settings(self.job())["files"],
+                    **{"sim.yaml": "0" * 16}))),
+             "other files than"),
         ]
         for record, message in refused:
             self.write_records([record])
