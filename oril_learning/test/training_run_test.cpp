@@ -17,6 +17,7 @@
 
 #include "oril_learning/core/agent.h"
 #include "oril_learning/core/policy.h"
+#include "oril_learning/core/resume_settings.h"
 #include "oril_learning/ros/annotated_bag.h"
 #include "oril_learning/ros/bag_converter.h"
 #include "oril_learning/ros/bag_dataset.h"
@@ -193,6 +194,67 @@ TEST_F(TrainingRunTest, InterruptedRunResumesToTheSameWeights) {
   EXPECT_EQ(resumed, reference);
   EXPECT_EQ(ReadAll(dir_ + "/run/policy/" + kPolicyWeightsFile),
             ReadAll(dir_ + "/reference/policy/" + kPolicyWeightsFile));
+}
+
+// A checkpoint trained under one learning rate is not continued under
+// another: the error names the setting and the file that holds the old one.
+TEST_F(TrainingRunTest, ResumeUnderOtherLearningSettingsIsRefused) {
+  const AgentConfig config = AgentConfigFromYaml(kTinyAgent);
+  {
+    TrainingRun first(Options(3), config, data_);
+    ASSERT_TRUE(first.Run({}));
+  }
+  AgentConfig faster = config;
+  faster.crr.learning_rate *= 10;
+  try {
+    TrainingRun second(Options(6), faster, data_);
+    FAIL() << "resumed under another crr.learning_rate";
+  } catch (const std::runtime_error& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find("crr.learning_rate"), std::string::npos) << what;
+    EXPECT_NE(what.find("resolved_config.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("--fresh"), std::string::npos) << what;
+  }
+  // The refused attempt left the run as it was: the old settings resume.
+  TrainingRun again(Options(6), config, data_);
+  EXPECT_EQ(again.resumed_from(), 3);
+  // --fresh starts over in the same folder under the new settings.
+  TrainingOptions fresh = Options(6);
+  fresh.resume = false;
+  TrainingRun restarted(fresh, faster, data_);
+  EXPECT_EQ(restarted.resumed_from(), 0);
+}
+
+// What may change on a resume without changing what is learned: the budget
+// and the thread counts.
+TEST_F(TrainingRunTest, ResumeWithALongerBudgetAndOtherThreadsIsAllowed) {
+  const AgentConfig config = AgentConfigFromYaml(kTinyAgent);
+  {
+    TrainingRun first(Options(3), config, data_);
+    ASSERT_TRUE(first.Run({}));
+  }
+  AgentConfig threaded = config;
+  threaded.update_threads = 2;
+  TrainingRun longer(Options(6), threaded, data_);
+  EXPECT_EQ(longer.resumed_from(), 3);
+  EXPECT_TRUE(longer.Run({}));
+}
+
+TEST(ChangedLearningSettings, NamesEachChangedAddedOrRemovedSetting) {
+  const std::string before =
+      "agent: ORIL_P\nseed: 0\nupdate_threads: 0\n"
+      "network: {cnn_channels: [16, 32], atoms: 51}\n"
+      "crr: {learning_rate: 0.0003}\ntraining: {steps: 100}\n";
+  const std::string now =
+      "agent: ORIL_P\nseed: 0\nupdate_threads: 2\n"
+      "network: {cnn_channels: [16, 64], atoms: 51}\n"
+      "crr: {learning_rate: 0.0003, n_step: 5}\ntraining: {steps: 900}\n";
+  EXPECT_EQ(ChangedLearningSettings(before, now),
+            (std::vector<std::string>{"network.cnn_channels: [16, 32] -> "
+                                      "[16, 64]",
+                                      "crr.n_step: (absent) -> 5"}));
+  EXPECT_TRUE(ChangedLearningSettings(before, before).empty());
+  EXPECT_THROW(ChangedLearningSettings("a: [", now), std::runtime_error);
 }
 
 TEST_F(TrainingRunTest, MissingOutputDirIsRefused) {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -16,6 +17,7 @@
 #include "oril_learning/core/csv_field.h"
 #include "oril_learning/core/dataset_config.h"
 #include "oril_learning/core/distributed.h"
+#include "oril_learning/core/resume_settings.h"
 #include "oril_learning/core/reward_diagnostics.h"
 
 namespace oril_learning {
@@ -28,6 +30,7 @@ constexpr char kCheckpointNew[] = "checkpoint.new";
 constexpr char kCheckpointOld[] = "checkpoint.old";
 constexpr char kMetricsFile[] = "metrics.csv";
 constexpr char kMetricsHeader[] = "step,metric,value";
+constexpr char kResolvedConfigFile[] = "resolved_config.yaml";
 
 void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream file(path);
@@ -185,6 +188,7 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
           out.string() + "' (a shared folder, or a copy)");
     }
   }
+  CheckResumedSettings(out.string());
   if (!primary_) return;  // rank 0 alone writes the run folder
   if (resumed_from_ > 0) {
     TruncateMetrics(out / kMetricsFile, resumed_from_);
@@ -205,8 +209,47 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
     resolved += "distributed:\n  world_size: " +
                 std::to_string(parallel_->world_size()) + "\n";
   }
-  WriteText(out / "resolved_config.yaml", resolved);
+  WriteText(out / kResolvedConfigFile, resolved);
   WriteText(out / "dataset_report.yaml", DatasetReport(*data_));
+}
+
+void TrainingRun::CheckResumedSettings(const std::string& out_dir) const {
+  // Every rank reads the folder it resumed from (a shared one, or a copy
+  // with or without this file), then all refuse together: a rank that threw
+  // alone would leave the others waiting in the next collective.
+  const fs::path out(out_dir);
+  std::string refusal;
+  const fs::path earlier = out / kResolvedConfigFile;
+  std::ifstream in(earlier);
+  if (resumed_from_ > 0 && in) {
+    const std::string text(std::istreambuf_iterator<char>(in), {});
+    std::vector<std::string> changes;
+    try {
+      changes = ChangedLearningSettings(text, AgentConfigToYaml(config_));
+    } catch (const std::runtime_error& error) {
+      changes = {std::string("cannot compare: ") + error.what()};
+    }
+    if (!changes.empty()) {
+      refusal = "'" + earlier.string() + "': the checkpoint at update " +
+                std::to_string(resumed_from_) +
+                " was trained with other learning settings (";
+      for (size_t i = 0; i < changes.size(); ++i) {
+        refusal += (i ? "; " : "") + changes[i];
+      }
+      refusal +=
+          "). Resume with that file's settings, or start a new run "
+          "(another output_dir, or `train --fresh` / resume: false)";
+    }
+  }
+  const bool any = parallel_ ? parallel_->Max(refusal.empty() ? 0 : 1) != 0
+                             : !refusal.empty();
+  if (!any) return;
+  if (refusal.empty()) {
+    refusal = "distributed: another rank's checkpoint in '" + out.string() +
+              "' was trained with other learning settings (its log names "
+              "them)";
+  }
+  throw std::runtime_error(refusal);
 }
 
 void TrainingRun::ExportPolicy(const std::string& dir) const {
