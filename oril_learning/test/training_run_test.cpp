@@ -205,24 +205,55 @@ TEST_F(TrainingRunTest, ResumeUnderOtherLearningSettingsIsRefused) {
     ASSERT_TRUE(first.Run({}));
   }
   AgentConfig faster = config;
-  faster.crr.learning_rate *= 10;
+  faster.crr.learning_rate = 0.001;
   try {
     TrainingRun second(Options(6), faster, data_);
     FAIL() << "resumed under another crr.learning_rate";
   } catch (const std::runtime_error& error) {
     const std::string what = error.what();
     EXPECT_NE(what.find("crr.learning_rate"), std::string::npos) << what;
-    EXPECT_NE(what.find("resolved_config.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("checkpoint/settings.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("0.0003 -> 0.001"), std::string::npos) << what;
     EXPECT_NE(what.find("--fresh"), std::string::npos) << what;
   }
   // The refused attempt left the run as it was: the old settings resume.
   TrainingRun again(Options(6), config, data_);
   EXPECT_EQ(again.resumed_from(), 3);
-  // --fresh starts over in the same folder under the new settings.
+  // --fresh starts over in the same folder under the new settings, and drops
+  // the old checkpoint at once: a fresh run killed before its first save
+  // must not leave the old weights to be resumed under the new settings.
   TrainingOptions fresh = Options(6);
   fresh.resume = false;
   TrainingRun restarted(fresh, faster, data_);
   EXPECT_EQ(restarted.resumed_from(), 0);
+  EXPECT_FALSE(fs::exists(dir_ + "/run/checkpoint"));
+  TrainingRun after_kill(Options(6), faster, data_);
+  EXPECT_EQ(after_kill.resumed_from(), 0);
+}
+
+// The settings travel inside the checkpoint folder, so they describe the
+// checkpoint whatever happens to resolved_config.yaml.
+TEST_F(TrainingRunTest, CheckpointHoldsItsSettings) {
+  const AgentConfig config = AgentConfigFromYaml(kTinyAgent);
+  {
+    TrainingRun first(Options(3), config, data_);
+    ASSERT_TRUE(first.Run({}));
+  }
+  EXPECT_EQ(ReadAll(dir_ + "/run/checkpoint/settings.yaml"),
+            AgentConfigToYaml(config));
+  fs::remove(dir_ + "/run/resolved_config.yaml");
+  AgentConfig other = config;
+  other.seed += 1;
+  EXPECT_THROW(TrainingRun(Options(6), other, data_), std::runtime_error);
+  // A truncated settings file is named as unreadable, not as a change.
+  { std::ofstream(dir_ + "/run/checkpoint/settings.yaml") << ""; }
+  try {
+    TrainingRun broken(Options(6), config, data_);
+    FAIL() << "resumed with an empty settings.yaml";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("unreadable"), std::string::npos)
+        << error.what();
+  }
 }
 
 // What may change on a resume without changing what is learned: the budget
@@ -248,13 +279,39 @@ TEST(ChangedLearningSettings, NamesEachChangedAddedOrRemovedSetting) {
   const std::string now =
       "agent: ORIL_P\nseed: 0\nupdate_threads: 2\n"
       "network: {cnn_channels: [16, 64], atoms: 51}\n"
-      "crr: {learning_rate: 0.0003, n_step: 5}\ntraining: {steps: 900}\n";
+      "crr: {learning_rate: 0.0003, weights: exp}\ntraining: {steps: 900}\n";
   EXPECT_EQ(ChangedLearningSettings(before, now),
             (std::vector<std::string>{"network.cnn_channels: [16, 32] -> "
                                       "[16, 64]",
-                                      "crr.n_step: (absent) -> 5"}));
+                                      "crr.weights: (absent) -> exp"}));
   EXPECT_TRUE(ChangedLearningSettings(before, before).empty());
+  EXPECT_EQ(
+      ChangedLearningSettings("agent: BC_all\nseed: 0\n", "agent: BC_all\n"),
+      std::vector<std::string>{"seed: 0 -> (absent)"});
   EXPECT_THROW(ChangedLearningSettings("a: [", now), std::runtime_error);
+  EXPECT_THROW(ChangedLearningSettings("", now), std::runtime_error);
+}
+
+TEST(ChangedLearningSettings, ComparesNumbersByValue) {
+  EXPECT_TRUE(ChangedLearningSettings("crr: {learning_rate: 0.0003}",
+                                      "crr: {learning_rate: "
+                                      "0.00029999999999999997}")
+                  .empty());
+  EXPECT_EQ(
+      ChangedLearningSettings("crr: {learning_rate: 0.00029999999999999997}",
+                              "crr: {learning_rate: 0.001}"),
+      std::vector<std::string>{"crr.learning_rate: 0.0003 -> 0.001"});
+}
+
+// Runs made before crr.n_step existed had one-step targets: they resume
+// under n_step 1 and are refused under 5.
+TEST(ChangedLearningSettings, OlderRunsHadOneStepTargets) {
+  EXPECT_TRUE(ChangedLearningSettings("crr: {discount: 0.99}",
+                                      "crr: {discount: 0.99, n_step: 1}")
+                  .empty());
+  EXPECT_EQ(ChangedLearningSettings("crr: {discount: 0.99}",
+                                    "crr: {discount: 0.99, n_step: 5}"),
+            std::vector<std::string>{"crr.n_step: 1 -> 5"});
 }
 
 TEST_F(TrainingRunTest, MissingOutputDirIsRefused) {

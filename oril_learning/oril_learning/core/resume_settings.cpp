@@ -2,6 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -15,9 +18,37 @@ const std::set<std::string>& FreeOnResume() {
   return keys;
 }
 
+// Settings added after runs were made without them, with the value those
+// runs had: a one-step critic before crr.n_step existed.
+const std::map<std::string, std::string>& ImpliedInOlderRuns() {
+  static const std::map<std::string, std::string> keys = {{"crr.n_step", "1"}};
+  return keys;
+}
+
+bool AsNumber(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  *value = std::strtod(text.c_str(), &end);
+  return *end == '\0';
+}
+
+// The shortest text that reads back as the same double: 0.0003, not
+// yaml-cpp's 0.00029999999999999997.
+std::string Shortest(double value) {
+  char text[32];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof(text), "%.*g", digits, value);
+    if (std::strtod(text, nullptr) == value) break;
+  }
+  return text;
+}
+
 std::string Flow(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "(absent)";
-  if (node.IsScalar()) return node.Scalar();
+  if (node.IsScalar()) {
+    double value;
+    return AsNumber(node.Scalar(), &value) ? Shortest(value) : node.Scalar();
+  }
   YAML::Emitter out;
   out << YAML::Flow << node;
   return out.c_str();
@@ -40,17 +71,29 @@ void Compare(const YAML::Node& before, const YAML::Node& now,
     for (const auto& entry : now) visit(entry.first.Scalar());
     return;
   }
-  const std::string a = Flow(before), b = Flow(now);
+  const auto implied = ImpliedInOlderRuns().find(path);
+  const std::string a =
+      !before.IsDefined() && implied != ImpliedInOlderRuns().end()
+          ? implied->second
+          : Flow(before);
+  const std::string b = Flow(now);
   if (a != b) changes->push_back(path + ": " + a + " -> " + b);
 }
 
-YAML::Node Parse(const std::string& text, const char* which) {
+YAML::Node ParseMap(const std::string& text, const char* which) {
+  YAML::Node node;
   try {
-    return YAML::Load(text);
+    node = YAML::Load(text);
   } catch (const YAML::Exception& error) {
     throw std::runtime_error(std::string("the ") + which +
-                             " resolved config is not YAML: " + error.what());
+                             " settings are not YAML: " + error.what());
   }
+  if (!node.IsMap()) {
+    throw std::runtime_error(std::string("the ") + which +
+                             " settings are not a YAML map (empty or "
+                             "truncated?)");
+  }
+  return node;
 }
 
 }  // namespace
@@ -58,7 +101,8 @@ YAML::Node Parse(const std::string& text, const char* which) {
 std::vector<std::string> ChangedLearningSettings(const std::string& before,
                                                  const std::string& now) {
   std::vector<std::string> changes;
-  Compare(Parse(before, "earlier"), Parse(now, "new"), "", true, &changes);
+  Compare(ParseMap(before, "earlier"), ParseMap(now, "new"), "", true,
+          &changes);
   return changes;
 }
 

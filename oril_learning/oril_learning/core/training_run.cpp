@@ -31,14 +31,28 @@ constexpr char kCheckpointOld[] = "checkpoint.old";
 constexpr char kMetricsFile[] = "metrics.csv";
 constexpr char kMetricsHeader[] = "step,metric,value";
 constexpr char kResolvedConfigFile[] = "resolved_config.yaml";
+// The learning settings a checkpoint was trained with, inside its folder so
+// that it moves with the checkpoint (renames, the .old repair, copies).
+constexpr char kCheckpointSettingsFile[] = "settings.yaml";
 
+// Writes a temporary file, then renames it: a crash or a full disk never
+// leaves a half-written file under the real name.
 void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream file(path);
-  file << text;
-  if (!file.flush()) {
-    throw std::runtime_error("cannot write '" + path.string() +
-                             "' (disk full?)");
+  const fs::path partial = path.string() + ".tmp";
+  {
+    std::ofstream file(partial);
+    file << text;
+    if (!file.flush()) {
+      throw std::runtime_error("cannot write '" + path.string() +
+                               "' (disk full?)");
+    }
   }
+  fs::rename(partial, path);
+}
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 // Keeps the metrics rows up to `step`: after a crash, rows logged past the
@@ -163,15 +177,25 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
       MakeAgent(config_, std::shared_ptr<const Dataset>(data_, &data_->dataset),
                 parallel_);
 
+  if (primary_ && !options_.resume) {
+    // A fresh run drops the old checkpoint now, not at its first save: a run
+    // killed before that would otherwise leave the old weights beside the
+    // new resolved_config.yaml.
+    for (const char* dir : {kCheckpointDir, kCheckpointOld, kCheckpointNew}) {
+      fs::remove_all(out / dir);
+    }
+  }
   // A crash between the renames of SaveCheckpoint leaves only .old.
   if (primary_ && !fs::exists(out / kCheckpointDir) &&
       fs::exists(out / kCheckpointOld)) {
     fs::rename(out / kCheckpointOld, out / kCheckpointDir);
   }
   if (parallel_) parallel_->Barrier();  // rank 0 has repaired the folder
+  bool loaded = false;
   if (options_.resume && fs::exists(out / kCheckpointDir / kCheckpointFile)) {
     agent_->LoadCheckpoint((out / kCheckpointDir).string());
     resumed_from_ = agent_->step();
+    loaded = true;
   }
   if (parallel_) {
     // -min = max of -x: one collective tells whether all ranks agree.
@@ -188,7 +212,7 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
           out.string() + "' (a shared folder, or a copy)");
     }
   }
-  CheckResumedSettings(out.string());
+  CheckResumedSettings(out.string(), loaded);
   if (!primary_) return;  // rank 0 alone writes the run folder
   if (resumed_from_ > 0) {
     TruncateMetrics(out / kMetricsFile, resumed_from_);
@@ -213,41 +237,49 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
   WriteText(out / "dataset_report.yaml", DatasetReport(*data_));
 }
 
-void TrainingRun::CheckResumedSettings(const std::string& out_dir) const {
-  // Every rank reads the folder it resumed from (a shared one, or a copy
-  // with or without this file), then all refuse together: a rank that threw
-  // alone would leave the others waiting in the next collective.
+void TrainingRun::CheckResumedSettings(const std::string& out_dir,
+                                       bool loaded) const {
+  // Every rank reads the checkpoint it loaded (a shared folder, or a copy),
+  // then all refuse together: a rank that threw alone would leave the
+  // others waiting in the next collective.
   const fs::path out(out_dir);
+  // Checkpoints written before settings.yaml existed are described by the
+  // run folder's resolved_config.yaml.
+  fs::path earlier = out / kCheckpointDir / kCheckpointSettingsFile;
+  if (!fs::exists(earlier)) earlier = out / kResolvedConfigFile;
   std::string refusal;
-  const fs::path earlier = out / kResolvedConfigFile;
-  std::ifstream in(earlier);
-  if (resumed_from_ > 0 && in) {
-    const std::string text(std::istreambuf_iterator<char>(in), {});
-    std::vector<std::string> changes;
+  if (loaded && fs::exists(earlier)) {
+    const std::string where = "'" + earlier.string() + "'";
     try {
-      changes = ChangedLearningSettings(text, AgentConfigToYaml(config_));
-    } catch (const std::runtime_error& error) {
-      changes = {std::string("cannot compare: ") + error.what()};
-    }
-    if (!changes.empty()) {
-      refusal = "'" + earlier.string() + "': the checkpoint at update " +
-                std::to_string(resumed_from_) +
-                " was trained with other learning settings (";
-      for (size_t i = 0; i < changes.size(); ++i) {
-        refusal += (i ? "; " : "") + changes[i];
+      const std::vector<std::string> changes = ChangedLearningSettings(
+          ReadText(earlier), AgentConfigToYaml(config_));
+      if (!changes.empty()) {
+        refusal = where + ": the checkpoint at update " +
+                  std::to_string(resumed_from_) +
+                  " was trained with other learning settings (checkpoint's "
+                  "-> this run's: ";
+        for (size_t i = 0; i < changes.size(); ++i) {
+          refusal += (i ? "; " : "") + changes[i];
+        }
+        refusal +=
+            "). Resume with the checkpoint's settings, or start a new run "
+            "(another output_dir, or `train --fresh` / training.resume: "
+            "false)";
       }
-      refusal +=
-          "). Resume with that file's settings, or start a new run "
-          "(another output_dir, or `train --fresh` / resume: false)";
+    } catch (const std::runtime_error& error) {
+      refusal = where + " is unreadable (" + error.what() +
+                "), so the checkpoint's learning settings are unknown; "
+                "restore it, or start a new run (`train --fresh`)";
     }
   }
   const bool any = parallel_ ? parallel_->Max(refusal.empty() ? 0 : 1) != 0
                              : !refusal.empty();
   if (!any) return;
   if (refusal.empty()) {
-    refusal = "distributed: another rank's checkpoint in '" + out.string() +
-              "' was trained with other learning settings (its log names "
-              "them)";
+    refusal =
+        "distributed: another rank refused to resume the checkpoint in '" +
+        out.string() +
+        "' under these learning settings (rank 0's log names them)";
   }
   throw std::runtime_error(refusal);
 }
@@ -260,6 +292,8 @@ void TrainingRun::SaveCheckpoint() {
   const fs::path out(options_.output_dir);
   fs::remove_all(out / kCheckpointNew);
   agent_->SaveCheckpoint((out / kCheckpointNew).string());
+  WriteText(out / kCheckpointNew / kCheckpointSettingsFile,
+            AgentConfigToYaml(config_));
   fs::remove_all(out / kCheckpointOld);
   if (fs::exists(out / kCheckpointDir)) {
     fs::rename(out / kCheckpointDir, out / kCheckpointOld);

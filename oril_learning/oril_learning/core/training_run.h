@@ -115,9 +115,9 @@ class TrainingRun {
   bool is_primary() const { return primary_; }
 
  private:
-  // Refuses (on every rank) to resume a checkpoint under other learning
-  // settings than the resolved_config.yaml of the run that wrote it.
-  void CheckResumedSettings(const std::string& out_dir) const;
+  // Refuses (on every rank) to continue a loaded checkpoint under other
+  // learning settings than it was trained with (its settings.yaml).
+  void CheckResumedSettings(const std::string& out_dir, bool loaded) const;
   void SaveCheckpoint();
   // The agent's artifact plus options_.artifact_dataset_yaml.
   void ExportPolicy(const std::string& dir) const;
