@@ -19,6 +19,7 @@
 #include "oril_learning/core/dataset_config.h"
 #include "oril_learning/core/networks.h"
 #include "oril_learning/core/policy.h"
+#include "oril_learning/core/torch_runtime.h"
 #include "test_data.h"
 
 namespace oril_learning {
@@ -322,6 +323,33 @@ INSTANTIATE_TEST_SUITE_P(
                       ResumeCase{"ORIL_T", Schedule::kTwoPhase, false},
                       ResumeCase{"ORIL_R", Schedule::kJoint, true},
                       ResumeCase{"BC_all", Schedule::kJoint, false}));
+
+// update_threads 0 (auto) takes a second thread, except where one was
+// measured faster: a learned reward that reads the camera over an n-step
+// window.
+TEST(UpdateThreads, AutoKeepsOneThreadForACameraRewardOverAWindow) {
+  const int intra_op = at::get_num_threads();
+  at::set_num_threads(1);
+  const int both = UsableCores() >= 2 ? 2 : 1;
+  AgentConfig config = TinyConfig("ORIL_P");
+  config.update_threads = 0;
+  config.crr.n_step = 5;
+  EXPECT_EQ(MakeAgent(config, PixelData())->update_threads(), 1);
+  EXPECT_EQ(MakeAgent(config, PointData())->update_threads(), both);
+  AgentConfig proprio_reward = config;
+  proprio_reward.reward.observation_keys = {"proprio"};
+  EXPECT_EQ(MakeAgent(proprio_reward, PixelData())->update_threads(), both);
+  AgentConfig one_step = config;
+  one_step.crr.n_step = 1;
+  EXPECT_EQ(MakeAgent(one_step, PixelData())->update_threads(), both);
+  AgentConfig ground_truth = config;
+  ground_truth.agent = "CRR_GT";
+  EXPECT_EQ(MakeAgent(ground_truth, PixelData())->update_threads(), both);
+  AgentConfig forced = config;
+  forced.update_threads = 2;
+  EXPECT_EQ(MakeAgent(forced, PixelData())->update_threads(), 2);
+  at::set_num_threads(intra_op);
+}
 
 // update_threads 2 runs the rewards, the TD target and the reward model's
 // step beside the critic and policy step: the same numbers as one thread,

@@ -84,6 +84,9 @@ class Agent {
   // Data-parallel runs: how this rank's sampling pools were sharded, one
   // line per pool; empty in a single-process run.
   virtual std::vector<std::string> ShardNotes() const = 0;
+
+  // Threads one Step() runs on (update_threads, with 0 resolved): 1 or 2.
+  virtual int update_threads() const { return 1; }
 };
 
 // The learned reward R_target(s_{t+1}) of every transition t of one episode

@@ -52,11 +52,19 @@ class CrrAgent : public AgentBase {
     source_ = SourceOf(kind_);
     // 0 = auto: a second thread in a single process when each of the two
     // threads has a core of its own for its intra-op threads (`train` of
-    // ORIL_P 1.60x on an idle 2-core machine, no loss beside other load:
-    // README, "Both cores"); one with ranks.
+    // ORIL_P 1.68x on an idle 2-core machine, no loss beside other load:
+    // README, "Both cores"); one with ranks. One, too, when a learned reward
+    // reads the camera over an n-step window: its CNN then runs on n images
+    // per transition, blocks of 100+ MB that glibc maps and unmaps on every
+    // update, and two threads faulting them in at once were 2.7x slower
+    // than one (README, "Both cores").
     int threads = config.update_threads;
     if (threads == 0) {
-      threads = world_size_ == 1 && 2 * at::get_num_threads() <= UsableCores()
+      const bool windowed_image_reward =
+          source_ == RewardSource::kLearned && config.crr.n_step > 1 &&
+          RewardObservationSpec(dataset_->spec(), config.reward).has_image();
+      threads = world_size_ == 1 && !windowed_image_reward &&
+                        2 * at::get_num_threads() <= UsableCores()
                     ? 2
                     : 1;
     }
@@ -278,6 +286,8 @@ class CrrAgent : public AgentBase {
     CheckObservations(observations);
     return reward_->Reward(Prepare(observations), /*use_target=*/true);
   }
+
+  int update_threads() const override { return concurrent_ ? 2 : 1; }
 
   double FlopsPerStep() const override {
     const CrrConfig& crr = config_.crr;
