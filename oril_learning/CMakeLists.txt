@@ -49,6 +49,7 @@ add_library(${PROJECT_NAME}_core
   oril_learning/core/reward_model.cpp
   oril_learning/core/sharding.cpp
   oril_learning/core/step_alignment.cpp
+  oril_learning/core/text_file.cpp
   oril_learning/core/torch_runtime.cpp
   oril_learning/core/training_config.cpp
   oril_learning/core/training_run.cpp

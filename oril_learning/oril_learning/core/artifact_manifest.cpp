@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "oril_learning/core/text_file.h"
+
 namespace oril_learning {
 namespace {
 
@@ -150,16 +152,11 @@ void WriteManifest(const std::string& dir,
     listed[name] = {{"bytes", fs::file_size(path)},
                     {"sha256", FileSha256Hex(path.string())}};
   }
-  const fs::path target = fs::path(dir) / kManifestFile;
-  const std::string temporary = target.string() + ".tmp";
-  {
-    std::ofstream out(temporary);
-    out << json({{"format_version", kManifestFormatVersion}, {"files", listed}})
-               .dump(2)
-        << "\n";
-    if (!out) throw std::runtime_error("cannot write '" + temporary + "'");
-  }
-  fs::rename(temporary, target);
+  WriteTextFileAtomically(
+      (fs::path(dir) / kManifestFile).string(),
+      json({{"format_version", kManifestFormatVersion}, {"files", listed}})
+              .dump(2) +
+          "\n");
 }
 
 void VerifyManifest(const std::string& dir,

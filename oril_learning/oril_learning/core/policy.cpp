@@ -10,12 +10,12 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 
 #include "oril_learning/core/artifact_manifest.h"
 #include "oril_learning/core/dataset_config.h"
 #include "oril_learning/core/network_input.h"
+#include "oril_learning/core/text_file.h"
 #include "oril_learning/core/torch_runtime.h"
 
 namespace oril_learning {
@@ -66,14 +66,6 @@ void WriteFile(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
   if (!out) throw std::runtime_error("cannot write '" + path + "'");
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 at::Tensor FloatTensor(const std::vector<float>& values) {
@@ -258,7 +250,7 @@ Policy::Policy(const std::string& dir, const std::string& device, uint64_t seed)
   const std::filesystem::path base(dir);
   const std::string spec_path = (base / kPolicySpecFile).string();
   const std::string weights_path = (base / kPolicyWeightsFile).string();
-  spec_ = PolicySpecFromJson(ReadFile(spec_path), spec_path);
+  spec_ = PolicySpecFromJson(ReadTextFile(spec_path), spec_path);
   const int64_t action_size = static_cast<int64_t>(spec_.action_names.size());
   try {
     encoder_ = ObservationEncoder(spec_.observation, spec_.network);

@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -19,6 +18,7 @@
 #include "oril_learning/core/distributed.h"
 #include "oril_learning/core/resume_settings.h"
 #include "oril_learning/core/reward_diagnostics.h"
+#include "oril_learning/core/text_file.h"
 
 namespace oril_learning {
 namespace {
@@ -35,26 +35,6 @@ constexpr char kResolvedConfigFile[] = "resolved_config.yaml";
 // that it moves with the checkpoint (renames, the .old repair, copies).
 constexpr char kCheckpointSettingsFile[] = "settings.yaml";
 
-// Writes a temporary file, then renames it: a crash or a full disk never
-// leaves a half-written file under the real name.
-void WriteText(const fs::path& path, const std::string& text) {
-  const fs::path partial = path.string() + ".tmp";
-  {
-    std::ofstream file(partial);
-    file << text;
-    if (!file.flush()) {
-      throw std::runtime_error("cannot write '" + path.string() +
-                               "' (disk full?)");
-    }
-  }
-  fs::rename(partial, path);
-}
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 // Keeps the metrics rows up to `step`: after a crash, rows logged past the
 // last checkpoint would otherwise appear twice once the run resumes.
 void TruncateMetrics(const fs::path& path, int64_t step) {
@@ -67,7 +47,7 @@ void TruncateMetrics(const fs::path& path, int64_t step) {
     if (std::stoll(line.substr(0, line.find(','))) <= step) kept += line + "\n";
   }
   in.close();
-  WriteText(path, kept);
+  WriteTextFileAtomically(path.string(), kept);
 }
 
 std::string DatasetReport(const CachedDataset& data) {
@@ -217,7 +197,8 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
   if (resumed_from_ > 0) {
     TruncateMetrics(out / kMetricsFile, resumed_from_);
   } else {
-    WriteText(out / kMetricsFile, std::string(kMetricsHeader) + "\n");
+    WriteTextFileAtomically((out / kMetricsFile).string(),
+                            std::string(kMetricsHeader) + "\n");
   }
   YAML::Emitter schedule;
   schedule << YAML::BeginMap;
@@ -233,8 +214,9 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
     resolved += "distributed:\n  world_size: " +
                 std::to_string(parallel_->world_size()) + "\n";
   }
-  WriteText(out / kResolvedConfigFile, resolved);
-  WriteText(out / "dataset_report.yaml", DatasetReport(*data_));
+  WriteTextFileAtomically((out / kResolvedConfigFile).string(), resolved);
+  WriteTextFileAtomically((out / "dataset_report.yaml").string(),
+                          DatasetReport(*data_));
 }
 
 void TrainingRun::CheckResumedSettings(const std::string& out_dir,
@@ -252,7 +234,7 @@ void TrainingRun::CheckResumedSettings(const std::string& out_dir,
     const std::string where = "'" + earlier.string() + "'";
     try {
       const std::vector<std::string> changes = ChangedLearningSettings(
-          ReadText(earlier), AgentConfigToYaml(config_));
+          ReadTextFile(earlier.string()), AgentConfigToYaml(config_));
       if (!changes.empty()) {
         refusal = where + ": the checkpoint at update " +
                   std::to_string(resumed_from_) +
@@ -292,8 +274,9 @@ void TrainingRun::SaveCheckpoint() {
   const fs::path out(options_.output_dir);
   fs::remove_all(out / kCheckpointNew);
   agent_->SaveCheckpoint((out / kCheckpointNew).string());
-  WriteText(out / kCheckpointNew / kCheckpointSettingsFile,
-            AgentConfigToYaml(config_));
+  WriteTextFileAtomically(
+      (out / kCheckpointNew / kCheckpointSettingsFile).string(),
+      AgentConfigToYaml(config_));
   fs::remove_all(out / kCheckpointOld);
   if (fs::exists(out / kCheckpointDir)) {
     fs::rename(out / kCheckpointDir, out / kCheckpointOld);
@@ -405,7 +388,7 @@ void TrainingRun::WriteAnnotations(const AnnotationCallback& on_annotation) {
       }
       csv << '\n';
     }
-    WriteText(dir / (e.id + ".csv"), csv.str());
+    WriteTextFileAtomically((dir / (e.id + ".csv")).string(), csv.str());
     EpisodeRewards rewards;
     rewards.unlabeled = e.label == EpisodeLabel::kUnlabeled;
     rewards.outcome = e.outcome;
@@ -424,9 +407,9 @@ void TrainingRun::WriteAnnotations(const AnnotationCallback& on_annotation) {
             << (e.length > 1 ? sum / (e.length - 1) : 0.0) << '\n';
     if (on_annotation) on_annotation(annotation);
   }
-  WriteText(dir / "summary.csv", summary.str());
-  WriteText(
-      dir / kRewardDiagnosticsFile,
+  WriteTextFileAtomically((dir / "summary.csv").string(), summary.str());
+  WriteTextFileAtomically(
+      (dir / kRewardDiagnosticsFile).string(),
       RewardDiagnosticsToJson(ComputeRewardDiagnostics(diagnostic_input)) +
           "\n");
 }

@@ -1,0 +1,30 @@
+#include "oril_learning/core/text_file.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace oril_learning {
+
+std::string ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteTextFileAtomically(const std::string& path, const std::string& text) {
+  const std::string partial = path + ".tmp";
+  {
+    std::ofstream out(partial, std::ios::binary);
+    out << text;
+    if (!out.flush()) {
+      throw std::runtime_error("cannot write '" + path + "' (disk full?)");
+    }
+  }
+  std::filesystem::rename(partial, path);
+}
+
+}  // namespace oril_learning

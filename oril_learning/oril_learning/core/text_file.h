@@ -1,0 +1,17 @@
+// Whole-file text I/O for run folders and artifacts.
+#pragma once
+
+#include <string>
+
+namespace oril_learning {
+
+// The file's bytes; std::runtime_error "cannot read '<path>'" if it cannot
+// be opened.
+std::string ReadTextFile(const std::string& path);
+
+// Writes `<path>.tmp`, then renames it to `path`: a crash or a full disk
+// never leaves a half-written file under the real name. Throws
+// std::runtime_error naming `path`.
+void WriteTextFileAtomically(const std::string& path, const std::string& text);
+
+}  // namespace oril_learning
