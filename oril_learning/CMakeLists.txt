@@ -33,6 +33,7 @@ add_library(${PROJECT_NAME}_core
   oril_learning/core/artifact_manifest.cpp
   oril_learning/core/augmentation.cpp
   oril_learning/core/bc_agent.cpp
+  oril_learning/core/block_cache.cpp
   oril_learning/core/clipped_adam.cpp
   oril_learning/core/config.cpp
   oril_learning/core/crr_agent.cpp
@@ -201,6 +202,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_core_test
     test/agent_test.cpp
     test/background_task_test.cpp
+    test/block_cache_test.cpp
     test/clipped_adam_test.cpp
     test/config_test.cpp
     test/dataset_config_test.cpp

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,23 @@ double PeakRssMiB() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: KiB
+}
+
+// Page faults of the process so far (the kernel's minor faults: a page
+// handed back and touched again).
+long PageFaults() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_minflt;
+}
+
+// --block-cache: the settings to measure, in order.
+std::vector<bool> BlockCacheSettings(const std::string& choice) {
+  if (choice == "on") return {true};
+  if (choice == "off") return {false};
+  if (choice == "both") return {false, true};
+  throw std::invalid_argument("--block-cache must be on, off or both, got '" +
+                              choice + "'");
 }
 
 // GFLOP/s of a square float matrix product on the current thread setting.
@@ -83,6 +101,10 @@ int main(int argc, char** argv) {
       "--update-threads", update_threads,
       "CRR update threads (1 | 2; 2: %sgemm of a 2-thread sgemm); with "
       "--config: overrides the config's");
+  std::string block_cache = "on";
+  app.add_option("--block-cache", block_cache,
+                 "keep freed blocks >= 1 MB (on | off | both: off, then on, "
+                 "and the ratio; --config: on | off)");
   TrainingLoopModeOptions loop;
   app.add_option("--config", loop.config,
                  "training config: time the real loop on its dataset");
@@ -103,6 +125,12 @@ int main(int argc, char** argv) {
       // replaces only the agent.
       if (agents_option->count()) loop.agents = agents;
       if (update_threads_option->count()) loop.update_threads = update_threads;
+      const std::vector<bool> cache = BlockCacheSettings(block_cache);
+      if (cache.size() != 1) {
+        std::fprintf(stderr, "--block-cache both: synthetic mode only\n");
+        return 2;
+      }
+      loop.block_cache = cache.front();
       loop.warmup = warmup;
       return RunTrainingLoopMode(loop);
     }
@@ -121,8 +149,10 @@ int main(int argc, char** argv) {
     std::printf("sgemm %ldx%ldx%ld on %d BLAS thread(s): %.1f GFLOP/s\n",
                 kSgemmSize, kSgemmSize, kSgemmSize, sgemm_runtime.blas_threads,
                 sgemm);
-    std::printf("%-7s %-7s %9s %10s %8s %8s %9s\n", "input", "agent", "steps/s",
-                "GFLOP/step", "GFLOP/s", "%sgemm", "RSS MiB");
+    const std::vector<bool> cache_settings = BlockCacheSettings(block_cache);
+    std::printf("%-7s %-7s %5s %9s %10s %8s %8s %12s %9s\n", "input", "agent",
+                "cache", "steps/s", "GFLOP/step", "GFLOP/s", "%sgemm",
+                "faults/step", "RSS MiB");
     for (const std::string& input : inputs) {
       const bool pixels = input == "pixels";
       if (!pixels && input != "state") {
@@ -132,23 +162,37 @@ int main(int argc, char** argv) {
       const auto dataset = BenchmarkDataset(pixels, 20, 50);
       const int steps = pixels ? pixel_steps : state_steps;
       for (const std::string& agent_name : agents) {
-        AgentConfig config;
-        config.agent = agent_name;
-        config.runtime = runtime;
-        config.update_threads = update_threads;
-        config.crr.n_step = n_step;
-        config.network_preset = preset;
-        config.network = NetworkPreset(preset, "--preset");
-        auto agent = MakeAgent(config, dataset);
-        for (int i = 0; i < warmup; ++i) agent->Step();
-        const auto start = std::chrono::steady_clock::now();
-        for (int i = 0; i < steps; ++i) agent->Step();
-        const double rate = steps / Seconds(start);
-        const double gflop = agent->FlopsPerStep() / 1e9;
-        std::printf("%-7s %-7s %9.2f %10.3f %8.2f %7.1f%% %9.0f\n",
-                    input.c_str(), agent->name().c_str(), rate, gflop,
-                    gflop * rate, 100.0 * gflop * rate / sgemm, PeakRssMiB());
-        std::fflush(stdout);
+        double rate_without_cache = 0.0;
+        for (const bool cache : cache_settings) {
+          AgentConfig config;
+          config.agent = agent_name;
+          config.runtime = runtime;
+          config.runtime.block_cache = cache;
+          config.update_threads = update_threads;
+          config.crr.n_step = n_step;
+          config.network_preset = preset;
+          config.network = NetworkPreset(preset, "--preset");
+          auto agent = MakeAgent(config, dataset);
+          for (int i = 0; i < warmup; ++i) agent->Step();
+          const long faults_before = PageFaults();
+          const auto start = std::chrono::steady_clock::now();
+          for (int i = 0; i < steps; ++i) agent->Step();
+          const double rate = steps / Seconds(start);
+          const double faults =
+              static_cast<double>(PageFaults() - faults_before) / steps;
+          const double gflop = agent->FlopsPerStep() / 1e9;
+          std::printf("%-7s %-7s %5s %9.2f %10.3f %8.2f %7.1f%% %12.0f %9.0f\n",
+                      input.c_str(), agent->name().c_str(),
+                      cache ? "on" : "off", rate, gflop, gflop * rate,
+                      100.0 * gflop * rate / sgemm, faults, PeakRssMiB());
+          if (!cache) rate_without_cache = rate;
+          if (cache && rate_without_cache > 0.0) {
+            std::printf("%-7s %-7s block cache on / off: %.2fx\n",
+                        input.c_str(), agent->name().c_str(),
+                        rate / rate_without_cache);
+          }
+          std::fflush(stdout);
+        }
       }
     }
   } catch (const std::exception& error) {

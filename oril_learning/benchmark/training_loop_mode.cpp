@@ -100,6 +100,7 @@ int RunTrainingLoopMode(const TrainingLoopModeOptions& options) {
     config.agent = name;
     if (options.update_threads >= 0)
       config.update_threads = options.update_threads;
+    config.runtime.block_cache = options.block_cache;
     const double update = UpdateOnlyRate(config, dataset, options);
     training.output_dir = (scratch / name).string();
     const LoopTimes loop = RealLoop(config, data, training);

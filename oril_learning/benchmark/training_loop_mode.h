@@ -19,6 +19,7 @@ struct TrainingLoopModeOptions {
   int loop_steps = 600;             // steps of the real loop
   int warmup = 3;                   // untimed update-only steps first
   int update_threads = -1;          // -1 = the config's update_threads
+  bool block_cache = true;          // RuntimeOptions::block_cache
 };
 
 // Prints the table; returns the process exit code.

@@ -327,24 +327,23 @@ INSTANTIATE_TEST_SUITE_P(
 // update_threads 0 (auto) takes a second thread, except where one was
 // measured faster: a learned reward that reads the camera over an n-step
 // window.
-TEST(UpdateThreads, AutoKeepsOneThreadForACameraRewardOverAWindow) {
+TEST(UpdateThreads, AutoTakesBothCoresInOneProcessOnStateAndPixels) {
   const int intra_op = at::get_num_threads();
   at::set_num_threads(1);
   const int both = UsableCores() >= 2 ? 2 : 1;
   AgentConfig config = TinyConfig("ORIL_P");
   config.update_threads = 0;
   config.crr.n_step = 5;
-  EXPECT_EQ(MakeAgent(config, PixelData())->update_threads(), 1);
+  // A camera reward over a 5-step window too: the block cache keeps its
+  // large blocks (block_cache.h).
+  EXPECT_EQ(MakeAgent(config, PixelData())->update_threads(), both);
   EXPECT_EQ(MakeAgent(config, PointData())->update_threads(), both);
-  AgentConfig proprio_reward = config;
-  proprio_reward.reward.observation_keys = {"proprio"};
-  EXPECT_EQ(MakeAgent(proprio_reward, PixelData())->update_threads(), both);
-  AgentConfig one_step = config;
-  one_step.crr.n_step = 1;
-  EXPECT_EQ(MakeAgent(one_step, PixelData())->update_threads(), both);
   AgentConfig ground_truth = config;
   ground_truth.agent = "CRR_GT";
   EXPECT_EQ(MakeAgent(ground_truth, PixelData())->update_threads(), both);
+  AgentConfig one = config;
+  one.update_threads = 1;
+  EXPECT_EQ(MakeAgent(one, PixelData())->update_threads(), 1);
   AgentConfig forced = config;
   forced.update_threads = 2;
   EXPECT_EQ(MakeAgent(forced, PixelData())->update_threads(), 2);

@@ -53,18 +53,13 @@ class CrrAgent : public AgentBase {
     // 0 = auto: a second thread in a single process when each of the two
     // threads has a core of its own for its intra-op threads (`train` of
     // ORIL_P 1.68x on an idle 2-core machine, no loss beside other load:
-    // README, "Both cores"); one with ranks. One, too, when a learned reward
-    // reads the camera over an n-step window: its CNN then runs on n images
-    // per transition, blocks of 100+ MB that glibc maps and unmaps on every
-    // update, and two threads faulting them in at once were 2.7x slower
-    // than one (README, "Both cores").
+    // README, "Both cores"); one with ranks. With pixels this relies on the
+    // block cache (RuntimeOptions::block_cache): without it, two threads
+    // faulting in the 100+ MB blocks of a camera reward over an n-step
+    // window were 0.36x one thread.
     int threads = config.update_threads;
     if (threads == 0) {
-      const bool windowed_image_reward =
-          source_ == RewardSource::kLearned && config.crr.n_step > 1 &&
-          RewardObservationSpec(dataset_->spec(), config.reward).has_image();
-      threads = world_size_ == 1 && !windowed_image_reward &&
-                        2 * at::get_num_threads() <= UsableCores()
+      threads = world_size_ == 1 && 2 * at::get_num_threads() <= UsableCores()
                     ? 2
                     : 1;
     }

@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "oril_learning/core/block_cache.h"
+
 namespace oril_learning {
 namespace {
 
@@ -29,7 +31,8 @@ BlasSetThreads FindOpenBlasSetThreads() {
 // to the process's history, so whether they do is luck: `train` of ORIL_P on
 // the demo's dataset spent 18% of its time in page faults and ran at half
 // the benchmark's rate (README "Performance"). Fixed thresholds keep the
-// blocks of one update (tens of MB with pixels) in the process.
+// small blocks in the process; tensors of >= 1 MB come from the block cache
+// (block_cache.h), since a second thread's arena cannot keep them.
 constexpr int kMmapThreshold = 64 << 20;   // [bytes] larger blocks: mmap
 constexpr int kTrimThreshold = 512 << 20;  // [bytes] free heap top kept
 
@@ -82,6 +85,7 @@ c10::Device ConfigureRuntime(const RuntimeOptions& options) {
   }
   const c10::Device device = ParseDevice(options.device);
   RetainFreedMemory();
+  UseBlockCache(options.block_cache);
   at::set_num_threads(options.intra_op_threads);
   if (options.blas_threads > 0) {
     if (BlasSetThreads set_threads = FindOpenBlasSetThreads()) {

@@ -20,6 +20,9 @@ struct RuntimeOptions {
   int intra_op_threads = 1;
   // OpenBLAS threads [count, >= 1, or 0 = leave as is]. Default 1.
   int blas_threads = 1;
+  // Keep freed tensor blocks of >= 1 MB for reuse (block_cache.h) instead of
+  // handing them back to the kernel. Process-wide. Default on.
+  bool block_cache = true;
 };
 
 // Parses a device name; throws std::invalid_argument naming the parameter
@@ -27,9 +30,9 @@ struct RuntimeOptions {
 c10::Device ParseDevice(const std::string& name,
                         const std::string& parameter = "device");
 
-// Applies thread counts and the allocator settings (throws
-// std::invalid_argument on counts < 1, naming the option) and returns the
-// parsed device.
+// Applies thread counts and the allocator settings (the block cache and
+// glibc's thresholds) and returns the parsed device. Throws
+// std::invalid_argument on counts < 1, naming the option.
 c10::Device ConfigureRuntime(const RuntimeOptions& options);
 
 // Cores this process may run on: its affinity mask (taskset, a container's
