@@ -102,9 +102,11 @@ int main(int argc, char** argv) {
       "CRR update threads (1 | 2; 2: %sgemm of a 2-thread sgemm); with "
       "--config: overrides the config's");
   std::string block_cache = "on";
-  app.add_option("--block-cache", block_cache,
-                 "keep freed blocks >= 1 MB (on | off | both: off, then on, "
-                 "and the ratio; --config: on | off)");
+  app.add_option(
+      "--block-cache", block_cache,
+      "keep freed blocks >= 1 MB (on | off | both: off, then on, "
+      "and the ratio, where the RSS column is the peak of both; --config: "
+      "on | off)");
   TrainingLoopModeOptions loop;
   app.add_option("--config", loop.config,
                  "training config: time the real loop on its dataset");

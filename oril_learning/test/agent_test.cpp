@@ -325,8 +325,8 @@ INSTANTIATE_TEST_SUITE_P(
                       ResumeCase{"BC_all", Schedule::kJoint, false}));
 
 // update_threads 0 (auto) takes a second thread, except where one was
-// measured faster: a learned reward that reads the camera over an n-step
-// window.
+// measured faster: without the block cache, a learned reward that reads the
+// camera over an n-step window.
 TEST(UpdateThreads, AutoTakesBothCoresInOneProcessOnStateAndPixels) {
   const int intra_op = at::get_num_threads();
   at::set_num_threads(1);
@@ -341,6 +341,10 @@ TEST(UpdateThreads, AutoTakesBothCoresInOneProcessOnStateAndPixels) {
   AgentConfig ground_truth = config;
   ground_truth.agent = "CRR_GT";
   EXPECT_EQ(MakeAgent(ground_truth, PixelData())->update_threads(), both);
+  AgentConfig uncached = config;
+  uncached.runtime.block_cache = false;
+  EXPECT_EQ(MakeAgent(uncached, PixelData())->update_threads(), 1);
+  EXPECT_EQ(MakeAgent(uncached, PointData())->update_threads(), both);
   AgentConfig one = config;
   one.update_threads = 1;
   EXPECT_EQ(MakeAgent(one, PixelData())->update_threads(), 1);

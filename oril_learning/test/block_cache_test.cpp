@@ -20,18 +20,24 @@ namespace {
 
 constexpr size_t kMiB = size_t{1} << 20;
 
-// Installs the cache for one test and restores LibTorch's default after.
+// Turns the cache on for one test, empty, and restores its setting after.
 class BlockCacheTest : public ::testing::Test {
  protected:
   void SetUp() override {
+    was_in_use_ = BlockCacheInUse();
     UseBlockCache(true);
     BlockCache::Process().ReleaseCached();
   }
   void TearDown() override {
     BlockCache::Process().ReleaseCached();
-    UseBlockCache(false);
+    BlockCache::Process().set_max_cached_bytes(
+        BlockCache::kDefaultMaxCachedBytes);
+    UseBlockCache(was_in_use_);
   }
   static BlockCacheStats Stats() { return BlockCache::Process().stats(); }
+
+ private:
+  bool was_in_use_ = false;
 };
 
 TEST(BlockCacheSizeClass, RoundsUpByAtMostAnEighth) {
@@ -71,48 +77,65 @@ TEST_F(BlockCacheTest, SmallBlocksGoToMallocUncached) {
 }
 
 TEST_F(BlockCacheTest, KeepsNoMoreThanItsBound) {
-  // Blocks are never touched, so they cost address space, not memory.
-  const size_t gib = size_t{1} << 30;
+  BlockCache::Process().set_max_cached_bytes(5 * kMiB);
   std::vector<c10::DataPtr> blocks;
   for (int i = 0; i < 3; ++i) {
-    blocks.push_back(BlockCache::Process().allocate(gib));
+    blocks.push_back(BlockCache::Process().allocate(2 * kMiB));
   }
-  blocks.clear();
-  EXPECT_LE(Stats().cached_bytes,
-            static_cast<int64_t>(BlockCache::kMaxCachedBytes));
-  EXPECT_GT(Stats().cached_bytes, 0);
+  blocks.clear();  // 6 MiB freed: one block goes back to the system
+  EXPECT_EQ(Stats().cached_bytes, static_cast<int64_t>(4 * kMiB));
   EXPECT_EQ(Stats().live_bytes, 0);
+  BlockCache::Process().set_max_cached_bytes(kMiB);  // trims at once
+  EXPECT_EQ(Stats().cached_bytes, 0);
 }
 
 TEST_F(BlockCacheTest, FreesBlocksOfTheDefaultAllocatorThroughTheRawApi) {
-  // oneDNN allocates and frees through the raw API: a block made before
-  // the cache was installed may be freed after.
+  // oneDNN allocates and frees through the raw API of whichever allocator
+  // is installed at the time.
   c10::Allocator* fallback = c10::GetDefaultCPUAllocator();
   void* small = fallback->raw_allocate(100);
   void* large = fallback->raw_allocate(8 * kMiB);
   const BlockCacheStats before = Stats();
   BlockCache::Process().raw_deallocate(small);
   BlockCache::Process().raw_deallocate(large);
+  EXPECT_EQ(Stats().foreign_frees, before.foreign_frees + 2);
   EXPECT_EQ(Stats().cached_bytes, before.cached_bytes) << "not ours to keep";
-  // And a block of the cache freed through the raw API is kept.
+  // A block of the cache freed through the raw API is kept.
   void* ours = BlockCache::Process().raw_allocate(8 * kMiB);
   BlockCache::Process().raw_deallocate(ours);
+  EXPECT_EQ(Stats().foreign_frees, before.foreign_frees + 2);
   EXPECT_GE(Stats().cached_bytes, static_cast<int64_t>(8 * kMiB));
 }
 
-TEST(BlockCacheSwitch, ConfigureRuntimeInstallsAndRemovesIt) {
+TEST_F(BlockCacheTest, TurningItOffBypassesItAndStillFreesItsBlocks) {
+  // A raw block of the cache, alive while caching is turned off.
+  void* block = c10::GetCPUAllocator()->raw_allocate(8 * kMiB);
+  UseBlockCache(false);
+  EXPECT_FALSE(BlockCacheInUse());
+  EXPECT_EQ(c10::GetCPUAllocator(), &BlockCache::Process()) << "stays";
+  const BlockCacheStats before = Stats();
+  c10::GetCPUAllocator()->raw_deallocate(block);
+  EXPECT_EQ(Stats().live_bytes, before.live_bytes - int64_t{8 << 20});
+  EXPECT_EQ(Stats().cached_bytes, 0) << "off: back to the system";
+  // New blocks come from malloc, untracked.
+  { at::Tensor tensor = at::empty({int64_t{4} << 20}, at::kFloat); }
+  EXPECT_EQ(Stats().misses, before.misses);
+  EXPECT_EQ(Stats().cached_bytes, 0);
+  UseBlockCache(true);
+  EXPECT_TRUE(BlockCacheInUse());
+}
+
+TEST(BlockCacheSwitch, ConfigureRuntimeTurnsItOnAndOff) {
+  const bool was_in_use = BlockCacheInUse();
   RuntimeOptions options;
   options.block_cache = false;
   ConfigureRuntime(options);
   EXPECT_FALSE(BlockCacheInUse());
-  EXPECT_EQ(c10::GetCPUAllocator(), c10::GetDefaultCPUAllocator());
-  at::Tensor made_without = at::empty({int64_t{2} << 20}, at::kFloat);
   options.block_cache = true;
   ConfigureRuntime(options);
   EXPECT_TRUE(BlockCacheInUse());
   EXPECT_EQ(c10::GetCPUAllocator(), &BlockCache::Process());
-  made_without = at::Tensor();  // freed by the allocator that made it
-  UseBlockCache(false);
+  UseBlockCache(was_in_use);
 }
 
 // 64x64 images, so that an update's blocks (images over a 5-step window,
@@ -166,7 +189,6 @@ TEST(BlockCacheNumbers, AnUpdateGivesTheSameNumbersWithAndWithoutIt) {
   EXPECT_GT(BlockCache::Process().stats().hits, hits_before)
       << "the update never reused a block: the test does not exercise it";
   BlockCache::Process().ReleaseCached();
-  UseBlockCache(false);
 }
 
 }  // namespace

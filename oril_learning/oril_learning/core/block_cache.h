@@ -16,6 +16,7 @@
 
 #include <c10/core/Allocator.h>
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -26,22 +27,27 @@
 namespace oril_learning {
 
 struct BlockCacheStats {
-  int64_t hits = 0;          // large allocations served from the cache
-  int64_t misses = 0;        // large allocations taken from the system
-  int64_t cached_bytes = 0;  // free blocks held now
-  int64_t live_bytes = 0;    // large blocks in use now
-  int64_t peak_bytes = 0;    // most of cached + live at any time
+  int64_t hits = 0;           // large allocations served from the cache
+  int64_t misses = 0;         // large allocations taken from the system
+  int64_t foreign_frees = 0;  // raw frees of blocks the cache did not make
+  int64_t cached_bytes = 0;   // free blocks held now
+  int64_t live_bytes = 0;     // large blocks in use now
+  int64_t peak_bytes = 0;     // most of cached + live at any time
 };
 
 // One per process (Process()): a block's deleter is a plain function, so it
-// cannot name the cache the block came from.
+// cannot name the cache the block came from. Installed as LibTorch's CPU
+// allocator once and never removed; "off" makes it pass every request to
+// malloc (bypass), so that no block is ever freed by an allocator other than
+// the one that made it. (oneDNN frees through whichever allocator is
+// installed when it frees.)
 class BlockCache final : public c10::Allocator {
  public:
   // Blocks below this go to malloc uncached (glibc keeps them well).
   static constexpr size_t kMinCachedBytes = size_t{1} << 20;
-  // Free blocks beyond this go back to the system. A pixel update with
-  // 5-step targets holds about 1 GB at its peak.
-  static constexpr size_t kMaxCachedBytes = size_t{2} << 30;
+  // Default bound of the free blocks kept. A pixel update with 5-step
+  // targets holds about 1 GB at its peak.
+  static constexpr size_t kDefaultMaxCachedBytes = size_t{2} << 30;
 
   // The process's cache (never destroyed: tensors may be freed at exit).
   static BlockCache& Process();
@@ -49,14 +55,24 @@ class BlockCache final : public c10::Allocator {
   BlockCache(const BlockCache&) = delete;
   BlockCache& operator=(const BlockCache&) = delete;
 
+  // Blocks below kMinCachedBytes (and every block while bypassed) carry
+  // c10::free_cpu as their deleter, not raw_deleter(): the lookup a shared
+  // deleter needs would put a lock on every small free. No CPU code in
+  // LibTorch 1.13 compares the two, and raw_deleter() frees both kinds.
   c10::DataPtr allocate(size_t bytes) const override;
-  // Frees blocks of this cache and, for the raw API, blocks of LibTorch's
-  // default allocator (what it allocated before the cache was installed).
+  // Frees blocks of this cache and, for the raw API, any other block of
+  // c10::alloc_cpu (LibTorch's default allocator, the bypass).
   c10::DeleterFnPtr raw_deleter() const override;
 
   BlockCacheStats stats() const;
   // Returns every free block to the system.
   void ReleaseCached();
+  // Free blocks beyond `bytes` go back to the system (trimmed at once).
+  void set_max_cached_bytes(size_t bytes);
+  // true: every new block from malloc, uncached (freed blocks of the cache
+  // go back to the system); false: cache as usual.
+  void set_bypass(bool bypass);
+  bool bypassed() const { return bypass_; }
 
   // The size class a request of `bytes` is rounded up to (>= bytes; at
   // most 1/8 above it, so one class serves requests that differ a little).
@@ -66,19 +82,24 @@ class BlockCache final : public c10::Allocator {
   BlockCache() = default;
   void Free(void* block) const;
   static void FreeBlock(void* block);  // the deleter: Process().Free
-  void TrackLiveLocked(void* block, size_t size) const;
-  void TrimLocked() const;
+  void TrackLive(void* block, size_t size) const;  // under mutex_
+  // Takes free blocks beyond the bound out of the cache (under mutex_);
+  // the caller frees them after unlocking.
+  std::vector<void*> TakeExcess() const;
+  void ReleaseFree() const;  // ReleaseCached, for allocate()
 
+  std::atomic<bool> bypass_{false};
+  std::atomic<size_t> max_cached_bytes_{kDefaultMaxCachedBytes};
   mutable std::mutex mutex_;
   mutable std::map<size_t, std::vector<void*>> free_;  // by size class
   mutable std::unordered_map<void*, size_t> live_;     // block -> class
   mutable BlockCacheStats stats_;
 };
 
-// Makes the process's cache LibTorch's CPU allocator (true) or LibTorch's
-// default allocator again (false). Either way, every block is freed by the
-// allocator that made it, so switching at any time is safe.
+// Installs the process's cache as LibTorch's CPU allocator (the first call)
+// and turns caching on (true) or off (false, the bypass). Safe at any time.
 void UseBlockCache(bool enabled);
+// True when the cache is LibTorch's CPU allocator and not bypassed.
 bool BlockCacheInUse();
 
 }  // namespace oril_learning

@@ -53,13 +53,19 @@ class CrrAgent : public AgentBase {
     // 0 = auto: a second thread in a single process when each of the two
     // threads has a core of its own for its intra-op threads (`train` of
     // ORIL_P 1.68x on an idle 2-core machine, no loss beside other load:
-    // README, "Both cores"); one with ranks. With pixels this relies on the
-    // block cache (RuntimeOptions::block_cache): without it, two threads
-    // faulting in the 100+ MB blocks of a camera reward over an n-step
-    // window were 0.36x one thread.
+    // README, "Both cores"); one with ranks. One, too, without the block
+    // cache (RuntimeOptions::block_cache) when a learned reward reads the
+    // camera over an n-step window: two threads faulting in its 100+ MB
+    // blocks were 0.36x one thread; with the cache they are 1.27x.
     int threads = config.update_threads;
     if (threads == 0) {
-      threads = world_size_ == 1 && 2 * at::get_num_threads() <= UsableCores()
+      const bool windowed_image_reward =
+          source_ == RewardSource::kLearned && config.crr.n_step > 1 &&
+          RewardObservationSpec(dataset_->spec(), config.reward).has_image();
+      const bool blocks_kept =
+          config.runtime.block_cache || !windowed_image_reward;
+      threads = world_size_ == 1 && blocks_kept &&
+                        2 * at::get_num_threads() <= UsableCores()
                     ? 2
                     : 1;
     }
