@@ -46,28 +46,7 @@ std::shared_ptr<const Dataset> PointData() {
 
 // A small dataset with proprio and a 16x16 image.
 std::shared_ptr<const Dataset> PixelData() {
-  ObservationSpec spec;
-  spec.vector_keys = {{"proprio", 4}};
-  spec.image_key = "camera";
-  spec.image_height = 16;
-  spec.image_width = 16;
-  DatasetBuilder builder(spec, testing::ActionNames(2));
-  for (int e = 0; e < 6; ++e) {
-    builder.BeginEpisode(
-        "pix_" + std::to_string(e),
-        e < 2 ? EpisodeLabel::kDemonstration : EpisodeLabel::kUnlabeled);
-    for (int t = 0; t < 12; ++t) {
-      StepObservation observation;
-      observation.vectors["proprio"] = {0.1f * t, 0.2f * e, -0.1f * t, 1.0f};
-      observation.image.resize(16 * 16 * 3);
-      for (size_t i = 0; i < observation.image.size(); ++i) {
-        observation.image[i] = static_cast<uint8_t>((i * 7 + t * 13 + e) % 256);
-      }
-      builder.AddStep(observation, {0.1f * e, -0.05f * t}, 0.1f * t);
-    }
-    builder.EndEpisode();
-  }
-  return std::make_shared<Dataset>(builder.Build());
+  return std::make_shared<Dataset>(testing::CameraDataset(16, 6, 12));
 }
 
 class EveryAgent : public ::testing::TestWithParam<std::string> {};

@@ -141,28 +141,7 @@ TEST(BlockCacheSwitch, ConfigureRuntimeTurnsItOnAndOff) {
 // 64x64 images, so that an update's blocks (images over a 5-step window,
 // activations) are above the cache's threshold.
 std::shared_ptr<const Dataset> CameraData() {
-  ObservationSpec spec;
-  spec.vector_keys = {{"proprio", 4}};
-  spec.image_key = "camera";
-  spec.image_height = 64;
-  spec.image_width = 64;
-  DatasetBuilder builder(spec, testing::ActionNames(2));
-  for (int e = 0; e < 4; ++e) {
-    builder.BeginEpisode(
-        "camera_" + std::to_string(e),
-        e < 2 ? EpisodeLabel::kDemonstration : EpisodeLabel::kUnlabeled);
-    for (int t = 0; t < 10; ++t) {
-      StepObservation observation;
-      observation.vectors["proprio"] = {0.1f * t, 0.2f * e, -0.1f * t, 1.0f};
-      observation.image.resize(64 * 64 * 3);
-      for (size_t i = 0; i < observation.image.size(); ++i) {
-        observation.image[i] = static_cast<uint8_t>((i * 7 + t * 13 + e) % 256);
-      }
-      builder.AddStep(observation, {0.1f * e, -0.05f * t}, 0.1f * t);
-    }
-    builder.EndEpisode();
-  }
-  return std::make_shared<Dataset>(builder.Build());
+  return std::make_shared<Dataset>(testing::CameraDataset(64, 4, 10));
 }
 
 TEST(BlockCacheNumbers, AnUpdateGivesTheSameNumbersWithAndWithoutIt) {

@@ -3,6 +3,8 @@
 #define ORIL_LEARNING_TEST_TEST_DATA_H_
 
 #include <algorithm>
+#include <cstddef>
+#include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
@@ -77,6 +79,34 @@ inline Dataset PointDataset(int demos, int good_unlabeled, int bad_unlabeled,
       builder.AddStep({{{"position", {x}}}, {}}, {a},
                       next > kPointGoal ? 1.0f : 0.0f);
       x = next;
+    }
+    builder.EndEpisode();
+  }
+  return builder.Build();
+}
+
+// Proprio (4-d) and a side x side camera: `episodes` episodes of `length`
+// steps, the first two demonstrations; the image is a pattern that changes
+// with the step and the episode.
+inline Dataset CameraDataset(int side, int episodes, int length) {
+  ObservationSpec spec;
+  spec.vector_keys = {{"proprio", 4}};
+  spec.image_key = "camera";
+  spec.image_height = side;
+  spec.image_width = side;
+  DatasetBuilder builder(spec, ActionNames(2));
+  for (int e = 0; e < episodes; ++e) {
+    builder.BeginEpisode(
+        "pix_" + std::to_string(e),
+        e < 2 ? EpisodeLabel::kDemonstration : EpisodeLabel::kUnlabeled);
+    for (int t = 0; t < length; ++t) {
+      StepObservation observation;
+      observation.vectors["proprio"] = {0.1f * t, 0.2f * e, -0.1f * t, 1.0f};
+      observation.image.resize(static_cast<size_t>(side) * side * 3);
+      for (size_t i = 0; i < observation.image.size(); ++i) {
+        observation.image[i] = static_cast<uint8_t>((i * 7 + t * 13 + e) % 256);
+      }
+      builder.AddStep(observation, {0.1f * e, -0.05f * t}, 0.1f * t);
     }
     builder.EndEpisode();
   }
