@@ -125,8 +125,7 @@ TEST_F(BlockCacheTest, TurningItOffBypassesItAndStillFreesItsBlocks) {
   EXPECT_TRUE(BlockCacheInUse());
 }
 
-TEST(BlockCacheSwitch, ConfigureRuntimeTurnsItOnAndOff) {
-  const bool was_in_use = BlockCacheInUse();
+TEST_F(BlockCacheTest, ConfigureRuntimeTurnsItOnAndOff) {
   RuntimeOptions options;
   options.block_cache = false;
   ConfigureRuntime(options);
@@ -135,7 +134,6 @@ TEST(BlockCacheSwitch, ConfigureRuntimeTurnsItOnAndOff) {
   ConfigureRuntime(options);
   EXPECT_TRUE(BlockCacheInUse());
   EXPECT_EQ(c10::GetCPUAllocator(), &BlockCache::Process());
-  UseBlockCache(was_in_use);
 }
 
 // 64x64 images, so that an update's blocks (images over a 5-step window,

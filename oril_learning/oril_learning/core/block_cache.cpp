@@ -66,7 +66,7 @@ c10::DataPtr BlockCache::allocate(size_t bytes) const {
     block = c10::alloc_cpu(size);
   } catch (const c10::Error&) {
     // The free blocks of other sizes may be what the system is missing.
-    ReleaseFree();
+    ReleaseCached();
     block = c10::alloc_cpu(size);
   }
   std::lock_guard<std::mutex> lock(mutex_);
@@ -90,8 +90,6 @@ void BlockCache::TrackLive(void* block, size_t size) const {
         "allocator)");
   }
   stats_.live_bytes += static_cast<int64_t>(size);
-  stats_.peak_bytes =
-      std::max(stats_.peak_bytes, stats_.live_bytes + stats_.cached_bytes);
 }
 
 c10::DeleterFnPtr BlockCache::raw_deleter() const {
@@ -156,9 +154,7 @@ BlockCacheStats BlockCache::stats() const {
   return stats_;
 }
 
-void BlockCache::ReleaseCached() { ReleaseFree(); }
-
-void BlockCache::ReleaseFree() const {
+void BlockCache::ReleaseCached() const {
   std::map<size_t, std::vector<void*>> blocks;
   {
     std::lock_guard<std::mutex> lock(mutex_);

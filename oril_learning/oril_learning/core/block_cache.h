@@ -32,7 +32,6 @@ struct BlockCacheStats {
   int64_t foreign_frees = 0;  // raw frees of blocks the cache did not make
   int64_t cached_bytes = 0;   // free blocks held now
   int64_t live_bytes = 0;     // large blocks in use now
-  int64_t peak_bytes = 0;     // most of cached + live at any time
 };
 
 // One per process (Process()): a block's deleter is a plain function, so it
@@ -65,8 +64,9 @@ class BlockCache final : public c10::Allocator {
   c10::DeleterFnPtr raw_deleter() const override;
 
   BlockCacheStats stats() const;
-  // Returns every free block to the system.
-  void ReleaseCached();
+  // Returns every free block to the system (const like allocate(), which
+  // calls it when the system refuses a block).
+  void ReleaseCached() const;
   // Free blocks beyond `bytes` go back to the system (trimmed at once).
   void set_max_cached_bytes(size_t bytes);
   // true: every new block from malloc, uncached (freed blocks of the cache
@@ -86,7 +86,6 @@ class BlockCache final : public c10::Allocator {
   // Takes free blocks beyond the bound out of the cache (under mutex_);
   // the caller frees them after unlocking.
   std::vector<void*> TakeExcess() const;
-  void ReleaseFree() const;  // ReleaseCached, for allocate()
 
   std::atomic<bool> bypass_{false};
   std::atomic<size_t> max_cached_bytes_{kDefaultMaxCachedBytes};
