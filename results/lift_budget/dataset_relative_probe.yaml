@@ -2,9 +2,7 @@
 # dataset_sim_state.yaml without the absolute poses (object_poses, tool_pose);
 # the policy sees the joints, the tool's pose in the object's frame and the
 # object's position in the goal's. Not a default.
-# Dataset from simulator episode bags (oril_recorder layout), state-based:
-# proprioception + object poses. Paths are relative to this file unless
-# absolute; the demo pipeline writes its own copy with absolute globs.
+# The bags come from train's -d/-u, as run_study passes them.
 demonstrations:
   # Bags of demonstration episodes (globs or paths).
   bags: [demos/*.bag]
@@ -26,13 +24,11 @@ observation:
     # JointState fields, in order [rad, rad/s].
     fields: [position, velocity]
   transforms:
-    # Tool pose in the base frame from the recorded /tf [m, quat].
-    # The task's progress (simulator frames `object` and `goal`): where the
-    # tool is in the object's frame and the object in the goal's [m]. Only
-    # the translation (rotation: false): relative positions say how far the
-    # task is, not which episode it is (the train configs give the reward
-    # model these two only; README "Reward model").
+    # The tool's position in the object's frame and the object's in the
+    # goal's [m], the reward model's two keys as in dataset_sim_state.yaml.
     - {key: tool_in_object, parent: object, child: tool_frame, rotation: false}
+    # The same transform with its rotation [m, quat], for the grasp's yaw:
+    # the policy's only orientation input once the absolute poses are gone.
     - {key: tool_pose_in_object, parent: object, child: tool_frame}
     - {key: object_in_goal, parent: goal, child: object, rotation: false}
 action:

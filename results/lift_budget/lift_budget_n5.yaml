@@ -3,7 +3,8 @@
 # test with one-step targets. Only the CRR agents: the BC rows do not depend
 # on the critic targets (BC_pos 13%, BC_all 44% at 30000 updates, runs.csv).
 # base_seed 50000 = study.yaml's seed slot of lift, so the dataset is the
-# study's. README.md beside this file.
+# study's. README.md beside this file. run_study reads every key (its report
+# names the other experiments too); the rest is study.yaml's as it was.
 # The paper's experiments in simulation (oril_study/scripts/run_study).
 # Sized for a 2-core machine without a GPU: state-based observations, small
 # datasets and a short training budget; the pixel setting on one task with a
@@ -33,8 +34,8 @@ seeds: [0, 1, 2]
 # Updates per run; policy snapshots every snapshot_every updates. The
 # score of a run is the mean evaluation return over the snapshots of the
 # second half of training (step >= steps / 2), the paper's protocol.
-# 10000: the demo's budget, at which the head ablation's BC_pos imitates
-# reach and lift (results/head_ablation); the same for every agent.
+# 30000: 3x the study's 10000, for every agent alike; the snapshots at
+# 15000, 22500 and 30000 are scored.
 steps: 30000
 snapshot_every: 7500
 network: cpu
