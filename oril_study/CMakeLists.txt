@@ -38,8 +38,8 @@ target_link_libraries(evaluate_in_sim ${PROJECT_NAME}_sim_evaluation CLI11::CLI1
 
 catkin_install_python(PROGRAMS scripts/run_study
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-# The report module run_study imports from its own folder.
-install(FILES scripts/study_report.py
+# The report modules run_study imports from its own folder.
+install(FILES scripts/study_report.py scripts/study_stats.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS ${PROJECT_NAME}_sim_evaluation
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

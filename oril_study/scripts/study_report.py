@@ -7,6 +7,8 @@ import json
 import os
 import statistics
 
+import study_stats
+
 PAPER_CLAIMS = [
     ("beats_bc", "ORIL beats both BC baselines (Table 2)"),
     ("close_to_crr_gt", "ORIL comes close to CRR with the true reward "
@@ -319,118 +321,120 @@ def pixels(config, results):
     return markdown_table(header, rows)
 
 
-def standard_error(xs):
-    return statistics.stdev(xs) / len(xs) ** 0.5 if len(xs) > 1 else 0.0
-
-
-def noise_note(difference, groups):
-    """'' when |difference| exceeds two standard errors of the difference
-    (the seed means of `groups` combined), else a note saying it does not:
-    with 3 seeds a verdict inside the noise is not evidence either way."""
-    se = sum(standard_error(g) ** 2 for g in groups) ** 0.5
-    if se > 0 and abs(difference) <= 2 * se:
-        return (" — within noise (|difference| %.1f <= 2 standard errors, "
-                "%.1f)" % (abs(difference), 2 * se))
-    return ""
+def tested(verdict, text, test):
+    """A claim line: the verdict, its numbers and the test of its
+    difference. A "holds" or "partly" whose test does not reject a zero
+    difference at 5% is a direction, not a finding; a "does not hold" keeps
+    its wording, the test saying whether the data can tell."""
+    if verdict in ("holds", "partly") and not study_stats.beyond_noise(test):
+        verdict += " (in direction only, not significant)"
+    return "%s: %s (%s)" % (verdict, text, study_stats.describe(test))
 
 
 def claims(config, results):
-    """One line per claim: holds / does not hold / not measured, and by how
-    much. Means over seeds per task, then over tasks."""
+    """One line per claim: holds / does not hold / not measured, by how
+    much, and the significance test of that difference (study_stats: Welch's
+    t per task, and the mean of per-task differences with its own standard
+    error across tasks). Means over seeds per task, then over tasks."""
     lines = {}
     tasks = table2_tasks(config)
-    per_task = lambda agent: {
-        t: mean_or_none(scores(results, experiment="table2", task=t,
-                               agent=agent)) for t in tasks}
+    runs = lambda agent, task: scores(results, experiment="table2",
+                                      task=task, agent=agent)
+    per_task = lambda agent: {t: mean_or_none(runs(agent, t)) for t in tasks}
     oril, bc_all, bc_pos, gt = (per_task(a) for a in
                                 ("ORIL_P", "BC_all", "BC_pos", "CRR_GT"))
     both = [t for t in tasks if None not in (oril[t], bc_all[t], bc_pos[t])]
     if both:
+        better = {t: "BC_all" if bc_all[t] >= bc_pos[t] else "BC_pos"
+                  for t in both}
         wins = [t for t in both if oril[t] > max(bc_all[t], bc_pos[t])]
+        # Above both BC agents beyond noise: a per-task test against each.
+        significant = [t for t in both if all(
+            study_stats.beyond_noise(test) and test.estimate > 0
+            for test in (study_stats.difference(runs("ORIL_P", t),
+                                                runs(bc, t))
+                         for bc in ("BC_all", "BC_pos")))]
+        test = study_stats.mean_of_differences(
+            [(runs("ORIL_P", t), runs(better[t], t)) for t in both])
         margin = statistics.mean(oril[t] - max(bc_all[t], bc_pos[t])
                                  for t in both)
-        better_bc = [scores(results, experiment="table2", task=t,
-                            agent="BC_all" if bc_all[t] >= bc_pos[t]
-                            else "BC_pos") for t in both]
-        oril_runs = [scores(results, experiment="table2", task=t,
-                            agent="ORIL_P") for t in both]
-        lines["beats_bc"] = (
-            "%s: ORIL beats the better BC baseline on %d of %d tasks; mean "
-            "margin %+.1f return%s" % (
-                "holds" if len(wins) == len(both) else
-                "partly" if wins else "does not hold",
-                len(wins), len(both), margin,
-                noise_note(margin, oril_runs + better_bc)))
+        lines["beats_bc"] = tested(
+            "holds" if len(wins) == len(both) else
+            "partly" if wins else "does not hold",
+            "ORIL beats the better BC baseline on %d of %d tasks, above both "
+            "beyond noise on %d (%s); mean margin %+.1f return" % (
+                len(wins), len(both), len(significant),
+                ", ".join(significant) or "none", margin), test)
     ratio_tasks = [t for t in tasks if None not in (oril[t], gt[t])]
     if ratio_tasks:
         o = statistics.mean(oril[t] for t in ratio_tasks)
         g = statistics.mean(gt[t] for t in ratio_tasks)
+        pairs = [(runs("ORIL_P", t), runs("CRR_GT", t)) for t in ratio_tasks]
+        gap = study_stats.mean_of_differences(pairs)
+        # The verdict's own line: ORIL - 0.8 CRR_GT, mean over tasks.
+        k = len(ratio_tasks)
+        line = study_stats.contrast(
+            [term for a, b in pairs for term in ((1.0 / k, a),
+                                                 (-0.8 / k, b))])
         verdict = ("not shown (CRR_GT itself scores %.1f)" % g if g <= 0 else
                    "holds" if o >= 0.8 * g else "does not hold")
-        lines["close_to_crr_gt"] = (
-            "%s: ORIL %.1f vs CRR_GT %.1f mean return over %d tasks (%s of "
-            "CRR_GT; 'close' taken as >= 80%%)%s" % (
-                verdict, o, g, len(ratio_tasks),
-                "%.0f%%" % (100 * o / g) if g > 0 else "n/a",
-                noise_note(o - g, [scores(results, experiment="table2",
-                                          task=t, agent=a)
-                                   for t in ratio_tasks
-                                   for a in ("ORIL_P", "CRR_GT")])))
-    drops = {}
-    groups = []
-    for agent in ("ORIL_P", "BC_all"):
-        changes = []
-        for t in config["table3_tasks"]:
+        lines["close_to_crr_gt"] = tested(
+            verdict,
+            "ORIL %.1f vs CRR_GT %.1f mean return over %d tasks (%s of "
+            "CRR_GT; 'close' taken as >= 80%%); ORIL - CRR_GT %+.1f (%s); "
+            "against the 80%% line %+.1f" % (
+                o, g, k, "%.0f%%" % (100 * o / g) if g > 0 else "n/a", o - g,
+                study_stats.describe(gap), o - 0.8 * g), line)
+    changes = {"ORIL_P": [], "BC_all": []}
+    terms = []
+    measured = []
+    for t in config["table3_tasks"]:
+        groups = {}
+        for agent in changes:
             original = scores(results, experiment="table3", task=t,
-                              agent=agent, variant="original") or scores(
-                results, experiment="table2", task=t, agent=agent)
+                              agent=agent, variant="original") or runs(
+                agent, t)
             amended = scores(results, experiment="table3", task=t,
                              agent=agent, variant="amended")
-            if original and amended:
-                changes.append(statistics.mean(amended) -
-                               statistics.mean(original))
-                groups += [original, amended]
-        if changes:
-            drops[agent] = (statistics.mean(changes), len(changes))
-    if len(drops) == 2:
-        lines["robust_low_quality"] = (
-            "%s: adding low-quality episodes changes ORIL by %+.1f and "
-            "BC_all by %+.1f mean return (%d tasks)%s" % (
-                "holds" if drops["ORIL_P"][0] > drops["BC_all"][0] else
-                "does not hold", drops["ORIL_P"][0], drops["BC_all"][0],
-                drops["ORIL_P"][1],
-                noise_note(drops["ORIL_P"][0] - drops["BC_all"][0], groups)))
+            groups[agent] = (original, amended)
+        if all(o and a for o, a in groups.values()):
+            measured.append(t)
+            for agent, (original, amended) in groups.items():
+                changes[agent].append(statistics.mean(amended) -
+                                      statistics.mean(original))
+                sign = 1.0 if agent == "ORIL_P" else -1.0
+                terms += [(sign, amended), (-sign, original)]
+    if measured:
+        k = len(measured)
+        oril_change = statistics.mean(changes["ORIL_P"])
+        bc_change = statistics.mean(changes["BC_all"])
+        lines["robust_low_quality"] = tested(
+            "holds" if oril_change > bc_change else "does not hold",
+            "adding low-quality episodes changes ORIL by %+.1f and BC_all by "
+            "%+.1f mean return (%d tasks); difference %+.1f" % (
+                oril_change, bc_change, k, oril_change - bc_change),
+            study_stats.contrast([(c / k, x) for c, x in terms]))
     points = figure1_points(config, results).get("ORIL_P", {})
     if len(points) >= 2:
         small, large = min(points), max(points)
         a, b = statistics.mean(points[small]), statistics.mean(points[large])
-        lines["more_unlabeled"] = (
-            "%s: ORIL %.1f with %d unlabeled episodes, %.1f with %d%s" % (
-                "holds" if b > a else "does not hold", a, small, b, large,
-                noise_note(b - a, [points[small], points[large]])))
+        lines["more_unlabeled"] = tested(
+            "holds" if b > a else "does not hold",
+            "ORIL %.1f with %d unlabeled episodes, %.1f with %d" % (
+                a, small, b, large),
+            study_stats.difference(points[large], points[small]))
     task = config["ablation_task"]
     fewest = min((d for d in config["ablation_demos"] if d != "all"),
                  default=None)
     o = scores(results, task=task, agent="ORIL_P", demos=fewest, kind="state")
     p = scores(results, task=task, agent="BC_pos", demos=fewest, kind="state")
     if fewest is not None and o and p:
-        lines["few_demos"] = (
-            "%s: with %d demonstrations ORIL %.1f vs BC_pos %.1f mean "
-            "return%s" % (
-                "holds" if statistics.mean(o) > statistics.mean(p) else
-                "does not hold", fewest, statistics.mean(o),
-                statistics.mean(p),
-                noise_note(statistics.mean(o) - statistics.mean(p), [o, p])))
-    for key, line in lines.items():
-        # A verdict inside the seed noise is a direction, not a finding. A
-        # "does not hold" keeps its wording: its noise note already says
-        # the data cannot tell either way.
-        if "within noise" in line:
-            for verdict in ("holds", "partly"):
-                if line.startswith(verdict + ":"):
-                    lines[key] = (verdict + " (in direction only, not "
-                                  "significant)" + line[len(verdict):])
-                    break
+        lines["few_demos"] = tested(
+            "holds" if statistics.mean(o) > statistics.mean(p) else
+            "does not hold",
+            "with %d demonstrations ORIL %.1f vs BC_pos %.1f mean return" % (
+                fewest, statistics.mean(o), statistics.mean(p)),
+            study_stats.difference(o, p))
     return "\n".join("- **%s** — %s" % (text, lines.get(
         key, "not measured yet (runs missing)")) for key, text in
         PAPER_CLAIMS) + "\n"
@@ -625,3 +629,44 @@ def write(folder, config, results, references, datasets, seconds, runs_done,
     with open(path + ".tmp", "w") as out:
         out.write(text)
     os.rename(path + ".tmp", path)
+
+
+def read_runs_csv(path):
+    """The runs of a report's runs.csv as records (the fields the tables
+    and claims read)."""
+    integer = ("seed", "demos", "unlabeled", "steps")
+    real = ("score", "success", "score_sampled", "success_sampled",
+            "reward_auc", "reward_correlation", "train_seconds")
+    runs = []
+    with open(path, newline="") as f:
+        for number, row in enumerate(csv.DictReader(f), 2):
+            try:
+                for key in integer:
+                    row[key] = int(row[key])
+                for key in real:
+                    row[key] = float(row[key]) if row.get(key) else None
+            except (KeyError, ValueError) as error:
+                raise ValueError("%s line %d: not a run row (%s)" % (
+                    path, number, error))
+            runs.append(row)
+    return runs
+
+
+def main():
+    """Prints the claim lines of a results folder from its runs.csv: the
+    claims check of a study made by an older run_study, re-evaluated."""
+    import argparse
+    import yaml
+    parser = argparse.ArgumentParser(description=main.__doc__)
+    parser.add_argument("results", help="a results folder holding runs.csv")
+    parser.add_argument("--config", required=True,
+                        help="the study settings the runs were made with")
+    args = parser.parse_args()
+    with open(args.config) as f:
+        config = yaml.safe_load(f)
+    print(claims(config, read_runs_csv(os.path.join(args.results,
+                                                    "runs.csv"))), end="")
+
+
+if __name__ == "__main__":
+    main()

@@ -41,19 +41,40 @@ class StudyReport(unittest.TestCase):
                          "20.0 +/- 10.0 (3)")
         self.assertEqual(study_report.cell([]), "-")
 
-    def test_claims_hold_and_fail_with_numbers(self):
-        results = []
-        for seed in (0, 1):
-            for task in ("box", "slide"):
-                results += [run("table2", task, "BC_all", seed, 10.0),
-                            run("table2", task, "BC_pos", seed, 20.0),
-                            run("table2", task, "ORIL_P", seed, 30.0),
-                            run("table2", task, "CRR_GT", seed, 60.0)]
+    def test_claims_on_a_table_worked_out_by_hand(self):
+        # box: ORIL 10/20/30, BC_all 0/5/10, BC_pos 1/2/3, CRR_GT 30/40/50;
+        # slide: ORIL 40/50/60, BC_all 20/30/40, BC_pos 10/10/10, CRR_GT
+        # 50/60/70 (three seeds each).
+        table = {("box", "ORIL_P"): (10, 20, 30),
+                 ("box", "BC_all"): (0, 5, 10),
+                 ("box", "BC_pos"): (1, 2, 3),
+                 ("box", "CRR_GT"): (30, 40, 50),
+                 ("slide", "ORIL_P"): (40, 50, 60),
+                 ("slide", "BC_all"): (20, 30, 40),
+                 ("slide", "BC_pos"): (10, 10, 10),
+                 ("slide", "CRR_GT"): (50, 60, 70)}
+        results = [run("table2", task, agent, seed, float(score))
+                   for (task, agent), values in table.items()
+                   for seed, score in enumerate(values)]
         lines = study_report.claims(CONFIG, results).splitlines()
+        # Margins over the better BC (BC_all on both): 15 and 20, mean 17.5
+        # with SE sqrt(325/12) = 5.2 and df 6.9: p = 0.012. No task alone is
+        # beyond noise against both BCs (box vs BC_all: t 2.32, df 2.9).
         self.assertIn("holds: ORIL beats the better BC baseline on 2 of 2 "
-                      "tasks; mean margin +10.0", lines[0])
-        self.assertIn("does not hold: ORIL 30.0 vs CRR_GT 60.0", lines[1])
-        self.assertIn("50%", lines[1])
+                      "tasks, above both beyond noise on 0 (none); mean "
+                      "margin +17.5 return (standard error 5.2, Welch t = "
+                      "3.36, df 6.9, p = 0.012: beyond noise at 5%)",
+                      lines[0])
+        # ORIL - CRR_GT: -20 and -10, mean -15, SE sqrt(100/3), df 8:
+        # beyond noise; against the 80% line 35 - 40 = -5: within noise.
+        self.assertIn("does not hold: ORIL 35.0 vs CRR_GT 50.0 mean return "
+                      "over 2 tasks (70% of CRR_GT", lines[1])
+        self.assertIn("ORIL - CRR_GT -15.0 (standard error 5.8, Welch t = "
+                      "-2.60, df 8.0, p = 0.032: beyond noise at 5%)",
+                      lines[1])
+        self.assertIn("against the 80% line -5.0 (standard error 5.2",
+                      lines[1])
+        self.assertTrue(lines[1].endswith("within noise)"), lines[1])
         for line in lines[2:]:
             self.assertIn("not measured yet", line)
 
@@ -83,10 +104,14 @@ class StudyReport(unittest.TestCase):
                    run("ablation", "box", "BC_pos", 0, 11.0, demos=4,
                        unlabeled=108)]
         lines = study_report.claims(CONFIG, results).splitlines()
-        self.assertIn("holds: adding low-quality episodes changes ORIL by "
-                      "-2.0 and BC_all by -15.0", lines[2])
-        self.assertIn("holds: ORIL 12.0 with 25 unlabeled episodes, 30.0 "
-                      "with 100", lines[3])
+        # One seed a cell: a direction, and the test says it cannot tell.
+        self.assertIn("holds (in direction only, not significant): adding "
+                      "low-quality episodes changes ORIL by -2.0 and BC_all "
+                      "by -15.0", lines[2])
+        self.assertIn("holds (in direction only, not significant): ORIL "
+                      "12.0 with 25 unlabeled episodes, 30.0 with 100",
+                      lines[3])
+        self.assertIn("not testable", lines[3])
         self.assertIn("does not hold: with 4 demonstrations ORIL 9.0 vs "
                       "BC_pos 11.0", lines[4])
 
