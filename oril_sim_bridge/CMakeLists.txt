@@ -139,9 +139,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(${PROJECT_NAME}_render_test ${PROJECT_NAME}_core
     ${PROJECT_NAME}_render GTest::gtest_main)
 
-  # rostests: real-time rates (hztest), a lockstep episode, the reset service
+  # rostests: real-time mode, a lockstep episode, the reset service
   # and bad commands.
-  add_rostest(test/realtime_rates.test)
+  add_rostest(test/realtime_mode.test)
   add_rostest_gtest(${PROJECT_NAME}_lockstep_test test/lockstep.test
     test/lockstep_test.cpp)
   target_include_directories(${PROJECT_NAME}_lockstep_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})

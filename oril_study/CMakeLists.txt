@@ -75,4 +75,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/study_report.test)
   # Policies trained from ROS-recorded bags do the task in closed loop.
   add_rostest(test/closed_loop_learning.test)
+  # About 6 minutes idle, more beside other work: a limit of its own above
+  # the suite's default (scripts/run_tests.py kills a test at its limit).
+  set_tests_properties(_ctest_oril_study_rostest_test_closed_loop_learning.test
+    PROPERTIES TIMEOUT 1800)
 endif()

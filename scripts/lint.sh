@@ -61,15 +61,20 @@ write_case clang_format "$format_status" "$format_out"
 [[ $format_status -ne 0 ]] && status=1
 
 # A check whose findings are lines of text (none = clean): printed under
-# `title`, one JUnit case `name`, and the overall status.
-report_findings() {  # name title findings
-  local findings_status=0
-  if [[ -n $3 ]]; then
+# `title`, one JUnit case `name`, and the overall status. A check that
+# itself failed (a non-zero exit: a traceback, a missing module) fails too,
+# whatever it printed.
+report_findings() {  # name title findings exit_status
+  local findings_status=0 findings=$3
+  if [[ ${4:-0} -ne 0 ]]; then
+    findings+="${findings:+$'\n'}$1: the check itself exited with status $4"
+  fi
+  if [[ -n $findings ]]; then
     findings_status=1
     echo "$2:"
-    echo "$3"
+    echo "$findings"
   fi
-  write_case "$1" "$findings_status" "$3"
+  write_case "$1" "$findings_status" "$findings"
   [[ $findings_status -ne 0 ]] && status=1
   return 0
 }
@@ -77,7 +82,7 @@ report_findings() {  # name title findings
 # Launch files: every argument a user can set carries doc= (what
 # `roslaunch --ros-args` shows), and every file parses.
 mapfile -t launches < <(git ls-files --cached --others --exclude-standard -- '*.launch')
-docs_out=$("$PYTHON_EXECUTABLE" - "${launches[@]}" <<'PY'
+docs_out=$("$PYTHON_EXECUTABLE" - "${launches[@]}" 2>&1 <<'PY'
 import sys
 import xml.etree.ElementTree as ET
 for path in sys.argv[1:]:
@@ -91,13 +96,14 @@ for path in sys.argv[1:]:
             print("%s: argument '%s' has no doc=" % (path, arg.get("name")))
 PY
 )
-report_findings launch_docs "launch files" "$docs_out"
+docs_status=$?
+report_findings launch_docs "launch files" "$docs_out" "$docs_status"
 
 # rosdep: every dependency key of every package.xml is one of ours, a key
 # rosdistro resolves for Noetic (rosdep/rosdistro_keys.txt), or one that
 # rosdep/oril.yaml defines.
 mapfile -t manifests < <(git ls-files --cached --others --exclude-standard -- '*/package.xml')
-keys_out=$("$PYTHON_EXECUTABLE" - "$ORIL_ROOT/rosdep" "${manifests[@]}" <<'PY'
+keys_out=$("$PYTHON_EXECUTABLE" - "$ORIL_ROOT/rosdep" "${manifests[@]}" 2>&1 <<'PY'
 import os
 import sys
 import xml.etree.ElementTree as ET
@@ -120,7 +126,8 @@ for manifest in manifests:
                       % (manifest, element.tag, key, element.tag))
 PY
 )
-report_findings rosdep_keys "rosdep keys" "$keys_out"
+keys_status=$?
+report_findings rosdep_keys "rosdep keys" "$keys_out" "$keys_status"
 
 [[ $status -eq 0 ]] && echo "lint: catkin_lint, clang-format, launch docs and rosdep keys clean"
 exit $status

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Runs every gtest and rostest of every package plus the lint checks, then
 # summarises the JUnit results. The last line is `N passed, N failed`; the
-# exit code is non-zero on any failure, error, or test that did not run.
+# exit code is non-zero on any failure, error, skip, test that did not run
+# or hung past its limit, and on a result file whose count of cases differs
+# from scripts/expected_tests.yaml.
 set -uo pipefail
 source "$(dirname "$0")/common.sh"
 
@@ -17,15 +19,20 @@ if ! "$ORIL_ROOT/scripts/build.sh" tests; then
 fi
 
 source_workspace
-cd "$ORIL_WS"
-# run_tests records failures in JUnit XML and carries on; the summary below
-# decides. Its own exit code still counts (a crash of the runner itself).
-catkin_make run_tests -j1
+# One test at a time, each under its time limit (a CTest TIMEOUT property,
+# else the default); a test killed at its limit leaves a failing result.
+# Failures are in the JUnit XML; the summary below decides.
+/usr/bin/python3 "$ORIL_ROOT/scripts/run_tests.py" --build "$ORIL_WS/build" \
+  --default-limit "${ORIL_TEST_LIMIT:-600}"
 run_status=$?
 
+# The runner's own promises, on deliberately broken tests: a failed
+# fixture, a hang and a vanished test each fail a run.
+/usr/bin/python3 "$ORIL_ROOT/scripts/check_test_runner.py" --junit "$results/runner"
 "$ORIL_ROOT/scripts/lint.sh" --junit "$results/lint"
 # The installed layout: every script and launch file from an install tree.
 "$ORIL_ROOT/scripts/test_install.sh" --junit "$results/install"
 
 /usr/bin/python3 "$ORIL_ROOT/scripts/summarize_tests.py" "$results" \
+  --expected "$ORIL_ROOT/scripts/expected_tests.yaml" \
   --runner-status "$run_status"

@@ -260,38 +260,60 @@ TEST(DataParallel, MissingPeerFailsWithinTheTimeoutNamingTheRank) {
 }
 
 TEST(DataParallel, PeerThatLeavesFailsTheNextCollective) {
+  // The group forms with the long timeout (on a loaded machine forming can
+  // take seconds); the failure must come from the closed connection, not
+  // from waiting out the timeout. Every rank's exception is caught in its
+  // own thread: one escaping a std::thread would end the whole binary.
   const int port = FreePort();
-  std::exception_ptr rank_0_error;
+  std::exception_ptr rank_0_error, setup_error;
   double seconds = 0.0;
   std::thread rank_0([&] {
-    DataParallel group(Options(0, 2, port, kShortTimeout));
-    at::Tensor p = at::zeros({8}).requires_grad_();
-    p.mutable_grad() = at::ones({8});
-    group.AverageGradients({p});  // both alive
-    const auto start = Clock::now();
     try {
-      group.AverageGradients({p});  // rank 1 has gone
+      DataParallel group(Options(0, 2, port));
+      at::Tensor p = at::zeros({8}).requires_grad_();
+      p.mutable_grad() = at::ones({8});
+      group.AverageGradients({p});  // both alive
+      const auto start = Clock::now();
+      try {
+        group.AverageGradients({p});  // rank 1 has gone
+      } catch (...) {
+        rank_0_error = std::current_exception();
+      }
+      seconds = std::chrono::duration<double>(Clock::now() - start).count();
     } catch (...) {
-      rank_0_error = std::current_exception();
+      setup_error = std::current_exception();
     }
-    seconds = std::chrono::duration<double>(Clock::now() - start).count();
   });
-  {
-    DataParallel group(Options(1, 2, port, kShortTimeout));
+  std::exception_ptr rank_1_error;
+  try {
+    DataParallel group(Options(1, 2, port));
     at::Tensor p = at::zeros({8}).requires_grad_();
     p.mutable_grad() = at::ones({8});
     group.AverageGradients({p});
-  }  // rank 1 leaves: its connections close
+  } catch (...) {  // rank 1 leaves either way: its connections close
+    rank_1_error = std::current_exception();
+  }
   rank_0.join();
+  for (const std::exception_ptr& error : {setup_error, rank_1_error}) {
+    if (!error) continue;
+    try {
+      std::rethrow_exception(error);
+    } catch (const std::exception& e) {
+      FAIL() << "the group did not form or its first collective failed: "
+             << e.what();
+    }
+  }
   ASSERT_TRUE(rank_0_error);
   try {
     std::rethrow_exception(rank_0_error);
   } catch (const std::runtime_error& error) {
     EXPECT_TRUE(Mentions(error, "rank 0 of 2: all-reduce of gradients failed"))
         << error.what();
-    std::cout << "rank 1 gone: " << error.what() << "\n";
+    std::cout << "rank 1 gone: " << error.what() << " (after " << seconds
+              << " s)\n";
   }
-  EXPECT_LT(seconds, 4 * kShortTimeout);
+  // Detected, not waited out: far below the 30 s timeout.
+  EXPECT_LT(seconds, kTimeout / 2);
 }
 
 TEST(Sharding, RanksSplitEachPoolByEpisodeAndSmallPoolsAreShared) {

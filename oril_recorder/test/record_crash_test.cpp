@@ -23,6 +23,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bag_checks.h"
@@ -379,6 +380,21 @@ std::string Problems(const EpisodeSummary& s) {
   return all;
 }
 
+// A parameter on the test's master from construction until the end of the
+// scope (also when an assertion ends the test early).
+class ScopedParam {
+ public:
+  ScopedParam(std::string name, int value) : name_(std::move(name)) {
+    ros::param::set(name_, value);
+  }
+  ~ScopedParam() { ros::param::del(name_); }
+  ScopedParam(const ScopedParam&) = delete;
+  ScopedParam& operator=(const ScopedParam&) = delete;
+
+ private:
+  std::string name_;
+};
+
 // Loss upstream of the recorder: a burst larger than its subscriber queue
 // (roscpp drops the oldest there, before the recorder sees them). roscpp
 // numbers header.seq per publisher, so the jumps tell: every published
@@ -391,11 +407,12 @@ TEST_F(RecordCrash, UpstreamLossIsCountedByHeaderSeq) {
       nh.advertise<sensor_msgs::JointState>("joint_states", kBurst);
   ros::Publisher events = nh.advertise<oril_msgs::EpisodeEvent>("episode", 10);
   const std::string dir = TestDir("seq_loss");
-  ros::param::set(std::string(kRecorderName) + "/subscriber_queue", 1);
-  ros::param::set(std::string(kRecorderName) + "/callback_threads", 1);
+  // For this recorder only, and set until the test ends: it reads them at
+  // start, whenever its process gets there.
+  const ScopedParam queue(std::string(kRecorderName) + "/subscriber_queue", 1);
+  const ScopedParam threads(std::string(kRecorderName) + "/callback_threads",
+                            1);
   const pid_t pid = SpawnRecorder(dir, false, dir + ".log");
-  ros::param::del(std::string(kRecorderName) + "/subscriber_queue");
-  ros::param::del(std::string(kRecorderName) + "/callback_threads");
   ASSERT_TRUE(publisher_.WaitForSubscribers(1, kStartTimeoutS));
   ros::WallDuration(0.5).sleep();
   const ros::Time start = ros::Time::now();

@@ -1,0 +1,105 @@
+# What a full `make test` must report: the number of test cases in each
+# JUnit result file under ws/build/test_results, and the skipped cases that
+# are skipped on purpose (with the reason). A missing file, a count that
+# differs, or any other skip fails the run (scripts/summarize_tests.py).
+# A change that adds or removes tests rewrites the counts from a passing run:
+#   scripts/summarize_tests.py ws/build/test_results \
+#     --expected scripts/expected_tests.yaml --update-expected
+result_files:
+  install/install_arm_urdf.xml: 1
+  install/install_find_oril_bringup.xml: 1
+  install/install_find_oril_learning.xml: 1
+  install/install_find_oril_msgs.xml: 1
+  install/install_find_oril_recorder.xml: 1
+  install/install_find_oril_sim_bridge.xml: 1
+  install/install_find_oril_study.xml: 1
+  install/install_help_benchmark_py.xml: 1
+  install/install_help_eager_update_benchmark.xml: 1
+  install/install_help_evaluate_in_sim.xml: 1
+  install/install_help_oril_dataset.xml: 1
+  install/install_help_plot_training.xml: 1
+  install/install_help_reward_by_source.xml: 1
+  install/install_help_run_demo.xml: 1
+  install/install_help_run_study.xml: 1
+  install/install_help_train.xml: 1
+  install/install_install.xml: 1
+  install/install_launch_args_documented.xml: 1
+  install/install_lockstep_episode_from_install.xml: 1
+  install/install_run_study_finds_its_settings.xml: 1
+  lint/catkin_lint.xml: 1
+  lint/clang_format.xml: 1
+  lint/launch_docs.xml: 1
+  lint/rosdep_keys.xml: 1
+  oril_bringup/rostest-test_compressed_camera.xml: 1
+  oril_bringup/rostest-test_demo_pipeline.xml: 1
+  oril_bringup/rostest-test_message_roundtrip.xml: 1
+  oril_bringup/rostest-test_pipeline_module.xml: 1
+  oril_bringup/rostest-test_record_multi_robot.xml: 1
+  oril_bringup/rostest-test_record_sim.xml: 1
+  oril_bringup/rostest-test_record_sim_realtime.xml: 1
+  oril_bringup/rosunit-compressed_camera.xml: 3
+  oril_bringup/rosunit-demo_pipeline.xml: 8
+  oril_bringup/rosunit-message_roundtrip.xml: 4
+  oril_bringup/rosunit-pipeline_module.xml: 10
+  oril_bringup/rosunit-record_multi_robot.xml: 5
+  oril_bringup/rosunit-record_sim.xml: 3
+  oril_bringup/rosunit-record_sim_realtime.xml: 3
+  oril_learning/gtest-oril_learning_core_test.xml: 129
+  oril_learning/gtest-oril_learning_deploy_test.xml: 33
+  oril_learning/gtest-oril_learning_distributed_test.xml: 17
+  oril_learning/gtest-oril_learning_ros_test.xml: 46
+  oril_learning/rostest-test_jaco_driver_bridge.xml: 1
+  oril_learning/rostest-test_policy_node_lockstep.xml: 1
+  oril_learning/rostest-test_policy_node_realtime.xml: 1
+  oril_learning/rostest-test_reward_by_source.xml: 1
+  oril_learning/rostest-test_stock_tools.xml: 1
+  oril_learning/rostest-test_train_resume.xml: 1
+  oril_learning/rosunit-jaco_driver_bridge_test.xml: 4
+  oril_learning/rosunit-policy_node_lockstep.xml: 6
+  oril_learning/rosunit-policy_node_realtime.xml: 2
+  oril_learning/rosunit-reward_by_source.xml: 2
+  oril_learning/rosunit-stock_tools.xml: 2
+  oril_learning/rosunit-train_resume.xml: 3
+  oril_msgs/gtest-oril_msgs_serialization_test.xml: 8
+  oril_recorder/gtest-oril_recorder_bag_test.xml: 12
+  oril_recorder/gtest-oril_recorder_core_test.xml: 55
+  oril_recorder/rostest-test_operator.xml: 1
+  oril_recorder/rostest-test_operator_acks.xml: 1
+  oril_recorder/rostest-test_record_crash.xml: 1
+  oril_recorder/rostest-test_record_episodes.xml: 1
+  oril_recorder/rosunit-operator.xml: 3
+  oril_recorder/rosunit-record_crash.xml: 10
+  oril_recorder/rosunit-record_episodes.xml: 3
+  oril_recorder/rosunit-slow_recorder.xml: 3
+  oril_sim_bridge/gtest-oril_sim_bridge_core_test.xml: 31
+  oril_sim_bridge/gtest-oril_sim_bridge_render_test.xml: 4
+  oril_sim_bridge/gtest-oril_sim_bridge_report_test.xml: 8
+  oril_sim_bridge/gtest-oril_sim_bridge_urdf_test.xml: 3
+  oril_sim_bridge/rostest-test_arm_tf.xml: 1
+  oril_sim_bridge/rostest-test_lockstep.xml: 1
+  oril_sim_bridge/rostest-test_realtime_mode.xml: 1
+  oril_sim_bridge/rostest-test_runner.xml: 1
+  oril_sim_bridge/rostest-test_runner_acks.xml: 1
+  oril_sim_bridge/rostest-test_runner_waits.xml: 1
+  oril_sim_bridge/rosunit-arm_tf.xml: 1
+  oril_sim_bridge/rosunit-lockstep.xml: 3
+  oril_sim_bridge/rosunit-realtime_mode.xml: 1
+  oril_sim_bridge/rosunit-runner.xml: 1
+  oril_sim_bridge/rosunit-runner_waits.xml: 1
+  oril_sim_bridge/rosunit-slow_recorder.xml: 1
+  oril_study/gtest-oril_study_inferred_actions_test.xml: 1
+  oril_study/gtest-oril_study_scripted_evaluation_test.xml: 2
+  oril_study/rostest-test_closed_loop_learning.xml: 1
+  oril_study/rostest-test_evaluation_matches_ros.xml: 1
+  oril_study/rostest-test_study_report.xml: 3
+  oril_study/rosunit-closed_loop_learning.xml: 3
+  oril_study/rosunit-evaluation_matches_ros.xml: 3
+  oril_study/rosunit-run_study_records.xml: 9
+  oril_study/rosunit-study_report.xml: 7
+  oril_study/rosunit-study_stats.xml: 6
+  runner/a_failed_fixture_and_a_hang_fail_the_run.xml: 1
+  runner/a_hanging_test_is_killed_at_its_limit.xml: 1
+  runner/a_vanished_test_case_fails.xml: 1
+  runner/scratch_project_builds.xml: 1
+  runner/skips_listed_on_purpose_pass_and_a_vanished_file_fails.xml: 1
+allowed_skips: {}

@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+"""Runs every catkin test (gtest executables and rostests) of a built
+workspace one at a time, each under a real time limit.
+
+catkin registers each test with CTest as well as with `make run_tests`;
+`ctest --show-only=json-v1` lists them with their command lines and
+properties. Each command is catkin's own wrapper (run_tests.py), which runs
+the test and checks that its JUnit result exists. This runner adds what
+catkin lacks: a limit per test (the CTest TIMEOUT property a CMakeLists sets
+with set_tests_properties, else --default-limit) after which the test's
+whole process group is killed and a failing JUnit result naming the limit is
+written where the test's own result belongs. So a hang costs one test's
+limit, not the CI run, and shows as a failure.
+
+Exit status: 0 when every test ran to its end (pass or fail is the JUnit
+summary's business), 1 when one was killed or could not be started.
+"""
+import argparse
+import json
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+from xml.sax.saxutils import escape, quoteattr
+
+# After SIGTERM a test gets this long to stop (rostest shuts its nodes
+# down) before the group is killed.
+GRACE_SECONDS = 15
+
+
+def list_tests(build_dir):
+    """(name, command, working directory, limit or None) of every test
+    CTest knows in the build folder, in CTest's order."""
+    listing = subprocess.run(["ctest", "--show-only=json-v1"], cwd=build_dir,
+                             stdout=subprocess.PIPE, check=True, text=True)
+    tests = []
+    for test in json.loads(listing.stdout)["tests"]:
+        properties = {p["name"]: p["value"]
+                      for p in test.get("properties", [])}
+        limit = properties.get("TIMEOUT")
+        tests.append((test["name"], test["command"],
+                      properties.get("WORKING_DIRECTORY", build_dir),
+                      float(limit) if limit else None))
+    return tests
+
+
+def result_path(command):
+    """The JUnit file catkin's wrapper checks: its first argument."""
+    for i, arg in enumerate(command):
+        if arg.endswith("run_tests.py"):
+            return pathlib.Path(command[i + 1])
+    raise ValueError("not a catkin test command: %s" % " ".join(command))
+
+
+def write_timeout_result(path, name, limit, tail):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    message = "killed after its time limit of %.0f s" % limit
+    path.write_text(
+        '<testsuite name="%s" tests="1" failures="0" errors="1">\n'
+        '<testcase classname="timeout" name=%s><error message=%s>%s'
+        '</error></testcase>\n</testsuite>\n' % (
+            escape(name), quoteattr(name), quoteattr(message), escape(tail)))
+
+
+def run_one(name, command, cwd, limit, log_dir):
+    """Runs one test in a process group of its own; True when it ended by
+    itself within `limit` seconds."""
+    log = log_dir / (name + ".log")
+    started = time.monotonic()
+    with open(log, "w") as out:
+        process = subprocess.Popen(command, cwd=cwd, stdout=out,
+                                   stderr=subprocess.STDOUT,
+                                   stdin=subprocess.DEVNULL,
+                                   start_new_session=True)
+        try:
+            process.wait(timeout=limit)
+            finished = True
+        except subprocess.TimeoutExpired:
+            finished = False
+            for sig, wait in ((signal.SIGTERM, GRACE_SECONDS),
+                              (signal.SIGKILL, None)):
+                try:
+                    os.killpg(process.pid, sig)
+                except ProcessLookupError:
+                    break
+                try:
+                    process.wait(timeout=wait)
+                    break
+                except subprocess.TimeoutExpired:
+                    continue
+    seconds = time.monotonic() - started
+    text = log.read_text(errors="replace")
+    sys.stdout.write(text)
+    if not finished:
+        # A test's own group ended; stray grandchildren that left it (a
+        # daemonised rosmaster) go with a last SIGKILL to the group id.
+        try:
+            os.killpg(process.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        write_timeout_result(result_path(command), name, limit,
+                             text[-8000:])
+        print("run_tests: %s KILLED after its limit of %.0f s" % (name, limit))
+    else:
+        print("run_tests: %s ended in %.0f s" % (name, seconds))
+    return finished, seconds
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--build", required=True, type=pathlib.Path,
+                        help="the catkin build folder (ws/build)")
+    parser.add_argument("--default-limit", type=float, default=600.0,
+                        help="limit [s] of a test without a TIMEOUT property")
+    parser.add_argument("--only", default="",
+                        help="run only tests whose name contains this")
+    args = parser.parse_args()
+
+    tests = [t for t in list_tests(args.build) if args.only in t[0]]
+    if not tests:
+        print("run_tests: no test registered in %s" % args.build)
+        return 1
+    log_dir = args.build / "test_logs"
+    log_dir.mkdir(exist_ok=True)
+    killed = []
+    times = []
+    for name, command, cwd, limit in tests:
+        limit = limit or args.default_limit
+        print("run_tests: %s (limit %.0f s)" % (name, limit), flush=True)
+        finished, seconds = run_one(name, command, cwd, limit, log_dir)
+        times.append((seconds, name))
+        if not finished:
+            killed.append(name)
+    print("run_tests: %d tests in %.0f s; slowest: %s" % (
+        len(tests), sum(s for s, _ in times), ", ".join(
+            "%s %.0f s" % (n, s) for s, n in sorted(times)[::-1][:5])))
+    if killed:
+        print("run_tests: killed at their limit: " + ", ".join(killed))
+    return 1 if killed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
