@@ -4,7 +4,8 @@ scratch CMake project of deliberately broken tests, built against the same
 gtest and run through catkin's own wrapper, as the suite's tests are:
 - a gtest whose SetUpTestSuite fails (gtest reports its cases as skipped,
   with no failure) fails the run; listed in allowed_skips, it passes;
-- a test that hangs is killed at its TIMEOUT and leaves a failing result;
+- a test that hangs is stopped at its TIMEOUT, the process it started in a
+  session of its own too, and leaves a failing result;
 - a result file with fewer cases than expected, or none, fails the run.
 One JUnit case per check (--junit DIR); exits non-zero when one fails."""
 import argparse
@@ -29,8 +30,9 @@ set(out ${CMAKE_BINARY_DIR}/test_results/pkg)
 add_test(NAME fixture_fails COMMAND ${wrap} ${out}/gtest-fixture_fails.xml
   --return-code
   "$<TARGET_FILE:fixture_fails> --gtest_output=xml:${out}/gtest-fixture_fails.xml")
+# In a session of its own, as roslaunch starts its nodes.
 add_test(NAME hangs COMMAND ${wrap} ${out}/hangs.xml --return-code
-  "sleep 600")
+  "setsid sleep 654")
 set_tests_properties(hangs PROPERTIES TIMEOUT %d)
 """ % HANG_LIMIT
 
@@ -87,9 +89,11 @@ def main():
         status, out = run([sys.executable, str(SCRIPTS / "run_tests.py"),
                            "--build", str(build), "--default-limit", "60"])
         seconds = time.monotonic() - started
+        left = run(["pgrep", "-f", "sleep 654"])[1].split()
         check("a_hanging_test_is_killed_at_its_limit",
               status == 1 and "hangs KILLED after its limit of 3 s" in out
-              and seconds < 60, out + "\n(%.0f s)" % seconds)
+              and seconds < 60 and not left,
+              out + "\n(%.0f s; still running: %s)" % (seconds, left))
         results = build / "test_results"
         counts = ("result_files:\n  pkg/gtest-fixture_fails.xml: 3\n"
                   "  pkg/hangs.xml: 1\n")

@@ -8,14 +8,22 @@ properties. Each command is catkin's own wrapper (run_tests.py), which runs
 the test and checks that its JUnit result exists. This runner adds what
 catkin lacks: a limit per test (the CTest TIMEOUT property a CMakeLists sets
 with set_tests_properties, else --default-limit) after which the test's
-whole process group is killed and a failing JUnit result naming the limit is
+whole process tree is stopped and a failing JUnit result naming the limit is
 written where the test's own result belongs. So a hang costs one test's
 limit, not the CI run, and shows as a failure.
+
+roslaunch starts each node in a session of its own (setsid), so a test's
+process group does not hold its nodes. The runner makes itself the
+subreaper of everything it starts (PR_SET_CHILD_SUBREAPER): a node whose
+parent died stays its descendant, and the whole tree is stopped at a limit.
+Whatever a test leaves running after it ends is stopped the same way and
+named.
 
 Exit status: 0 when every test ran to its end (pass or fail is the JUnit
 summary's business), 1 when one was killed or could not be started.
 """
 import argparse
+import ctypes
 import json
 import os
 import pathlib
@@ -28,6 +36,79 @@ from xml.sax.saxutils import escape, quoteattr
 # After SIGTERM a test gets this long to stop (rostest shuts its nodes
 # down) before the group is killed.
 GRACE_SECONDS = 15
+PR_SET_CHILD_SUBREAPER = 36  # <linux/prctl.h>
+
+
+def become_subreaper():
+    libc = ctypes.CDLL(None, use_errno=True)
+    if libc.prctl(PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0) != 0:
+        print("run_tests: cannot become a subreaper (errno %d): a node that "
+              "outlives its parent may outlive its test" % ctypes.get_errno())
+
+
+def descendants(root):
+    """Pids of every live process below `root`, from /proc."""
+    children = {}
+    for entry in pathlib.Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            # The command name is in parentheses and may hold spaces.
+            fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue
+        if fields[0] != "Z":
+            children.setdefault(int(fields[1]), []).append(int(entry.name))
+    found, todo = [], [root]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            found.append(child)
+            todo.append(child)
+    return found
+
+
+def stop_tree(pids):
+    """SIGTERM, then after the grace period SIGKILL, to every pid; reaps
+    what became the runner's children."""
+    alive = []
+    for pid in pids:
+        try:
+            os.kill(pid, signal.SIGTERM)
+            alive.append(pid)
+        except ProcessLookupError:
+            pass
+    deadline = time.monotonic() + GRACE_SECONDS
+    while alive and time.monotonic() < deadline:
+        reap()
+        alive = [p for p in alive if pathlib.Path("/proc/%d" % p).exists()
+                 and not is_zombie(p)]
+        time.sleep(0.2)
+    for pid in alive:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    time.sleep(0.2)
+    reap()
+
+
+def is_zombie(pid):
+    try:
+        stat = pathlib.Path("/proc/%d/stat" % pid).read_text()
+        return stat.rsplit(")", 1)[1].split()[0] == "Z"
+    except (OSError, IndexError):
+        return False
+
+
+def reap():
+    """Collects the exit status of orphans the runner inherited."""
+    while True:
+        try:
+            pid, _ = os.waitpid(-1, os.WNOHANG)
+        except ChildProcessError:
+            return
+        if pid == 0:
+            return
 
 
 def list_tests(build_dir):
@@ -64,9 +145,16 @@ def write_timeout_result(path, name, limit, tail):
             escape(name), quoteattr(name), quoteattr(message), escape(tail)))
 
 
+def process_name(pid):
+    try:
+        return pathlib.Path("/proc/%d/comm" % pid).read_text().strip()
+    except OSError:
+        return str(pid)
+
+
 def run_one(name, command, cwd, limit, log_dir):
-    """Runs one test in a process group of its own; True when it ended by
-    itself within `limit` seconds."""
+    """Runs one test in a session of its own; (True when it ended by itself
+    within `limit` seconds, its wall time)."""
     log = log_dir / (name + ".log")
     started = time.monotonic()
     with open(log, "w") as out:
@@ -79,27 +167,19 @@ def run_one(name, command, cwd, limit, log_dir):
             finished = True
         except subprocess.TimeoutExpired:
             finished = False
-            for sig, wait in ((signal.SIGTERM, GRACE_SECONDS),
-                              (signal.SIGKILL, None)):
-                try:
-                    os.killpg(process.pid, sig)
-                except ProcessLookupError:
-                    break
-                try:
-                    process.wait(timeout=wait)
-                    break
-                except subprocess.TimeoutExpired:
-                    continue
+            stop_tree([process.pid] + descendants(process.pid))
+            process.wait()
     seconds = time.monotonic() - started
+    # Whatever is still below the runner now was left by this test.
+    strays = descendants(os.getpid())
+    if strays:
+        names = sorted({process_name(p) for p in strays})
+        stop_tree(strays)
+        print("run_tests: %s left %d processes running (%s): stopped" % (
+            name, len(strays), ", ".join(names)))
     text = log.read_text(errors="replace")
     sys.stdout.write(text)
     if not finished:
-        # A test's own group ended; stray grandchildren that left it (a
-        # daemonised rosmaster) go with a last SIGKILL to the group id.
-        try:
-            os.killpg(process.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
         write_timeout_result(result_path(command), name, limit,
                              text[-8000:])
         print("run_tests: %s KILLED after its limit of %.0f s" % (name, limit))
@@ -122,6 +202,7 @@ def main():
     if not tests:
         print("run_tests: no test registered in %s" % args.build)
         return 1
+    become_subreaper()
     log_dir = args.build / "test_logs"
     log_dir.mkdir(exist_ok=True)
     killed = []
