@@ -56,4 +56,6 @@ if(CATKIN_ENABLE_TESTING)
   # The Python package of run_demo and run_study: the D_E split rule, the
   # symlink splits, logged commands (pure Python; rostest only hosts it).
   add_rostest(test/pipeline_module.test)
+  # Configs for the real arm read no simulator-only topic or frame.
+  add_rostest(test/dataset_inputs.test)
 endif()
