@@ -201,6 +201,7 @@ install(DIRECTORY config
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_core_test
     test/agent_test.cpp
+    test/augmentation_test.cpp
     test/background_task_test.cpp
     test/block_cache_test.cpp
     test/clipped_adam_test.cpp

@@ -14,6 +14,7 @@ network:
   state_embedding: 64    # proprio/state encoder Linear -> LayerNorm -> tanh [units]
   cnn_channels: [16, 32, 32]  # IMPALA residual CNN stages (images only)
   image_embedding: 64    # CNN output Linear [units]
+  image_head: flatten    # flatten (IMPALA: the last map into the Linear) | spatial_softmax (each channel's expected image position, 2 x channels values)
   torso_width: 256       # residual LayerNorm MLP width [units]
   torso_blocks: 2        # residual blocks
   mixture_components: 5  # GMM policy components
@@ -63,3 +64,10 @@ bc:                      # BC_pos, BC_all
   learning_rate: 0.0003  # Adam
   gradient_clip: 40.0
   batch_size: 96         # [transitions]
+
+input_augmentation:      # policy and critic inputs (DrQ's random shift), each state of an update drawn apart; rewards from unaugmented states
+  enabled: false
+  image_shift: 4         # random shift/crop up to +/- [px]: pad by the border, crop back
+  brightness: 0.0        # per-image gain jitter +/- [fraction]
+  channel_shift: 0.0     # per-image, per-channel offset +/- [0..1 intensity]
+  state_noise: 0.0       # Gaussian noise on the normalised state [std]

@@ -132,6 +132,30 @@ TEST(CrrOptions, NStepTargetsForEveryRewardSource) {
   }
 }
 
+// The policy's and critic's input augmentation (DrQ's random shift) changes
+// the updates when on; off, its other values change nothing (no draw).
+TEST(InputAugmentation, ChangesTheUpdatesOnlyWhenOn) {
+  for (const std::string agent : {"BC_pos", "CRR_GT", "ORIL_P"}) {
+    const AgentConfig plain = TinyConfig(agent);
+    AgentConfig off = plain;
+    off.input_augmentation.image_shift = 7;
+    off.input_augmentation.state_noise = 0.3;
+    AgentConfig on = plain;
+    on.input_augmentation.enabled = true;
+    on.input_augmentation.image_shift = 2;
+    auto reference = MakeAgent(plain, PixelData());
+    auto unchanged = MakeAgent(off, PixelData());
+    auto shifted = MakeAgent(on, PixelData());
+    bool differs = false;
+    for (int i = 0; i < 3; ++i) {
+      const Metrics metrics = reference->Step();
+      EXPECT_EQ(unchanged->Step(), metrics) << agent << " step " << i + 1;
+      differs = differs || shifted->Step() != metrics;
+    }
+    EXPECT_TRUE(differs) << agent << ": the shift had no effect";
+  }
+}
+
 TEST(TargetNetworks, CopiedEveryPeriodUpdates) {
   AgentConfig config = TinyConfig("ORIL_P");
   config.crr.target_update_period = 4;
@@ -341,18 +365,26 @@ class UpdateThreads : public ::testing::TestWithParam<ResumeCase> {};
 TEST_P(UpdateThreads, TwoThreadsGiveTheNumbersOfOne) {
   const ResumeCase& param = GetParam();
   const auto dataset = param.Data();
-  AgentConfig config = param.Config(/*reward_steps=*/4, /*target_period=*/3);
-  config.reward.augmentation.enabled = true;
-  config.reward.augmentation.state_noise = 0.1;
-  config.update_threads = 1;
-  AgentConfig concurrent = config;
-  concurrent.update_threads = 2;
-  auto one = MakeAgent(config, dataset);
-  auto two = MakeAgent(concurrent, dataset);
-  for (int i = 0; i < 12; ++i) {
-    EXPECT_EQ(one->Step(), two->Step()) << "step " << i + 1;
+  // With and without the policy and critic's input augmentation: its draws
+  // come before the side task's.
+  for (const bool augmented : {false, true}) {
+    AgentConfig config = param.Config(/*reward_steps=*/4, /*target_period=*/3);
+    config.reward.augmentation.enabled = true;
+    config.reward.augmentation.state_noise = 0.1;
+    config.input_augmentation.enabled = augmented;
+    config.input_augmentation.image_shift = 2;
+    config.input_augmentation.state_noise = 0.05;
+    config.update_threads = 1;
+    AgentConfig concurrent = config;
+    concurrent.update_threads = 2;
+    auto one = MakeAgent(config, dataset);
+    auto two = MakeAgent(concurrent, dataset);
+    for (int i = 0; i < 12; ++i) {
+      EXPECT_EQ(one->Step(), two->Step())
+          << "step " << i + 1 << ", input augmentation " << augmented;
+    }
+    ExpectSamePolicy(*one, *two);
   }
-  ExpectSamePolicy(*one, *two);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -480,6 +512,30 @@ TEST(PolicyArtifact, LoadsAndActsWithinLimits) {
 // purpose: the loader's own checks behind the manifest are under test.
 void Reseal(const std::string& dir) {
   WriteManifest(dir, {kPolicyWeightsFile, kPolicySpecFile});
+}
+
+// A spatial-softmax image head travels with the artifact (a flatten head
+// could not load its output layer) and with the checkpoint.
+TEST(PolicyArtifact, SpatialSoftmaxHeadActsAsTheAgent) {
+  const auto dataset = PixelData();
+  AgentConfig config = TinyConfig("BC_pos");
+  config.network.image_head = ImageHead::kSpatialSoftmax;
+  auto agent = MakeAgent(config, dataset);
+  for (int i = 0; i < 2; ++i) agent->Step();
+  const std::string dir = TempDir("artifact_spatial_softmax");
+  agent->ExportPolicy(dir);
+  Policy policy(dir, "cpu", 1);
+  StepObservation observation;
+  observation.vectors["proprio"] = {0.1f, 0.2f, 0.3f, 0.4f};
+  observation.image.assign(16 * 16 * 3, 100);
+  Policy again(dir, "cpu", 1);
+  EXPECT_EQ(policy.Act(observation, true), again.Act(observation, true));
+  // Resuming under the other head is refused.
+  agent->SaveCheckpoint(dir + "/checkpoint");
+  EXPECT_THROW(MakeAgent(TinyConfig("BC_pos"), dataset)
+                   ->LoadCheckpoint(dir + "/checkpoint"),
+               std::runtime_error);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(PolicyArtifact, RejectsCorruptOrMismatchedArtifacts) {

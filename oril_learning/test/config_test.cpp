@@ -56,11 +56,12 @@ agent: ORIL
 seed: 42
 intra_op_threads: 2
 update_threads: 1
-network: {preset: paper, torso_blocks: 3}
+network: {preset: paper, torso_blocks: 3, image_head: spatial_softmax}
 batch: {expert: 8}
 reward: {non_negative: true, augmentation: {image_shift: 2}}
 crr: {weights: exp, baseline: max, schedule: two_phase, reward_steps: 7}
 bc: {batch_size: 10}
+input_augmentation: {enabled: true, image_shift: 3}
 )");
   EXPECT_EQ(config.agent, "ORIL_P");
   EXPECT_EQ(config.seed, 42u);
@@ -68,6 +69,7 @@ bc: {batch_size: 10}
   EXPECT_EQ(config.update_threads, 1);
   EXPECT_EQ(config.network.torso_width, 1024);
   EXPECT_EQ(config.network.torso_blocks, 3);
+  EXPECT_EQ(config.network.image_head, ImageHead::kSpatialSoftmax);
   EXPECT_EQ(config.batch.expert, 8);
   EXPECT_TRUE(config.reward.non_negative);
   EXPECT_EQ(config.reward.augmentation.image_shift, 2);
@@ -76,6 +78,8 @@ bc: {batch_size: 10}
   EXPECT_EQ(config.crr.schedule, Schedule::kTwoPhase);
   EXPECT_EQ(config.crr.reward_steps, 7);
   EXPECT_EQ(config.bc.batch_size, 10);
+  EXPECT_TRUE(config.input_augmentation.enabled);
+  EXPECT_EQ(config.input_augmentation.image_shift, 3);
 }
 
 TEST(AgentConfig, ResolvedYamlReadsBackTheSame) {
@@ -100,6 +104,9 @@ TEST(AgentConfig, RejectsBadInputNamingFileAndKey) {
   ExpectRejected("batch: {expert: 0}", "batch.expert");
   ExpectRejected("update_threads: 3", "update_threads");
   ExpectRejected("crr: {n_step: 0}", "crr.n_step");
+  ExpectRejected("network: {image_head: pooled}", "network.image_head");
+  ExpectRejected("input_augmentation: {image_shift: -1}",
+                 "input_augmentation.image_shift");
   ExpectRejected("crr: [1, 2", "not valid YAML");
   EXPECT_THROW(LoadAgentConfig("/nonexistent/learner.yaml"),
                std::invalid_argument);

@@ -85,6 +85,33 @@ TEST(Networks, FlopCountsFollowTheLayerSizes) {
             (at::IntArrayRef{1, 5}));
 }
 
+TEST(Networks, SpatialSoftmaxHeadTakesTwoCoordinatesPerChannel) {
+  // One stage of 2 channels on 4x4 -> a 2x2 map: 2 x 2 coordinates into
+  // Linear(4 -> 5).
+  ImpalaCnn cnn(std::vector<int64_t>{2}, 4, 4, 5, ImageHead::kSpatialSoftmax);
+  EXPECT_DOUBLE_EQ(cnn->ForwardFlops(),
+                   2.0 * (3 * 2 * 9 * 16 + 4 * 2 * 2 * 9 * 4 + 4 * 5));
+  EXPECT_EQ(cnn->forward(torch::rand({3, 3, 4, 4})).sizes(),
+            (at::IntArrayRef{3, 5}));
+  // Its input to the Linear: a uniform map (all-zero weights) sits at the
+  // centre, (0, 0).
+  ImpalaCnn flat_map(std::vector<int64_t>{2}, 8, 8, 2,
+                     ImageHead::kSpatialSoftmax);
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : flat_map->parameters()) p.zero_();
+    auto linear = flat_map->named_modules()["output"]->as<torch::nn::Linear>();
+    linear->weight.copy_(
+        torch::tensor({{1.0f, 0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 1.0f, 0.0f}}));
+    linear->bias.fill_(0.5f);
+  }
+  // relu(x_0 + 0.5) and relu(y_0 + 0.5) of channel 0: 0.5 at the centre.
+  const torch::Tensor out = flat_map->forward(torch::rand({1, 3, 8, 8}));
+  EXPECT_NEAR(out[0][0].item<float>(), 0.5f, 1e-6);
+  EXPECT_NEAR(out[0][1].item<float>(), 0.5f, 1e-6);
+  EXPECT_NE(NetworkConfig{}.image_head, ImageHead::kSpatialSoftmax);
+}
+
 TEST(CopyParameters, MakesTheTargetComputeTheSame) {
   torch::manual_seed(1);
   CriticNet online(4, 2, Tiny());

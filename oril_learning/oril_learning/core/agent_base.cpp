@@ -172,6 +172,10 @@ std::string AgentBase::Signature() const {
   if (kind_.learner == AgentKind::Learner::kCrr && config_.crr.n_step != 1) {
     signature["n_step"] = config_.crr.n_step;
   }
+  // Likewise only a spatial-softmax image head is named.
+  if (n.image_head == ImageHead::kSpatialSoftmax) {
+    signature["image_head"] = "spatial_softmax";
+  }
   return signature.dump();
 }
 

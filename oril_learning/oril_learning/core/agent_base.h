@@ -54,6 +54,12 @@ class AgentBase : public Agent {
   NetworkInput Prepare(const ObservationBatch& batch) const {
     return PrepareInput(batch, normalization_, device_);
   }
+  // The policy's and critic's input as input_augmentation sets it (the
+  // input itself when off: no random draw).
+  NetworkInput AugmentInput(const NetworkInput& input) {
+    return Augment(input, config_.input_augmentation, host_generator_,
+                   generator_);
+  }
   // Checks sizes of observations handed in from outside.
   void CheckObservations(const ObservationBatch& observations) const;
   // Throws std::runtime_error naming the step unless finite.

@@ -53,7 +53,10 @@ NetworkInput Augment(const NetworkInput& input,
         (2.0 * at::rand({batch, 3, 1, 1}, generator, image_options) - 1.0);
     image = (image * gain + offset).clamp(0.0, 1.0);
   }
-  out.image = image;
+  // In the input's memory layout: camera images arrive channels-last
+  // (ImageToFloat), and a batch of stacked crops is channels-first, on
+  // which every oneDNN convolution of the encoder ran about 6x slower.
+  out.image = image.contiguous(input.image.suggest_memory_format());
   return out;
 }
 

@@ -42,7 +42,7 @@ class BcAgent : public AgentBase {
     ++step_;
     const TransitionBatch batch = dataset_->Transitions(
         sampler_->Sample(config_.bc.batch_size, host_generator_));
-    const NetworkInput input = Prepare(batch.observation);
+    const NetworkInput input = AugmentInput(Prepare(batch.observation));
     const at::Tensor action =
         normalization_.NormalizeAction(batch.action.to(device_));
     const GaussianMixture mixture =

@@ -18,12 +18,32 @@ using MapReader = YamlMapReader;
 const std::vector<std::string> kBaselineNames{"mean", "max"};
 const std::vector<std::string> kWeightNames{"binary", "exp"};
 const std::vector<std::string> kDeterministicActionNames{"mode", "mean"};
+const std::vector<std::string> kImageHeadNames{"flatten", "spatial_softmax"};
 const std::vector<std::string> kScheduleNames{"joint", "two_phase"};
 
 void Require(bool ok, const std::string& key, const std::string& rule) {
   if (!ok) {
     throw std::invalid_argument("config key '" + key + "' must be " + rule);
   }
+}
+
+// The keys of an augmentation section (reward.augmentation,
+// input_augmentation).
+template <typename Augmentation, typename Keys>
+void VisitAugmentationKeys(Augmentation& a, Keys& keys) {
+  keys.Key("enabled", a.enabled);
+  keys.Key("image_shift", a.image_shift);
+  keys.Key("brightness", a.brightness);
+  keys.Key("channel_shift", a.channel_shift);
+  keys.Key("state_noise", a.state_noise);
+}
+
+void RequireAugmentation(const AugmentationConfig& a,
+                         const std::string& section) {
+  Require(a.image_shift >= 0, section + ".image_shift", ">= 0");
+  Require(a.brightness >= 0.0, section + ".brightness", ">= 0");
+  Require(a.channel_shift >= 0.0, section + ".channel_shift", ">= 0");
+  Require(a.state_noise >= 0.0, section + ".state_noise", ">= 0");
 }
 
 // Every key of an agent config, each named once, in file order: the reader
@@ -47,6 +67,7 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
     network.Key("state_embedding", n.state_embedding);
     network.Key("cnn_channels", n.cnn_channels);
     network.Key("image_embedding", n.image_embedding);
+    network.Choice("image_head", kImageHeadNames, n.image_head);
     network.Key("torso_width", n.torso_width);
     network.Key("torso_blocks", n.torso_blocks);
     network.Key("mixture_components", n.mixture_components);
@@ -74,11 +95,7 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
     reward.Key("early_steps", r.early_steps);
     reward.Key("observation_keys", r.observation_keys);
     reward.Section("augmentation", [&](auto& augmentation) {
-      augmentation.Key("enabled", r.augmentation.enabled);
-      augmentation.Key("image_shift", r.augmentation.image_shift);
-      augmentation.Key("brightness", r.augmentation.brightness);
-      augmentation.Key("channel_shift", r.augmentation.channel_shift);
-      augmentation.Key("state_noise", r.augmentation.state_noise);
+      VisitAugmentationKeys(r.augmentation, augmentation);
     });
   });
   keys.Section("crr", [&](auto& crr) {
@@ -100,6 +117,9 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
     bc.Key("learning_rate", config.bc.learning_rate);
     bc.Key("gradient_clip", config.bc.gradient_clip);
     bc.Key("batch_size", config.bc.batch_size);
+  });
+  keys.Section("input_augmentation", [&](auto& augmentation) {
+    VisitAugmentationKeys(config.input_augmentation, augmentation);
   });
 }
 
@@ -202,14 +222,7 @@ void ValidateAgentConfig(const AgentConfig& config) {
   Require(r.learning_rate > 0.0, "reward.learning_rate", "> 0");
   Require(r.gradient_clip > 0.0, "reward.gradient_clip", "> 0");
   Require(r.early_steps >= 1, "reward.early_steps", ">= 1");
-  Require(r.augmentation.image_shift >= 0, "reward.augmentation.image_shift",
-          ">= 0");
-  Require(r.augmentation.brightness >= 0.0, "reward.augmentation.brightness",
-          ">= 0");
-  Require(r.augmentation.channel_shift >= 0.0,
-          "reward.augmentation.channel_shift", ">= 0");
-  Require(r.augmentation.state_noise >= 0.0, "reward.augmentation.state_noise",
-          ">= 0");
+  RequireAugmentation(r.augmentation, "reward.augmentation");
   const CrrConfig& c = config.crr;
   Require(c.discount >= 0.0 && c.discount < 1.0, "crr.discount", "in [0, 1)");
   Require(c.target_update_period >= 1, "crr.target_update_period", ">= 1");
@@ -223,6 +236,7 @@ void ValidateAgentConfig(const AgentConfig& config) {
   Require(config.bc.learning_rate > 0.0, "bc.learning_rate", "> 0");
   Require(config.bc.gradient_clip > 0.0, "bc.gradient_clip", "> 0");
   Require(config.bc.batch_size >= 1, "bc.batch_size", ">= 1");
+  RequireAugmentation(config.input_augmentation, "input_augmentation");
 }
 
 }  // namespace oril_learning

@@ -14,7 +14,8 @@
 
 namespace oril_learning {
 
-// Reward-model input augmentation (ORIL_R, ORIL_P, ORIL_T).
+// Input augmentation: the reward model's (ORIL_R, ORIL_P, ORIL_T), and the
+// policy's and critic's (AgentConfig::input_augmentation).
 struct AugmentationConfig {
   bool enabled = true;
   int64_t image_shift = 4;      // random shift/crop, up to +/- [px]
@@ -102,6 +103,15 @@ struct AgentConfig {
   RewardConfig reward;
   CrrConfig crr;
   BcConfig bc;
+  // Augmentation of the policy's and the critic's inputs (DrQ's random
+  // shift: pad by the border, crop back at a random offset), each state of
+  // an update drawn apart: s for the losses, the bootstrap state for the TD
+  // target. Rewards are computed from unaugmented states. Off by default;
+  // the reward model has its own (reward.augmentation).
+  AugmentationConfig input_augmentation{/*enabled=*/false, /*image_shift=*/4,
+                                        /*brightness=*/0.0,
+                                        /*channel_shift=*/0.0,
+                                        /*state_noise=*/0.0};
 };
 
 // What an agent name stands for, decided once from the name (agent.h has

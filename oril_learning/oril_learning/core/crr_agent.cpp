@@ -217,17 +217,21 @@ class CrrAgent : public AgentBase {
            unlabeled_2_->Sample(config_.batch.unlabeled_2, host_generator_)});
     }
     const TransitionBatch batch = dataset_->Transitions(steps);
-    const NetworkInput input = Prepare(batch.observation);
+    const NetworkInput input = AugmentInput(Prepare(batch.observation));
     // n-step: the rewards of t .. t+k-1. `next` is the state the TD target
-    // bootstraps from: s_{t+k}, or s_{t+1} when n = 1.
+    // bootstraps from: s_{t+k}, or s_{t+1} when n = 1. The one-step reward
+    // R(s_{t+1}) reads it unaugmented; the target critic and policy read
+    // `bootstrap_input`.
     std::optional<NStepWindow> window;
     if (crr.n_step > 1) window = dataset_->NStepWindows(steps, crr.n_step);
     const NetworkInput next =
         Prepare(window ? dataset_->Observations(window->bootstrap)
                        : batch.next_observation);
+    const NetworkInput bootstrap_input = AugmentInput(next);
     // The random draws keep the serial update's order whatever the threads:
-    // the reward model's augmentation (here), a' of the TD target (the side
-    // task), then the m actions of the advantage (UpdateCrr, after `drawn`).
+    // the input augmentation and the reward model's (here), a' of the TD
+    // target (the side task), then the m actions of the advantage
+    // (UpdateCrr, after `drawn`).
     std::optional<RewardModel::UpdateInputs> reward_inputs;
     if (source_ == RewardSource::kLearned && !two_phase) {
       // Algorithm 1: the reward model steps on the same B_E, B_U^1.
@@ -240,12 +244,12 @@ class CrrAgent : public AgentBase {
     SideResults side;
     Signal drawn, targeted;
     BackgroundTask side_task(
-        [this, &batch, &steps, &next, &window, &reward_inputs, &side, &drawn,
-         &targeted, two_phase] {
+        [this, &batch, &steps, &next, &bootstrap_input, &window, &reward_inputs,
+         &side, &drawn, &targeted, two_phase] {
           try {
             // a' first: the caller waits for it before its own draw, and
             // the rewards (n reward passes per transition) need no draw.
-            const Bootstrap bootstrap = DrawBootstrap(next, drawn);
+            const Bootstrap bootstrap = DrawBootstrap(bootstrap_input, drawn);
             if (window) {
               const at::Tensor rewards =
                   WindowRewards(*window, batch, two_phase);

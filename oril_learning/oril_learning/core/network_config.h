@@ -13,12 +13,19 @@ namespace oril_learning {
 // (the paper's) or the mean of the whole mixture.
 enum class DeterministicAction { kMode, kMean };
 
+// How the image encoder turns its last feature map into features: flatten
+// it into a Linear (IMPALA's), or take each channel's expected image
+// position under a softmax over its map (spatial softmax, Levine et al.
+// 2016: 2 x channels coordinates in [-1, 1]) into the Linear.
+enum class ImageHead { kFlatten, kSpatialSoftmax };
+
 // Sizes of all networks and the policy head's settings. Defaults = the
 // `cpu` preset.
 struct NetworkConfig {
   int64_t state_embedding = 64;  // proprio/state encoder output [units]
   std::vector<int64_t> cnn_channels{16, 32, 32};  // IMPALA stages
-  int64_t image_embedding = 64;    // image encoder output [units]
+  int64_t image_embedding = 64;  // image encoder output [units]
+  ImageHead image_head = ImageHead::kFlatten;
   int64_t torso_width = 256;       // residual MLP width [units]
   int64_t torso_blocks = 2;        // residual blocks
   int64_t mixture_components = 5;  // GMM policy components

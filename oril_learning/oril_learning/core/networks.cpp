@@ -51,7 +51,7 @@ bool NetworkConfig::operator==(const NetworkConfig& other) const {
   return state_embedding == other.state_embedding &&
          cnn_channels == other.cnn_channels &&
          image_embedding == other.image_embedding &&
-         torso_width == other.torso_width &&
+         image_head == other.image_head && torso_width == other.torso_width &&
          torso_blocks == other.torso_blocks &&
          mixture_components == other.mixture_components &&
          min_scale == other.min_scale && nll_beta == other.nll_beta &&
@@ -81,7 +81,9 @@ torch::Tensor ImageToFloat(const torch::Tensor& image) {
 }
 
 ImpalaCnnImpl::ImpalaCnnImpl(const std::vector<int64_t>& channels,
-                             int64_t height, int64_t width, int64_t embedding) {
+                             int64_t height, int64_t width, int64_t embedding,
+                             ImageHead head)
+    : head_(head) {
   int64_t in = kImageChannels;
   for (size_t s = 0; s < channels.size(); ++s) {
     const int64_t out = channels[s];
@@ -102,7 +104,18 @@ ImpalaCnnImpl::ImpalaCnnImpl(const std::vector<int64_t>& channels,
     stages_.push_back(stage);
     in = out;
   }
-  const int64_t flat = in * height * width;
+  if (head_ == ImageHead::kSpatialSoftmax) {
+    // Pixel centres of the last map in [-1, 1], x along the width.
+    keypoint_x_ = register_buffer(
+        "keypoint_x",
+        torch::linspace(-1.0, 1.0, width).repeat({height}).unsqueeze(1));
+    keypoint_y_ =
+        register_buffer("keypoint_y", torch::linspace(-1.0, 1.0, height)
+                                          .repeat_interleave(width)
+                                          .unsqueeze(1));
+  }
+  const int64_t flat =
+      head_ == ImageHead::kSpatialSoftmax ? 2 * in : in * height * width;
   output_ = register_module("output", torch::nn::Linear(flat, embedding));
   flops_ += LinearFlops(flat, embedding);
 }
@@ -118,7 +131,17 @@ torch::Tensor ImpalaCnnImpl::forward(const torch::Tensor& image) {
       x = x + y;
     }
   }
-  x = torch::relu(x).flatten(1);
+  x = torch::relu(x);
+  if (head_ == ImageHead::kSpatialSoftmax) {
+    // [B, C, h * w] -> per channel a distribution over the map -> its
+    // expected (x, y): [B, 2C].
+    const torch::Tensor attention = torch::softmax(x.flatten(2), 2);
+    x = torch::cat({torch::matmul(attention, keypoint_x_).squeeze(2),
+                    torch::matmul(attention, keypoint_y_).squeeze(2)},
+                   1);
+  } else {
+    x = x.flatten(1);
+  }
   return torch::relu(output_->forward(x));
 }
 
@@ -134,9 +157,10 @@ ObservationEncoderImpl::ObservationEncoderImpl(const ObservationSpec& spec,
     output_size_ += config.state_embedding;
   }
   if (spec.has_image()) {
-    cnn_ = register_module("cnn",
-                           ImpalaCnn(config.cnn_channels, spec.image_height,
-                                     spec.image_width, config.image_embedding));
+    cnn_ = register_module(
+        "cnn",
+        ImpalaCnn(config.cnn_channels, spec.image_height, spec.image_width,
+                  config.image_embedding, config.image_head));
     output_size_ += config.image_embedding;
   }
 }

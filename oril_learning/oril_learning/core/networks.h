@@ -6,6 +6,7 @@
 //   state [B, D] --Linear-LN-tanh------------------------.
 //                                                         concat -> features
 //   image [B,3,H,W] --ImpalaCnn--flatten--Linear--relu---'
+//                      (or spatial softmax: 2 x channels keypoints)
 //
 //   torso: x --Linear--> h;  h = LN(h + Linear(relu(Linear(h))))  x blocks
 //
@@ -38,12 +39,14 @@ namespace oril_learning {
 torch::Tensor ImageToFloat(const torch::Tensor& image);
 
 // IMPALA residual CNN: per stage conv3x3 -> maxpool 3/2 -> 2 residual
-// blocks [relu, conv3x3, relu, conv3x3] + skip; then relu, flatten, Linear,
+// blocks [relu, conv3x3, relu, conv3x3] + skip; then relu, the head
+// (flatten, or spatial softmax: each channel's expected position), Linear,
 // relu.
 class ImpalaCnnImpl : public torch::nn::Module {
  public:
   ImpalaCnnImpl(const std::vector<int64_t>& channels, int64_t height,
-                int64_t width, int64_t embedding);
+                int64_t width, int64_t embedding,
+                ImageHead head = ImageHead::kFlatten);
   torch::Tensor forward(const torch::Tensor& image);
   double ForwardFlops() const { return flops_; }
 
@@ -53,6 +56,9 @@ class ImpalaCnnImpl : public torch::nn::Module {
     torch::nn::Conv2d residual[4] = {nullptr, nullptr, nullptr, nullptr};
   };
   std::vector<Stage> stages_;
+  ImageHead head_;
+  // Spatial softmax: x and y of each position of the last map, [h * w, 1].
+  torch::Tensor keypoint_x_, keypoint_y_;
   torch::nn::Linear output_{nullptr};
   double flops_ = 0.0;
 };

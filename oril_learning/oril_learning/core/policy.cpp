@@ -27,6 +27,9 @@ json NetworkToJson(const NetworkConfig& network) {
   return {{"state_embedding", network.state_embedding},
           {"cnn_channels", network.cnn_channels},
           {"image_embedding", network.image_embedding},
+          {"image_head", network.image_head == ImageHead::kSpatialSoftmax
+                             ? "spatial_softmax"
+                             : "flatten"},
           {"torso_width", network.torso_width},
           {"torso_blocks", network.torso_blocks},
           {"mixture_components", network.mixture_components},
@@ -44,6 +47,14 @@ NetworkConfig NetworkFromJson(const json& j) {
   network.state_embedding = j.at("state_embedding").get<int64_t>();
   network.cnn_channels = j.at("cnn_channels").get<std::vector<int64_t>>();
   network.image_embedding = j.at("image_embedding").get<int64_t>();
+  // Artifacts written before the choice existed flatten.
+  const std::string head = j.value("image_head", "flatten");
+  if (head != "flatten" && head != "spatial_softmax") {
+    throw std::runtime_error("network.image_head is '" + head +
+                             "', expected flatten or spatial_softmax");
+  }
+  network.image_head = head == "spatial_softmax" ? ImageHead::kSpatialSoftmax
+                                                 : ImageHead::kFlatten;
   network.torso_width = j.at("torso_width").get<int64_t>();
   network.torso_blocks = j.at("torso_blocks").get<int64_t>();
   network.mixture_components = j.at("mixture_components").get<int64_t>();
