@@ -47,6 +47,19 @@ TEST(Plain, Passes) {}
 """
 
 
+def still_running(command_line):
+    """Pids whose command line (NUL-separated) contains `command_line`."""
+    found = []
+    for entry in pathlib.Path("/proc").iterdir():
+        try:
+            if entry.name.isdigit() and command_line in (
+                    entry / "cmdline").read_text():
+                found.append(entry.name)
+        except OSError:
+            pass
+    return found
+
+
 def run(command, cwd=None):
     done = subprocess.run(command, cwd=cwd, stdout=subprocess.PIPE,
                           stderr=subprocess.STDOUT, text=True)
@@ -89,7 +102,7 @@ def main():
         status, out = run([sys.executable, str(SCRIPTS / "run_tests.py"),
                            "--build", str(build), "--default-limit", "60"])
         seconds = time.monotonic() - started
-        left = run(["pgrep", "-f", "sleep 654"])[1].split()
+        left = still_running("sleep\x00654")
         check("a_hanging_test_is_killed_at_its_limit",
               status == 1 and "hangs KILLED after its limit of 3 s" in out
               and seconds < 60 and not left,
