@@ -31,6 +31,7 @@ result_files:
   lint/launch_docs.xml: 1
   lint/rosdep_keys.xml: 1
   oril_bringup/rostest-test_compressed_camera.xml: 1
+  oril_bringup/rostest-test_dataset_inputs.xml: 1
   oril_bringup/rostest-test_demo_pipeline.xml: 1
   oril_bringup/rostest-test_message_roundtrip.xml: 1
   oril_bringup/rostest-test_pipeline_module.xml: 1
@@ -38,13 +39,14 @@ result_files:
   oril_bringup/rostest-test_record_sim.xml: 1
   oril_bringup/rostest-test_record_sim_realtime.xml: 1
   oril_bringup/rosunit-compressed_camera.xml: 3
+  oril_bringup/rosunit-dataset_inputs.xml: 2
   oril_bringup/rosunit-demo_pipeline.xml: 8
   oril_bringup/rosunit-message_roundtrip.xml: 4
   oril_bringup/rosunit-pipeline_module.xml: 10
   oril_bringup/rosunit-record_multi_robot.xml: 5
   oril_bringup/rosunit-record_sim.xml: 3
   oril_bringup/rosunit-record_sim_realtime.xml: 3
-  oril_learning/gtest-oril_learning_core_test.xml: 129
+  oril_learning/gtest-oril_learning_core_test.xml: 135
   oril_learning/gtest-oril_learning_deploy_test.xml: 33
   oril_learning/gtest-oril_learning_distributed_test.xml: 17
   oril_learning/gtest-oril_learning_ros_test.xml: 46

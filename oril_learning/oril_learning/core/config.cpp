@@ -17,8 +17,6 @@ using MapReader = YamlMapReader;
 
 const std::vector<std::string> kBaselineNames{"mean", "max"};
 const std::vector<std::string> kWeightNames{"binary", "exp"};
-const std::vector<std::string> kDeterministicActionNames{"mode", "mean"};
-const std::vector<std::string> kImageHeadNames{"flatten", "spatial_softmax"};
 const std::vector<std::string> kScheduleNames{"joint", "two_phase"};
 
 void Require(bool ok, const std::string& key, const std::string& rule) {

@@ -19,6 +19,12 @@ enum class DeterministicAction { kMode, kMean };
 // 2016: 2 x channels coordinates in [-1, 1]) into the Linear.
 enum class ImageHead { kFlatten, kSpatialSoftmax };
 
+// The names of each choice as configs and artifacts spell them, in enum
+// order.
+inline const std::vector<std::string> kDeterministicActionNames{"mode", "mean"};
+inline const std::vector<std::string> kImageHeadNames{"flatten",
+                                                      "spatial_softmax"};
+
 // Sizes of all networks and the policy head's settings. Defaults = the
 // `cpu` preset.
 struct NetworkConfig {

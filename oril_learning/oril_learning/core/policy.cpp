@@ -27,19 +27,31 @@ json NetworkToJson(const NetworkConfig& network) {
   return {{"state_embedding", network.state_embedding},
           {"cnn_channels", network.cnn_channels},
           {"image_embedding", network.image_embedding},
-          {"image_head", network.image_head == ImageHead::kSpatialSoftmax
-                             ? "spatial_softmax"
-                             : "flatten"},
+          {"image_head", kImageHeadNames[static_cast<int>(network.image_head)]},
           {"torso_width", network.torso_width},
           {"torso_blocks", network.torso_blocks},
           {"mixture_components", network.mixture_components},
           {"min_scale", network.min_scale},
-          {"deterministic_action",
-           network.deterministic_action == DeterministicAction::kMean ? "mean"
-                                                                      : "mode"},
+          {"deterministic_action", kDeterministicActionNames[static_cast<int>(
+                                       network.deterministic_action)]},
           {"atoms", network.atoms},
           {"v_min", network.v_min},
           {"v_max", network.v_max}};
+}
+
+// The enum value whose name `j[key]` holds; the first name when the key is
+// absent (an artifact written before the choice existed).
+template <typename Enum>
+Enum ChoiceFromJson(const json& j, const char* key,
+                    const std::vector<std::string>& names) {
+  const std::string name = j.value(key, names.front());
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return static_cast<Enum>(i);
+  }
+  std::string expected;
+  for (const std::string& n : names) expected += " " + n;
+  throw std::runtime_error(std::string("network.") + key + " is '" + name +
+                           "', expected one of:" + expected);
 }
 
 NetworkConfig NetworkFromJson(const json& j) {
@@ -47,26 +59,15 @@ NetworkConfig NetworkFromJson(const json& j) {
   network.state_embedding = j.at("state_embedding").get<int64_t>();
   network.cnn_channels = j.at("cnn_channels").get<std::vector<int64_t>>();
   network.image_embedding = j.at("image_embedding").get<int64_t>();
-  // Artifacts written before the choice existed flatten.
-  const std::string head = j.value("image_head", "flatten");
-  if (head != "flatten" && head != "spatial_softmax") {
-    throw std::runtime_error("network.image_head is '" + head +
-                             "', expected flatten or spatial_softmax");
-  }
-  network.image_head = head == "spatial_softmax" ? ImageHead::kSpatialSoftmax
-                                                 : ImageHead::kFlatten;
+  // Artifacts written before a choice existed take its first name.
+  network.image_head =
+      ChoiceFromJson<ImageHead>(j, "image_head", kImageHeadNames);
   network.torso_width = j.at("torso_width").get<int64_t>();
   network.torso_blocks = j.at("torso_blocks").get<int64_t>();
   network.mixture_components = j.at("mixture_components").get<int64_t>();
   network.min_scale = j.at("min_scale").get<double>();
-  // Artifacts written before the choice existed act by the mode.
-  const std::string action = j.value("deterministic_action", "mode");
-  if (action != "mode" && action != "mean") {
-    throw std::runtime_error("network.deterministic_action is '" + action +
-                             "', expected mode or mean");
-  }
-  network.deterministic_action = action == "mean" ? DeterministicAction::kMean
-                                                  : DeterministicAction::kMode;
+  network.deterministic_action = ChoiceFromJson<DeterministicAction>(
+      j, "deterministic_action", kDeterministicActionNames);
   network.atoms = j.at("atoms").get<int64_t>();
   network.v_min = j.at("v_min").get<double>();
   network.v_max = j.at("v_max").get<double>();
