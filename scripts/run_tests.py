@@ -20,13 +20,14 @@ Whatever a test leaves running after it ends is stopped the same way and
 named.
 
 Exit status: 0 when every test ran to its end (pass or fail is the JUnit
-summary's business), 1 when one was killed or could not be started.
+summary's business), 1 when one was killed at its limit.
 """
 import argparse
 import ctypes
 import json
 import os
 import pathlib
+import re
 import signal
 import subprocess
 import sys
@@ -34,7 +35,7 @@ import time
 from xml.sax.saxutils import escape, quoteattr
 
 # After SIGTERM a test gets this long to stop (rostest shuts its nodes
-# down) before the group is killed.
+# down) before what is left of its tree is killed.
 GRACE_SECONDS = 15
 PR_SET_CHILD_SUBREAPER = 36  # <linux/prctl.h>
 
@@ -59,11 +60,11 @@ def descendants(root):
             continue
         if fields[0] != "Z":
             children.setdefault(int(fields[1]), []).append(int(entry.name))
-    found, todo = [], [root]
-    while todo:
-        for child in children.get(todo.pop(), []):
+    found, pending = [], [root]
+    while pending:
+        for child in children.get(pending.pop(), []):
             found.append(child)
-            todo.append(child)
+            pending.append(child)
     return found
 
 
@@ -137,6 +138,8 @@ def result_path(command):
 
 def write_timeout_result(path, name, limit, tail):
     path.parent.mkdir(parents=True, exist_ok=True)
+    # A log's terminal colours and other control characters are not XML.
+    tail = re.sub(r"[\x00-\x08\x0b\x0c\x0e-\x1f]", "", tail)
     message = "killed after its time limit of %.0f s" % limit
     path.write_text(
         '<testsuite name="%s" tests="1" failures="0" errors="1">\n'

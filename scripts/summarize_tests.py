@@ -61,8 +61,11 @@ def read_expected(path):
 
 
 def write_expected(path, counts, allowed_skips):
-    header = [line for line in open(path) if line.startswith("#")] \
-        if path.exists() else []
+    """Rewrites the expectations file, keeping its comment lines on top."""
+    header = []
+    if path.exists():
+        with open(path) as f:
+            header = [line for line in f if line.startswith("#")]
     with open(path, "w") as out:
         out.writelines(header)
         yaml.safe_dump({"result_files": dict(sorted(counts.items())),
