@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Runs every catkin test (gtest executables and rostests) of a built
-workspace one at a time, each under a real time limit.
+workspace one at a time, each under a real time limit. Run it in the
+workspace's environment (source devel/setup.bash first).
 
 catkin registers each test with CTest as well as with `make run_tests`;
 `ctest --show-only=json-v1` lists them with their command lines and
@@ -122,7 +123,15 @@ def list_tests(build_dir):
         properties = {p["name"]: p["value"]
                       for p in test.get("properties", [])}
         limit = properties.get("TIMEOUT")
-        tests.append((test["name"], test["command"],
+        command = test["command"]
+        # catkin's env_cached.sh restores the environment of the CMake run
+        # that configured the build; on a fresh build that environment has
+        # no PYTHONPATH to the workspace's Python packages (oril_msgs,
+        # oril_bringup). The tests run in the caller's environment instead,
+        # a sourced devel/setup.bash (test.sh sources it).
+        if command and command[0].endswith("env_cached.sh"):
+            command = command[1:]
+        tests.append((test["name"], command,
                       properties.get("WORKING_DIRECTORY", build_dir),
                       float(limit) if limit else None))
     return tests
