@@ -14,7 +14,8 @@ import subprocess
 import sys
 import tempfile
 import time
-from xml.sax.saxutils import escape, quoteattr
+
+import run_tests  # the runner under test, beside this script
 
 SCRIPTS = pathlib.Path(__file__).resolve().parent
 HANG_LIMIT = 3  # [s]
@@ -132,14 +133,11 @@ def main():
 
 def finish(junit, checks):
     if junit:
-        junit.mkdir(parents=True, exist_ok=True)
         for name, ok, output in checks:
-            body = "" if ok else "<failure message=%s>%s</failure>" % (
-                quoteattr(name + " failed"), escape(output[-8000:]))
-            (junit / (name + ".xml")).write_text(
-                '<testsuite name="test_runner" tests="1" failures="%d" '
-                'errors="0">\n<testcase classname="test_runner" name="%s">'
-                '%s</testcase>\n</testsuite>\n' % (not ok, name, body))
+            run_tests.write_junit_case(junit / (name + ".xml"), "test_runner",
+                                       "test_runner", name,
+                                       None if ok else name + " failed",
+                                       output)
     return 0 if all(ok for _, ok, _ in checks) else 1
 
 

@@ -145,16 +145,21 @@ def result_path(command):
     raise ValueError("not a catkin test command: %s" % " ".join(command))
 
 
-def write_timeout_result(path, name, limit, tail):
+def write_junit_case(path, suite, classname, name, problem=None, text=""):
+    """A JUnit file of one case at `path`: passed, or failed with the
+    message `problem` and `text` (its last 8000 characters) as the detail."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    # A log's terminal colours and other control characters are not XML.
-    tail = re.sub(r"[\x00-\x08\x0b\x0c\x0e-\x1f]", "", tail)
-    message = "killed after its time limit of %.0f s" % limit
+    body = ""
+    if problem is not None:
+        # A log's terminal colours and other control characters are not XML.
+        text = re.sub(r"[\x00-\x08\x0b\x0c\x0e-\x1f]", "", text[-8000:])
+        body = "<failure message=%s>%s</failure>" % (quoteattr(problem),
+                                                     escape(text))
     path.write_text(
-        '<testsuite name="%s" tests="1" failures="0" errors="1">\n'
-        '<testcase classname="timeout" name=%s><error message=%s>%s'
-        '</error></testcase>\n</testsuite>\n' % (
-            escape(name), quoteattr(name), quoteattr(message), escape(tail)))
+        '<testsuite name=%s tests="1" failures="%d" errors="0">\n'
+        '<testcase classname=%s name=%s>%s</testcase>\n</testsuite>\n' % (
+            quoteattr(suite), problem is not None, quoteattr(classname),
+            quoteattr(name), body))
 
 
 def process_name(pid):
@@ -192,8 +197,8 @@ def run_one(name, command, cwd, limit, log_dir):
     text = log.read_text(errors="replace")
     sys.stdout.write(text)
     if not finished:
-        write_timeout_result(result_path(command), name, limit,
-                             text[-8000:])
+        write_junit_case(result_path(command), name, "timeout", name,
+                         "killed after its time limit of %.0f s" % limit, text)
         print("run_tests: %s KILLED after its limit of %.0f s" % (name, limit))
     else:
         print("run_tests: %s ended in %.0f s" % (name, seconds))
