@@ -58,4 +58,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/pipeline_module.test)
   # Configs for the real arm read no simulator-only topic or frame.
   add_rostest(test/dataset_inputs.test)
+  # deploy_jaco.launch resolves to the real arm's limits, disabled at start.
+  add_rostest(test/deploy_jaco_config.test)
 endif()

@@ -5,7 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
-  diagnostic_updater geometry_msgs oril_msgs rosbag_storage roscpp sensor_msgs std_msgs
+  actionlib_msgs diagnostic_updater geometry_msgs oril_msgs rosbag_storage roscpp
+  sensor_msgs std_msgs
   std_srvs tf2 tf2_msgs topic_tools)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Torch REQUIRED)
@@ -19,8 +20,8 @@ find_package(CLI11 REQUIRED)
 catkin_package(
   INCLUDE_DIRS .
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_safety
-    ${PROJECT_NAME}_deploy
-  CATKIN_DEPENDS diagnostic_updater geometry_msgs oril_msgs rosbag_storage roscpp
+    ${PROJECT_NAME}_deploy ${PROJECT_NAME}_ros_params
+  CATKIN_DEPENDS actionlib_msgs diagnostic_updater geometry_msgs oril_msgs rosbag_storage roscpp
     sensor_msgs std_msgs std_srvs tf2 tf2_msgs topic_tools
 )
 
@@ -124,6 +125,7 @@ target_link_libraries(distributed_benchmark ${PROJECT_NAME}_core CLI11::CLI11)
 # Policy node safety core (clip, per-step change, stale/disabled/NaN -> zero)
 # and latency percentiles: ROS-free, no LibTorch.
 add_library(${PROJECT_NAME}_safety
+  oril_learning/safety/arm_guard.cpp
   oril_learning/safety/command_safety.cpp
   oril_learning/safety/jaco_driver_command.cpp
   oril_learning/safety/latency_stats.cpp
@@ -139,11 +141,20 @@ target_compile_options(${PROJECT_NAME}_deploy PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_deploy PUBLIC ${PROJECT_NAME}_ros
   ${PROJECT_NAME}_safety)
 
+# Node parameters both nodes read (lists of numbers); roscpp, no LibTorch.
+add_library(${PROJECT_NAME}_ros_params oril_learning/ros/number_list_param.cpp)
+target_include_directories(${PROJECT_NAME}_ros_params PUBLIC .)
+target_include_directories(${PROJECT_NAME}_ros_params SYSTEM PUBLIC
+  ${catkin_INCLUDE_DIRS})
+target_compile_options(${PROJECT_NAME}_ros_params PRIVATE ${ORIL_WARNINGS})
+target_link_libraries(${PROJECT_NAME}_ros_params PUBLIC ${catkin_LIBRARIES}
+  yaml-cpp)
+
 # `rosrun oril_learning policy_node _policy:=<artifact dir>`.
 add_executable(policy_node nodes/policy_node.cpp)
 target_compile_options(policy_node PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(policy_node ${PROJECT_NAME}_deploy ${PROJECT_NAME}_safety
-  yaml-cpp)
+  ${PROJECT_NAME}_ros_params yaml-cpp)
 
 # `rosrun oril_learning jaco_driver_bridge`: policy commands -> kinova-ros.
 add_executable(jaco_driver_bridge nodes/jaco_driver_bridge.cpp)
@@ -151,7 +162,7 @@ target_include_directories(jaco_driver_bridge SYSTEM PRIVATE
   ${catkin_INCLUDE_DIRS})
 target_compile_options(jaco_driver_bridge PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(jaco_driver_bridge ${PROJECT_NAME}_safety
-  ${catkin_LIBRARIES})
+  ${PROJECT_NAME}_ros_params ${catkin_LIBRARIES})
 add_dependencies(jaco_driver_bridge ${catkin_EXPORTED_TARGETS})
 # With kinova_msgs installed (kinova-ros built in a workspace on
 # CMAKE_PREFIX_PATH), the bridge checks its md5sums against the driver's and
@@ -176,6 +187,7 @@ target_link_libraries(policy_latency_benchmark ${PROJECT_NAME}_deploy
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_benchmark
     distributed_benchmark train learner_node bag_conversion_benchmark ${PROJECT_NAME}_safety
     ${PROJECT_NAME}_deploy policy_node policy_latency_benchmark jaco_driver_bridge
+    ${PROJECT_NAME}_ros_params
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -246,6 +258,7 @@ if(CATKIN_ENABLE_TESTING)
   # Policy node: safety math, live observation assembly and the deployed
   # loop's rules (no master).
   catkin_add_gtest(${PROJECT_NAME}_deploy_test
+    test/arm_guard_test.cpp
     test/command_safety_test.cpp
     test/jaco_driver_command_test.cpp
     test/observation_assembler_test.cpp
@@ -272,7 +285,23 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/policy_node_realtime.test
     DEPENDENCIES ${PROJECT_NAME}_policy_node_rostest)
 
-  # The Jaco driver bridge against a test playing the kinova-ros driver.
+  # A stand-in for the kinova-ros driver (topics, services, finger action),
+  # in the tests' processes and as a node for rostests with stock tools.
+  add_library(${PROJECT_NAME}_kinova_stand_in STATIC test/kinova_stand_in.cpp)
+  target_include_directories(${PROJECT_NAME}_kinova_stand_in PUBLIC test .)
+  target_include_directories(${PROJECT_NAME}_kinova_stand_in SYSTEM PUBLIC
+    ${catkin_INCLUDE_DIRS})
+  target_compile_options(${PROJECT_NAME}_kinova_stand_in PRIVATE ${ORIL_WARNINGS})
+  target_link_libraries(${PROJECT_NAME}_kinova_stand_in PUBLIC ${catkin_LIBRARIES})
+  add_dependencies(${PROJECT_NAME}_kinova_stand_in ${catkin_EXPORTED_TARGETS})
+  add_executable(${PROJECT_NAME}_kinova_stand_in_node test/kinova_stand_in_node.cpp)
+  set_target_properties(${PROJECT_NAME}_kinova_stand_in_node PROPERTIES
+    OUTPUT_NAME ${PROJECT_NAME}_kinova_stand_in)
+  target_compile_options(${PROJECT_NAME}_kinova_stand_in_node PRIVATE ${ORIL_WARNINGS})
+  target_link_libraries(${PROJECT_NAME}_kinova_stand_in_node
+    ${PROJECT_NAME}_kinova_stand_in)
+
+  # The Jaco driver bridge against the stand-in driver.
   add_rostest_gtest(${PROJECT_NAME}_jaco_driver_rostest
     test/jaco_driver_bridge.test test/jaco_driver_bridge_rostest.cpp)
   target_include_directories(${PROJECT_NAME}_jaco_driver_rostest SYSTEM
@@ -281,13 +310,15 @@ if(CATKIN_ENABLE_TESTING)
     ${ORIL_WARNINGS})
   target_compile_definitions(${PROJECT_NAME}_jaco_driver_rostest PRIVATE
     ORIL_JACO_BRIDGE_PATH="$<TARGET_FILE:jaco_driver_bridge>")
-  target_link_libraries(${PROJECT_NAME}_jaco_driver_rostest ${catkin_LIBRARIES})
+  target_link_libraries(${PROJECT_NAME}_jaco_driver_rostest
+    ${PROJECT_NAME}_kinova_stand_in ${catkin_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_jaco_driver_rostest jaco_driver_bridge
     ${catkin_EXPORTED_TARGETS})
 
   # The stop switch and diagnostics from a terminal (rosservice, rostopic,
   # rosbag) against the bridge.
-  add_rostest(test/stock_tools.test DEPENDENCIES jaco_driver_bridge)
+  add_rostest(test/stock_tools.test DEPENDENCIES jaco_driver_bridge
+    ${PROJECT_NAME}_kinova_stand_in_node)
   add_rostest(test/reward_by_source.test)
 
   # Resume through `train` (SIGINT, then the same command) and learner_node.

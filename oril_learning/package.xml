@@ -32,6 +32,7 @@
   <depend>tf2</depend>
   <depend>tf2_msgs</depend>
   <!-- policy node: diagnostics, enable service -->
+  <depend>actionlib_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>std_srvs</depend>
   <depend>topic_tools</depend>

@@ -13,12 +13,12 @@
   <arg name="ns" default="/" doc="Namespace of the robot's topics."/>
   <arg name="frame_prefix" default="" doc="tf_prefix of the robot's frames on the shared /tf (empty = none), e.g. ns:=robot_1 frame_prefix:=robot_1 for a robot of record_multi_robot.launch."/>
   <arg name="command" default="command" doc="Topic the commands go to (relative to ns), e.g. policy_command when replaying a bag that holds the recorded command."/>
-  <arg name="config" default="$(find oril_bringup)/config/deploy.yaml" doc="policy node parameters (safety limits, timeouts): YAML"/>
+  <arg name="config" default="$(find oril_bringup)/config/deploy.yaml" doc="policy node parameters (safety limits, timeouts): YAML; empty = set by the including launch (deploy_jaco.launch)"/>
   <arg name="output" default="screen" doc="where node output goes: screen | log"/>
 
   <group ns="$(arg ns)">
     <node pkg="oril_learning" type="policy_node" name="policy_node" output="$(arg output)" required="true">
-      <rosparam command="load" file="$(arg config)"/>
+      <rosparam if="$(eval arg('config') != '')" command="load" file="$(arg config)"/>
       <param name="policy" value="$(arg policy)"/>
       <param name="trigger" value="$(arg trigger)"/>
       <param name="rate" value="$(arg rate)"/>

@@ -19,6 +19,7 @@
 #include "oril_learning/core/torch_runtime.h"
 #include "oril_learning/deploy/policy_runner.h"
 #include "oril_learning/ros/msg_conversion.h"
+#include "oril_learning/ros/number_list_param.h"
 #include "oril_learning/ros/vector_messages.h"
 
 namespace oril_learning {
@@ -36,41 +37,6 @@ constexpr double kDiagnosticsPeriod = 1.0;
 using diagnostic_msgs::DiagnosticStatus;
 static_assert(int{RunnerHealth::kWarn} == DiagnosticStatus::WARN &&
               int{RunnerHealth::kError} == DiagnosticStatus::ERROR);
-
-// A list of numbers (ints or doubles) or `fallback` when absent; throws
-// naming the parameter when it is there but not such a list.
-std::vector<double> NumberList(const ros::NodeHandle& pnh,
-                               const std::string& name,
-                               const std::vector<double>& fallback) {
-  XmlRpc::XmlRpcValue value;
-  if (!pnh.getParam(name, value)) return fallback;
-  const std::string error = "parameter '" + pnh.resolveName(name) +
-                            "' must be a list of numbers [rad/s]";
-  std::vector<double> out;
-  if (value.getType() == XmlRpc::XmlRpcValue::TypeString) {
-    // `rosrun ... _max_velocity:=[0.5, 0.5]` arrives as a string.
-    try {
-      const YAML::Node list = YAML::Load(static_cast<std::string>(value));
-      if (!list.IsSequence()) throw std::invalid_argument(error);
-      for (const YAML::Node& v : list) out.push_back(v.as<double>());
-      return out;
-    } catch (const YAML::Exception&) {
-      throw std::invalid_argument(error);
-    }
-  }
-  if (value.getType() != XmlRpc::XmlRpcValue::TypeArray) {
-    throw std::invalid_argument(error);
-  }
-  for (int i = 0; i < value.size(); ++i) {
-    const bool is_int = value[i].getType() == XmlRpc::XmlRpcValue::TypeInt;
-    if (!is_int && value[i].getType() != XmlRpc::XmlRpcValue::TypeDouble) {
-      throw std::invalid_argument(error);
-    }
-    out.push_back(is_int ? static_cast<int>(value[i])
-                         : static_cast<double>(value[i]));
-  }
-  return out;
-}
 
 // Every parameter of the node, read once (config/deploy.yaml documents
 // each with unit and default); ~intra_op_threads is the process's.
@@ -96,7 +62,7 @@ PolicyRunnerOptions LoadOptions(const ros::NodeHandle& pnh,
   pnh.param("frame_prefix", o.frame_prefix, o.frame_prefix);
   VisitSafetyKeys(o.safety, [&pnh](const char* key, auto& value) {
     if constexpr (std::is_same_v<decltype(value), std::vector<double>&>) {
-      value = NumberList(pnh, key, value);
+      value = oril_learning::NumberListParam(pnh, key, value, "[rad/s]");
     } else {
       pnh.param(key, value, value);
     }

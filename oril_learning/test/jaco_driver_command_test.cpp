@@ -63,6 +63,37 @@ TEST(JacoDriverCommand, BadCommandsAreRefusedAndCountAsNone) {
   EXPECT_THROW(JacoDriverCommand{bad}, std::invalid_argument);
 }
 
+TEST(JacoDriverCommand, AHoldReSyncsTheTargetToTheMeasuredFingers) {
+  JacoCommandOptions o = Options();
+  JacoDriverCommand c(o);
+  const double turn = o.finger_rad_per_turn;
+  c.SetFingerPositions({1000 * turn, 1000 * turn, 1000 * turn});
+  // Closing for 1 s: the target runs to 6400 turns ...
+  for (double t = 0.0; t <= 1.0; t += 0.05) {
+    c.SetCommand(Names(), {1.0, 1.0, 1.0, 0, 0, 0, 0, 0, 0}, t);
+    c.Tick(t, true);
+    c.FingerGoal(t);
+  }
+  // ... but an object stopped the fingers at 3000.
+  c.SetFingerPositions({3000 * turn, 3000 * turn, 3000 * turn});
+  c.SetCommand(Names(), {0, 0, 0, 0, 0, 0, 0, 0, 0}, 1.1);
+  c.Tick(1.1, true);
+  EXPECT_FALSE(c.FingerGoal(1.2)) << "a hold sends no goal";
+  // Opening starts from where the fingers are, not from 6400.
+  c.SetCommand(Names(), {-1.0, -1.0, -1.0, 0, 0, 0, 0, 0, 0}, 1.2);
+  c.Tick(1.2, true);
+  c.Tick(1.25, true);
+  const auto goal = c.FingerGoal(1.3);
+  ASSERT_TRUE(goal);
+  EXPECT_NEAR((*goal)[0], 3000 - 0.15 / turn, 0.5);  // 1.1 s .. 1.25 s
+  // ResyncFingers forgets the target: the next measurement sets it.
+  c.ResyncFingers();
+  EXPECT_FALSE(c.has_finger_positions());
+  c.SetFingerPositions({500 * turn, 500 * turn, 500 * turn});
+  EXPECT_TRUE(c.has_finger_positions());
+  EXPECT_FALSE(c.FingerGoal(5.0)) << "re-synced: nothing to send";
+}
+
 TEST(JacoDriverCommand, FingerGoalsIntegrateClampAndOnlyWhenMoving) {
   JacoCommandOptions o = Options();
   JacoDriverCommand c(o);

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """The stop switch and the health of the arm from a terminal, with the stock
 ROS tools and nothing of ours in Python: `rosservice call .../enable`,
-`rostopic echo /diagnostics`, `rostopic pub` of our command message, and
-`rosbag record` of the driver's kinova_msgs topic (a type that is not
-installed: the bag keeps its definition)."""
+`rostopic echo /diagnostics`, `rostopic pub` of our command message (as the
+bridge's one commander, `__name:=stock_teleop`), and `rosbag record` of the
+driver's kinova_msgs topic (a type that is not installed: the bag keeps its
+definition). The kinova-ros driver is the tests' stand-in."""
 
 import math
 import os
@@ -60,19 +61,24 @@ class StockTools(unittest.TestCase):
         self.assertIn("disabled: sending zero velocity", text)
         on = run("rosservice", "call", BRIDGE + "/enable", "data: true")
         self.assertIn("success: True", on.stdout)
+        self.assertIn("commands from /stock_teleop pass", on.stdout)
+        off = run("rosservice", "call", BRIDGE + "/enable", "data: false")
+        self.assertIn("success: True", off.stdout)
 
     def test_command_by_rostopic_pub_recorded_by_rosbag(self):
         # Condition-based, for a loaded machine: publish until the bridge
         # reports the commands pass, then let rosbag record a fixed number
         # of the driver's messages (-l) and end by itself.
         self.wait_for_service()
+        on = run("rosservice", "call", BRIDGE + "/enable", "data: true")
+        self.assertIn("success: True", on.stdout)
         bag = os.path.join(tempfile.mkdtemp(prefix="oril_stock_"), "d.bag")
         velocity = [0.1] * 6 + [0.0] * 3
         command = ("{header: {stamp: now}, name: %s, velocity: %s}"
                    % (JOINTS, velocity))
         publisher = subprocess.Popen(
             ["rostopic", "pub", "-r", "20", "/command",
-             "oril_msgs/ActionCommand", command],
+             "oril_msgs/ActionCommand", command, "__name:=stock_teleop"],
             stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
         try:
             deadline = time.time() + 60

@@ -116,7 +116,6 @@ std::string JacoDriverCommand::SetCommand(const std::vector<std::string>& names,
 
 void JacoDriverCommand::SetFingerPositions(
     const std::array<double, 3>& radians) {
-  if (finger_target_) return;  // the target moves by commands from here on
   FingerTurns turns{};
   for (size_t i = 0; i < kFingers; ++i) {
     if (!std::isfinite(radians[i])) return;
@@ -124,6 +123,8 @@ void JacoDriverCommand::SetFingerPositions(
         static_cast<float>(std::clamp(radians[i] / options_.finger_rad_per_turn,
                                       0.0, options_.finger_max_turns));
   }
+  finger_measured_ = turns;
+  if (finger_target_) return;  // the target moves by commands from here on
   finger_target_ = turns;
   finger_sent_ = turns;  // where the fingers are: no goal needed yet
 }
@@ -134,22 +135,46 @@ double JacoDriverCommand::CommandAge(double now) const {
 }
 
 JointVelocityDeg JacoDriverCommand::Tick(double now, bool enabled) {
-  const double dt = last_tick_ ? std::max(0.0, now - *last_tick_) : 0.0;
-  last_tick_ = now;
+  const bool fresh = enabled && CommandAge(now) <= options_.command_timeout;
+  AdvanceFingers(now, fresh);
+  if (!fresh) return JointVelocityDeg{};
+  return *Latest();
+}
+
+std::optional<JointVelocityDeg> JacoDriverCommand::Latest() const {
+  if (!command_time_) return std::nullopt;
   JointVelocityDeg out{};
-  if (!enabled || !(CommandAge(now) <= options_.command_timeout)) return out;
   for (size_t i = 0; i < kArmJoints; ++i) {
     out[i] = static_cast<float>(arm_[i] * kDegPerRad);
   }
-  if (finger_target_) {
-    for (size_t i = 0; i < kFingers; ++i) {
-      const double turns =
-          (*finger_target_)[i] + finger_[i] * dt / options_.finger_rad_per_turn;
-      (*finger_target_)[i] =
-          static_cast<float>(std::clamp(turns, 0.0, options_.finger_max_turns));
-    }
-  }
   return out;
+}
+
+void JacoDriverCommand::AdvanceFingers(double now, bool moving) {
+  const double dt =
+      last_finger_time_ ? std::max(0.0, now - *last_finger_time_) : 0.0;
+  last_finger_time_ = now;
+  if (!moving || !finger_target_) return;
+  // Fingers told to hold: the target becomes where they are, so that a
+  // target run ahead of fingers stopped by an object (or the driver) does
+  // not decide where the next motion starts. The last goal stays active.
+  if (finger_measured_ && std::all_of(finger_.begin(), finger_.end(),
+                                      [](double v) { return v == 0.0; })) {
+    finger_target_ = finger_measured_;
+    finger_sent_ = finger_measured_;
+    return;
+  }
+  for (size_t i = 0; i < kFingers; ++i) {
+    const double turns =
+        (*finger_target_)[i] + finger_[i] * dt / options_.finger_rad_per_turn;
+    (*finger_target_)[i] =
+        static_cast<float>(std::clamp(turns, 0.0, options_.finger_max_turns));
+  }
+}
+
+void JacoDriverCommand::ResyncFingers() {
+  finger_target_.reset();
+  finger_sent_.reset();
 }
 
 std::optional<FingerTurns> JacoDriverCommand::FingerGoal(double now) {

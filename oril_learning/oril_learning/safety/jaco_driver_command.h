@@ -60,13 +60,23 @@ class JacoDriverCommand {
   std::string SetCommand(const std::vector<std::string>& names,
                          const std::vector<double>& velocity, double now);
   // The fingers' measured positions [rad] (the driver's joint_state):
-  // where finger goals start from. Until then no goal is sent.
+  // where finger goals start from, and where the target is re-synced to
+  // while the fingers are told to hold (zero finger velocity). Until the
+  // first no goal is sent.
   void SetFingerPositions(const std::array<double, 3>& radians);
 
   // The joint velocity to send now: the latest command in deg/s while it
   // is fresh and `enabled`, else zeros. Advances the finger target by the
   // finger velocities over the time since the previous call.
   JointVelocityDeg Tick(double now, bool enabled);
+  // The latest command in deg/s however old (nullopt before the first).
+  std::optional<JointVelocityDeg> Latest() const;
+  // Moves the finger target by the finger velocities over the time since
+  // the previous call, when `moving` (Tick calls it).
+  void AdvanceFingers(double now, bool moving);
+  // Forget the finger target: the next measured finger positions become
+  // it (after a stop, so that a goal never starts from a stale target).
+  void ResyncFingers();
   // A finger goal to send now, if the target moved enough since the last.
   std::optional<FingerTurns> FingerGoal(double now);
 
@@ -79,8 +89,8 @@ class JacoDriverCommand {
   std::vector<double> arm_;     // [rad/s]
   std::vector<double> finger_;  // [rad/s]
   std::optional<double> command_time_;
-  std::optional<double> last_tick_;
-  std::optional<FingerTurns> finger_target_;
+  std::optional<double> last_finger_time_;
+  std::optional<FingerTurns> finger_target_, finger_measured_;
   std::optional<FingerTurns> finger_sent_;
   std::optional<double> finger_sent_time_;
 };
