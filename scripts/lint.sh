@@ -101,7 +101,8 @@ report_findings launch_docs "launch files" "$docs_out" "$docs_status"
 
 # rosdep: every dependency key of every package.xml is one of ours, a key
 # rosdistro resolves for Noetic (rosdep/rosdistro_keys.txt), or one that
-# rosdep/oril.yaml defines.
+# rosdep/oril.yaml defines, for both platforms: Debian bookworm (where it is
+# built and tested) and Ubuntu focal (Noetic's, a lab's robot computer).
 mapfile -t manifests < <(git ls-files --cached --others --exclude-standard -- '*/package.xml')
 keys_out=$("$PYTHON_EXECUTABLE" - "$ORIL_ROOT/rosdep" "${manifests[@]}" 2>&1 <<'PY'
 import os
@@ -112,7 +113,13 @@ rosdep_dir, manifests = sys.argv[1], sys.argv[2:]
 with open(os.path.join(rosdep_dir, "rosdistro_keys.txt")) as f:
     known = {l.strip() for l in f if l.strip() and not l.startswith("#")}
 with open(os.path.join(rosdep_dir, "oril.yaml")) as f:
-    ours = set(yaml.safe_load(f) or {})
+    rules = yaml.safe_load(f) or {}
+ours = set(rules)
+for key, rule in sorted(rules.items()):
+    for os_name, version in (("debian", "bookworm"), ("ubuntu", "focal")):
+        if version not in ((rule or {}).get(os_name) or {}):
+            print("rosdep/oril.yaml: '%s' has no %s %s rule" %
+                  (key, os_name, version))
 packages = {ET.parse(m).getroot().findtext("name") for m in manifests}
 for key in sorted(ours & known):
     print("rosdep/oril.yaml: '%s' shadows a rosdistro key" % key)

@@ -61,5 +61,11 @@ action:
 # The driver's joint state at 10 Hz is older than a 100 Hz command by up
 # to 0.1 s.
 alignment_tolerance: 0.12
+# One dataset step every 0.05 s (the policy node's 20 Hz in
+# deploy_jaco.launch), its action the latest command before it, instead of
+# one step per 100 Hz command (which repeats each 10 Hz joint state ~10
+# times). The policy node refuses to run at another rate. 0 = one step per
+# command message.
+step_period: 0.05
 reward_topic: ""
 strict: false

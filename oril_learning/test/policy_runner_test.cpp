@@ -37,8 +37,9 @@ DatasetConfig Config() {
 
 // An untrained artifact for Config(): wide action limits, identity
 // normalisation.
-void WriteArtifact(const std::string& dir) {
-  const DatasetConfig config = Config();
+void WriteArtifact(const std::string& dir, double step_period = 0.0) {
+  DatasetConfig config = Config();
+  config.step_period = step_period;
   PolicySpec p;
   p.agent = "untrained";
   p.observation = SpecFor(config, {7});
@@ -275,6 +276,30 @@ TEST_F(PolicyRunnerTest, BadTriggerAndSafetyOptionsAreRefusedByName) {
     EXPECT_EQ(std::string(error.what()).rfind("parameters of /policy: ", 0),
               0u);
   }
+}
+
+// A policy trained on fixed-period steps acts at that period only.
+TEST_F(PolicyRunnerTest, ARateOtherThanTheDatasetsStepPeriodIsRefused) {
+  char pattern[] = "/tmp/oril_runner_period_XXXXXX";
+  ASSERT_NE(mkdtemp(pattern), nullptr);
+  const std::string dir = pattern;
+  WriteArtifact(dir, 0.05);
+  PolicyRunnerOptions options;
+  options.policy_dir = dir;
+  options.rate = 10.0;
+  try {
+    PolicyRunner runner(options);
+    FAIL() << "a 10 Hz policy node on 20 Hz steps was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("step_period"), std::string::npos)
+        << error.what();
+    EXPECT_NE(std::string(error.what()).find("set rate to 20"),
+              std::string::npos)
+        << error.what();
+  }
+  options.rate = 20.0;
+  EXPECT_NO_THROW(PolicyRunner{options});
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -125,6 +125,7 @@ class RealJacoBag : public ::testing::Test {
 };
 
 TEST_F(RealJacoBag, DriverFormatsConvertWithTheShippedTemplate) {
+  config.step_period = 0.0;  // one step per command (the template has 0.05)
   std::vector<int64_t> sizes;
   const auto episodes = ConvertBag(dir + "/jaco_0.bag", config, &sizes);
   ASSERT_EQ(episodes.size(), 1u);
@@ -152,11 +153,34 @@ TEST_F(RealJacoBag, DriverFormatsConvertWithTheShippedTemplate) {
   }
 }
 
+// step_period: the 100 Hz commands give steps at the deploy rate (20 Hz),
+// each holding the latest command, not one step per command message.
+TEST_F(RealJacoBag, AStepPeriodGivesStepsAtTheDeployRate) {
+  ASSERT_EQ(config.step_period, 0.05) << "the shipped template's";
+  std::vector<int64_t> sizes;
+  const auto episodes = ConvertBag(dir + "/jaco_0.bag", config, &sizes);
+  ASSERT_EQ(episodes.size(), 1u);
+  const ConvertedEpisode& e = episodes[0];
+  const size_t steps = static_cast<size_t>(kSeconds / config.step_period);
+  // As above, up to one joint-state period at the end (2 steps) is dropped.
+  EXPECT_EQ(e.steps.size() + static_cast<size_t>(e.dropped_steps), steps);
+  EXPECT_LE(e.dropped_steps, 2) << e.drop_reason;
+  for (size_t k = 1; k < e.steps.size(); ++k) {
+    EXPECT_EQ(e.steps[k].stamp - e.steps[k - 1].stamp, 50000000)
+        << "one step per 50 ms";
+  }
+  for (const ConvertedStep& step : e.steps) {
+    EXPECT_NEAR(step.action[0], Velocity(step.stamp * 1e-9), 1e-5)
+        << "the command at the step, at " << step.stamp;
+  }
+}
+
 // A joystick bag: no command topic, only what the driver measured. With
 // `joint_state_field: inferred_velocity` the action at each joint state is
 // the velocity reached over the next one: measured there for the arm, from
 // position differences for the fingers (whose reported velocity is 0).
 TEST_F(RealJacoBag, JoystickBagInfersActionsFromTheNextJointPositions) {
+  config.step_period = 0.0;  // one step per joint state
   config.action.topic = config.proprio.topic;
   config.action.type = "sensor_msgs/JointState";
   config.action.joint_state_field = kInferredVelocityField;

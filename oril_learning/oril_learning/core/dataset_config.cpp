@@ -92,6 +92,7 @@ void VisitDatasetKeys(Config& c, Keys& keys) {
     action.Key("joint_state_field", c.action.joint_state_field);
   });
   keys.Key("alignment_tolerance", c.alignment_tolerance);
+  keys.Key("step_period", c.step_period);
   keys.Key("reward_topic", c.reward_topic);
   keys.Key("cache_dir", c.cache_dir);
   keys.Key("verify_cache", c.verify_cache);
@@ -224,6 +225,10 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
   if (!(config.alignment_tolerance >= 0.0)) {
     throw YamlMapReader::KeyError(origin, "alignment_tolerance",
                                   "must be >= 0 [s]");
+  }
+  if (!(config.step_period >= 0.0) || !std::isfinite(config.step_period)) {
+    throw YamlMapReader::KeyError(
+        origin, "step_period", "must be >= 0 [s] (0 = one step per command)");
   }
   return config;
 }

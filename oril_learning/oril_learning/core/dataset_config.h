@@ -117,6 +117,13 @@ struct DatasetConfig {
   // An observation message belongs to an action at stamp t when its stamp is
   // in [t - tolerance, t] [s].
   double alignment_tolerance = 0.05;
+  // The dataset's control period [s]. 0: one step per command message (the
+  // simulator's and our nodes' rate). > 0: one step every step_period from
+  // an episode's first command, its action the latest command in
+  // (t - step_period, t] (commands held between steps), so a 100 Hz
+  // in/joint_velocity gives steps at the deploy rate; the policy node then
+  // refuses to run at another rate.
+  double step_period = 0.0;
   // oril_msgs/TaskStatus ground truth (CRR_GT only); empty = none.
   std::string reward_topic;
   // Converted-dataset cache folder; empty = `.oril_cache` beside the first

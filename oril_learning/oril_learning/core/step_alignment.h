@@ -20,6 +20,16 @@ namespace oril_learning {
 int64_t LatestAtOrBefore(const std::vector<int64_t>& stamps, int64_t t,
                          int64_t tolerance);
 
+// The control steps of one episode, [begin, end) [ns], over the command
+// stamps (ascending): each step's stamp and the index of its command.
+// period 0: one step per command in the span. period > 0 [ns]: a step every
+// period from the span's first command to its last, each taking the latest
+// command in (t - period, t] (held between commands), or -1 when there is
+// none (a pause in the commands).
+std::vector<std::pair<int64_t, int64_t>> StepTimes(
+    const std::vector<int64_t>& command_stamps, int64_t begin, int64_t end,
+    int64_t period);
+
 // One observation stream's entries in stamp order [ns]: every message of a
 // bag for the converter, the newest `capacity` of a live topic for the
 // policy node. Usually added in order; a late entry goes to its place, and

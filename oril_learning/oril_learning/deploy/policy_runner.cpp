@@ -53,6 +53,16 @@ PolicyRunner::PolicyRunner(const PolicyRunnerOptions& options, Log log,
   if (options_.alignment_tolerance >= 0.0) {
     config_.alignment_tolerance = options_.alignment_tolerance;
   }
+  // A dataset of fixed-period steps: the policy acts at that period only.
+  if (config_.step_period > 0.0 &&
+      std::abs(config_.step_period * options_.rate - 1.0) > 1e-3) {
+    throw std::invalid_argument(
+        options_.origin + "rate " + std::to_string(options_.rate) +
+        " Hz, but the policy was trained on steps of " +
+        std::to_string(config_.step_period) + " s (" + yaml +
+        ": step_period): set rate to " +
+        std::to_string(1.0 / config_.step_period) + " Hz");
+  }
   // One robot of several on the one /tf: look up its prefixed frames.
   PrefixTransformFrames(options_.frame_prefix, &config_);
   const PolicySpec& spec = policy_->spec();

@@ -584,6 +584,8 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
 
     const int64_t tolerance =
         static_cast<int64_t>(config.alignment_tolerance * 1e9);
+    const int64_t period =
+        static_cast<int64_t>(std::llround(config.step_period * 1e9));
     std::vector<ConvertedEpisode> episodes;
     for (const EpisodeSpan& span : EpisodeSpans(events, path)) {
       ConvertedEpisode episode;
@@ -601,12 +603,17 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
       const size_t vectors_count = config.vectors.size();
       std::vector<std::vector<int64_t>> ages(vectors_count + 2);
       std::vector<int64_t> step_ages(ages.size(), 0);
-      for (size_t a = 0; a < actions.stamps.size(); ++a) {
-        const int64_t t = actions.stamps[a];
-        if (t < span.begin || t >= span.end) continue;
+      for (const auto& [t, a] :
+           StepTimes(actions.stamps, span.begin, span.end, period)) {
+        if (a < 0) {
+          drop("no " + action_topic +
+               " message in the step period before the "
+               "step (step_period)");
+          continue;
+        }
         ConvertedStep step;
         step.stamp = t;
-        step.action = actions.values[a];
+        step.action = actions.values[static_cast<size_t>(a)];
         if (!config.action.inferred_joints.empty()) {
           // The joint-state period [t_k, t_k+1) holding the step.
           const int64_t r = LatestAtOrBefore(

@@ -106,6 +106,8 @@ std::string ConversionSettings(const DatasetConfig& c) {
   list(c.demonstrations.sources);
   list(c.unlabeled.sources);
   out << c.alignment_tolerance << ';' << c.reward_topic;
+  // Only when set, so that caches of one step per command keep their key.
+  if (c.step_period > 0.0) out << ";step_period=" << c.step_period;
   return out.str();
 }
 
