@@ -48,7 +48,7 @@ result_files:
   oril_bringup/rosunit-record_multi_robot.xml: 5
   oril_bringup/rosunit-record_sim.xml: 3
   oril_bringup/rosunit-record_sim_realtime.xml: 3
-  oril_learning/gtest-oril_learning_core_test.xml: 137
+  oril_learning/gtest-oril_learning_core_test.xml: 138
   oril_learning/gtest-oril_learning_deploy_test.xml: 43
   oril_learning/gtest-oril_learning_distributed_test.xml: 17
   oril_learning/gtest-oril_learning_ros_test.xml: 47

@@ -71,3 +71,6 @@ input_augmentation:      # policy and critic inputs (DrQ's random shift), each s
   brightness: 0.0        # per-image gain jitter +/- [fraction]
   channel_shift: 0.0     # per-image, per-channel offset +/- [0..1 intensity]
   state_noise: 0.0       # Gaussian noise on the normalised state [std]
+
+auxiliary:               # losses on the image encoder, every agent alike
+  final_state: 0.0       # weight of hindsight final-state prediction: the image features -> the normalised last state of the D_E episode a transition is in (for reach, the arm at the target); 0 = off

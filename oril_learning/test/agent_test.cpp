@@ -156,6 +156,64 @@ TEST(InputAugmentation, ChangesTheUpdatesOnlyWhenOn) {
   }
 }
 
+// Demonstrations whose last state says where a bright square was in the
+// image: episode e ends with proprio[1] = e (the arm at the target).
+std::shared_ptr<const Dataset> SquareTargetData() {
+  constexpr int kSide = 16, kLength = 8, kEpisodes = 8;
+  ObservationSpec spec;
+  spec.vector_keys = {{"proprio", 2}};
+  spec.image_key = "camera";
+  spec.image_height = kSide;
+  spec.image_width = kSide;
+  DatasetBuilder builder(spec, testing::ActionNames(2));
+  for (int e = 0; e < kEpisodes; ++e) {
+    builder.BeginEpisode(
+        "square_" + std::to_string(e),
+        e % 2 == 0 ? EpisodeLabel::kDemonstration : EpisodeLabel::kUnlabeled);
+    for (int t = 0; t < kLength; ++t) {
+      StepObservation observation;
+      const float progress = static_cast<float>(t) / (kLength - 1);
+      observation.vectors["proprio"] = {progress, progress * e};
+      observation.image.assign(kSide * kSide * 3, 0);
+      for (int y = 6; y < 9; ++y) {
+        for (int x = 1 + e; x < 4 + e; ++x) {
+          for (int c = 0; c < 3; ++c)
+            observation.image[(y * kSide + x) * 3 + c] = 255;
+        }
+      }
+      builder.AddStep(observation, {0.1f * e, 0.0f}, 0.0f);
+    }
+    builder.EndEpisode();
+  }
+  return std::make_shared<Dataset>(builder.Build());
+}
+
+TEST(FinalStateAuxiliary, OffByDefaultLearnsWhereTheDemonstrationEnds) {
+  for (const std::string agent : {"BC_pos", "BC_all", "CRR_GT", "ORIL_P"}) {
+    AgentConfig config = TinyConfig(agent);
+    EXPECT_EQ(
+        MakeAgent(config, SquareTargetData())->Step().count("final_state_loss"),
+        0u)
+        << agent << ": off by default";
+    config.auxiliary.final_state = 1.0;
+    auto learner = MakeAgent(config, SquareTargetData());
+    const double first = learner->Step().at("final_state_loss");
+    double last = first;
+    for (int i = 0; i < 150; ++i) last = learner->Step().at("final_state_loss");
+    EXPECT_LT(last, 0.5 * first) << agent;
+  }
+  // From the image: a dataset without one is refused, naming the key.
+  AgentConfig state_only = TinyConfig("BC_pos");
+  state_only.auxiliary.final_state = 1.0;
+  try {
+    MakeAgent(state_only, PointData());
+    FAIL() << "a state dataset was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("auxiliary.final_state"),
+              std::string::npos);
+  }
+}
+
 TEST(TargetNetworks, CopiedEveryPeriodUpdates) {
   AgentConfig config = TinyConfig("ORIL_P");
   config.crr.target_update_period = 4;

@@ -101,6 +101,38 @@ AgentBase::AgentBase(const AgentConfig& config,
                       config.network);
   encoder_->to(device_);
   policy_->to(device_);
+  if (config.auxiliary.final_state > 0.0) {
+    if (!dataset_->spec().has_image()) {
+      throw std::invalid_argument(
+          "auxiliary.final_state predicts from the image, and the dataset "
+          "has none (set it to 0)");
+    }
+    final_state_head_ = torch::nn::Linear(config.network.image_embedding,
+                                          dataset_->spec().state_size());
+    final_state_head_->to(device_);
+    RegisterModule("final_state_head", final_state_head_.get());
+  }
+}
+
+at::Tensor AgentBase::FinalStateLoss(const at::Tensor& features,
+                                     const TransitionBatch& batch) {
+  if (!final_state_head_) return {};
+  // The encoder's output ends with the image embedding.
+  const int64_t width = config_.network.image_embedding;
+  const at::Tensor image_features =
+      features.narrow(1, features.size(1) - width, width);
+  const at::Tensor target = normalization_.NormalizeState(
+      dataset_->FinalStates(batch.step).to(device_));
+  const at::Tensor expert = batch.is_expert.to(device_);
+  const at::Tensor error =
+      (final_state_head_->forward(image_features) - target).pow(2).mean(1);
+  return (error * expert).sum() / expert.sum().clamp_min(1.0) *
+         config_.auxiliary.final_state;
+}
+
+std::vector<at::Tensor> AgentBase::AuxiliaryParameters() const {
+  if (!final_state_head_) return {};
+  return final_state_head_->parameters();
 }
 
 void AgentBase::BroadcastInitialState() {

@@ -60,6 +60,15 @@ class AgentBase : public Agent {
     return Augment(input, config_.input_augmentation, host_generator_,
                    generator_);
   }
+  // auxiliary.final_state: the weighted loss of predicting, from the image
+  // part of `features` (the encoder's output for batch.observation), the
+  // normalised last state of each D_E transition's episode; the mean over
+  // the batch's D_E transitions. Undefined when off.
+  at::Tensor FinalStateLoss(const at::Tensor& features,
+                            const TransitionBatch& batch);
+  // The auxiliary heads' parameters (to step with the encoder's).
+  std::vector<at::Tensor> AuxiliaryParameters() const;
+
   // Checks sizes of observations handed in from outside.
   void CheckObservations(const ObservationBatch& observations) const;
   // Throws std::runtime_error naming the step unless finite.
@@ -85,6 +94,7 @@ class AgentBase : public Agent {
   int64_t step_ = 0;
   ObservationEncoder encoder_{nullptr};
   PolicyNet policy_{nullptr};
+  torch::nn::Linear final_state_head_{nullptr};  // auxiliary.final_state
 
  private:
   std::string Signature() const;

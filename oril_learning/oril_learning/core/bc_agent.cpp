@@ -30,6 +30,9 @@ class BcAgent : public AgentBase {
     for (const torch::Tensor& p : policy_->parameters()) {
       parameters.push_back(p);
     }
+    for (const torch::Tensor& p : AuxiliaryParameters()) {
+      parameters.push_back(p);
+    }
     optimizer_ = std::make_unique<ClippedAdam>(
         parameters, torch::optim::AdamOptions(config.bc.learning_rate),
         config.bc.gradient_clip);
@@ -45,19 +48,27 @@ class BcAgent : public AgentBase {
     const NetworkInput input = AugmentInput(Prepare(batch.observation));
     const at::Tensor action =
         normalization_.NormalizeAction(batch.action.to(device_));
-    const GaussianMixture mixture =
-        policy_->forward(encoder_->forward(input.state, input.image));
-    const at::Tensor loss =
+    const at::Tensor features = encoder_->forward(input.state, input.image);
+    const GaussianMixture mixture = policy_->forward(features);
+    at::Tensor loss =
         -(GmmLogProb(mixture, action) *
           GmmNllWeights(mixture, action, config_.network.nll_beta))
              .mean();
     const double value = loss.item<double>();
     CheckFinite(value, "bc loss");
+    Metrics metrics = {{"step", static_cast<double>(step_)},
+                       {"bc_loss", value}};
+    const at::Tensor final_state = FinalStateLoss(features, batch);
+    if (final_state.defined()) {
+      metrics["final_state_loss"] = final_state.item<double>();
+      CheckFinite(metrics["final_state_loss"], "final-state loss");
+      loss = loss + final_state;
+    }
     optimizer_->ClearGradients();
     loss.backward();
     SyncGradients(optimizer_->param_groups()[0].params());
     optimizer_->ClipAndStep();
-    return {{"step", static_cast<double>(step_)}, {"bc_loss", value}};
+    return metrics;
   }
 
   double FlopsPerStep() const override {

@@ -119,6 +119,9 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
   keys.Section("input_augmentation", [&](auto& augmentation) {
     VisitAugmentationKeys(config.input_augmentation, augmentation);
   });
+  keys.Section("auxiliary", [&](auto& auxiliary) {
+    auxiliary.Key("final_state", config.auxiliary.final_state);
+  });
 }
 
 }  // namespace
@@ -235,6 +238,7 @@ void ValidateAgentConfig(const AgentConfig& config) {
   Require(config.bc.gradient_clip > 0.0, "bc.gradient_clip", "> 0");
   Require(config.bc.batch_size >= 1, "bc.batch_size", ">= 1");
   RequireAugmentation(config.input_augmentation, "input_augmentation");
+  Require(config.auxiliary.final_state >= 0.0, "auxiliary.final_state", ">= 0");
 }
 
 }  // namespace oril_learning

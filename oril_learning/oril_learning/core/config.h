@@ -74,6 +74,15 @@ struct BcConfig {
   int64_t batch_size = 96;  // transitions per update
 };
 
+// Auxiliary losses on the image encoder, every agent alike.
+struct AuxiliaryConfig {
+  // Hindsight final-state prediction: from the image features alone, the
+  // normalised last state of the demonstration a D_E transition belongs to
+  // (where the arm ends up: for reach, at the target). Its weight beside
+  // the agent's loss; 0 = off. Needs an image.
+  double final_state = 0.0;
+};
+
 // Batch parts of Algorithm 1: B_E + B_U^1 + B_U^2.
 struct BatchConfig {
   int64_t expert = 32;       // from D_E
@@ -103,6 +112,7 @@ struct AgentConfig {
   RewardConfig reward;
   CrrConfig crr;
   BcConfig bc;
+  AuxiliaryConfig auxiliary;
   // Augmentation of the policy's and the critic's inputs (DrQ's random
   // shift: pad by the border, crop back at a random offset), each state of
   // an update drawn apart: s for the losses, the bootstrap state for the TD

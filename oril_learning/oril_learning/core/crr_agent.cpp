@@ -137,6 +137,9 @@ class CrrAgent : public AgentBase {
     for (const torch::Tensor& p : encoder_->parameters()) {
       critic_parameters.push_back(p);
     }
+    for (const torch::Tensor& p : AuxiliaryParameters()) {
+      critic_parameters.push_back(p);
+    }
     critic_optimizer_ = std::make_unique<ClippedAdam>(
         critic_parameters, torch::optim::AdamOptions(config.crr.learning_rate),
         config.crr.gradient_clip);
@@ -513,9 +516,17 @@ class CrrAgent : public AgentBase {
     CheckFinite(critic_value, "critic loss");
     CheckFinite(policy_value, "policy loss");
 
+    at::Tensor loss = critic_loss + policy_loss;
+    const at::Tensor final_state = FinalStateLoss(features, batch);
+    double final_state_value = 0.0;
+    if (final_state.defined()) {
+      final_state_value = final_state.item<double>();
+      CheckFinite(final_state_value, "final-state loss");
+      loss = loss + final_state;
+    }
     critic_optimizer_->ClearGradients();
     policy_optimizer_->ClearGradients();
-    (critic_loss + policy_loss).backward();
+    loss.backward();
     SyncGradients(synced_parameters_);
     // Each network's gradients clipped to crr.gradient_clip, then Adam.
     critic_optimizer_->ClipAndStep();
@@ -524,6 +535,7 @@ class CrrAgent : public AgentBase {
     Metrics metrics;
     metrics["critic_loss"] = critic_value;
     metrics["policy_loss"] = policy_value;
+    if (final_state.defined()) metrics["final_state_loss"] = final_state_value;
     metrics["q_mean"] = q_values.mean().item<double>();
     metrics["advantage_mean"] = advantages.mean().item<double>();
     metrics["weight_mean"] = weights.mean().item<double>();

@@ -149,6 +149,10 @@ TransitionBatch Dataset::Transitions(const at::Tensor& steps) const {
   return batch;
 }
 
+at::Tensor Dataset::FinalStates(const at::Tensor& steps) const {
+  return state_.index_select(0, episode_last_.index_select(0, steps));
+}
+
 NStepWindow Dataset::NStepWindows(const at::Tensor& steps, int64_t n) const {
   if (n < 1) throw DatasetError("n-step windows need n >= 1");
   NStepWindow window;

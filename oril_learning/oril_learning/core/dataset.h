@@ -110,6 +110,8 @@ class Dataset {
   // Transitions starting at the given step indices (each must have a
   // successor in its episode).
   TransitionBatch Transitions(const at::Tensor& steps) const;
+  // The state [B, D] (raw) at the last step of each given step's episode.
+  at::Tensor FinalStates(const at::Tensor& steps) const;
   // n-step windows of the transitions starting at the given step indices
   // (each must have a successor in its episode); n >= 1.
   NStepWindow NStepWindows(const at::Tensor& steps, int64_t n) const;
