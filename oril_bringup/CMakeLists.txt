@@ -60,4 +60,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/dataset_inputs.test)
   # deploy_jaco.launch resolves to the real arm's limits, disabled at start.
   add_rostest(test/deploy_jaco_config.test)
+  # record_jaco.launch: an operator's episode of the driver's topics.
+  add_rostest(test/record_jaco.test)
 endif()

@@ -36,6 +36,7 @@ result_files:
   oril_bringup/rostest-test_demo_pipeline.xml: 1
   oril_bringup/rostest-test_message_roundtrip.xml: 1
   oril_bringup/rostest-test_pipeline_module.xml: 1
+  oril_bringup/rostest-test_record_jaco.xml: 1
   oril_bringup/rostest-test_record_multi_robot.xml: 1
   oril_bringup/rostest-test_record_sim.xml: 1
   oril_bringup/rostest-test_record_sim_realtime.xml: 1
@@ -45,6 +46,7 @@ result_files:
   oril_bringup/rosunit-demo_pipeline.xml: 8
   oril_bringup/rosunit-message_roundtrip.xml: 4
   oril_bringup/rosunit-pipeline_module.xml: 10
+  oril_bringup/rosunit-record_jaco.xml: 1
   oril_bringup/rosunit-record_multi_robot.xml: 5
   oril_bringup/rosunit-record_sim.xml: 3
   oril_bringup/rosunit-record_sim_realtime.xml: 3
