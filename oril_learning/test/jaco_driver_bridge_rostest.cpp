@@ -117,6 +117,10 @@ class Driver : public ::testing::Test {
         << "the bridge is not connected";
     ASSERT_TRUE(SpinUntil([&] { return !driver_.velocities().empty(); }, 20.0))
         << "the bridge sends nothing to the driver";
+    // This test's stand-in driver is new: enable once the bridge has its
+    // joint state (a loaded machine may take a while).
+    ASSERT_TRUE(WaitHealthy("jaco_driver_bridge"))
+        << LastDiagnostics("jaco_driver_bridge");
   }
   void TearDown() override {
     Enable(false);
@@ -182,6 +186,17 @@ class Driver : public ::testing::Test {
           return false;
         },
         timeout);
+  }
+  // Until the node `name`'s diagnostics are no ERROR (its driver there, a
+  // fresh joint state, no refused command).
+  bool WaitHealthy(const std::string& name) {
+    diagnostic_msgs::DiagnosticStatus s;
+    return DiagnosticsSay(
+        [&](const auto& d) {
+          return d.name.rfind(name + ":", 0) == 0 &&
+                 d.level != diagnostic_msgs::DiagnosticStatus::ERROR;
+        },
+        20.0, &s);
   }
   // The latest diagnostics message of the node `name`, for failures.
   std::string LastDiagnostics(const std::string& name) {
@@ -487,7 +502,19 @@ TEST_F(Driver, DeadmanReleasedHoldsAndShutdownEndsWithZeros) {
       },
       20.0));
   std::atomic<bool> pressed{true}, publishing{true};
-  std::thread joystick([&] {
+  std::thread joystick;
+  bool reaped = false;
+  // However the test ends: the joystick stops, the second bridge goes.
+  struct Cleanup {
+    std::function<void()> run;
+    ~Cleanup() { run(); }
+  } cleanup{[&] {
+    publishing = false;
+    if (joystick.joinable()) joystick.join();
+    int ignored = 0;
+    if (!reaped) Reap(pid, &ignored);
+  }};
+  joystick = std::thread([&] {
     while (publishing) {
       sensor_msgs::Joy j;
       j.header.stamp = ros::Time::now();
@@ -500,6 +527,8 @@ TEST_F(Driver, DeadmanReleasedHoldsAndShutdownEndsWithZeros) {
   ros::ServiceClient enable =
       nh_.serviceClient<std_srvs::SetBool>("/deadman_bridge/enable");
   ASSERT_TRUE(enable.waitForExistence(ros::Duration(10.0)));
+  ASSERT_TRUE(WaitHealthy("deadman_bridge"))
+      << LastDiagnostics("deadman_bridge");
   std_srvs::SetBool on;
   on.request.data = true;
   ASSERT_TRUE(enable.call(on) && on.response.success) << on.response.message;
@@ -547,6 +576,7 @@ TEST_F(Driver, DeadmanReleasedHoldsAndShutdownEndsWithZeros) {
   SendCommand(kSlow);
   int status = 0;
   ASSERT_TRUE(Reap(pid, &status));
+  reaped = true;
   publishing = false;
   joystick.join();
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
