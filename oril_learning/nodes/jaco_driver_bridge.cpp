@@ -416,12 +416,12 @@ class JacoDriverBridge {
       return;
     }
     const oril_msgs::ActionCommand& msg = *e.getConstMessage();
+    bool non_finite = false;
     const std::string problem =
-        command_.SetCommand(msg.name, msg.velocity, Steady());
+        command_.SetCommand(msg.name, msg.velocity, Steady(), &non_finite);
     if (problem.empty()) return;
     ++invalid_;
-    if (problem.find("non-finite") != std::string::npos &&
-        guard_.Fault(ArmFault::kNonFiniteCommand, problem)) {
+    if (non_finite && guard_.Fault(ArmFault::kNonFiniteCommand, problem)) {
       OnLatched();
     }
     ROS_ERROR_THROTTLE(1.0, "jaco_driver_bridge: command on %s refused (%s)",

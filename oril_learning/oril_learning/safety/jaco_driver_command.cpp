@@ -86,7 +86,8 @@ JacoDriverCommand::JacoDriverCommand(const JacoCommandOptions& options)
 
 std::string JacoDriverCommand::SetCommand(const std::vector<std::string>& names,
                                           const std::vector<double>& velocity,
-                                          double now) {
+                                          double now, bool* non_finite) {
+  if (non_finite) *non_finite = false;
   if (names.size() != velocity.size()) {
     return std::to_string(names.size()) + " names but " +
            std::to_string(velocity.size()) + " velocities";
@@ -95,7 +96,10 @@ std::string JacoDriverCommand::SetCommand(const std::vector<std::string>& names,
     const auto it = std::find(names.begin(), names.end(), joint);
     if (it == names.end()) return "no joint '" + joint + "'";
     const double v = velocity[static_cast<size_t>(it - names.begin())];
-    if (!std::isfinite(v)) return "a non-finite velocity for '" + joint + "'";
+    if (!std::isfinite(v)) {
+      if (non_finite) *non_finite = true;
+      return "a non-finite velocity for '" + joint + "'";
+    }
     *out = v;
     return std::string();
   };

@@ -57,8 +57,11 @@ class JacoDriverCommand {
   // A policy command (names and velocities [rad/s]). Returns an empty
   // string when taken, else why it was refused (names missing, a size
   // mismatch, a non-finite value); a refused command counts as none.
+  // `non_finite`, when given: set to whether it was refused for a NaN or
+  // inf (a fault for the bridge, unlike a malformed message).
   std::string SetCommand(const std::vector<std::string>& names,
-                         const std::vector<double>& velocity, double now);
+                         const std::vector<double>& velocity, double now,
+                         bool* non_finite = nullptr);
   // The fingers' measured positions [rad] (the driver's joint_state):
   // where finger goals start from, and where the target is re-synced to
   // while the fingers are told to hold (zero finger velocity). Until the
