@@ -5,7 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
-  actionlib_msgs diagnostic_updater geometry_msgs oril_msgs rosbag_storage roscpp
+  actionlib_msgs diagnostic_updater geometry_msgs oril_msgs oril_recorder
+  rosbag_storage roscpp
   sensor_msgs std_msgs
   std_srvs tf2 tf2_msgs topic_tools)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -21,7 +22,8 @@ catkin_package(
   INCLUDE_DIRS .
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_safety
     ${PROJECT_NAME}_deploy ${PROJECT_NAME}_ros_params
-  CATKIN_DEPENDS actionlib_msgs diagnostic_updater geometry_msgs oril_msgs rosbag_storage roscpp
+  CATKIN_DEPENDS actionlib_msgs diagnostic_updater geometry_msgs oril_msgs
+    oril_recorder rosbag_storage roscpp
     sensor_msgs std_msgs std_srvs tf2 tf2_msgs topic_tools
 )
 
@@ -57,9 +59,10 @@ add_library(${PROJECT_NAME}_core
   oril_learning/core/training_run.cpp
 )
 target_include_directories(${PROJECT_NAME}_core PUBLIC .)
-# oril_msgs/robot_frames.h only (header-only, no ROS libraries).
+# oril_msgs/robot_frames.h and oril_recorder/episode_labels.h's names only
+# (header-only, no ROS libraries).
 target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE
-  ${oril_msgs_INCLUDE_DIRS})
+  ${oril_msgs_INCLUDE_DIRS} ${oril_recorder_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${ORIL_WARNINGS})
 # c10d's Gloo process group (in libtorch_cpu) compiles only with this set;
 # one file uses it.
@@ -314,6 +317,19 @@ if(CATKIN_ENABLE_TESTING)
     ${PROJECT_NAME}_kinova_stand_in ${catkin_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_jaco_driver_rostest jaco_driver_bridge
     ${catkin_EXPORTED_TARGETS})
+
+  # The rollout runner on the arm (oril_recorder's episode_operator) with
+  # the bridge against the stand-in driver.
+  add_rostest_gtest(${PROJECT_NAME}_rollout_runner_rostest
+    test/rollout_runner.test test/rollout_runner_rostest.cpp)
+  target_include_directories(${PROJECT_NAME}_rollout_runner_rostest SYSTEM
+    PRIVATE ${catkin_INCLUDE_DIRS})
+  target_compile_options(${PROJECT_NAME}_rollout_runner_rostest PRIVATE
+    ${ORIL_WARNINGS})
+  target_link_libraries(${PROJECT_NAME}_rollout_runner_rostest
+    ${PROJECT_NAME}_kinova_stand_in ${catkin_LIBRARIES})
+  add_dependencies(${PROJECT_NAME}_rollout_runner_rostest jaco_driver_bridge
+    episode_operator ${catkin_EXPORTED_TARGETS})
 
   # The stop switch and diagnostics from a terminal (rosservice, rostopic,
   # rosbag) against the bridge.

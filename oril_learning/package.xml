@@ -25,6 +25,7 @@
   <!-- ROS layer: bags, messages, tf, images; roscpp for the nodes only -->
   <depend>geometry_msgs</depend>
   <depend>oril_msgs</depend>
+  <depend>oril_recorder</depend>
   <depend>rosbag_storage</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>

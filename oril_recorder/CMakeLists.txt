@@ -6,9 +6,10 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
   message_generation oril_msgs rosbag_storage roscpp roslz4 sensor_msgs
-  std_msgs topic_tools)
+  std_msgs std_srvs topic_tools)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 # oril_dataset preview: decoding camera frames, drawing the PNG.
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 
@@ -20,7 +21,7 @@ catkin_package(
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_bag ${PROJECT_NAME}_node
     ${PROJECT_NAME}_listeners ${PROJECT_NAME}_preview
   CATKIN_DEPENDS message_runtime oril_msgs rosbag_storage roscpp roslz4 sensor_msgs
-    std_msgs topic_tools
+    std_msgs std_srvs topic_tools
   DEPENDS YAML_CPP
 )
 
@@ -29,13 +30,17 @@ set(ORIL_WARNINGS -Wall -Wextra -Werror)
 
 # ROS-free recorder core: file naming, accounting, summaries, episode cutting.
 add_library(${PROJECT_NAME}_core
+  src/atomic_file.cpp
   src/coverage.cpp
   src/dataset_report.cpp
   src/episode_cutter.cpp
   src/episode_files.cpp
+  src/episode_labels.cpp
   src/episode_operator.cpp
   src/episode_summary.cpp
+  src/evaluation_report.cpp
   src/header_prefix.cpp
+  src/joystick_episode_buttons.cpp
   src/robot_router.cpp
   src/topic_stats.cpp
 )
@@ -44,7 +49,8 @@ target_include_directories(${PROJECT_NAME}_core PUBLIC include)
 target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE
   ${oril_msgs_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${ORIL_WARNINGS})
-target_link_libraries(${PROJECT_NAME}_core yaml-cpp)
+target_link_libraries(${PROJECT_NAME}_core PUBLIC yaml-cpp
+  PRIVATE nlohmann_json::nlohmann_json)
 
 # Bag side, on rosbag_storage only (no roscpp): writing, recovery, inspection.
 add_library(${PROJECT_NAME}_bag
@@ -107,7 +113,8 @@ target_link_libraries(oril_dataset ${PROJECT_NAME}_bag ${PROJECT_NAME}_preview
   CLI11::CLI11)
 
 # Operator tool for real robots: node with services + command line.
-add_executable(episode_operator src/episode_operator_main.cpp)
+add_executable(episode_operator src/episode_operator_main.cpp
+  src/arm_motion.cpp src/last_end_ack_wait.cpp)
 add_executable(episode_ctl src/episode_ctl_main.cpp)
 foreach(t episode_operator episode_ctl)
   target_include_directories(${t} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -138,7 +145,10 @@ if(CATKIN_ENABLE_TESTING)
     test/episode_cutter_test.cpp
     test/episode_operator_test.cpp
     test/episode_files_test.cpp
+    test/episode_labels_test.cpp
     test/episode_summary_test.cpp
+    test/evaluation_report_test.cpp
+    test/joystick_episode_buttons_test.cpp
     test/robot_router_test.cpp
     test/topic_stats_test.cpp
   )
@@ -146,7 +156,7 @@ if(CATKIN_ENABLE_TESTING)
     ${catkin_INCLUDE_DIRS})
   target_compile_options(${PROJECT_NAME}_core_test PRIVATE ${ORIL_WARNINGS})
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core GTest::gtest_main
-    ${catkin_LIBRARIES})
+    nlohmann_json::nlohmann_json ${catkin_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_core_test oril_msgs_generate_messages_cpp)
 
   catkin_add_gtest(${PROJECT_NAME}_bag_test test/bag_recovery_test.cpp

@@ -14,6 +14,7 @@
 
   <build_depend>message_generation</build_depend>
   <build_depend>cli11</build_depend>
+  <build_depend>nlohmann-json-dev</build_depend>
   <exec_depend>message_runtime</exec_depend>
 
   <depend>oril_msgs</depend>
@@ -31,6 +32,7 @@
   <!-- oril_dataset preview: camera frames decoded, the PNG drawn -->
   <depend>libopencv-dev</depend>
   <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
   <test_depend>rosbag</test_depend>
   <test_depend>rostopic</test_depend>
   <test_depend>rosgraph_msgs</test_depend>

@@ -37,7 +37,6 @@ add_library(${PROJECT_NAME}_core
   src/arm_urdf.cpp
   src/command.cpp
   src/episode_plan.cpp
-  src/evaluation_report.cpp
   src/kinematics.cpp
   src/mujoco_model.cpp
   src/scene.cpp
@@ -128,11 +127,6 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(${PROJECT_NAME}_urdf_test ${PROJECT_NAME}_core
     ${URDFDOM_MODEL_LIBRARY} GTest::gtest_main)
 
-  # The evaluation report alone (statistics, tally, files): no MuJoCo run.
-  catkin_add_gtest(${PROJECT_NAME}_report_test test/evaluation_report_test.cpp)
-  target_compile_options(${PROJECT_NAME}_report_test PRIVATE ${ORIL_WARNINGS})
-  target_link_libraries(${PROJECT_NAME}_report_test ${PROJECT_NAME}_core
-    nlohmann_json::nlohmann_json GTest::gtest_main)
 
   catkin_add_gtest(${PROJECT_NAME}_render_test test/renderer_test.cpp)
   target_compile_options(${PROJECT_NAME}_render_test PRIVATE ${ORIL_WARNINGS})

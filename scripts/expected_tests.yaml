@@ -79,7 +79,6 @@ result_files:
   oril_recorder/rosunit-slow_recorder.xml: 3
   oril_sim_bridge/gtest-oril_sim_bridge_core_test.xml: 31
   oril_sim_bridge/gtest-oril_sim_bridge_render_test.xml: 4
-  oril_sim_bridge/gtest-oril_sim_bridge_report_test.xml: 8
   oril_sim_bridge/gtest-oril_sim_bridge_urdf_test.xml: 3
   oril_sim_bridge/rostest-test_arm_tf.xml: 1
   oril_sim_bridge/rostest-test_lockstep.xml: 1

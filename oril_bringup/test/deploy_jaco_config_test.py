@@ -4,7 +4,10 @@ the real arm's limits, not the simulator's. Both nodes start disabled, the
 bridge takes commands from the policy node only, its speed limits are at or
 below the kinova-ros driver's defaults (and the policy node's no faster),
 joint 2 and 3 keep the URDF's limits, and the tool has a workspace box and a
-table plane. A launch argument still reaches its node."""
+table plane. A launch argument still reaches its node. rollout_jaco.launch
+(the rollout runner on the arm) keeps all of it, switches the policy on
+before the bridge, sends the arm home and writes a report; its joystick
+buttons do not clash with the deadman's."""
 
 import math
 import subprocess
@@ -19,9 +22,9 @@ DRIVER_MAX_DEG = [10, 10, 10, 20, 20, 20]
 URDF_LIMITS_DEG = {1: (47, 313), 2: (19, 341)}  # 0-based joint 2, joint 3
 
 
-def dump(*args):
+def dump(*args, launch="deploy_jaco.launch"):
     out = subprocess.run(
-        ["roslaunch", "--dump-params", "oril_bringup", "deploy_jaco.launch",
+        ["roslaunch", "--dump-params", "oril_bringup", launch,
          "policy:=/nonexistent/policy"] + list(args),
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
         timeout=60)
@@ -77,6 +80,25 @@ class DeployJacoConfig(unittest.TestCase):
         self.assertEqual(params["/jaco_driver_bridge/deadman/type"], "joy")
         self.assertEqual(params["/jaco_driver_bridge/deadman/button"], 2)
         self.assertEqual(params["/jaco_driver_bridge/driver"], "my_driver")
+
+    def test_rollouts_keep_the_limits_and_gate_motion_per_episode(self):
+        params = dump("dir:=/tmp/rollouts", "report_dir:=/tmp/eval",
+                      "deadman:=joy", launch="rollout_jaco.launch")
+        for name, value in self.params.items():
+            if name.startswith(("/policy_node/", "/jaco_driver_bridge/")) \
+                    and name != "/jaco_driver_bridge/deadman/type":
+                self.assertEqual(params.get(name), value, name)
+        self.assertEqual(params["/jaco_driver_bridge/deadman/type"], "joy")
+        self.assertEqual(params["/rollout_runner/motion_services"],
+                         ["/policy_node/enable", "/jaco_driver_bridge/enable"])
+        self.assertEqual(params["/rollout_runner/driver"], "j2n6s300_driver")
+        self.assertEqual(params["/rollout_runner/report_dir"], "/tmp/eval")
+        self.assertEqual(params["/recorder/dir"], "/tmp/rollouts")
+        self.assertNotIn("/episode_operator/dir", params)  # one operator
+        buttons = [params["/rollout_runner/joystick/" + b]
+                   for b in ("start", "success", "failure", "discard")]
+        buttons.append(params["/jaco_driver_bridge/deadman/button"])
+        self.assertEqual(len(set(buttons)), len(buttons), buttons)
 
 
 if __name__ == "__main__":

@@ -40,10 +40,10 @@
 #include <thread>
 #include <vector>
 
-#include "oril_learning/ros/kinova_services.h"
 #include "oril_learning/ros/number_list_param.h"
 #include "oril_learning/safety/arm_guard.h"
 #include "oril_learning/safety/jaco_driver_command.h"
+#include "oril_msgs/kinova_services.h"
 
 #ifdef ORIL_HAVE_KINOVA_MSGS
 #include <kinova_msgs/JointVelocity.h>
@@ -157,7 +157,7 @@ class StopCaller {
       if (done_) return;
       pending_ = false;
       lock.unlock();
-      oril_learning::kinova::Stop stop;
+      oril_msgs::kinova::Stop stop;
       if (!client_.call(stop)) {
         ROS_ERROR("jaco_driver_bridge: %s failed after a fault",
                   client_.getService().c_str());
@@ -214,8 +214,8 @@ class JacoDriverBridge {
   JacoDriverBridge(ros::NodeHandle& nh, ros::NodeHandle& pnh)
       : command_(LoadOptions(pnh)),
         guard_(LoadLimits(pnh)),
-        stop_caller_(nh.serviceClient<oril_learning::kinova::Stop>(
-            Driver(pnh) + "/in/stop")) {
+        stop_caller_(nh.serviceClient<oril_msgs::kinova::Stop>(Driver(pnh) +
+                                                               "/in/stop")) {
     const std::string driver = Driver(pnh);
     double rate = 100.0;
     pnh.param("rate", rate, rate);
@@ -241,9 +241,9 @@ class JacoDriverBridge {
     finger_status_sub_ = nh.subscribe(fingers + "/status", 10,
                                       &JacoDriverBridge::OnFingerStatus, this);
     start_client_ =
-        nh.serviceClient<oril_learning::kinova::Start>(driver + "/in/start");
+        nh.serviceClient<oril_msgs::kinova::Start>(driver + "/in/start");
     stop_client_ =
-        nh.serviceClient<oril_learning::kinova::Stop>(driver + "/in/stop");
+        nh.serviceClient<oril_msgs::kinova::Stop>(driver + "/in/stop");
     command_sub_ =
         nh.subscribe("command", 10, &JacoDriverBridge::OnCommand, this);
     joint_state_sub_ = nh.subscribe(driver + "/out/joint_state", 10,
@@ -508,7 +508,7 @@ class JacoDriverBridge {
   bool OnEnable(std_srvs::SetBool::Request& request,
                 std_srvs::SetBool::Response& response) {
     if (request.data && driver_services_) {
-      oril_learning::kinova::Start start;
+      oril_msgs::kinova::Start start;
       if (!start_client_.call(start)) {
         response.success = false;
         response.message = "still disabled: " + start_client_.getService() +
@@ -534,7 +534,7 @@ class JacoDriverBridge {
                                  " pass to the driver"
                            : "disabled: sending zero velocity";
     if (!request.data && driver_services_) {
-      oril_learning::kinova::Stop stop;
+      oril_msgs::kinova::Stop stop;
       if (!stop_client_.call(stop)) {
         response.message += "; " + stop_client_.getService() +
                             " failed (zeros are sent all the same)";

@@ -18,6 +18,8 @@
 #include <limits>
 
 #include "oril_learning/ros/bag_converter.h"
+#include "oril_recorder/episode_labels.h"
+#include "oril_recorder/episode_summary.h"
 #include "synthetic_bags.h"
 
 namespace oril_learning {
@@ -439,6 +441,51 @@ TEST_F(BagDatasetTest, SelectsDemonstrationsBySource) {
   ASSERT_EQ(data.episodes.size(), 2u);
   EXPECT_EQ(data.episodes[0].label, EpisodeLabel::kDemonstration);
   EXPECT_EQ(data.episodes[1].label, EpisodeLabel::kUnlabeled);
+}
+
+TEST_F(BagDatasetTest, LabelsGivenAfterRecordingSelectAndDiscardEpisodes) {
+  WriteBag(Bag("a"), {"a", "teleop"});
+  WriteBag(Bag("b"), {"b", "teleop"});
+  WriteBag(Bag("c"), {"c", "teleop"});
+  oril_recorder::EpisodeLabels labels;
+  labels.Set("a", {oril_recorder::kRoleDemonstration, std::nullopt});
+  labels.Set("b", {"", oril_recorder::kOutcomeFailure});  // END said success
+  labels.Set("c", {oril_recorder::kRoleDiscard, std::nullopt});
+  labels.Save(dir_);
+  DatasetConfig config = Config(dir_);
+  config.demonstrations.bags = {dir_ + "/*.bag"};
+  config.demonstrations.labels = {"demonstration"};
+  const CachedDataset data = LoadBagDataset(config, Log());
+  ASSERT_EQ(data.episodes.size(), 2u);
+  EXPECT_EQ(data.episodes[0].id, "a");
+  EXPECT_EQ(data.episodes[0].label, EpisodeLabel::kDemonstration);
+  EXPECT_EQ(data.episodes[1].id, "b");
+  EXPECT_EQ(data.episodes[1].label, EpisodeLabel::kUnlabeled);
+  EXPECT_EQ(data.episodes[1].outcome, oril_recorder::kOutcomeFailure);
+  EXPECT_TRUE(std::any_of(log_.begin(), log_.end(), [](const std::string& l) {
+    return Has(l, "'c' is labelled discard") && Has(l, "labels.yaml");
+  }));
+  // Labels changed later: the cache is not reused, no bag was rewritten.
+  const auto bag_time = fs::last_write_time(Bag("c"));
+  labels.Set("c", {});
+  labels.Save(dir_);
+  log_.clear();
+  const CachedDataset again = LoadBagDataset(config, Log());
+  EXPECT_EQ(again.episodes.size(), 3u);
+  EXPECT_TRUE(Has(log_.front(), "converting")) << log_.front();
+  EXPECT_EQ(fs::last_write_time(Bag("c")), bag_time);
+}
+
+TEST_F(BagDatasetTest, BadLabelsFileRefusesTheDatasetNamingIt) {
+  WriteBag(Bag("demo_0"), {"d0"});
+  WriteBag(Bag("other_1"), {"u1"});
+  std::ofstream(dir_ + "/labels.yaml") << "d0: {role: expert}\n";
+  try {
+    LoadBagDataset(Config(dir_), Log());
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_TRUE(Has(error.what(), dir_ + "/labels.yaml")) << error.what();
+  }
 }
 
 // Runs the conversion of one bad bag and returns the error text.

@@ -102,6 +102,19 @@ TEST(ParseDatasetConfig, UnknownKeyIsNamedWithItsPath) {
   EXPECT_NE(error.find("bad.yaml"), std::string::npos) << error;
 }
 
+TEST(ParseDatasetConfig, LabelsSelectByKnownNamesOnly) {
+  std::string yaml = kFull;
+  yaml.replace(yaml.find("sources: [teleop]"), 17,
+               "labels: [demonstration, success]");
+  const DatasetConfig c = ParseDatasetConfig(yaml, "labels.yaml");
+  EXPECT_EQ(c.demonstrations.labels,
+            (std::vector<std::string>{"demonstration", "success"}));
+  yaml.replace(yaml.find("demonstration, success"), 22, "expert");
+  const std::string error = ErrorOf(yaml);
+  EXPECT_NE(error.find("demonstrations.labels"), std::string::npos) << error;
+  EXPECT_NE(error.find("'expert'"), std::string::npos) << error;
+}
+
 TEST(ParseDatasetConfig, RejectsUnsupportedActionType) {
   std::string yaml = kFull;
   // Cartesian velocities (the driver's in/cartesian_velocity): not joints.

@@ -9,7 +9,7 @@
 #include <chrono>
 #include <cstring>
 
-#include "oril_learning/ros/kinova_services.h"
+#include "oril_msgs/kinova_services.h"
 
 namespace oril_learning {
 
@@ -98,36 +98,43 @@ KinovaStandIn::KinovaStandIn(ros::NodeHandle& parent, const std::string& driver,
         std::lock_guard<std::mutex> lock(mutex_);
         ++calls_.cancel;
       }));
-  services_.push_back(
-      nh.advertiseService<kinova::Stop::Request, kinova::Stop::Response>(
-          driver + "/in/stop",
-          [this](kinova::Stop::Request&, kinova::Stop::Response& res) {
-            std::lock_guard<std::mutex> lock(mutex_);
-            ++calls_.stop;
-            stopped_ = true;
-            res.result = "Arm stopped";
-            return true;
-          }));
-  services_.push_back(
-      nh.advertiseService<kinova::Start::Request, kinova::Start::Response>(
-          driver + "/in/start",
-          [this](kinova::Start::Request&, kinova::Start::Response& res) {
-            std::lock_guard<std::mutex> lock(mutex_);
-            ++calls_.start;
-            stopped_ = false;
-            res.result = "Arm started";
-            return true;
-          }));
-  services_.push_back(
-      nh.advertiseService<kinova::HomeArm::Request, kinova::HomeArm::Response>(
-          driver + "/in/home_arm",
-          [this](kinova::HomeArm::Request&, kinova::HomeArm::Response& res) {
-            std::lock_guard<std::mutex> lock(mutex_);
-            ++calls_.home;
-            joints_ = kHome;
-            res.result = "KINOVA ARM HAS BEEN RETURNED HOME";
-            return true;
-          }));
+  services_.push_back(nh.advertiseService<oril_msgs::kinova::Stop::Request,
+                                          oril_msgs::kinova::Stop::Response>(
+      driver + "/in/stop", [this](oril_msgs::kinova::Stop::Request&,
+                                  oril_msgs::kinova::Stop::Response& res) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++calls_.stop;
+        stopped_ = true;
+        res.result = "Arm stopped";
+        return true;
+      }));
+  services_.push_back(nh.advertiseService<oril_msgs::kinova::Start::Request,
+                                          oril_msgs::kinova::Start::Response>(
+      driver + "/in/start", [this](oril_msgs::kinova::Start::Request&,
+                                   oril_msgs::kinova::Start::Response& res) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++calls_.start;
+        stopped_ = false;
+        res.result = "Arm started";
+        return true;
+      }));
+  services_.push_back(nh.advertiseService<oril_msgs::kinova::HomeArm::Request,
+                                          oril_msgs::kinova::HomeArm::Response>(
+      driver + "/in/home_arm",
+      [this](oril_msgs::kinova::HomeArm::Request&,
+             oril_msgs::kinova::HomeArm::Response& res) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++calls_.home;
+        // As the driver's motion calls: nothing moves while stopped.
+        if (stopped_) {
+          res.result = "arm stopped: not homed";
+          return true;
+        }
+        ++calls_.homed;
+        joints_ = kHome;
+        res.result = "KINOVA ARM HAS BEEN RETURNED HOME";
+        return true;
+      }));
   joint_state_pub_ =
       nh.advertise<sensor_msgs::JointState>(driver + "/out/joint_state", 10);
   tool_pose_pub_ =

@@ -28,6 +28,7 @@ class KinovaStandIn {
   };
   struct Calls {
     int stop = 0, start = 0, home = 0, cancel = 0;
+    int homed = 0;  // in/home_arm calls that moved (not while stopped)
   };
 
   // `driver`: the driver's namespace, e.g. "j2n6s300_driver";

@@ -2,8 +2,11 @@
 //   oril_dataset inspect <dir> [--episode-topic /episode] [--no-signals]
 //   oril_dataset recover <dir> [--episode-topic /episode]
 //   oril_dataset preview <bag> [-o episode.png]
+//   oril_dataset label <dir> [<episode_id>...] [--role demonstration|discard|
+//       none] [--outcome success|failure|unknown|recorded]
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -12,6 +15,7 @@
 #include "oril_recorder/bag_summary.h"
 #include "oril_recorder/dataset_report.h"
 #include "oril_recorder/episode_files.h"
+#include "oril_recorder/episode_labels.h"
 #include "oril_recorder/episode_preview.h"
 #include "oril_recorder/signal_stats.h"
 
@@ -79,6 +83,55 @@ int Recover(const std::string& dir, const std::string& episode_topic) {
   return failed > 0 ? 1 : 0;
 }
 
+// Labels episodes of `dir` after recording (labels.yaml; no bag is
+// rewritten), or lists the labels when no id is given.
+int Label(const std::string& dir, const std::vector<std::string>& ids,
+          const std::string& role, const std::string& outcome) {
+  try {
+    oril_recorder::EpisodeLabels labels =
+        oril_recorder::EpisodeLabels::Load(dir);
+    if (ids.empty()) {
+      for (const auto& [id, label] : labels.all()) {
+        std::cout << id << ": " << (label.role.empty() ? "-" : label.role)
+                  << ", outcome "
+                  << (label.outcome ? oril_recorder::OutcomeName(*label.outcome)
+                                    : std::string("as recorded"))
+                  << "\n";
+      }
+      if (labels.all().empty()) std::cout << "no labels in " << dir << "\n";
+      return 0;
+    }
+    if (role.empty() && outcome.empty()) {
+      std::cerr << "oril_dataset label: give --role or --outcome\n";
+      return 2;
+    }
+    for (const std::string& id : ids) {
+      if (!std::filesystem::exists(oril_recorder::EpisodeBagPath(dir, id))) {
+        std::cerr << "oril_dataset label: no episode '" << id << "' ("
+                  << oril_recorder::EpisodeBagPath(dir, id)
+                  << " does not exist); nothing labelled\n";
+        return 1;
+      }
+      oril_recorder::EpisodeLabel label;
+      if (const auto* old = labels.Find(id)) label = *old;
+      if (!role.empty()) label.role = role == "none" ? "" : role;
+      if (outcome == "recorded") {
+        label.outcome.reset();
+      } else if (!outcome.empty()) {
+        label.outcome = oril_recorder::OutcomeFromName(outcome);
+      }
+      labels.Set(id, label);
+    }
+    labels.Save(dir);
+    std::cout << "labelled " << ids.size() << " episodes in "
+              << oril_recorder::LabelsPath(dir) << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "oril_dataset: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -127,7 +180,22 @@ int main(int argc, char** argv) {
       ->add_option("--frames", preview_options.frames,
                    "camera frames in the strip")
       ->check(CLI::Range(1, 32));
+  auto* label = app.add_subcommand(
+      "label",
+      "label episodes after recording (demonstration, discard, outcome) in "
+      "<dir>/labels.yaml without rewriting bags; without ids: list labels");
+  std::vector<std::string> ids;
+  std::string role, outcome;
+  label->add_option("dir", dir, "folder of episode bags")->required();
+  label->add_option("episode_ids", ids, "episodes to label");
+  label->add_option("--role", role, "demonstration, discard or none")
+      ->check(CLI::IsMember({"demonstration", "discard", "none"}));
+  label
+      ->add_option("--outcome", outcome,
+                   "success, failure, unknown, or recorded (the END's)")
+      ->check(CLI::IsMember({"success", "failure", "unknown", "recorded"}));
   CLI11_PARSE(app, argc, argv);
+  if (label->parsed()) return Label(dir, ids, role, outcome);
   if (preview->parsed()) return Preview(bag, png, preview_options);
   if (inspect->parsed()) return Inspect(dir, episode_topic, !no_signals);
   return Recover(dir, episode_topic);

@@ -1,9 +1,11 @@
 // episode_ctl: command line for the episode operator.
 //   episode_ctl start [--id ID] [--task T] [--source S]
 //   episode_ctl end [--outcome success|failure|unknown] [--source S]
+//   episode_ctl discard   (the running episode, else the last one ended)
 #include <oril_recorder/EndEpisode.h>
 #include <oril_recorder/StartEpisode.h>
 #include <ros/ros.h>
+#include <std_srvs/Trigger.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -28,12 +30,16 @@ int main(int argc, char** argv) {
   end->add_option("--outcome", outcome, "success, failure or unknown")
       ->check(CLI::IsMember({"success", "failure", "unknown"}));
   end->add_option("--source", source, "overrides the source given at start");
+  auto* discard = app.add_subcommand(
+      "discard", "discard the running episode, else the last one ended");
   CLI11_PARSE(app, argc, argv);
 
   ros::init(argc, argv, "episode_ctl",
             ros::init_options::AnonymousName | ros::init_options::NoRosout);
   ros::NodeHandle nh;
-  const std::string service = op + (start->parsed() ? "/start" : "/end");
+  const std::string service = op + (start->parsed()     ? "/start"
+                                    : discard->parsed() ? "/discard"
+                                                        : "/end");
   if (!ros::service::waitForService(
           service, ros::Duration(kServiceWaitS).toNSec() / 1000000)) {
     std::cerr << "episode_ctl: service " << service << " not available after "
@@ -42,7 +48,13 @@ int main(int argc, char** argv) {
   }
   bool ok = false;
   std::string message, episode_id;
-  if (start->parsed()) {
+  if (discard->parsed()) {
+    std_srvs::Trigger srv;
+    if (ros::service::call(service, srv)) {
+      ok = srv.response.success;
+      message = srv.response.message;
+    }
+  } else if (start->parsed()) {
     oril_recorder::StartEpisode srv;
     srv.request.episode_id = id;
     srv.request.task = task;

@@ -10,6 +10,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "oril_recorder/atomic_file.h"
+
 namespace oril_recorder {
 namespace {
 
@@ -185,26 +187,10 @@ EpisodeSummary SummaryFromYaml(const std::string& text,
 }
 
 void WriteSummaryFile(const EpisodeSummary& summary, const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) {
-      throw SummaryError("cannot write summary '" + tmp +
-                         "': " + std::strerror(errno));
-    }
-    out << SummaryToYaml(summary);
-    out.flush();
-    if (!out) {
-      const std::string reason = std::strerror(errno);
-      std::remove(tmp.c_str());
-      throw SummaryError("cannot write summary '" + tmp + "': " + reason);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw SummaryError("cannot rename '" + tmp + "' to '" + path +
-                       "': " + reason);
+  try {
+    WriteFileAtomically(path, SummaryToYaml(summary));
+  } catch (const std::runtime_error& error) {
+    throw SummaryError(std::string("summary: ") + error.what());
   }
 }
 

@@ -14,10 +14,10 @@
 #include <memory>
 #include <set>
 
+#include "oril_recorder/evaluation_report.h"
 #include "oril_recorder/listener_wait.h"
 #include "oril_recorder/recorder_acks.h"
 #include "oril_sim_bridge/episode_plan.h"
-#include "oril_sim_bridge/evaluation_report.h"
 #include "oril_sim_bridge/msg_conversion.h"
 #include "oril_sim_bridge/scripted_agents.h"
 
@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
         }
       });
   // Ground-truth rewards by step stamp, for the report.
-  oril_sim_bridge::RewardTally tally;
+  oril_recorder::RewardTally tally;
   ros::Subscriber status_sub;
   if (!options.report_dir.empty()) {
     status_sub = nh.subscribe<oril_msgs::TaskStatus>(
@@ -230,7 +230,7 @@ int main(int argc, char** argv) {
   }
   if (options.start_delay > 0) ros::WallDuration(options.start_delay).sleep();
   std::map<std::string, std::pair<int, int>> successes;  // source -> (k, n)
-  std::vector<oril_sim_bridge::EpisodeResult> results;
+  std::vector<oril_recorder::EpisodeResult> results;
   for (int i = 0; i < options.episodes && ros::ok(); ++i) {
     if (i > 0 && options.reset_delay > 0) {
       ros::WallDuration(options.reset_delay).sleep();
@@ -307,7 +307,7 @@ int main(int argc, char** argv) {
             id.c_str(), length, options.episode_length,
             found == starts.end() ? "missed" : "seen");
       }
-      oril_sim_bridge::EpisodeResult result;
+      oril_recorder::EpisodeResult result;
       result.index = i;
       result.episode_id = id;
       result.task = options.task;
@@ -332,20 +332,19 @@ int main(int argc, char** argv) {
   }
   if (status_sub && ros::ok() &&
       static_cast<int>(results.size()) == options.episodes) {
-    const oril_sim_bridge::ReportInfo info{options.report_label, options.task,
-                                           options.base_seed,
-                                           options.episode_length};
+    const oril_recorder::ReportInfo info{options.report_label, options.task,
+                                         options.base_seed,
+                                         options.episode_length};
     try {
-      oril_sim_bridge::WriteReport(options.report_dir, info, results);
+      oril_recorder::WriteReport(options.report_dir, info, results);
     } catch (const std::exception& error) {
       ROS_FATAL("episode_runner: %s", error.what());
       return 1;
     }
-    ROS_INFO(
-        "episode_runner: %s; report in %s/{episodes.csv,summary.json}",
-        oril_sim_bridge::SummaryLine(info, oril_sim_bridge::Summarize(results))
-            .c_str(),
-        options.report_dir.c_str());
+    ROS_INFO("episode_runner: %s; report in %s/{episodes.csv,summary.json}",
+             oril_recorder::SummaryLine(info, oril_recorder::Summarize(results))
+                 .c_str(),
+             options.report_dir.c_str());
   }
   pnh.setParam("done", true);
   if (options.shutdown_delay > 0) {

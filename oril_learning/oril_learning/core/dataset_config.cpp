@@ -4,9 +4,11 @@
 
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "oril_learning/core/config_keys.h"
 #include "oril_learning/core/yaml_map_reader.h"
+#include "oril_recorder/episode_labels.h"
 
 namespace oril_learning {
 
@@ -53,6 +55,7 @@ void VisitDatasetKeys(Config& c, Keys& keys) {
     return [&bags](auto& k) {
       k.Key("bags", bags.bags);
       k.Key("sources", bags.sources);
+      k.Key("labels", bags.labels);
     };
   };
   keys.Section("demonstrations", selection(c.demonstrations));
@@ -221,6 +224,19 @@ DatasetConfig ParseDatasetConfig(const std::string& yaml,
   if (config.unlabeled.bags.empty()) {
     throw YamlMapReader::KeyError(origin, "unlabeled.bags",
                                   "must list at least one bag or glob");
+  }
+  for (const auto& [key, selection] :
+       {std::pair<const char*, const BagSelection*>{"demonstrations.labels",
+                                                    &config.demonstrations},
+        {"unlabeled.labels", &config.unlabeled}}) {
+    for (const std::string& label : selection->labels) {
+      if (!Contains(oril_recorder::SelectableLabels(), label)) {
+        throw YamlMapReader::KeyError(
+            origin, key,
+            "names '" + label + "', expected " +
+                Joined(oril_recorder::SelectableLabels()));
+      }
+    }
   }
   if (!(config.alignment_tolerance >= 0.0)) {
     throw YamlMapReader::KeyError(origin, "alignment_tolerance",

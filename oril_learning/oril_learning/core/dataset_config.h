@@ -14,10 +14,15 @@
 namespace oril_learning {
 
 // Bags of one label: every bag matching any glob, optionally kept only when
-// its episode's EpisodeEvent.source is one of `sources`.
+// its episode's EpisodeEvent.source is one of `sources` and its label (the
+// labels.yaml beside the recorded bag, oril_recorder/episode_labels.h) is
+// one of `labels`. An episode labelled discard is in no selection.
 struct BagSelection {
   std::vector<std::string> bags;     // glob patterns or paths (~ expands)
   std::vector<std::string> sources;  // empty = any source
+  // demonstration (its role), success, failure, unknown (its outcome: the
+  // label's, else its END's); empty = any.
+  std::vector<std::string> labels;
 };
 
 // The proprioceptive vector from a sensor_msgs/JointState topic.

@@ -12,12 +12,14 @@
 #include <deque>
 #include <filesystem>
 #include <future>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "oril_learning/ros/bag_converter.h"
+#include "oril_recorder/episode_labels.h"
 
 namespace oril_learning {
 namespace {
@@ -67,6 +69,40 @@ void CheckRecorderSummary(const std::string& bag) {
           (problems.empty() ? std::string("no reason given") : problems) + ")");
 }
 
+// The folder an episode was recorded in: the real bag's, through symlinked
+// splits (as for the recorder's summary).
+fs::path RecordedFolder(const std::string& bag) {
+  std::error_code error;
+  const fs::path real = fs::canonical(bag, error);
+  return (error ? fs::path(bag) : real).parent_path();
+}
+
+// The labels given after recording (oril_recorder/episode_labels.h) of each
+// recorded folder, each file read once.
+class FolderLabels {
+ public:
+  // nullptr when the episode has no label. Throws std::runtime_error naming
+  // a labels file that cannot be read.
+  const oril_recorder::EpisodeLabel* Find(const std::string& bag,
+                                          const std::string& episode_id) {
+    const std::string folder = RecordedFolder(bag).string();
+    auto it = by_folder_.find(folder);
+    if (it == by_folder_.end()) {
+      try {
+        it = by_folder_
+                 .emplace(folder, oril_recorder::EpisodeLabels::Load(folder))
+                 .first;
+      } catch (const oril_recorder::LabelsError& error) {
+        throw std::runtime_error(std::string("dataset: ") + error.what());
+      }
+    }
+    return it->second.Find(episode_id);
+  }
+
+ private:
+  std::map<std::string, oril_recorder::EpisodeLabels> by_folder_;
+};
+
 bool Selected(const std::vector<std::string>& sources,
               const std::string& source) {
   return sources.empty() ||
@@ -106,6 +142,12 @@ std::string ConversionSettings(const DatasetConfig& c) {
   list(c.demonstrations.sources);
   list(c.unlabeled.sources);
   out << c.alignment_tolerance << ';' << c.reward_topic;
+  // Only when set, so that caches selected without labels keep their key.
+  if (!c.demonstrations.labels.empty() || !c.unlabeled.labels.empty()) {
+    out << ";labels=";
+    list(c.demonstrations.labels);
+    list(c.unlabeled.labels);
+  }
   // Only when set, so that caches of one step per command keep their key.
   if (c.step_period > 0.0) out << ";step_period=" << c.step_period;
   return out.str();
@@ -186,9 +228,11 @@ std::string DatasetCacheKey(const DatasetConfig& config,
                             const std::vector<std::string>& unlabeled_bags) {
   uint64_t hash = HashString(ConversionSettings(config));
   if (config.verify_cache) hash = HashString("verified", hash);
+  std::set<fs::path> folders;
   for (const auto* bags : {&demonstration_bags, &unlabeled_bags}) {
     hash = HashString(bags == &demonstration_bags ? "D_E" : "D_U", hash);
     for (const std::string& bag : *bags) {
+      folders.insert(RecordedFolder(bag));
       hash = HashString(bag, hash);
       hash = HashString(FileIdentity(bag, config.verify_cache), hash);
       // The summary decides whether the bag is used (recovery rewrites it).
@@ -196,6 +240,14 @@ std::string DatasetCacheKey(const DatasetConfig& config,
       if (!summary.empty()) {
         hash = HashString(FileIdentity(summary, config.verify_cache), hash);
       }
+    }
+  }
+  // Labels decide which episodes are used and their outcomes.
+  for (const fs::path& folder : folders) {
+    const std::string labels = oril_recorder::LabelsPath(folder.string());
+    if (fs::is_regular_file(labels)) {
+      hash = HashString(labels, hash);
+      hash = HashString(FileIdentity(labels, config.verify_cache), hash);
     }
   }
   char text[17];
@@ -258,6 +310,7 @@ CachedDataset LoadBagDataset(const DatasetConfig& config,
         cache_dir + "/" + key);
     std::vector<int64_t> vector_sizes;
     std::vector<SkippedBag> skipped;
+    FolderLabels labels;
     std::optional<DatasetCacheWriter> writer;
     // Bags convert in parallel (one per core, at most `threads` in flight)
     // and are written in order, so the cache is the same for any count.
@@ -306,12 +359,24 @@ CachedDataset LoadBagDataset(const DatasetConfig& config,
         writer.emplace(cache_dir, key, SpecFor(config, vector_sizes),
                        config.action.names(), !config.reward_topic.empty());
       }
-      for (const ConvertedEpisode& episode : episodes) {
-        if (demonstration_set.count(bag) &&
-            Selected(config.demonstrations.sources, episode.source)) {
+      for (ConvertedEpisode& episode : episodes) {
+        const oril_recorder::EpisodeLabel* label = labels.Find(bag, episode.id);
+        if (label && label->outcome) episode.outcome = *label->outcome;
+        if (label && label->discarded()) {
+          log("dataset: bag '" + bag + "' episode '" + episode.id +
+              "' is labelled discard (" +
+              oril_recorder::LabelsPath(RecordedFolder(bag).string()) +
+              "): not used");
+          continue;
+        }
+        const auto picked = [&](const BagSelection& selection) {
+          return Selected(selection.sources, episode.source) &&
+                 oril_recorder::LabelSelected(selection.labels, label,
+                                              episode.outcome);
+        };
+        if (demonstration_set.count(bag) && picked(config.demonstrations)) {
           writer->AddEpisode(episode, EpisodeLabel::kDemonstration);
-        } else if (unlabeled_set.count(bag) &&
-                   Selected(config.unlabeled.sources, episode.source)) {
+        } else if (unlabeled_set.count(bag) && picked(config.unlabeled)) {
           writer->AddEpisode(episode, EpisodeLabel::kUnlabeled);
         }
         if (episode.dropped_steps > 0) {
@@ -346,12 +411,12 @@ CachedDataset LoadBagDataset(const DatasetConfig& config,
   if (demos == 0) {
     throw std::invalid_argument(
         "dataset: no demonstration episode (check "
-        "'demonstrations.bags' and '.sources')");
+        "'demonstrations.bags', '.sources' and '.labels')");
   }
   if (others == 0) {
     throw std::invalid_argument(
         "dataset: no unlabeled episode (check "
-        "'unlabeled.bags' and '.sources')");
+        "'unlabeled.bags', '.sources' and '.labels')");
   }
   const ActionConfig& a = config.action;
   cached->action_source =

@@ -1,6 +1,6 @@
 // The evaluation report: statistics against hand-computed values, the
 // reward tally's windows, and the files it writes.
-#include "oril_sim_bridge/evaluation_report.h"
+#include "oril_recorder/evaluation_report.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-namespace oril_sim_bridge {
+namespace oril_recorder {
 namespace {
 
 EpisodeResult Result(int index, const std::string& source, double ret,
@@ -141,6 +141,24 @@ TEST(EvaluationReport, WritesCsvAndJsonIntoANewFolder) {
   std::filesystem::remove_all(dir.parent_path());
 }
 
+TEST(EvaluationReport, UnknownReturnsOfARealArmAreNanAndNull) {
+  const double unknown = std::nan("");
+  const std::vector<EpisodeResult> results = {
+      Result(0, "policy/oril", unknown, true),
+      Result(1, "policy/oril", unknown, false)};
+  const ReportStatistics stats = Summarize(results);
+  EXPECT_EQ(stats.successes, 1);
+  EXPECT_TRUE(std::isnan(stats.return_mean));
+  const auto json = nlohmann::json::parse(
+      SummaryJson(ReportInfo{"policy/oril", "reach", 0, 0}, results));
+  EXPECT_TRUE(json["return_mean"].is_null());
+  EXPECT_EQ(json["successes"], 1);
+  EXPECT_NE(EpisodesCsv(results).find(",nan,1\n"), std::string::npos);
+  EXPECT_NE(SummaryLine(ReportInfo{"policy/oril", "reach", 0, 0}, stats)
+                .find("return unknown, success 1/2"),
+            std::string::npos);
+}
+
 TEST(EvaluationReport, UnwritableFolderThrowsNamingIt) {
   const std::filesystem::path file =
       std::filesystem::temp_directory_path() /
@@ -157,4 +175,4 @@ TEST(EvaluationReport, UnwritableFolderThrowsNamingIt) {
 }
 
 }  // namespace
-}  // namespace oril_sim_bridge
+}  // namespace oril_recorder

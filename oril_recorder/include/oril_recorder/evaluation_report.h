@@ -1,15 +1,17 @@
-// The episode runner's evaluation report: per-episode ground-truth return,
-// success, length, source and seed; mean +/- std over the run; the files
-// <report_dir>/episodes.csv and summary.json. ROS-free.
-#ifndef ORIL_SIM_BRIDGE_EVALUATION_REPORT_H_
-#define ORIL_SIM_BRIDGE_EVALUATION_REPORT_H_
+// An evaluation report: per-episode return, success, length, source and
+// seed; mean +/- std over the run; the files <report_dir>/episodes.csv and
+// summary.json. The simulator's episode runner writes it with ground-truth
+// returns, the episode operator on a real arm with the operator's outcomes
+// and no return. ROS-free.
+#ifndef ORIL_RECORDER_EVALUATION_REPORT_H_
+#define ORIL_RECORDER_EVALUATION_REPORT_H_
 
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
-namespace oril_sim_bridge {
+namespace oril_recorder {
 
 // One finished episode.
 struct EpisodeResult {
@@ -19,8 +21,10 @@ struct EpisodeResult {
   std::string source;
   std::uint32_t seed = 0;
   int length = 0;  // [control steps] observations with a task_status
-  double episode_return = 0.0;  // sum of task_status rewards over the steps
-  bool success = false;         // the END event's outcome
+  // Sum of task_status rewards over the steps; NaN when unknown (a real
+  // arm has no ground-truth reward): "nan" in the CSV, null in the JSON.
+  double episode_return = 0.0;
+  bool success = false;  // the END event's outcome
 };
 
 // Statistics over a set of episodes. Standard deviations are the sample
@@ -79,6 +83,6 @@ std::string SummaryLine(const ReportInfo& info, const ReportStatistics& stats);
 void WriteReport(const std::string& dir, const ReportInfo& info,
                  const std::vector<EpisodeResult>& results);
 
-}  // namespace oril_sim_bridge
+}  // namespace oril_recorder
 
-#endif  // ORIL_SIM_BRIDGE_EVALUATION_REPORT_H_
+#endif  // ORIL_RECORDER_EVALUATION_REPORT_H_

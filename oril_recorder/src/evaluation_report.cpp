@@ -1,4 +1,4 @@
-#include "oril_sim_bridge/evaluation_report.h"
+#include "oril_recorder/evaluation_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace oril_sim_bridge {
+#include "oril_recorder/atomic_file.h"
+
+namespace oril_recorder {
 namespace {
 
 // A CSV field, quoted when it holds a separator, quote or line break.
@@ -28,27 +30,6 @@ nlohmann::json StatisticsJson(const ReportStatistics& s) {
           {"return_mean", s.return_mean},   {"return_std", s.return_std},
           {"return_min", s.return_min},     {"return_max", s.return_max},
           {"success_rate", s.success_rate}, {"length_mean", s.length_mean}};
-}
-
-void WriteFileAtomically(const std::filesystem::path& path,
-                         const std::string& text) {
-  const std::filesystem::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      throw std::runtime_error("evaluation report: cannot write '" +
-                               temporary.string() + "'");
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    throw std::runtime_error("evaluation report: cannot rename '" +
-                             temporary.string() + "' to '" + path.string() +
-                             "': " + error.message());
-  }
 }
 
 }  // namespace
@@ -144,6 +125,14 @@ std::string SummaryJson(const ReportInfo& info,
 
 std::string SummaryLine(const ReportInfo& info, const ReportStatistics& s) {
   char line[512];
+  if (std::isnan(s.return_mean)) {
+    std::snprintf(line, sizeof(line),
+                  "%s on %s: %d episodes, return unknown, success %d/%d "
+                  "(%.2f), mean length %.1f steps",
+                  info.label.c_str(), info.task.c_str(), s.episodes,
+                  s.successes, s.episodes, s.success_rate, s.length_mean);
+    return line;
+  }
   std::snprintf(line, sizeof(line),
                 "%s on %s: %d episodes, return %.2f +/- %.2f (%.0f .. %.0f), "
                 "success %d/%d (%.2f), mean length %.1f steps",
@@ -162,8 +151,13 @@ void WriteReport(const std::string& dir, const ReportInfo& info,
                              "': " + error.message());
   }
   const std::filesystem::path root(dir);
-  WriteFileAtomically(root / "episodes.csv", EpisodesCsv(results));
-  WriteFileAtomically(root / "summary.json", SummaryJson(info, results));
+  try {
+    WriteFileAtomically((root / "episodes.csv").string(), EpisodesCsv(results));
+    WriteFileAtomically((root / "summary.json").string(),
+                        SummaryJson(info, results));
+  } catch (const std::runtime_error& error) {
+    throw std::runtime_error(std::string("evaluation report: ") + error.what());
+  }
 }
 
-}  // namespace oril_sim_bridge
+}  // namespace oril_recorder

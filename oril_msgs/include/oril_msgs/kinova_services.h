@@ -3,17 +3,17 @@
 // until in/start), in/start (Start) and in/home_arm (HomeArm: moves to the
 // home pose, returns when there). Each has an empty request and one string
 // in its response; the md5sums are genmsg's of kinova-ros's .srv files, so a
-// real driver serves and calls them as its own. Header-only: the bridge calls
-// them and the tests' stand-in driver serves them.
-#ifndef ORIL_LEARNING_ROS_KINOVA_SERVICES_H_
-#define ORIL_LEARNING_ROS_KINOVA_SERVICES_H_
+// real driver serves and calls them as its own. Header-only: the bridge and the
+// episode operator call them and the tests' stand-in driver serves them.
+#ifndef ORIL_MSGS_KINOVA_SERVICES_H_
+#define ORIL_MSGS_KINOVA_SERVICES_H_
 
 #include <ros/serialization.h>
 #include <ros/service_traits.h>
 
 #include <string>
 
-namespace oril_learning {
+namespace oril_msgs {
 namespace kinova {
 
 template <typename Tag>
@@ -51,13 +51,13 @@ using Start = TriggerService<StartTag>;
 using HomeArm = TriggerService<HomeArmTag>;
 
 }  // namespace kinova
-}  // namespace oril_learning
+}  // namespace oril_msgs
 
 namespace ros {
 namespace message_traits {
 
 template <typename Tag>
-struct MD5Sum<oril_learning::kinova::TriggerRequest<Tag>> {
+struct MD5Sum<oril_msgs::kinova::TriggerRequest<Tag>> {
   static const char* value() { return "d41d8cd98f00b204e9800998ecf8427e"; }
   template <typename M>
   static const char* value(const M&) {
@@ -65,7 +65,7 @@ struct MD5Sum<oril_learning::kinova::TriggerRequest<Tag>> {
   }
 };
 template <typename Tag>
-struct DataType<oril_learning::kinova::TriggerRequest<Tag>> {
+struct DataType<oril_msgs::kinova::TriggerRequest<Tag>> {
   static const char* value() {
     static const std::string name = std::string(Tag::Type()) + "Request";
     return name.c_str();
@@ -76,7 +76,7 @@ struct DataType<oril_learning::kinova::TriggerRequest<Tag>> {
   }
 };
 template <typename Tag>
-struct Definition<oril_learning::kinova::TriggerRequest<Tag>> {
+struct Definition<oril_msgs::kinova::TriggerRequest<Tag>> {
   static const char* value() { return ""; }
   template <typename M>
   static const char* value(const M&) {
@@ -84,7 +84,7 @@ struct Definition<oril_learning::kinova::TriggerRequest<Tag>> {
   }
 };
 template <typename Tag>
-struct MD5Sum<oril_learning::kinova::TriggerResponse<Tag>> {
+struct MD5Sum<oril_msgs::kinova::TriggerResponse<Tag>> {
   // Of the response alone; services are matched by the service md5sum.
   static const char* value() { return Tag::Md5(); }
   template <typename M>
@@ -93,7 +93,7 @@ struct MD5Sum<oril_learning::kinova::TriggerResponse<Tag>> {
   }
 };
 template <typename Tag>
-struct DataType<oril_learning::kinova::TriggerResponse<Tag>> {
+struct DataType<oril_msgs::kinova::TriggerResponse<Tag>> {
   static const char* value() {
     static const std::string name = std::string(Tag::Type()) + "Response";
     return name.c_str();
@@ -104,7 +104,7 @@ struct DataType<oril_learning::kinova::TriggerResponse<Tag>> {
   }
 };
 template <typename Tag>
-struct Definition<oril_learning::kinova::TriggerResponse<Tag>> {
+struct Definition<oril_msgs::kinova::TriggerResponse<Tag>> {
   static const char* value() { return Tag::ResponseDefinition(); }
   template <typename M>
   static const char* value(const M&) {
@@ -117,13 +117,13 @@ struct Definition<oril_learning::kinova::TriggerResponse<Tag>> {
 namespace serialization {
 
 template <typename Tag>
-struct Serializer<oril_learning::kinova::TriggerRequest<Tag>> {
+struct Serializer<oril_msgs::kinova::TriggerRequest<Tag>> {
   template <typename Stream, typename T>
   inline static void allInOne(Stream&, T) {}
   ROS_DECLARE_ALLINONE_SERIALIZER
 };
 template <typename Tag>
-struct Serializer<oril_learning::kinova::TriggerResponse<Tag>> {
+struct Serializer<oril_msgs::kinova::TriggerResponse<Tag>> {
   template <typename Stream, typename T>
   inline static void allInOne(Stream& stream, T m) {
     stream.next(m.result);
@@ -138,7 +138,7 @@ namespace service_traits {
 // The service, its request and its response all carry the service's
 // md5sum and type (as gencpp writes them).
 template <typename Tag>
-struct MD5Sum<oril_learning::kinova::TriggerService<Tag>> {
+struct MD5Sum<oril_msgs::kinova::TriggerService<Tag>> {
   static const char* value() { return Tag::Md5(); }
   template <typename M>
   static const char* value(const M&) {
@@ -146,7 +146,7 @@ struct MD5Sum<oril_learning::kinova::TriggerService<Tag>> {
   }
 };
 template <typename Tag>
-struct DataType<oril_learning::kinova::TriggerService<Tag>> {
+struct DataType<oril_msgs::kinova::TriggerService<Tag>> {
   static const char* value() { return Tag::Type(); }
   template <typename M>
   static const char* value(const M&) {
@@ -154,19 +154,19 @@ struct DataType<oril_learning::kinova::TriggerService<Tag>> {
   }
 };
 template <typename Tag>
-struct MD5Sum<oril_learning::kinova::TriggerRequest<Tag>>
-    : MD5Sum<oril_learning::kinova::TriggerService<Tag>> {};
+struct MD5Sum<oril_msgs::kinova::TriggerRequest<Tag>>
+    : MD5Sum<oril_msgs::kinova::TriggerService<Tag>> {};
 template <typename Tag>
-struct DataType<oril_learning::kinova::TriggerRequest<Tag>>
-    : DataType<oril_learning::kinova::TriggerService<Tag>> {};
+struct DataType<oril_msgs::kinova::TriggerRequest<Tag>>
+    : DataType<oril_msgs::kinova::TriggerService<Tag>> {};
 template <typename Tag>
-struct MD5Sum<oril_learning::kinova::TriggerResponse<Tag>>
-    : MD5Sum<oril_learning::kinova::TriggerService<Tag>> {};
+struct MD5Sum<oril_msgs::kinova::TriggerResponse<Tag>>
+    : MD5Sum<oril_msgs::kinova::TriggerService<Tag>> {};
 template <typename Tag>
-struct DataType<oril_learning::kinova::TriggerResponse<Tag>>
-    : DataType<oril_learning::kinova::TriggerService<Tag>> {};
+struct DataType<oril_msgs::kinova::TriggerResponse<Tag>>
+    : DataType<oril_msgs::kinova::TriggerService<Tag>> {};
 
 }  // namespace service_traits
 }  // namespace ros
 
-#endif  // ORIL_LEARNING_ROS_KINOVA_SERVICES_H_
+#endif  // ORIL_MSGS_KINOVA_SERVICES_H_
