@@ -32,8 +32,8 @@ result_files:
   lint/rosdep_keys.xml: 1
   oril_bringup/rostest-test_compressed_camera.xml: 1
   oril_bringup/rostest-test_dataset_inputs.xml: 1
-  oril_bringup/rostest-test_deploy_jaco_config.xml: 1
   oril_bringup/rostest-test_demo_pipeline.xml: 1
+  oril_bringup/rostest-test_deploy_jaco_config.xml: 1
   oril_bringup/rostest-test_message_roundtrip.xml: 1
   oril_bringup/rostest-test_pipeline_module.xml: 1
   oril_bringup/rostest-test_record_jaco.xml: 1
@@ -42,33 +42,35 @@ result_files:
   oril_bringup/rostest-test_record_sim_realtime.xml: 1
   oril_bringup/rosunit-compressed_camera.xml: 3
   oril_bringup/rosunit-dataset_inputs.xml: 2
-  oril_bringup/rosunit-deploy_jaco_config.xml: 4
   oril_bringup/rosunit-demo_pipeline.xml: 8
+  oril_bringup/rosunit-deploy_jaco_config.xml: 5
   oril_bringup/rosunit-message_roundtrip.xml: 4
   oril_bringup/rosunit-pipeline_module.xml: 10
   oril_bringup/rosunit-record_jaco.xml: 1
   oril_bringup/rosunit-record_multi_robot.xml: 5
   oril_bringup/rosunit-record_sim.xml: 3
   oril_bringup/rosunit-record_sim_realtime.xml: 3
-  oril_learning/gtest-oril_learning_core_test.xml: 138
+  oril_learning/gtest-oril_learning_core_test.xml: 139
   oril_learning/gtest-oril_learning_deploy_test.xml: 43
   oril_learning/gtest-oril_learning_distributed_test.xml: 17
-  oril_learning/gtest-oril_learning_ros_test.xml: 47
+  oril_learning/gtest-oril_learning_ros_test.xml: 49
   oril_learning/rostest-test_jaco_driver_bridge.xml: 1
   oril_learning/rostest-test_policy_node_lockstep.xml: 1
   oril_learning/rostest-test_policy_node_realtime.xml: 1
   oril_learning/rostest-test_reward_by_source.xml: 1
+  oril_learning/rostest-test_rollout_runner.xml: 1
   oril_learning/rostest-test_stock_tools.xml: 1
   oril_learning/rostest-test_train_resume.xml: 1
   oril_learning/rosunit-jaco_driver_bridge_test.xml: 9
   oril_learning/rosunit-policy_node_lockstep.xml: 6
   oril_learning/rosunit-policy_node_realtime.xml: 2
   oril_learning/rosunit-reward_by_source.xml: 2
+  oril_learning/rosunit-rollout_runner_test.xml: 1
   oril_learning/rosunit-stock_tools.xml: 2
   oril_learning/rosunit-train_resume.xml: 3
   oril_msgs/gtest-oril_msgs_serialization_test.xml: 8
   oril_recorder/gtest-oril_recorder_bag_test.xml: 12
-  oril_recorder/gtest-oril_recorder_core_test.xml: 55
+  oril_recorder/gtest-oril_recorder_core_test.xml: 73
   oril_recorder/rostest-test_operator.xml: 1
   oril_recorder/rostest-test_operator_acks.xml: 1
   oril_recorder/rostest-test_record_crash.xml: 1

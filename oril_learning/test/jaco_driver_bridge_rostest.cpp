@@ -28,11 +28,15 @@
 #include <thread>
 #include <vector>
 
+#include "jaco_test_support.h"
 #include "kinova_stand_in.h"
 
 namespace {
 
 using oril_learning::KinovaStandIn;
+using oril_learning::jaco_test::kJoints;
+using oril_learning::jaco_test::Now;
+using oril_learning::jaco_test::SpinUntil;
 
 constexpr char kDriver[] = "j2n6s300_driver";
 constexpr char kVelocityMd5[] = "bf16c4e5154848a0767d1aaab0a4796b";
@@ -44,28 +48,6 @@ constexpr double kRadPerTurn = 1.4 / 6400.0;
 constexpr double kDegPerRad = 180.0 / M_PI;
 // deploy_jaco.yaml: the driver's own limits [deg/s].
 const std::vector<double> kMaxDeg = {10, 10, 10, 20, 20, 20};
-
-const std::vector<std::string> kJoints = {
-    "j2n6s300_joint_1",        "j2n6s300_joint_2",
-    "j2n6s300_joint_3",        "j2n6s300_joint_4",
-    "j2n6s300_joint_5",        "j2n6s300_joint_6",
-    "j2n6s300_joint_finger_1", "j2n6s300_joint_finger_2",
-    "j2n6s300_joint_finger_3"};
-
-double Now() {
-  return std::chrono::duration<double>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-bool SpinUntil(const std::function<bool()>& done, double timeout) {
-  const double end = Now() + timeout;
-  while (Now() < end) {
-    if (done()) return true;
-    ros::WallDuration(0.002).sleep();
-  }
-  return done();
-}
 
 bool AllZero(const std::vector<float>& v) {
   for (float x : v) {

@@ -25,37 +25,18 @@
 #include <thread>
 #include <vector>
 
+#include "jaco_test_support.h"
 #include "kinova_stand_in.h"
 #include "oril_recorder/episode_labels.h"
 
 namespace {
 
 using oril_learning::KinovaStandIn;
+using oril_learning::jaco_test::kJoints;
+using oril_learning::jaco_test::SpinUntil;
 namespace fs = std::filesystem;
 
 constexpr int kStart = 0, kSuccess = 1, kFailure = 2, kDiscard = 3;
-
-const std::vector<std::string> kJoints = {
-    "j2n6s300_joint_1",        "j2n6s300_joint_2",
-    "j2n6s300_joint_3",        "j2n6s300_joint_4",
-    "j2n6s300_joint_5",        "j2n6s300_joint_6",
-    "j2n6s300_joint_finger_1", "j2n6s300_joint_finger_2",
-    "j2n6s300_joint_finger_3"};
-
-double Now() {
-  return std::chrono::duration<double>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-bool SpinUntil(const std::function<bool()>& done, double timeout) {
-  const double end = Now() + timeout;
-  while (Now() < end) {
-    if (done()) return true;
-    ros::WallDuration(0.005).sleep();
-  }
-  return done();
-}
 
 std::string ReadFile(const fs::path& path) {
   std::ifstream in(path);
