@@ -5,9 +5,8 @@
 # machine (state-based learning, 1 LibTorch thread per training run).
 
 # --- dataset generation (demo.launch: recorder + simulator + runner) ---
-# Task: reach. On lift (the expert succeeds on every seed, noisy_0.3 on about
-# half) the learned agents do not succeed within this budget (0/20 each in
-# the measured run); on reach BC_pos succeeds in some episodes. README.md.
+# Task: reach, the task the learned agents do within this budget (what they
+# give: results/demo/README.md).
 task: reach
 # Episodes of the mixed dataset (sources: sim_runner.yaml's mix) [count].
 episodes: 60
@@ -36,7 +35,7 @@ split_seed: 0
 dataset: dataset_sim_state.yaml
 # Comma-separated agents: ORIL_P (= ORIL), BC_all, BC_pos, ORIL_R, ORIL_T, FR, CRR_GT.
 agents: ORIL_P,BC_all,BC_pos
-# Updates per agent [steps]; ORIL_P runs ~35-50 updates/s here, BC ~200.
+# Updates per agent [steps] (update rates: oril_learning/doc/benchmarks.md).
 steps: 10000
 # Checkpoint period [steps]: an interrupted run resumes from the last one.
 checkpoint_every: 1000

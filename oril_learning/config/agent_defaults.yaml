@@ -5,9 +5,9 @@
 agent: ORIL_P            # FR | ORIL_R | ORIL_P (alias ORIL) | ORIL_T | CRR_GT | BC_pos | BC_all
 seed: 0                  # seeds the D_U split, sampling, augmentation, initialisation
 device: cpu              # cpu | cuda | cuda:N
-intra_op_threads: 1      # ATen threads [count]; 0 = by input: 2 with an image (pixels 1.7x faster on an idle machine, 5x slower beside other load), 1 for state
+intra_op_threads: 1      # ATen threads [count]; 0 = by input: 2 with an image (faster on an idle machine, much slower beside other load: doc/benchmarks.md), 1 for state
 blas_threads: 1          # OpenBLAS threads [count]; 0 = leave as is
-update_threads: 0        # CRR agents: 2 = rewards, TD target and reward step on a second thread beside the critic/policy step (same numbers; ORIL_P 1.68x one thread on an idle 2-core machine with crr.n_step 5, its reward step overlapping the backward pass); 1 = one thread; 0 = auto: 2 in a single process when 2 x intra_op_threads <= usable cores, else 1
+update_threads: 0        # CRR agents: 2 = rewards, TD target and reward step on a second thread beside the critic/policy step (same numbers; the reward step overlaps the backward pass; speed-up in doc/benchmarks.md); 1 = one thread; 0 = auto: 2 in a single process when 2 x intra_op_threads <= usable cores, else 1
 
 network:
   preset: cpu            # cpu (width 256, 2 blocks) | paper (width 1024, 4 blocks, 256-d embeddings); keys below override it

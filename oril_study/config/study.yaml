@@ -70,7 +70,8 @@ table3_runner_config: low_quality_runner.yaml
 
 # --- pixels: one task, reduced budget ---
 # Reach: the task a 64x64 camera policy can learn in a 2-core budget (a
-# pixel update costs ~25x a state update here).
+# pixel update costs far more than a state update: oril_learning/doc/
+# benchmarks.md).
 pixel_task: reach
 pixel_agents: [BC_all, BC_pos, ORIL_P]
 pixel_seeds: [0]

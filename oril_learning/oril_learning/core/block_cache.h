@@ -7,7 +7,7 @@
 // The next update page-faults the block in again. With 5-step targets a
 // pixel update's blocks reach 100+ MB, and with the reward on a second
 // thread the update spent most of its time in page faults (1.9M per 20
-// updates, 0.36x the one-thread rate; oril_learning/README.md "Both cores").
+// updates, 0.36x the one-thread rate; doc/benchmarks.md "Both cores").
 // The cache keeps blocks of at least kMinCachedBytes, by size class, up to a
 // bound, and hands them out again; smaller blocks go to malloc as before.
 // Values are untouched: only where the memory comes from changes.

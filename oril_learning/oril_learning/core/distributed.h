@@ -1,10 +1,10 @@
-// Data-parallel training over LibTorch's c10d (README.md, "Data-parallel
-// training"): one process per rank, rendezvous through a c10d::TCPStore served
-// by rank 0, a Gloo process group for the collectives. Each rank computes
-// gradients on its share of the global batch; AverageGradients makes every rank
-// apply the same (averaged) update, so parameters stay bit-identical across
-// ranks. world_size 1 creates no store and no group: every call is a no-op.
-// ROS-free; c10d stays out of this header.
+// Data-parallel training over LibTorch's c10d (oril_learning/doc/
+// data_parallel.md): one process per rank, rendezvous through a c10d::TCPStore
+// served by rank 0, a Gloo process group for the collectives. Each rank
+// computes gradients on its share of the global batch; AverageGradients makes
+// every rank apply the same (averaged) update, so parameters stay bit-identical
+// across ranks. world_size 1 creates no store and no group: every call is a
+// no-op. ROS-free; c10d stays out of this header.
 #ifndef ORIL_LEARNING_CORE_DISTRIBUTED_H_
 #define ORIL_LEARNING_CORE_DISTRIBUTED_H_
 

@@ -39,7 +39,7 @@ struct NetworkConfig {
   // data's actions]. 1e-3 let the likelihood fit the resting steps of a
   // mostly resting arm with tiny scales (the means' gradient goes as
   // 1 / sigma^2) and ignore the moving ones: no imitation in closed loop
-  // (oril_learning/README.md, "Policy head").
+  // (oril_learning/doc/design_notes.md, "Policy head").
   double min_scale = 1.0;
   // beta-NLL (Seitzer et al. 2022): each sample's log-likelihood weighted
   // by its variance under the mixture to the power beta, without gradient;

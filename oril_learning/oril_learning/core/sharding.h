@@ -1,6 +1,6 @@
-// What one rank of a data-parallel job trains on (README.md, "Data-parallel
-// training"): its share of the global batch, drawn from its own shard of the
-// episodes of every sampling pool. ROS-free.
+// What one rank of a data-parallel job trains on (oril_learning/doc/
+// data_parallel.md): its share of the global batch, drawn from its own shard of
+// the episodes of every sampling pool. ROS-free.
 #ifndef ORIL_LEARNING_CORE_SHARDING_H_
 #define ORIL_LEARNING_CORE_SHARDING_H_
 
