@@ -57,32 +57,32 @@ EpisodeLabels EpisodeLabels::Load(const std::string& dir) {
                       "' is not a map of episode id -> {role, outcome}");
   }
   for (const auto& entry : root) {
-    const std::string id = entry.first.as<std::string>();
-    const std::string where =
-        "labels file '" + path + "', episode '" + id + "'";
-    const YAML::Node& value = entry.second;
-    if (!value.IsMap()) throw LabelsError(where + ": not a map");
-    EpisodeLabel label;
-    for (const auto& field : value) {
-      const std::string key = field.first.as<std::string>();
-      const std::string text = field.second.as<std::string>();
-      if (key == "role") {
-        label.role = text;
-        CheckRole(label.role, where);
-      } else if (key == "outcome") {
-        try {
-          label.outcome = OutcomeFromName(text);
-        } catch (const std::invalid_argument& error) {
-          throw LabelsError(where + ": " + error.what());
-        }
-      } else {
-        throw LabelsError(where + ": unknown key '" + key +
-                          "' (role, outcome)");
-      }
-    }
+    const std::string where = "labels file '" + path + "'";
     try {
-      labels.Set(id, label);
+      const std::string id = entry.first.as<std::string>();
+      const YAML::Node& value = entry.second;
+      if (!value.IsMap()) {
+        throw LabelsError("episode '" + id + "': not a map");
+      }
+      EpisodeLabel label;
+      for (const auto& field : value) {
+        const std::string key = field.first.as<std::string>();
+        const std::string text = field.second.as<std::string>();
+        if (key == "role") {
+          label.role = text;
+        } else if (key == "outcome") {
+          label.outcome = OutcomeFromName(text);
+        } else {
+          throw LabelsError("episode '" + id + "': unknown key '" + key +
+                            "' (role, outcome)");
+        }
+      }
+      labels.Set(id, label);  // checks the id and the role
     } catch (const LabelsError& error) {
+      throw LabelsError(where + ": " + error.what());
+    } catch (const std::invalid_argument& error) {  // an outcome's name
+      throw LabelsError(where + ": " + error.what());
+    } catch (const YAML::Exception& error) {  // a list where text belongs
       throw LabelsError(where + ": " + error.what());
     }
   }
