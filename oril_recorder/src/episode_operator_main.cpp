@@ -326,9 +326,9 @@ class EpisodeOperatorNode {
 
   void OnJoy(const sensor_msgs::Joy::ConstPtr& msg) {
     std::vector<int> buttons(msg->buttons.begin(), msg->buttons.end());
+    // Presses made while the arm goes home wait in the queue and are handled
+    // after it, in order (a START then starts from home).
     const oril_recorder::JoystickRequest request = buttons_.Update(buttons);
-    // A press made while the arm went home was not meant for what follows.
-    if (!msg->header.stamp.isZero() && msg->header.stamp < busy_until_) return;
     using R = oril_recorder::JoystickRequest;
     if (request == R::kNone) return;
     ROS_INFO_STREAM(
@@ -349,7 +349,6 @@ class EpisodeOperatorNode {
       case R::kNone:
         break;
     }
-    busy_until_ = ros::Time::now();
   }
 
   template <typename Response>
@@ -388,7 +387,6 @@ class EpisodeOperatorNode {
   ros::Subscriber joy_sub_, command_sub_;
   ros::WallTimer poll_acks_;
   ros::WallTime started_;
-  ros::Time busy_until_;
   int commands_ = 0;
   bool time_up_ = false;
   std::string running_task_, running_source_, last_ended_;
