@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
-  actionlib_msgs diagnostic_updater geometry_msgs oril_msgs oril_recorder
+  actionlib actionlib_msgs diagnostic_updater geometry_msgs oril_msgs oril_recorder
   rosbag_storage roscpp
   sensor_msgs std_msgs
   std_srvs tf2 tf2_msgs topic_tools)
@@ -22,7 +22,7 @@ catkin_package(
   INCLUDE_DIRS .
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_safety
     ${PROJECT_NAME}_deploy ${PROJECT_NAME}_ros_params
-  CATKIN_DEPENDS actionlib_msgs diagnostic_updater geometry_msgs oril_msgs
+  CATKIN_DEPENDS actionlib actionlib_msgs diagnostic_updater geometry_msgs oril_msgs
     oril_recorder rosbag_storage roscpp
     sensor_msgs std_msgs std_srvs tf2 tf2_msgs topic_tools
 )
@@ -160,7 +160,9 @@ target_link_libraries(policy_node ${PROJECT_NAME}_deploy ${PROJECT_NAME}_safety
   ${PROJECT_NAME}_ros_params yaml-cpp)
 
 # `rosrun oril_learning jaco_driver_bridge`: policy commands -> kinova-ros.
-add_executable(jaco_driver_bridge nodes/jaco_driver_bridge.cpp)
+# The finger action's client is the bridge's alone: built into it.
+add_executable(jaco_driver_bridge nodes/jaco_driver_bridge.cpp
+  oril_learning/ros/finger_action_client.cpp)
 target_include_directories(jaco_driver_bridge SYSTEM PRIVATE
   ${catkin_INCLUDE_DIRS})
 target_compile_options(jaco_driver_bridge PRIVATE ${ORIL_WARNINGS})

@@ -32,6 +32,8 @@
   <depend>std_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_msgs</depend>
+  <!-- jaco_driver_bridge: the finger action's client -->
+  <depend>actionlib</depend>
   <!-- policy node: diagnostics, enable service -->
   <depend>actionlib_msgs</depend>
   <depend>diagnostic_updater</depend>

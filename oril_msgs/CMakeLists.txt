@@ -21,15 +21,20 @@ install(DIRECTORY include/${PROJECT_NAME}/
 
 if(CATKIN_ENABLE_TESTING)
   find_package(roscpp_serialization REQUIRED)
+  find_package(actionlib_msgs REQUIRED)
   catkin_add_gtest(oril_msgs_serialization_test test/serialization_test.cpp
-    test/robot_frames_test.cpp)
+    test/robot_frames_test.cpp test/kinova_finger_action_test.cpp)
   target_include_directories(oril_msgs_serialization_test PRIVATE include)
   target_include_directories(oril_msgs_serialization_test SYSTEM PRIVATE
-    ${catkin_INCLUDE_DIRS} ${roscpp_serialization_INCLUDE_DIRS})
+    ${catkin_INCLUDE_DIRS} ${roscpp_serialization_INCLUDE_DIRS}
+    ${actionlib_msgs_INCLUDE_DIRS})
   target_compile_options(oril_msgs_serialization_test PRIVATE
     -Wall -Wextra -Werror)
   target_link_libraries(oril_msgs_serialization_test
     ${roscpp_serialization_LIBRARIES}
     GTest::gtest_main)
   add_dependencies(oril_msgs_serialization_test ${PROJECT_NAME}_generate_messages_cpp)
+  if(TARGET actionlib_msgs_generate_messages_cpp)
+    add_dependencies(oril_msgs_serialization_test actionlib_msgs_generate_messages_cpp)
+  endif()
 endif()

@@ -61,14 +61,14 @@ result_files:
   oril_learning/rostest-test_rollout_runner.xml: 1
   oril_learning/rostest-test_stock_tools.xml: 1
   oril_learning/rostest-test_train_resume.xml: 1
-  oril_learning/rosunit-jaco_driver_bridge_test.xml: 9
+  oril_learning/rosunit-jaco_driver_bridge_test.xml: 10
   oril_learning/rosunit-policy_node_lockstep.xml: 6
   oril_learning/rosunit-policy_node_realtime.xml: 2
   oril_learning/rosunit-reward_by_source.xml: 2
   oril_learning/rosunit-rollout_runner_test.xml: 1
   oril_learning/rosunit-stock_tools.xml: 2
   oril_learning/rosunit-train_resume.xml: 3
-  oril_msgs/gtest-oril_msgs_serialization_test.xml: 8
+  oril_msgs/gtest-oril_msgs_serialization_test.xml: 12
   oril_recorder/gtest-oril_recorder_bag_test.xml: 12
   oril_recorder/gtest-oril_recorder_core_test.xml: 73
   oril_recorder/rostest-test_operator.xml: 1

@@ -15,7 +15,7 @@ PACKAGES=(
   # messages
   libsensor-msgs-dev libgeometry-msgs-dev libstd-msgs-dev libstd-srvs-dev
   libdiagnostic-msgs-dev libdiagnostic-updater-dev libros-rosgraph-msgs-dev python3-rosgraph-msgs
-  libactionlib-msgs-dev python3-actionlib-msgs
+  libactionlib-msgs-dev python3-actionlib-msgs libactionlib-dev
   python3-sensor-msgs python3-std-msgs python3-geometry-msgs python3-tf2-msgs
   # images
   libcv-bridge-dev libimage-transport-dev libopencv-dev

@@ -6,19 +6,20 @@
 //     -> <driver>/in/joint_velocity (kinova_msgs/JointVelocity, deg/s,
 //        re-sent at ~rate; zeros unless enabled and no fault latched)
 //   finger velocities (integrated)  ->  <driver>/fingers_action/
-//     finger_positions: an actionlib client by topics (goal, cancel on
-//     disable and on a fault, the status of its latest goal)
+//     finger_positions (kinova_msgs/SetFingersPosition): actionlib's
+//     client; a goal when the target moved enough, every goal cancelled
+//     on disable and on a fault, the target re-synced to the measured
+//     fingers
 //   <driver>/out/joint_state: joint limits, where finger targets start
 //   <driver>/out/tool_pose: the workspace box and the table plane
 //   ~enable (std_srvs/SetBool): true calls <driver>/in/start, false
 //     <driver>/in/stop; starts disabled.
-// Types are published by name, md5sum and definition (kinova_msgs is not
-// in Debian); a driver built from kinova-ros receives them as its own.
+// The joint velocity is published by name, md5sum and definition, the
+// finger action through our copy of its types (kinova_msgs is not in
+// Debian); a driver built from kinova-ros receives them as its own.
 // Built where kinova_msgs is installed (ORIL_HAVE_KINOVA_MSGS), the
 // bridge takes the definitions from the package and refuses to start if
 // its md5sums differ from the driver's that the wire format here follows.
-#include <actionlib_msgs/GoalID.h>
-#include <actionlib_msgs/GoalStatusArray.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <oril_msgs/ActionCommand.h>
@@ -40,23 +41,22 @@
 #include <thread>
 #include <vector>
 
+#include "oril_learning/ros/finger_action_client.h"
 #include "oril_learning/ros/number_list_param.h"
 #include "oril_learning/safety/arm_guard.h"
 #include "oril_learning/safety/jaco_driver_command.h"
+#include "oril_msgs/kinova_finger_action.h"
 #include "oril_msgs/kinova_services.h"
 
 #ifdef ORIL_HAVE_KINOVA_MSGS
 #include <kinova_msgs/JointVelocity.h>
-#include <kinova_msgs/SetFingersPositionActionGoal.h>
+#include <kinova_msgs/SetFingersPositionAction.h>
 #endif
 
 namespace {
 
 using oril_learning::ArmFault;
 using oril_learning::Deadman;
-using oril_learning::kFingerGoalDefinition;
-using oril_learning::kFingerGoalMd5;
-using oril_learning::kFingerGoalType;
 using oril_learning::kJacoArmJoints;
 using oril_learning::kJointVelocityDefinition;
 using oril_learning::kJointVelocityMd5;
@@ -94,11 +94,27 @@ DriverType Checked(const char* name, const char* md5, const char* definition) {
 
 #ifdef ORIL_HAVE_KINOVA_MSGS
 using InstalledJointVelocity = kinova_msgs::JointVelocity;
-using InstalledFingerGoal = kinova_msgs::SetFingersPositionActionGoal;
 #else
 using InstalledJointVelocity = void;
-using InstalledFingerGoal = void;
 #endif
+
+// With kinova_msgs installed, its finger action's types must be the ones
+// our client speaks (oril_msgs/kinova_finger_action.h).
+void CheckInstalledFingerAction() {
+#ifdef ORIL_HAVE_KINOVA_MSGS
+  namespace k = oril_msgs::kinova;
+  namespace traits = ros::message_traits;
+  Checked<kinova_msgs::SetFingersPositionActionGoal>(
+      traits::DataType<k::SetFingersPositionActionGoal>::value(),
+      traits::MD5Sum<k::SetFingersPositionActionGoal>::value(), "");
+  Checked<kinova_msgs::SetFingersPositionActionResult>(
+      traits::DataType<k::SetFingersPositionActionResult>::value(),
+      traits::MD5Sum<k::SetFingersPositionActionResult>::value(), "");
+  Checked<kinova_msgs::SetFingersPositionActionFeedback>(
+      traits::DataType<k::SetFingersPositionActionFeedback>::value(),
+      traits::MD5Sum<k::SetFingersPositionActionFeedback>::value(), "");
+#endif
+}
 
 // A publisher of a type known by name, md5sum and definition only: the
 // morphed message is kept and refilled with each message's bytes.
@@ -214,6 +230,7 @@ class JacoDriverBridge {
   JacoDriverBridge(ros::NodeHandle& nh, ros::NodeHandle& pnh)
       : command_(LoadOptions(pnh)),
         guard_(LoadLimits(pnh)),
+        fingers_(nh, Driver(pnh) + "/fingers_action/finger_positions"),
         stop_caller_(nh.serviceClient<oril_msgs::kinova::Stop>(Driver(pnh) +
                                                                "/in/stop")) {
     const std::string driver = Driver(pnh);
@@ -229,17 +246,10 @@ class JacoDriverBridge {
     LoadDeadman(pnh);
     const DriverType velocity = Checked<InstalledJointVelocity>(
         kJointVelocityType, kJointVelocityMd5, kJointVelocityDefinition);
-    const DriverType finger = Checked<InstalledFingerGoal>(
-        kFingerGoalType, kFingerGoalMd5, kFingerGoalDefinition);
-    const std::string fingers = driver + "/fingers_action/finger_positions";
+    CheckInstalledFingerAction();
     velocity_pub_ = std::make_unique<RawPublisher>(
         nh, driver + "/in/joint_velocity", velocity.name, velocity.md5,
         velocity.definition);
-    finger_pub_ = std::make_unique<RawPublisher>(
-        nh, fingers + "/goal", finger.name, finger.md5, finger.definition);
-    cancel_pub_ = nh.advertise<actionlib_msgs::GoalID>(fingers + "/cancel", 10);
-    finger_status_sub_ = nh.subscribe(fingers + "/status", 10,
-                                      &JacoDriverBridge::OnFingerStatus, this);
     start_client_ =
         nh.serviceClient<oril_msgs::kinova::Start>(driver + "/in/start");
     stop_client_ =
@@ -282,7 +292,7 @@ class JacoDriverBridge {
         "%.0f Hz (deg/s, clamped; a fault latches zeros), fingers -> %s",
         enable_srv_.getService().c_str(), command_sub_.getTopic().c_str(),
         commander_.empty() ? "anyone" : commander_.c_str(),
-        velocity_pub_->topic().c_str(), rate, fingers.c_str());
+        velocity_pub_->topic().c_str(), rate, fingers_.action().c_str());
     if (commander_.empty()) {
       ROS_WARN(
           "jaco_driver_bridge: ~commander is empty: commands from any "
@@ -471,20 +481,6 @@ class JacoDriverBridge {
     tool_pose_time_ = now;
   }
 
-  // The action server's word on our latest finger goal.
-  void OnFingerStatus(const actionlib_msgs::GoalStatusArray& msg) {
-    static const char* const kNames[] = {
-        "PENDING",  "ACTIVE",     "PREEMPTED", "SUCCEEDED", "ABORTED",
-        "REJECTED", "PREEMPTING", "RECALLING", "RECALLED",  "LOST"};
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (const actionlib_msgs::GoalStatus& s : msg.status_list) {
-      if (s.goal_id.id != finger_goal_id_) continue;
-      finger_goal_status_ = s.status < sizeof(kNames) / sizeof(kNames[0])
-                                ? kNames[s.status]
-                                : "unknown";
-    }
-  }
-
   void OnJoy(const sensor_msgs::Joy& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     deadman_.last = Steady();
@@ -496,7 +492,7 @@ class JacoDriverBridge {
   // a disable). Called with mutex_ held.
   void StopFingers() {
     command_.ResyncFingers();
-    cancel_pub_.publish(actionlib_msgs::GoalID());  // empty id: all goals
+    fingers_.CancelAll();
   }
 
   void OnLatched() {  // mutex_ held
@@ -569,6 +565,10 @@ class JacoDriverBridge {
     if (!(arm.joint_state_age <= guard_.limits().joint_state_timeout)) {
       errors.push_back("joint state stale on " + joint_state_sub_.getTopic());
     }
+    if (!fingers_.ServerConnected()) {
+      errors.push_back("finger action server not connected on " +
+                       fingers_.action());
+    }
     if (now - refused_time_ <= kRefusalMemory) {
       errors.push_back("commands from " + refused_from_ + " refused (only " +
                        commander_ + " commands)");
@@ -597,8 +597,10 @@ class JacoDriverBridge {
     status.add("joint state age [s]",
                std::isfinite(arm.joint_state_age) ? arm.joint_state_age : -1.0);
     status.add("messages sent", sent_.load());
-    status.add("finger goals sent", goals_.load());
-    status.add("finger goal status", finger_goal_status_);
+    status.add("finger action server",
+               fingers_.ServerConnected() ? "connected" : "not connected");
+    status.add("finger goals sent", fingers_.goals_sent());
+    status.add("finger goal status", fingers_.LatestState());
     status.add("finger positions known",
                command_.has_finger_positions() ? "true" : "false");
   }
@@ -619,25 +621,14 @@ class JacoDriverBridge {
     velocity_pub_->Publish(
         oril_learning::SerializeJointVelocity(decision.velocity));
     ++sent_;
-    if (goal) {
-      const ros::Time stamp = ros::Time::now();
-      const std::string id = ros::this_node::getName() + "-fingers-" +
-                             std::to_string(++goals_) + "-" +
-                             std::to_string(stamp.toSec());
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        finger_goal_id_ = id;
-        finger_goal_status_ = "sent";
-      }
-      finger_pub_->Publish(oril_learning::SerializeFingerGoal(
-          *goal, static_cast<int64_t>(stamp.toNSec()), "", id));
-    }
+    if (goal) fingers_.Send(*goal);
   }
 
   oril_learning::JacoCommandOptions options_;
   std::mutex mutex_;  // everything below that callbacks share
   oril_learning::JacoDriverCommand command_;
   oril_learning::ArmGuard guard_;
+  oril_learning::FingerActionClient fingers_;  // thread-safe on its own
   oril_learning::ArmMeasurement arm_;
   double joint_state_time_ = -kInf, tool_pose_time_ = -kInf;
   double tool_stamp_ = -kInf;
@@ -646,17 +637,14 @@ class JacoDriverBridge {
   bool driver_services_ = true;
   uint64_t refused_ = 0, invalid_ = 0, clamped_ = 0;
   std::string refused_from_;
-  std::string finger_goal_id_, finger_goal_status_ = "none";
   double refused_time_ = -kInf;
-  std::atomic<uint64_t> goals_{0}, sent_{0};
+  std::atomic<uint64_t> sent_{0};
   StopCaller stop_caller_;
   diagnostic_updater::Updater updater_;
   ros::SteadyTimer diagnostics_timer_;
-  std::unique_ptr<RawPublisher> velocity_pub_, finger_pub_;
-  ros::Publisher cancel_pub_;
+  std::unique_ptr<RawPublisher> velocity_pub_;
   ros::ServiceClient start_client_, stop_client_;
-  ros::Subscriber command_sub_, joint_state_sub_, tool_pose_sub_, deadman_sub_,
-      finger_status_sub_;
+  ros::Subscriber command_sub_, joint_state_sub_, tool_pose_sub_, deadman_sub_;
   ros::ServiceServer enable_srv_;
   ros::CallbackQueue timer_queue_;
   ros::AsyncSpinner timer_spinner_{1, &timer_queue_};

@@ -5,7 +5,8 @@
 // enable; deg/s re-sent at the driver's rate and held; the enable switch
 // calls in/start and in/stop; faults (stale, non-finite, limits) latch
 // until enable; magnitudes clamped; commands only from the commander;
-// finger goals, cancelled on disable; zeros as the last word on shutdown;
+// finger goals through actionlib, cancelled on disable; diagnostics that
+// name a missing driver; zeros as the last word on shutdown;
 // a released deadman holds. Condition waits, not wall-clock rates.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
@@ -457,14 +458,41 @@ TEST_F(Driver, FingerVelocitiesBecomeClampedPositionGoals) {
   EXPECT_EQ(driver_.finger_goals().size(), settled)
       << "a goal although nothing moved";
   EXPECT_LE(goals.size(), 1.5 / 0.1 + 2) << "at most one goal per 0.1 s";
-  // The bridge follows its latest goal's status (an actionlib client).
+  // The bridge follows its latest goal to its result (actionlib's client
+  // of the stand-in's actionlib server).
   diagnostic_msgs::DiagnosticStatus s;
   EXPECT_TRUE(DiagnosticsSay(
       [](const auto& d) {
-        return Value(d, "finger goal status") == "SUCCEEDED";
+        return Value(d, "finger goal status") == "SUCCEEDED" &&
+               Value(d, "finger action server") == "connected";
       },
-      10.0, &s));
+      10.0, &s))
+      << Value(s, "finger goal status");
   driver_.SetFingerTurns({0, 0, 0});
+}
+
+// A bridge whose driver is not there says so, each reason by name.
+TEST_F(Driver, WithoutADriverTheDiagnosticsNameEachReason) {
+  const pid_t pid =
+      Spawn({ORIL_JACO_BRIDGE_PATH, "__name:=lonely_bridge",
+             "_driver:=absent_driver", "_driver_services:=false"});
+  diagnostic_msgs::DiagnosticStatus s;
+  const bool seen = DiagnosticsSay(
+      [](const auto& d) { return d.name.rfind("lonely_bridge:", 0) == 0; },
+      20.0, &s);
+  int status = 0;
+  ASSERT_TRUE(Reap(pid, &status));
+  ASSERT_TRUE(seen) << "no diagnostics from the second bridge";
+  EXPECT_EQ(s.level, diagnostic_msgs::DiagnosticStatus::ERROR);
+  for (const char* reason :
+       {"driver not subscribed to /absent_driver/in/joint_velocity",
+        "joint state stale on /absent_driver/out/joint_state",
+        "finger action server not connected on "
+        "/absent_driver/fingers_action/finger_positions"}) {
+    EXPECT_NE(s.message.find(reason), std::string::npos)
+        << reason << " not in: " << s.message;
+  }
+  EXPECT_EQ(Value(s, "finger action server"), "not connected");
 }
 
 // A second bridge under another driver namespace, with a Joy deadman:

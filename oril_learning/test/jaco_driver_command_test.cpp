@@ -132,18 +132,6 @@ TEST(JacoDriverCommand, WireFormatOfTheDriversMessages) {
   std::memcpy(&last, v.data() + 24, 4);
   EXPECT_EQ(first, 1.5f);
   EXPECT_EQ(last, -2.0f);
-  const std::vector<uint8_t> g =
-      SerializeFingerGoal({1, 2, 3}, 5000000007, "base", "id");
-  // seq, sec, nsec, "base", sec, nsec, "id", 3 floats.
-  ASSERT_EQ(g.size(), 12u + 4 + 4 + 8 + 4 + 2 + 12);
-  uint32_t sec = 0, nsec = 0;
-  std::memcpy(&sec, g.data() + 4, 4);
-  std::memcpy(&nsec, g.data() + 8, 4);
-  EXPECT_EQ(sec, 5u);
-  EXPECT_EQ(nsec, 7u);
-  float f3 = 0;
-  std::memcpy(&f3, g.data() + g.size() - 4, 4);
-  EXPECT_EQ(f3, 3.0f);
   EXPECT_STREQ(kJointVelocityMd5, "bf16c4e5154848a0767d1aaab0a4796b");
 }
 

@@ -1,7 +1,6 @@
 #include "kinova_stand_in.h"
 
 #include <actionlib_msgs/GoalID.h>
-#include <actionlib_msgs/GoalStatusArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <sensor_msgs/JointState.h>
 #include <topic_tools/shape_shifter.h>
@@ -62,36 +61,14 @@ KinovaStandIn::KinovaStandIn(ros::NodeHandle& parent, const std::string& driver,
         last_velocity_wall_ = now;
       }));
   const std::string fingers = driver + "/fingers_action/finger_positions";
+  // The goals' wire type, as a driver built from kinova_msgs sees it.
   subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(
       fingers + "/goal", 100,
       [this](const topic_tools::ShapeShifter::ConstPtr& m) {
-        const std::vector<uint8_t> bytes = Bytes(*m);
         std::lock_guard<std::mutex> lock(mutex_);
         goal_types_.push_back(m->getDataType() + " " + m->getMD5Sum());
-        if (bytes.size() < 3 * sizeof(float)) return;
-        std::array<float, 3> f{};  // the goal ends with FingerPosition
-        std::memcpy(f.data(), bytes.data() + bytes.size() - sizeof(f),
-                    sizeof(f));
-        goals_.push_back(f);
-        // goal_id.id follows the header (seq, stamp, frame_id) and the
-        // goal_id's stamp.
-        ros::serialization::IStream in(const_cast<uint8_t*>(bytes.data()),
-                                       static_cast<uint32_t>(bytes.size()));
-        uint32_t seq;
-        ros::Time stamp;
-        std::string frame, id;
-        in >> seq >> stamp >> frame >> stamp >> id;
-        actionlib_msgs::GoalStatus status;
-        status.goal_id.id = id;
-        // The fingers jump to the goal: done at once, unless stopped.
-        status.status = stopped_ ? actionlib_msgs::GoalStatus::REJECTED
-                                 : actionlib_msgs::GoalStatus::SUCCEEDED;
-        statuses_.push_back(status);
-        if (statuses_.size() > 50) statuses_.erase(statuses_.begin());
-        if (!stopped_) {
-          for (size_t i = 0; i < 3; ++i) finger_turns_[i] = f[i];
-        }
       }));
+  // Every cancel message, also those that find no goal still running.
   subs_.push_back(nh.subscribe<actionlib_msgs::GoalID>(
       fingers + "/cancel", 100,
       [this](const actionlib_msgs::GoalID::ConstPtr&) {
@@ -139,8 +116,34 @@ KinovaStandIn::KinovaStandIn(ros::NodeHandle& parent, const std::string& driver,
       nh.advertise<sensor_msgs::JointState>(driver + "/out/joint_state", 10);
   tool_pose_pub_ =
       nh.advertise<geometry_msgs::PoseStamped>(driver + "/out/tool_pose", 10);
-  status_pub_ =
-      nh.advertise<actionlib_msgs::GoalStatusArray>(fingers + "/status", 10);
+  // The driver's finger action is a SimpleActionServer that moves the
+  // fingers and succeeds; here they jump to the goal at once (rejected
+  // while stopped).
+  finger_server_ = std::make_unique<FingerServer>(
+      nh, fingers,
+      [this](FingerServer::GoalHandle goal) {
+        const auto& f = goal.getGoal()->fingers;
+        const std::array<float, 3> turns = {f.finger1, f.finger2, f.finger3};
+        bool stopped = false;
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          goals_.push_back(turns);
+          stopped = stopped_;
+          if (!stopped) {
+            for (size_t i = 0; i < 3; ++i) finger_turns_[i] = turns[i];
+          }
+        }
+        if (stopped) {
+          goal.setRejected(FingerServer::Result(), "arm stopped");
+          return;
+        }
+        goal.setAccepted();
+        FingerServer::Result result;
+        result.fingers = goal.getGoal()->fingers;
+        goal.setSucceeded(result);
+      },
+      [](FingerServer::GoalHandle goal) { goal.setCanceled(); }, false);
+  finger_server_->start();
   timer_ = nh.createSteadyTimer(ros::WallDuration(1.0 / state_rate),
                                 &KinovaStandIn::OnTimer, this);
   spinner_.start();
@@ -171,15 +174,8 @@ void KinovaStandIn::OnTimer(const ros::SteadyTimerEvent&) {
     tool.pose.position.z = tool_[2];
     tool.pose.orientation.w = 1.0;
   }
-  actionlib_msgs::GoalStatusArray statuses;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    statuses.header.stamp = state.header.stamp;
-    statuses.status_list = statuses_;  // actionlib repeats them too
-  }
   joint_state_pub_.publish(state);
   tool_pose_pub_.publish(tool);
-  status_pub_.publish(statuses);
 }
 
 std::vector<KinovaStandIn::Velocity> KinovaStandIn::velocities() const {

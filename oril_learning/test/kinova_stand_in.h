@@ -1,22 +1,25 @@
 // A stand-in for the kinova-ros driver of a j2n6s300, for tests of what
 // drives it (the bridge, the episode tools): its topics, its in/stop,
-// in/start and in/home_arm services and its finger action's goal and cancel,
-// with the driver's names, types and units. Finger goals succeed at once
-// (their status on the action's status topic). It moves nothing physical:
+// in/start and in/home_arm services and its finger action (actionlib's
+// server), with the driver's names, types and units. Finger goals succeed
+// at once. It moves nothing physical:
 // joints integrate the commanded deg/s (ignored after in/stop until
 // in/start, as the driver does), fingers jump to their goals, the tool pose
 // is whatever the test sets.
 #ifndef ORIL_LEARNING_TEST_KINOVA_STAND_IN_H_
 #define ORIL_LEARNING_TEST_KINOVA_STAND_IN_H_
 
-#include <actionlib_msgs/GoalStatus.h>
+#include <actionlib/server/action_server.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
 #include <array>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
+
+#include "oril_msgs/kinova_finger_action.h"
 
 namespace oril_learning {
 
@@ -57,6 +60,8 @@ class KinovaStandIn {
   static const std::array<double, 6> kHome;  // the j2n6s300's home [rad]
 
  private:
+  using FingerServer =
+      actionlib::ActionServer<oril_msgs::kinova::SetFingersPositionAction>;
   void OnTimer(const ros::SteadyTimerEvent&);
 
   ros::CallbackQueue queue_;
@@ -65,7 +70,6 @@ class KinovaStandIn {
   std::vector<Velocity> velocities_;
   std::vector<std::string> velocity_types_, goal_types_;
   std::vector<std::array<float, 3>> goals_;
-  std::vector<actionlib_msgs::GoalStatus> statuses_;  // of every goal
   Calls calls_;
   bool stopped_ = false, publishing_ = true;
   std::array<double, 6> joints_;
@@ -73,7 +77,8 @@ class KinovaStandIn {
   double last_velocity_wall_ = -1.0;
   std::vector<ros::Subscriber> subs_;
   std::vector<ros::ServiceServer> services_;
-  ros::Publisher joint_state_pub_, tool_pose_pub_, status_pub_;
+  ros::Publisher joint_state_pub_, tool_pose_pub_;
+  std::unique_ptr<FingerServer> finger_server_;
   ros::SteadyTimer timer_;
   ros::AsyncSpinner spinner_{1, &queue_};  // last: stopped first
 };

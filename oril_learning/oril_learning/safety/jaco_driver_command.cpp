@@ -13,22 +13,6 @@ const char kJointVelocityDefinition[] =
     "float32 joint1\nfloat32 joint2\nfloat32 joint3\nfloat32 joint4\n"
     "float32 joint5\nfloat32 joint6\nfloat32 joint7\n";
 
-// As genmsg writes a full definition: the message, then every type it uses.
-const char kFingerGoalDefinition[] =
-    "Header header\nactionlib_msgs/GoalID goal_id\nSetFingersPositionGoal "
-    "goal\n"
-    "\n================================================================"
-    "================\nMSG: std_msgs/Header\nuint32 seq\ntime stamp\n"
-    "string frame_id\n"
-    "\n================================================================"
-    "================\nMSG: actionlib_msgs/GoalID\ntime stamp\nstring id\n"
-    "\n================================================================"
-    "================\nMSG: kinova_msgs/SetFingersPositionGoal\n"
-    "FingerPosition fingers\n"
-    "\n================================================================"
-    "================\nMSG: kinova_msgs/FingerPosition\nfloat32 finger1\n"
-    "float32 finger2\nfloat32 finger3\n";
-
 namespace {
 
 constexpr double kDegPerRad = 180.0 / M_PI;
@@ -49,16 +33,6 @@ void Append(std::vector<uint8_t>* out, T value) {
   uint8_t bytes[sizeof(T)];
   std::memcpy(bytes, &value, sizeof(T));  // ROS 1 is little-endian
   out->insert(out->end(), bytes, bytes + sizeof(T));
-}
-
-void AppendString(std::vector<uint8_t>* out, const std::string& s) {
-  Append<uint32_t>(out, static_cast<uint32_t>(s.size()));
-  out->insert(out->end(), s.begin(), s.end());
-}
-
-void AppendTime(std::vector<uint8_t>* out, int64_t ns) {
-  Append<uint32_t>(out, static_cast<uint32_t>(ns / 1000000000));
-  Append<uint32_t>(out, static_cast<uint32_t>(ns % 1000000000));
 }
 
 }  // namespace
@@ -207,20 +181,6 @@ std::optional<FingerTurns> JacoDriverCommand::FingerGoal(double now) {
 std::vector<uint8_t> SerializeJointVelocity(const JointVelocityDeg& v) {
   std::vector<uint8_t> out;
   for (const float value : v) Append<float>(&out, value);
-  return out;
-}
-
-std::vector<uint8_t> SerializeFingerGoal(const FingerTurns& fingers,
-                                         int64_t stamp_ns,
-                                         const std::string& frame_id,
-                                         const std::string& goal_id) {
-  std::vector<uint8_t> out;
-  Append<uint32_t>(&out, 0);  // header.seq (roscpp numbers it)
-  AppendTime(&out, stamp_ns);
-  AppendString(&out, frame_id);
-  AppendTime(&out, stamp_ns);  // goal_id.stamp
-  AppendString(&out, goal_id);
-  for (const float value : fingers) Append<float>(&out, value);
   return out;
 }
 

@@ -4,9 +4,10 @@
 // be re-sent at 100 Hz, and moves the fingers only through finger-position
 // goals (turns, 0 = open). The arm keeps moving on buffered commands unless
 // it is actively sent zeros, so staleness and disable give zeros, never
-// silence. kinova_msgs is not in Debian: the wire format and the types'
-// md5sums and definitions live here, so the node can publish the driver's
-// exact types without the package (as kinova-ros defines them).
+// silence. kinova_msgs is not in Debian: the joint velocity's wire format,
+// md5sum and definition live here, so the node can publish the driver's
+// exact type without the package (the finger action's types are in
+// oril_msgs/kinova_finger_action.h).
 #ifndef ORIL_LEARNING_SAFETY_JACO_DRIVER_COMMAND_H_
 #define ORIL_LEARNING_SAFETY_JACO_DRIVER_COMMAND_H_
 
@@ -22,11 +23,6 @@ namespace oril_learning {
 constexpr char kJointVelocityType[] = "kinova_msgs/JointVelocity";
 constexpr char kJointVelocityMd5[] = "bf16c4e5154848a0767d1aaab0a4796b";
 extern const char kJointVelocityDefinition[];
-// kinova_msgs/SetFingersPositionActionGoal (actionlib's goal wrapper of
-// SetFingersPosition.action; goal: FingerPosition fingers [turns]).
-constexpr char kFingerGoalType[] = "kinova_msgs/SetFingersPositionActionGoal";
-constexpr char kFingerGoalMd5[] = "03a27b43057751da237ef6f97e30dbf9";
-extern const char kFingerGoalDefinition[];
 
 using JointVelocityDeg = std::array<float, 7>;  // joint1..joint7 [deg/s]
 using FingerTurns = std::array<float, 3>;       // finger1..finger3 [turns]
@@ -98,14 +94,9 @@ class JacoDriverCommand {
   std::optional<double> finger_sent_time_;
 };
 
-// Serialised messages (ROS 1 wire format, little-endian), for publishing
-// by type name, md5sum and definition.
+// The joint velocity serialised (ROS 1 wire format, little-endian), for
+// publishing by type name, md5sum and definition.
 std::vector<uint8_t> SerializeJointVelocity(const JointVelocityDeg& v);
-// `stamp_ns`: header and goal_id stamp; `goal_id`: unique per goal.
-std::vector<uint8_t> SerializeFingerGoal(const FingerTurns& fingers,
-                                         int64_t stamp_ns,
-                                         const std::string& frame_id,
-                                         const std::string& goal_id);
 
 }  // namespace oril_learning
 
