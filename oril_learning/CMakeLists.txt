@@ -47,6 +47,7 @@ add_library(${PROJECT_NAME}_core
   oril_learning/core/losses.cpp
   oril_learning/core/network_input.cpp
   oril_learning/core/networks.cpp
+  oril_learning/core/observation_layout.cpp
   oril_learning/core/policy.cpp
   oril_learning/core/resume_settings.cpp
   oril_learning/core/reward_diagnostics.cpp

@@ -72,7 +72,8 @@ set(node_targets sim_bridge_node episode_runner_node scripted_agent_node)
 add_executable(sim_bridge_node src/sim_bridge_node.cpp)
 target_link_libraries(sim_bridge_node ${PROJECT_NAME}_msgs ${PROJECT_NAME}_render
   ${catkin_LIBRARIES})
-add_executable(episode_runner_node src/episode_runner_node.cpp)
+add_executable(episode_runner_node src/episode_runner_node.cpp
+  src/episode_runner.cpp)
 target_link_libraries(episode_runner_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_executable(scripted_agent_node src/scripted_agent_node.cpp)
 target_link_libraries(scripted_agent_node ${PROJECT_NAME}_msgs ${catkin_LIBRARIES})
@@ -110,7 +111,9 @@ if(CATKIN_ENABLE_TESTING)
     test/simulator_test.cpp
     test/scripted_agents_test.cpp
     test/msg_conversion_test.cpp
+    test/episode_runner_options_test.cpp
     src/msg_conversion.cpp
+    src/episode_runner.cpp
   )
   target_include_directories(${PROJECT_NAME}_core_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_compile_options(${PROJECT_NAME}_core_test PRIVATE ${ORIL_WARNINGS})

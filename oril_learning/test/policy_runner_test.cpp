@@ -13,7 +13,7 @@
 
 #include "oril_learning/core/network_config.h"
 #include "oril_learning/core/networks.h"
-#include "oril_learning/ros/bag_converter.h"
+#include "oril_learning/core/observation_layout.h"
 
 namespace oril_learning {
 namespace {

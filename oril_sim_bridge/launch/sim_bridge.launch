@@ -9,7 +9,7 @@
   <arg name="base_seed" default="0" doc="episode i uses seed base_seed + i"/>
   <arg name="episode_length" default="400" doc="control steps per episode (0.05 s each)"/>
   <arg name="source" default="scripted/expert" doc="who acts: EpisodeEvent.source of the episodes (scripted/expert, policy/&lt;name&gt;)"/>
-  <arg name="bridge_config" default="$(find oril_sim_bridge)/config/sim_bridge.yaml" doc="simulator parameters (YAML)"/>
+  <arg name="bridge_config" default="" doc="simulator parameters (YAML; empty = the node's defaults, which oril_bringup/config/sim.yaml lists)"/>
   <arg name="runner_config" default="$(find oril_sim_bridge)/config/runner.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
   <arg name="wait_for_recorder" default="" doc="The runner starts no episode before this recorder listens on every topic it records (empty = record nothing, start at once) and before the scripted agent's command reaches the bridge."/>
 
@@ -23,7 +23,7 @@
     <param name="publish_frequency" value="10000"/>
   </node>
   <node pkg="oril_sim_bridge" type="sim_bridge_node" name="sim_bridge" output="screen" required="true">
-    <rosparam command="load" file="$(arg bridge_config)"/>
+    <rosparam if="$(eval bridge_config != '')" command="load" file="$(arg bridge_config)"/>
     <param name="task" value="$(arg task)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="source" value="$(arg source)"/>

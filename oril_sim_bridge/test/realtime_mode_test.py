@@ -16,7 +16,7 @@ from sensor_msgs.msg import Image, JointState
 
 TIMEOUT = 60.0  # [s, wall]: a bound for a loaded machine
 STEPS = 60  # messages per topic
-CONTROL_PERIOD = 0.05  # sim_bridge.yaml's control_period [s]
+CONTROL_PERIOD = 0.05  # the bridge's default control_period [s]
 TOPICS = {"camera/image_raw": Image, "joint_states": JointState,
           "task_status": TaskStatus}
 

@@ -11,13 +11,13 @@
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 
 #include "oril_learning/core/artifact_manifest.h"
 #include "oril_learning/core/distributed.h"
 #include "oril_learning/core/policy.h"
 #include "oril_learning/core/sharding.h"
+#include "oril_learning/core/text_file.h"
 #include "oril_learning/core/torch_runtime.h"
 
 namespace oril_learning {
@@ -187,15 +187,19 @@ std::string AgentBase::Signature() const {
     vectors.push_back({key.first, key.second});
   }
   const NetworkConfig& n = config_.network;
+  // Every size the weights depend on, in the table's order (choices apart).
+  json network = json::array();
+  ForEachNetworkField([&](const auto& field) {
+    if constexpr (!IsNetworkChoice<std::decay_t<decltype(field)>>::value) {
+      network.push_back(n.*field.member);
+    }
+  });
   json signature =
       json({{"agent", name_},
             {"vectors", vectors},
             {"image", {spec.image_key, spec.image_height, spec.image_width}},
             {"actions", dataset_->action_names()},
-            {"network",
-             {n.state_embedding, n.cnn_channels, n.image_embedding,
-              n.torso_width, n.torso_blocks, n.mixture_components, n.min_scale,
-              n.nll_beta, n.atoms, n.v_min, n.v_max}},
+            {"network", network},
             {"schedule", static_cast<int>(config_.crr.schedule)},
             {"reward_keys", config_.reward.observation_keys}});
   // A critic trained on n-step targets is not resumed under another n. Only
@@ -263,13 +267,11 @@ void AgentBase::LoadCheckpoint(const std::string& dir) {
   const std::string weights = (base / kCheckpointFile).string();
   const std::string meta = (base / kCheckpointMetaFile).string();
   VerifyManifest(dir, {kCheckpointFile, kCheckpointMetaFile}, "checkpoint");
-  std::ifstream in(meta);
-  if (!in) throw std::runtime_error("cannot read checkpoint '" + meta + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::optional<std::string> text = TryReadTextFile(meta);
+  if (!text) throw std::runtime_error("cannot read checkpoint '" + meta + "'");
   std::string signature;
   try {
-    const json j = json::parse(text.str());
+    const json j = json::parse(*text);
     if (j.at("format_version").get<int>() != kCheckpointFormatVersion) {
       throw std::runtime_error("unsupported format_version");
     }

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 
 #include "oril_learning/core/text_file.h"
@@ -164,18 +163,17 @@ void VerifyManifest(const std::string& dir,
                     const std::string& what) {
   const fs::path manifest_path = fs::path(dir) / kManifestFile;
   const std::string where = what + " '" + dir + "'";
-  std::ifstream in(manifest_path);
-  if (!in) {
+  const std::optional<std::string> text =
+      TryReadTextFile(manifest_path.string());
+  if (!text) {
     throw std::runtime_error(
         where + " has no " + kManifestFile +
         ": its export did not finish, or it predates integrity checks; "
         "export it again (rerun `train` on its run folder)");
   }
-  std::ostringstream text;
-  text << in.rdbuf();
   json files;
   try {
-    const json manifest = json::parse(text.str());
+    const json manifest = json::parse(*text);
     if (manifest.at("format_version").get<int>() != kManifestFormatVersion) {
       throw std::runtime_error("unsupported format_version");
     }

@@ -2,12 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "oril_learning/core/config_keys.h"
+#include "oril_learning/core/text_file.h"
 #include "oril_learning/core/yaml_map_reader.h"
 
 namespace oril_learning {
@@ -62,20 +61,13 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
       // The preset first; the keys below override its values.
       n = NetworkPreset(config.network_preset, source + ": network.preset");
     }
-    network.Key("state_embedding", n.state_embedding);
-    network.Key("cnn_channels", n.cnn_channels);
-    network.Key("image_embedding", n.image_embedding);
-    network.Choice("image_head", kImageHeadNames, n.image_head);
-    network.Key("torso_width", n.torso_width);
-    network.Key("torso_blocks", n.torso_blocks);
-    network.Key("mixture_components", n.mixture_components);
-    network.Key("min_scale", n.min_scale);
-    network.Key("nll_beta", n.nll_beta);
-    network.Choice("deterministic_action", kDeterministicActionNames,
-                   n.deterministic_action);
-    network.Key("atoms", n.atoms);
-    network.Key("v_min", n.v_min);
-    network.Key("v_max", n.v_max);
+    ForEachNetworkField([&](const auto& field) {
+      if constexpr (IsNetworkChoice<std::decay_t<decltype(field)>>::value) {
+        network.Choice(field.name, *field.names, n.*field.member);
+      } else {
+        network.Key(field.name, n.*field.member);
+      }
+    });
   });
   keys.Section("batch", [&](auto& batch) {
     batch.Key("expert", config.batch.expert);
@@ -176,12 +168,11 @@ AgentConfig AgentConfigFromYaml(const std::string& yaml,
 }
 
 AgentConfig LoadAgentConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in)
+  const std::optional<std::string> text = TryReadTextFile(path);
+  if (!text) {
     throw std::invalid_argument("cannot read config file '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return AgentConfigFromYaml(text.str(), path);
+  }
+  return AgentConfigFromYaml(*text, path);
 }
 
 std::string AgentConfigToYaml(const AgentConfig& config) {

@@ -2,11 +2,10 @@
 
 #include <oril_msgs/robot_frames.h>
 
-#include <fstream>
-#include <sstream>
 #include <utility>
 
 #include "oril_learning/core/config_keys.h"
+#include "oril_learning/core/text_file.h"
 #include "oril_learning/core/yaml_map_reader.h"
 #include "oril_recorder/episode_labels.h"
 
@@ -259,13 +258,11 @@ std::string DatasetConfigToYaml(const DatasetConfig& config) {
 }
 
 DatasetConfig LoadDatasetConfig(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) {
+  const std::optional<std::string> text = TryReadTextFile(path);
+  if (!text) {
     throw std::invalid_argument("cannot read dataset config '" + path + "'");
   }
-  std::stringstream text;
-  text << file.rdbuf();
-  return ParseDatasetConfig(text.str(), path);
+  return ParseDatasetConfig(*text, path);
 }
 
 bool PrefixTransformFrames(const std::string& prefix, DatasetConfig* config) {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace oril_learning {
@@ -52,6 +53,52 @@ struct NetworkConfig {
 
   bool operator==(const NetworkConfig& other) const;
 };
+
+// Every field of NetworkConfig, named once, in file order: the config's
+// YAML keys, ==, the policy artifact and the checkpoint signature walk this
+// table, so a new field is added here and nowhere else.
+template <typename T>
+struct NetworkField {
+  const char* name;
+  T NetworkConfig::*member;
+  // Written into the policy artifact (false: a training-only setting).
+  bool in_policy = true;
+};
+// A field with named values (`names`, in enum order). Choices are not in
+// the checkpoint signature: the weights do not depend on them (an image
+// head that does is named there apart).
+template <typename Enum>
+struct NetworkChoice {
+  const char* name;
+  Enum NetworkConfig::*member;
+  const std::vector<std::string>* names;
+};
+
+template <typename Visitor>
+void ForEachNetworkField(Visitor&& visit) {
+  using N = NetworkConfig;
+  visit(NetworkField<int64_t>{"state_embedding", &N::state_embedding});
+  visit(NetworkField<std::vector<int64_t>>{"cnn_channels", &N::cnn_channels});
+  visit(NetworkField<int64_t>{"image_embedding", &N::image_embedding});
+  visit(
+      NetworkChoice<ImageHead>{"image_head", &N::image_head, &kImageHeadNames});
+  visit(NetworkField<int64_t>{"torso_width", &N::torso_width});
+  visit(NetworkField<int64_t>{"torso_blocks", &N::torso_blocks});
+  visit(NetworkField<int64_t>{"mixture_components", &N::mixture_components});
+  visit(NetworkField<double>{"min_scale", &N::min_scale});
+  visit(NetworkField<double>{"nll_beta", &N::nll_beta, /*in_policy=*/false});
+  visit(NetworkChoice<DeterministicAction>{"deterministic_action",
+                                           &N::deterministic_action,
+                                           &kDeterministicActionNames});
+  visit(NetworkField<int64_t>{"atoms", &N::atoms});
+  visit(NetworkField<double>{"v_min", &N::v_min});
+  visit(NetworkField<double>{"v_max", &N::v_max});
+}
+
+template <typename F>
+struct IsNetworkChoice : std::false_type {};
+template <typename Enum>
+struct IsNetworkChoice<NetworkChoice<Enum>> : std::true_type {};
 
 // "cpu" (width 256, 2 blocks; the default on this machine) or "paper"
 // (width 1024, 4 blocks, 256-wide embeddings). Throws std::invalid_argument

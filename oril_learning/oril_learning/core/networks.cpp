@@ -48,15 +48,11 @@ torch::Tensor Convolve(torch::nn::Conv2d& conv, const torch::Tensor& x) {
 }  // namespace
 
 bool NetworkConfig::operator==(const NetworkConfig& other) const {
-  return state_embedding == other.state_embedding &&
-         cnn_channels == other.cnn_channels &&
-         image_embedding == other.image_embedding &&
-         image_head == other.image_head && torso_width == other.torso_width &&
-         torso_blocks == other.torso_blocks &&
-         mixture_components == other.mixture_components &&
-         min_scale == other.min_scale && nll_beta == other.nll_beta &&
-         deterministic_action == other.deterministic_action &&
-         atoms == other.atoms && v_min == other.v_min && v_max == other.v_max;
+  bool equal = true;
+  ForEachNetworkField([&](const auto& field) {
+    equal = equal && this->*field.member == other.*field.member;
+  });
+  return equal;
 }
 
 NetworkConfig NetworkPreset(const std::string& name,

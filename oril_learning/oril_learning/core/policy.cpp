@@ -24,19 +24,16 @@ namespace {
 using nlohmann::json;
 
 json NetworkToJson(const NetworkConfig& network) {
-  return {{"state_embedding", network.state_embedding},
-          {"cnn_channels", network.cnn_channels},
-          {"image_embedding", network.image_embedding},
-          {"image_head", kImageHeadNames[static_cast<int>(network.image_head)]},
-          {"torso_width", network.torso_width},
-          {"torso_blocks", network.torso_blocks},
-          {"mixture_components", network.mixture_components},
-          {"min_scale", network.min_scale},
-          {"deterministic_action", kDeterministicActionNames[static_cast<int>(
-                                       network.deterministic_action)]},
-          {"atoms", network.atoms},
-          {"v_min", network.v_min},
-          {"v_max", network.v_max}};
+  json j = json::object();
+  ForEachNetworkField([&](const auto& field) {
+    const auto& value = network.*field.member;
+    if constexpr (IsNetworkChoice<std::decay_t<decltype(field)>>::value) {
+      j[field.name] = (*field.names)[static_cast<size_t>(value)];
+    } else if (field.in_policy) {
+      j[field.name] = value;
+    }
+  });
+  return j;
 }
 
 // The enum value whose name `j[key]` holds; the first name when the key is
@@ -56,21 +53,16 @@ Enum ChoiceFromJson(const json& j, const char* key,
 
 NetworkConfig NetworkFromJson(const json& j) {
   NetworkConfig network;
-  network.state_embedding = j.at("state_embedding").get<int64_t>();
-  network.cnn_channels = j.at("cnn_channels").get<std::vector<int64_t>>();
-  network.image_embedding = j.at("image_embedding").get<int64_t>();
-  // Artifacts written before a choice existed take its first name.
-  network.image_head =
-      ChoiceFromJson<ImageHead>(j, "image_head", kImageHeadNames);
-  network.torso_width = j.at("torso_width").get<int64_t>();
-  network.torso_blocks = j.at("torso_blocks").get<int64_t>();
-  network.mixture_components = j.at("mixture_components").get<int64_t>();
-  network.min_scale = j.at("min_scale").get<double>();
-  network.deterministic_action = ChoiceFromJson<DeterministicAction>(
-      j, "deterministic_action", kDeterministicActionNames);
-  network.atoms = j.at("atoms").get<int64_t>();
-  network.v_min = j.at("v_min").get<double>();
-  network.v_max = j.at("v_max").get<double>();
+  ForEachNetworkField([&](const auto& field) {
+    auto& value = network.*field.member;
+    using Value = std::decay_t<decltype(value)>;
+    if constexpr (IsNetworkChoice<std::decay_t<decltype(field)>>::value) {
+      // Artifacts written before a choice existed take its first name.
+      value = ChoiceFromJson<Value>(j, field.name, *field.names);
+    } else if (field.in_policy) {
+      value = j.at(field.name).template get<Value>();
+    }
+  });
   return network;
 }
 

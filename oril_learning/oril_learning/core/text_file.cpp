@@ -7,12 +7,18 @@
 
 namespace oril_learning {
 
-std::string ReadTextFile(const std::string& path) {
+std::optional<std::string> TryReadTextFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read '" + path + "'");
+  if (!in) return std::nullopt;
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+std::string ReadTextFile(const std::string& path) {
+  std::optional<std::string> text = TryReadTextFile(path);
+  if (!text) throw std::runtime_error("cannot read '" + path + "'");
+  return *std::move(text);
 }
 
 void WriteTextFileAtomically(const std::string& path, const std::string& text) {

@@ -1,10 +1,9 @@
 #include "oril_learning/core/training_config.h"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "oril_learning/core/config_keys.h"
+#include "oril_learning/core/text_file.h"
 #include "oril_learning/core/yaml_map_reader.h"
 
 namespace oril_learning {
@@ -13,12 +12,11 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string ReadFile(const std::string& path, const std::string& what) {
-  std::ifstream file(path);
-  if (!file)
+  std::optional<std::string> text = TryReadTextFile(path);
+  if (!text) {
     throw std::invalid_argument("cannot read " + what + " '" + path + "'");
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
+  }
+  return *std::move(text);
 }
 
 // `path` relative to `base`, unless absolute or starting with '~'.

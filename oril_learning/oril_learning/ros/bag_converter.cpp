@@ -400,6 +400,291 @@ StreamAge SummariseAges(const std::string& topic, std::vector<int64_t> ages) {
   return out;
 }
 
+// One bag's conversion, stage by stage: the topics the config reads
+// (resolved and type-checked at construction), every message of them
+// (ReadMessages), the action streams made ready (PrepareActions), then each
+// episode's steps, ages and rewards (CutEpisodes).
+class BagConversion {
+ public:
+  BagConversion(rosbag::Bag& bag, const std::string& path,
+                const DatasetConfig& config, std::vector<int64_t>* vector_sizes)
+      : bag_(bag),
+        path_(path),
+        config_(config),
+        vector_sizes_(*vector_sizes),
+        topics_(ResolveBagTopics(TopicTypes(bag), path, config)),
+        // Every observation message of the bag, and the tf cache with every
+        // transform. A cache sized by the bag's duration would not do: its
+        // record times need not span its stamps (a recorder may write a
+        // whole lockstep episode within one clock tick).
+        streams_(config, StreamTopics(topics_),
+                 std::numeric_limits<size_t>::max(), kTfCacheSeconds),
+        action_mask_(PositionRateMask(config.action.joints, config.action)),
+        appended_mask_(
+            PositionRateMask(config.action.inferred_joints, config.action)) {}
+
+  // Reads every message of the topics the config reads into the streams.
+  void ReadMessages() {
+    std::vector<std::string> wanted = {topics_.proprio, topics_.action};
+    for (const std::string& t : topics_.vectors) wanted.push_back(t);
+    for (const std::string& t : topics_.tf) wanted.push_back(t);
+    for (const std::string& t :
+         {topics_.image, topics_.reward, topics_.episode}) {
+      if (!t.empty()) wanted.push_back(t);
+    }
+    rosbag::View view(bag_, rosbag::TopicQuery(wanted));
+    for (const rosbag::MessageInstance& m : view) ReadMessage(m);
+  }
+
+  // Sorts the action-side streams, infers velocities where configured,
+  // and resolves the transforms' frames in the robot's namespace.
+  void PrepareActions() {
+    actions_.Sort();
+    if (config_.action.inferred()) {
+      actions_ = InferredVelocities(actions_, action_mask_);
+    }
+    inferred_samples_.Sort();
+    inferred_rates_ = InferredVelocities(inferred_samples_, appended_mask_);
+    rewards_.Sort();
+    if (actions_.stamps.empty()) {
+      throw BagConversionError(path_, topics_.action, "holds no messages");
+    }
+    // Frames of a namespaced robot carry its namespace as prefix.
+    robot_ns_ = NamespaceOf(topics_.proprio, config_.proprio.topic);
+    std::vector<std::pair<std::string, std::string>> frames;
+    for (const TransformConfig& tc : config_.transforms) {
+      frames.emplace_back(ResolveFrame(streams_, robot_ns_, tc.parent),
+                          ResolveFrame(streams_, robot_ns_, tc.child));
+    }
+    streams_.SetFrames(frames);
+  }
+
+  // The bag's episodes (cut at its START/END events), each with at least
+  // one step.
+  std::vector<ConvertedEpisode> CutEpisodes() {
+    std::vector<ConvertedEpisode> episodes;
+    for (const EpisodeSpan& span : EpisodeSpans(events_, path_)) {
+      ConvertedEpisode episode = EpisodeOf(span);
+      AddSteps(span, &episode);
+      AttachRewards(&episode);
+      if (!episode.steps.empty()) episodes.push_back(std::move(episode));
+    }
+    return episodes;
+  }
+
+ private:
+  static std::map<std::string, std::string> TopicTypes(rosbag::Bag& bag) {
+    std::map<std::string, std::string> types;
+    rosbag::View everything(bag);
+    for (const rosbag::ConnectionInfo* c : everything.getConnections()) {
+      types[c->topic] = c->datatype;
+    }
+    return types;
+  }
+
+  static std::vector<std::string> StreamTopics(const BagTopics& topics) {
+    std::vector<std::string> stream_topics = {topics.proprio};
+    stream_topics.insert(stream_topics.end(), topics.vectors.begin(),
+                         topics.vectors.end());
+    stream_topics.push_back(topics.image);
+    return stream_topics;
+  }
+
+  void ReadMessage(const rosbag::MessageInstance& m) {
+    const std::string& topic = m.getTopic();
+    if (topic == topics_.proprio || topic == topics_.action) {
+      // One topic may be both (actions inferred from joint states).
+      if (topic == topics_.proprio) ReadProprio(m);
+      if (topic == topics_.action) {
+        auto [t, action] = ReadAction(m, config_.action, action_mask_, path_);
+        actions_.Add(t, std::move(action));
+      }
+    } else if (topic == topics_.image &&
+               m.getDataType() == "sensor_msgs/CompressedImage") {
+      const auto msg = m.instantiate<sensor_msgs::CompressedImage>();
+      const int64_t t = StampOf(*msg, m);
+      streams_.AddImage(t, StreamEntry::Image(Converted(path_, topic, t, [&] {
+                          return CompressedImageToRgb(*msg, config_.image.width,
+                                                      config_.image.height);
+                        })));
+    } else if (topic == topics_.image) {
+      const auto msg = m.instantiate<sensor_msgs::Image>();
+      const int64_t t = StampOf(*msg, m);
+      streams_.AddImage(t, StreamEntry::Image(Converted(path_, topic, t, [&] {
+                          return ImageToRgb(*msg, config_.image.width,
+                                            config_.image.height);
+                        })));
+    } else if (topic == topics_.reward) {
+      const auto msg = m.instantiate<oril_msgs::TaskStatus>();
+      rewards_.Add(StampOf(*msg, m), msg->reward);
+    } else if (topic == topics_.episode) {
+      events_.push_back(*m.instantiate<oril_msgs::EpisodeEvent>());
+    } else if (topic == "/tf" || topic == "/tf_static") {
+      streams_.AddTf(*m.instantiate<tf2_msgs::TFMessage>(),
+                     topic == "/tf_static");
+    } else {
+      for (size_t i = 0; i < topics_.vectors.size(); ++i) {
+        if (topic == topics_.vectors[i]) ReadVector(m, i);
+      }
+    }
+  }
+
+  void ReadProprio(const rosbag::MessageInstance& m) {
+    const std::string& topic = m.getTopic();
+    const auto msg = m.instantiate<sensor_msgs::JointState>();
+    const int64_t t = StampOf(*msg, m);
+    streams_.AddProprio(t, StreamEntry::Values(Converted(path_, topic, t, [&] {
+                          return JointStateToVector(*msg,
+                                                    config_.proprio.joints,
+                                                    config_.proprio.fields);
+                        })));
+    if (!config_.action.inferred_joints.empty()) {
+      inferred_samples_.Add(t, Converted(path_, topic, t, [&] {
+                              return JointSample(*msg,
+                                                 config_.action.inferred_joints,
+                                                 appended_mask_);
+                            }));
+    }
+  }
+
+  // A message of config.vectors[i]; its size fixes the entry's size when
+  // the config leaves it to the data.
+  void ReadVector(const rosbag::MessageInstance& m, size_t i) {
+    const std::string& topic = m.getTopic();
+    int64_t t = Nanoseconds(m.getTime());
+    std::vector<float> values;
+    DispatchVectorType(config_.vectors[i].type, [&](auto type) {
+      using M = typename decltype(type)::Type;
+      const auto msg = m.instantiate<M>();
+      t = VectorStamp(*msg, t);
+      values = Converted(path_, topic, t, [&] { return VectorValues(*msg); });
+    });
+    int64_t& size = vector_sizes_[i];
+    if (size == 0) size = static_cast<int64_t>(values.size());
+    if (static_cast<int64_t>(values.size()) != size) {
+      throw BagConversionError(path_, topic,
+                               "message at t=" + std::to_string(t * 1e-9) +
+                                   " s has " + std::to_string(values.size()) +
+                                   " values, expected " + std::to_string(size));
+    }
+    streams_.AddVector(i, t, StreamEntry::Values(std::move(values)));
+  }
+
+  ConvertedEpisode EpisodeOf(const EpisodeSpan& span) const {
+    ConvertedEpisode episode;
+    episode.id = span.start.episode_id;
+    episode.bag = path_;
+    episode.source = span.start.source;
+    episode.task = span.start.task;
+    episode.robot = robot_ns_;
+    episode.outcome = span.outcome;
+    episode.complete = span.complete;
+    return episode;
+  }
+
+  static void Drop(ConvertedEpisode* episode, const std::string& reason) {
+    if (episode->dropped_steps++ == 0) episode->drop_reason = reason;
+  }
+
+  // The span's steps at the step times (one per action message, or per
+  // step_period), each with its action and observation, and the ages of
+  // the messages they used.
+  void AddSteps(const EpisodeSpan& span, ConvertedEpisode* episode) {
+    const int64_t period =
+        static_cast<int64_t>(std::llround(config_.step_period * 1e9));
+    // Ages of the messages used, per stream: proprio, vectors, image.
+    const size_t vectors_count = config_.vectors.size();
+    std::vector<std::vector<int64_t>> ages(vectors_count + 2);
+    std::vector<int64_t> step_ages(ages.size(), 0);
+    for (const auto& [t, a] :
+         StepTimes(actions_.stamps, span.begin, span.end, period)) {
+      if (a < 0) {
+        Drop(episode, "no " + topics_.action +
+                          " message in the step period before the "
+                          "step (step_period)");
+        continue;
+      }
+      ConvertedStep step;
+      step.stamp = t;
+      step.action = actions_.values[static_cast<size_t>(a)];
+      if (!config_.action.inferred_joints.empty()) {
+        // The joint-state period [t_k, t_k+1) holding the step.
+        const int64_t r = LatestAtOrBefore(inferred_rates_.stamps, t,
+                                           std::numeric_limits<int64_t>::max());
+        if (r < 0 || t >= inferred_samples_.stamps.back()) {
+          Drop(episode, "no " + topics_.proprio +
+                            " period around the step for "
+                            "action.inferred_joints");
+          continue;
+        }
+        step.action.insert(step.action.end(), inferred_rates_.values[r].begin(),
+                           inferred_rates_.values[r].end());
+      }
+      AssemblyFailure failure;
+      std::string detail;
+      std::optional<AssembledObservation> observation =
+          streams_.Assemble(t, &failure, &detail);
+      if (!observation && failure == AssemblyFailure::kNonFinite) {
+        // Only a transform can be: every message was checked as read.
+        throw BagConversionError(path_, "/tf", detail);
+      }
+      if (!observation) {
+        Drop(episode, detail);
+        continue;
+      }
+      step.observation = std::move(observation->observation);
+      for (size_t k = 0; k < observation->used.size(); ++k) {
+        step_ages[k] = t - observation->used[k];
+      }
+      episode->steps.push_back(std::move(step));
+      for (size_t k = 0; k < ages.size(); ++k) {
+        ages[k].push_back(step_ages[k]);
+      }
+    }
+    episode->ages.push_back(SummariseAges(topics_.proprio, ages[0]));
+    for (size_t i = 0; i < vectors_count; ++i) {
+      episode->ages.push_back(SummariseAges(topics_.vectors[i], ages[1 + i]));
+    }
+    if (!topics_.image.empty()) {
+      episode->ages.push_back(SummariseAges(topics_.image, ages.back()));
+    }
+  }
+
+  // Ground truth of (s_t, a_t, s_t+1) is the status of s_t+1; the last
+  // step has no successor and keeps its own. Steps without one are dropped.
+  void AttachRewards(ConvertedEpisode* episode) const {
+    if (topics_.reward.empty()) return;
+    const int64_t tolerance =
+        static_cast<int64_t>(config_.alignment_tolerance * 1e9);
+    std::vector<ConvertedStep> kept;
+    for (size_t s = 0; s < episode->steps.size(); ++s) {
+      const int64_t next =
+          episode->steps[std::min(s + 1, episode->steps.size() - 1)].stamp;
+      const int64_t r = LatestAtOrBefore(rewards_.stamps, next, tolerance);
+      if (r < 0) {
+        Drop(episode, "no " + topics_.reward + " within tolerance");
+        continue;
+      }
+      episode->steps[s].reward = rewards_.values[r];
+      kept.push_back(std::move(episode->steps[s]));
+    }
+    episode->steps = std::move(kept);
+  }
+
+  rosbag::Bag& bag_;
+  const std::string& path_;
+  const DatasetConfig& config_;
+  std::vector<int64_t>& vector_sizes_;
+  const BagTopics topics_;
+  ObservationStreams streams_;
+  const std::vector<bool> action_mask_, appended_mask_;
+  // inferred_samples_: of action.inferred_joints, from the proprio topic.
+  Stream<std::vector<float>> actions_, inferred_samples_, inferred_rates_;
+  Stream<float> rewards_;
+  std::vector<oril_msgs::EpisodeEvent> events_;
+  std::string robot_ns_;
+};
+
 }  // namespace
 
 BagConversionError::BagConversionError(const std::string& bag,
@@ -411,26 +696,6 @@ BagConversionError::BagConversionError(const std::string& bag,
       bag_(bag),
       topic_(topic) {}
 
-ObservationSpec SpecFor(const DatasetConfig& config,
-                        const std::vector<int64_t>& vector_sizes) {
-  ObservationSpec spec;
-  spec.vector_keys.emplace_back(
-      kProprioKey, static_cast<int64_t>(config.proprio.joints.size() *
-                                        config.proprio.fields.size()));
-  for (size_t i = 0; i < config.vectors.size(); ++i) {
-    spec.vector_keys.emplace_back(config.vectors[i].key, vector_sizes.at(i));
-  }
-  for (const TransformConfig& transform : config.transforms) {
-    spec.vector_keys.emplace_back(transform.key, transform.size());
-  }
-  if (!config.image.topic.empty()) {
-    spec.image_key = "image";
-    spec.image_height = config.image.height;
-    spec.image_width = config.image.width;
-  }
-  return spec;
-}
-
 std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
                                          const DatasetConfig& config,
                                          std::vector<int64_t>* vector_sizes) {
@@ -439,242 +704,12 @@ std::vector<ConvertedEpisode> ConvertBag(const std::string& path,
     if ((*vector_sizes)[i] == 0) (*vector_sizes)[i] = config.vectors[i].size;
   }
   try {
-    const std::unique_ptr<rosbag::Bag, LockedBagDeleter> owned =
+    const std::unique_ptr<rosbag::Bag, LockedBagDeleter> bag =
         OpenBagLocked(path);
-    rosbag::Bag& bag = *owned;
-
-    std::map<std::string, std::string> types;
-    {
-      rosbag::View everything(bag);
-      for (const rosbag::ConnectionInfo* c : everything.getConnections()) {
-        types[c->topic] = c->datatype;
-      }
-    }
-    const BagTopics topics = ResolveBagTopics(types, path, config);
-    const std::string& proprio_topic = topics.proprio;
-    const std::string& action_topic = topics.action;
-    const std::vector<std::string>& vector_topics = topics.vectors;
-    const std::string& image_topic = topics.image;
-    const std::string& reward_topic = topics.reward;
-    const std::string& episode_topic = topics.episode;
-    const std::vector<std::string>& tf_topics = topics.tf;
-
-    // Every observation message of the bag, and the tf cache with every
-    // transform. A cache sized by the bag's duration would not do: its
-    // record times need not span its stamps (a recorder may write a whole
-    // lockstep episode within one clock tick).
-    std::vector<std::string> stream_topics = {proprio_topic};
-    stream_topics.insert(stream_topics.end(), vector_topics.begin(),
-                         vector_topics.end());
-    stream_topics.push_back(image_topic);
-    ObservationStreams streams(config, stream_topics,
-                               std::numeric_limits<size_t>::max(),
-                               kTfCacheSeconds);
-
-    // inferred_samples: of action.inferred_joints, from the proprio topic.
-    Stream<std::vector<float>> actions, inferred_samples;
-    const std::vector<bool> action_mask =
-        PositionRateMask(config.action.joints, config.action);
-    const std::vector<bool> appended_mask =
-        PositionRateMask(config.action.inferred_joints, config.action);
-    Stream<float> rewards;
-    std::vector<oril_msgs::EpisodeEvent> events;
-
-    std::vector<std::string> wanted = {proprio_topic, action_topic};
-    for (const std::string& t : vector_topics) wanted.push_back(t);
-    for (const std::string& t : tf_topics) wanted.push_back(t);
-    for (const std::string& t : {image_topic, reward_topic, episode_topic}) {
-      if (!t.empty()) wanted.push_back(t);
-    }
-    rosbag::View view(bag, rosbag::TopicQuery(wanted));
-    for (const rosbag::MessageInstance& m : view) {
-      const std::string& topic = m.getTopic();
-      if (topic == proprio_topic || topic == action_topic) {
-        // One topic may be both (actions inferred from joint states).
-        if (topic == proprio_topic) {
-          const auto msg = m.instantiate<sensor_msgs::JointState>();
-          const int64_t t = StampOf(*msg, m);
-          streams.AddProprio(
-              t, StreamEntry::Values(Converted(path, topic, t, [&] {
-                return JointStateToVector(*msg, config.proprio.joints,
-                                          config.proprio.fields);
-              })));
-          if (!config.action.inferred_joints.empty()) {
-            inferred_samples.Add(t, Converted(path, topic, t, [&] {
-                                   return JointSample(
-                                       *msg, config.action.inferred_joints,
-                                       appended_mask);
-                                 }));
-          }
-        }
-        if (topic == action_topic) {
-          auto [t, action] = ReadAction(m, config.action, action_mask, path);
-          actions.Add(t, std::move(action));
-        }
-      } else if (topic == image_topic &&
-                 m.getDataType() == "sensor_msgs/CompressedImage") {
-        const auto msg = m.instantiate<sensor_msgs::CompressedImage>();
-        const int64_t t = StampOf(*msg, m);
-        streams.AddImage(t, StreamEntry::Image(Converted(path, topic, t, [&] {
-                           return CompressedImageToRgb(*msg, config.image.width,
-                                                       config.image.height);
-                         })));
-      } else if (topic == image_topic) {
-        const auto msg = m.instantiate<sensor_msgs::Image>();
-        const int64_t t = StampOf(*msg, m);
-        streams.AddImage(t, StreamEntry::Image(Converted(path, topic, t, [&] {
-                           return ImageToRgb(*msg, config.image.width,
-                                             config.image.height);
-                         })));
-      } else if (topic == reward_topic) {
-        const auto msg = m.instantiate<oril_msgs::TaskStatus>();
-        rewards.Add(StampOf(*msg, m), msg->reward);
-      } else if (topic == episode_topic) {
-        events.push_back(*m.instantiate<oril_msgs::EpisodeEvent>());
-      } else if (topic == "/tf" || topic == "/tf_static") {
-        streams.AddTf(*m.instantiate<tf2_msgs::TFMessage>(),
-                      topic == "/tf_static");
-      } else {
-        for (size_t i = 0; i < vector_topics.size(); ++i) {
-          if (topic != vector_topics[i]) continue;
-          int64_t t = Nanoseconds(m.getTime());
-          std::vector<float> values;
-          DispatchVectorType(config.vectors[i].type, [&](auto type) {
-            using M = typename decltype(type)::Type;
-            const auto msg = m.instantiate<M>();
-            t = VectorStamp(*msg, t);
-            values =
-                Converted(path, topic, t, [&] { return VectorValues(*msg); });
-          });
-          int64_t& size = (*vector_sizes)[i];
-          if (size == 0) size = static_cast<int64_t>(values.size());
-          if (static_cast<int64_t>(values.size()) != size) {
-            throw BagConversionError(
-                path, topic,
-                "message at t=" + std::to_string(t * 1e-9) + " s has " +
-                    std::to_string(values.size()) + " values, expected " +
-                    std::to_string(size));
-          }
-          streams.AddVector(i, t, StreamEntry::Values(std::move(values)));
-        }
-      }
-    }
-
-    actions.Sort();
-    if (config.action.inferred()) {
-      actions = InferredVelocities(actions, action_mask);
-    }
-    inferred_samples.Sort();
-    const Stream<std::vector<float>> inferred_rates =
-        InferredVelocities(inferred_samples, appended_mask);
-    rewards.Sort();
-    if (actions.stamps.empty()) {
-      throw BagConversionError(path, action_topic, "holds no messages");
-    }
-
-    // Frames of a namespaced robot carry its namespace as prefix.
-    const std::string robot_ns =
-        NamespaceOf(proprio_topic, config.proprio.topic);
-    std::vector<std::pair<std::string, std::string>> frames;
-    for (const TransformConfig& tc : config.transforms) {
-      frames.emplace_back(ResolveFrame(streams, robot_ns, tc.parent),
-                          ResolveFrame(streams, robot_ns, tc.child));
-    }
-    streams.SetFrames(frames);
-
-    const int64_t tolerance =
-        static_cast<int64_t>(config.alignment_tolerance * 1e9);
-    const int64_t period =
-        static_cast<int64_t>(std::llround(config.step_period * 1e9));
-    std::vector<ConvertedEpisode> episodes;
-    for (const EpisodeSpan& span : EpisodeSpans(events, path)) {
-      ConvertedEpisode episode;
-      episode.id = span.start.episode_id;
-      episode.bag = path;
-      episode.source = span.start.source;
-      episode.task = span.start.task;
-      episode.robot = robot_ns;
-      episode.outcome = span.outcome;
-      episode.complete = span.complete;
-      const auto drop = [&episode](const std::string& reason) {
-        if (episode.dropped_steps++ == 0) episode.drop_reason = reason;
-      };
-      // Ages of the messages used, per stream: proprio, vectors, image.
-      const size_t vectors_count = config.vectors.size();
-      std::vector<std::vector<int64_t>> ages(vectors_count + 2);
-      std::vector<int64_t> step_ages(ages.size(), 0);
-      for (const auto& [t, a] :
-           StepTimes(actions.stamps, span.begin, span.end, period)) {
-        if (a < 0) {
-          drop("no " + action_topic +
-               " message in the step period before the "
-               "step (step_period)");
-          continue;
-        }
-        ConvertedStep step;
-        step.stamp = t;
-        step.action = actions.values[static_cast<size_t>(a)];
-        if (!config.action.inferred_joints.empty()) {
-          // The joint-state period [t_k, t_k+1) holding the step.
-          const int64_t r = LatestAtOrBefore(
-              inferred_rates.stamps, t, std::numeric_limits<int64_t>::max());
-          if (r < 0 || t >= inferred_samples.stamps.back()) {
-            drop("no " + proprio_topic +
-                 " period around the step for action.inferred_joints");
-            continue;
-          }
-          step.action.insert(step.action.end(),
-                             inferred_rates.values[r].begin(),
-                             inferred_rates.values[r].end());
-        }
-        AssemblyFailure failure;
-        std::string detail;
-        std::optional<AssembledObservation> observation =
-            streams.Assemble(t, &failure, &detail);
-        if (!observation && failure == AssemblyFailure::kNonFinite) {
-          // Only a transform can be: every message was checked as read.
-          throw BagConversionError(path, "/tf", detail);
-        }
-        if (!observation) {
-          drop(detail);
-          continue;
-        }
-        step.observation = std::move(observation->observation);
-        for (size_t k = 0; k < observation->used.size(); ++k) {
-          step_ages[k] = t - observation->used[k];
-        }
-        episode.steps.push_back(std::move(step));
-        for (size_t k = 0; k < ages.size(); ++k) {
-          ages[k].push_back(step_ages[k]);
-        }
-      }
-      episode.ages.push_back(SummariseAges(proprio_topic, ages[0]));
-      for (size_t i = 0; i < vectors_count; ++i) {
-        episode.ages.push_back(SummariseAges(vector_topics[i], ages[1 + i]));
-      }
-      if (!image_topic.empty()) {
-        episode.ages.push_back(SummariseAges(image_topic, ages.back()));
-      }
-      // Ground truth of (s_t, a_t, s_t+1) is the status of s_t+1; the last
-      // step has no successor and keeps its own.
-      if (!reward_topic.empty()) {
-        std::vector<ConvertedStep> kept;
-        for (size_t s = 0; s < episode.steps.size(); ++s) {
-          const int64_t next =
-              episode.steps[std::min(s + 1, episode.steps.size() - 1)].stamp;
-          const int64_t r = LatestAtOrBefore(rewards.stamps, next, tolerance);
-          if (r < 0) {
-            drop("no " + reward_topic + " within tolerance");
-            continue;
-          }
-          episode.steps[s].reward = rewards.values[r];
-          kept.push_back(std::move(episode.steps[s]));
-        }
-        episode.steps = std::move(kept);
-      }
-      if (!episode.steps.empty()) episodes.push_back(std::move(episode));
-    }
-    return episodes;
+    BagConversion conversion(*bag, path, config, vector_sizes);
+    conversion.ReadMessages();
+    conversion.PrepareActions();
+    return conversion.CutEpisodes();
   } catch (const rosbag::BagException& error) {
     throw BagConversionError(path, "", UnreadableBag(path, error.what()));
   } catch (const ros::Exception& error) {

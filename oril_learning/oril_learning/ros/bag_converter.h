@@ -29,12 +29,6 @@ class BagConversionError : public std::runtime_error {
   std::string bag_, topic_;
 };
 
-// The observation layout a config produces, with vector sizes resolved from
-// `first_bag` where the config leaves them to the data (VectorTopicConfig
-// size 0).
-ObservationSpec SpecFor(const DatasetConfig& config,
-                        const std::vector<int64_t>& vector_sizes);
-
 // Converts every episode in `bag`. Throws BagConversionError for an
 // unreadable or truncated bag, a missing topic, a topic of the wrong type, a
 // wrong image encoding, non-finite values, or joint names that do not match.

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "oril_learning/core/observation_layout.h"
 #include "oril_learning/ros/bag_converter.h"
 #include "oril_recorder/episode_labels.h"
 
@@ -284,128 +285,145 @@ size_t ConversionThreads(const DatasetConfig& config) {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
-}  // namespace
+// The config's bags: each set expanded, and all of them once.
+struct DatasetBags {
+  std::vector<std::string> demonstrations, unlabeled;
+  std::set<std::string> demonstration_set, unlabeled_set, all;
+};
 
-CachedDataset LoadBagDataset(const DatasetConfig& config,
-                             const LogFunction& log) {
-  const std::vector<std::string> demonstrations =
+DatasetBags ResolveDatasetBags(const DatasetConfig& config) {
+  DatasetBags bags;
+  bags.demonstrations =
       ExpandBagGlobs(config.demonstrations.bags, "demonstrations.bags");
-  const std::vector<std::string> unlabeled =
-      ExpandBagGlobs(config.unlabeled.bags, "unlabeled.bags");
-  const std::set<std::string> demonstration_set(demonstrations.begin(),
-                                                demonstrations.end());
-  const std::set<std::string> unlabeled_set(unlabeled.begin(), unlabeled.end());
-  std::set<std::string> all(demonstration_set);
-  all.insert(unlabeled.begin(), unlabeled.end());
+  bags.unlabeled = ExpandBagGlobs(config.unlabeled.bags, "unlabeled.bags");
+  bags.demonstration_set = {bags.demonstrations.begin(),
+                            bags.demonstrations.end()};
+  bags.unlabeled_set = {bags.unlabeled.begin(), bags.unlabeled.end()};
+  bags.all = bags.demonstration_set;
+  bags.all.insert(bags.unlabeled.begin(), bags.unlabeled.end());
+  return bags;
+}
 
-  const std::string cache_dir = DefaultCacheDir(config, demonstrations);
-  const std::string key = DatasetCacheKey(config, demonstrations, unlabeled);
-  std::optional<CachedDataset> cached = LoadDatasetCache(cache_dir, key);
-  if (cached) {
-    log("dataset: mapped cache " + cached->path + " (" +
-        std::to_string(cached->dataset.num_steps()) + " steps, " +
-        std::to_string(cached->episodes.size()) + " episodes)");
-  } else {
-    log("dataset: converting " + std::to_string(all.size()) + " bags into " +
-        cache_dir + "/" + key);
-    std::vector<int64_t> vector_sizes;
-    std::vector<SkippedBag> skipped;
-    FolderLabels labels;
-    std::optional<DatasetCacheWriter> writer;
-    // Bags convert in parallel (one per core, at most `threads` in flight)
-    // and are written in order, so the cache is the same for any count.
-    const std::vector<std::string> ordered(all.begin(), all.end());
-    const size_t threads = ConversionThreads(config);
-    std::deque<std::future<BagResult>> in_flight;
-    size_t next = 0, done = 0;
-    const auto launch = [&] {
-      while (next < ordered.size() && in_flight.size() < threads) {
-        const std::string bag = ordered[next++];
-        in_flight.push_back(std::async(std::launch::async, [bag, &config] {
-          return ConvertOneBag(bag, config);
-        }));
-      }
-    };
+// Where the dataset's cache lives, and its key there.
+struct CacheAddress {
+  std::string dir, key;
+};
+
+// Converts every bag (in parallel, written in order) into the cache at
+// `cache` and maps it.
+CachedDataset ConvertIntoCache(const DatasetConfig& config,
+                               const DatasetBags& bags,
+                               const CacheAddress& cache,
+                               const LogFunction& log) {
+  const std::string& cache_dir = cache.dir;
+  const std::string& key = cache.key;
+  const std::set<std::string>& all = bags.all;
+  log("dataset: converting " + std::to_string(all.size()) + " bags into " +
+      cache_dir + "/" + key);
+  std::vector<int64_t> vector_sizes;
+  std::vector<SkippedBag> skipped;
+  FolderLabels labels;
+  std::optional<DatasetCacheWriter> writer;
+  // Bags convert in parallel (one per core, at most `threads` in flight)
+  // and are written in order, so the cache is the same for any count.
+  const std::vector<std::string> ordered(all.begin(), all.end());
+  const size_t threads = ConversionThreads(config);
+  std::deque<std::future<BagResult>> in_flight;
+  size_t next = 0, done = 0;
+  const auto launch = [&] {
+    while (next < ordered.size() && in_flight.size() < threads) {
+      const std::string bag = ordered[next++];
+      in_flight.push_back(std::async(std::launch::async, [bag, &config] {
+        return ConvertOneBag(bag, config);
+      }));
+    }
+  };
+  launch();
+  while (!in_flight.empty()) {
+    BagResult result = in_flight.front().get();
+    in_flight.pop_front();
     launch();
-    while (!in_flight.empty()) {
-      BagResult result = in_flight.front().get();
-      in_flight.pop_front();
-      launch();
-      const std::string& bag = result.bag;
-      ++done;
-      std::vector<ConvertedEpisode> episodes = std::move(result.episodes);
-      std::string error = result.error;
-      // Vector sizes learned from a bag must hold for every other one (a
-      // bag that gave no episode has learned nothing).
-      if (error.empty() && episodes.empty()) {
-        // nothing to check
-      } else if (error.empty() && vector_sizes.empty()) {
-        vector_sizes = result.vector_sizes;
-      } else if (error.empty() && result.vector_sizes != vector_sizes) {
-        error = BagConversionError(bag, "",
-                                   "its vector observations differ in size "
-                                   "from the earlier bags'")
-                    .what();
+    const std::string& bag = result.bag;
+    ++done;
+    std::vector<ConvertedEpisode> episodes = std::move(result.episodes);
+    std::string error = result.error;
+    // Vector sizes learned from a bag must hold for every other one (a
+    // bag that gave no episode has learned nothing).
+    if (error.empty() && episodes.empty()) {
+      // nothing to check
+    } else if (error.empty() && vector_sizes.empty()) {
+      vector_sizes = result.vector_sizes;
+    } else if (error.empty() && result.vector_sizes != vector_sizes) {
+      error = BagConversionError(bag, "",
+                                 "its vector observations differ in size "
+                                 "from the earlier bags'")
+                  .what();
+    }
+    if (!error.empty()) {
+      if (config.strict) {
+        throw std::runtime_error(error + " (strict: refusing the dataset)");
       }
-      if (!error.empty()) {
-        if (config.strict) {
-          throw std::runtime_error(error + " (strict: refusing the dataset)");
-        }
-        log("dataset: skipping " + error);
-        skipped.push_back({bag, error});
-        continue;
-      }
-      if (!writer) {
-        writer.emplace(cache_dir, key, SpecFor(config, vector_sizes),
-                       config.action.names(), !config.reward_topic.empty());
-      }
-      for (ConvertedEpisode& episode : episodes) {
-        const oril_recorder::EpisodeLabel* label = labels.Find(bag, episode.id);
-        if (label && label->outcome) episode.outcome = *label->outcome;
-        if (label && label->discarded()) {
-          log("dataset: bag '" + bag + "' episode '" + episode.id +
-              "' is labelled discard (" +
-              oril_recorder::LabelsPath(RecordedFolder(bag).string()) +
-              "): not used");
-          continue;
-        }
-        const auto picked = [&](const BagSelection& selection) {
-          return Selected(selection.sources, episode.source) &&
-                 oril_recorder::LabelSelected(selection.labels, label,
-                                              episode.outcome);
-        };
-        if (demonstration_set.count(bag) && picked(config.demonstrations)) {
-          writer->AddEpisode(episode, EpisodeLabel::kDemonstration);
-        } else if (unlabeled_set.count(bag) && picked(config.unlabeled)) {
-          writer->AddEpisode(episode, EpisodeLabel::kUnlabeled);
-        }
-        if (episode.dropped_steps > 0) {
-          log("dataset: bag '" + bag + "' episode '" + episode.id +
-              "': dropped " + std::to_string(episode.dropped_steps) +
-              " steps (" + episode.drop_reason + ")");
-        }
-      }
-      if (done % 50 == 0 || done == all.size()) {
-        log("dataset: converted " + std::to_string(done) + "/" +
-            std::to_string(all.size()) + " bags");
-      }
+      log("dataset: skipping " + error);
+      skipped.push_back({bag, error});
+      continue;
     }
     if (!writer) {
-      throw std::runtime_error(
-          "dataset: no bag could be converted (first error: " +
-          skipped.front().reason + ")");
+      writer.emplace(cache_dir, key, SpecFor(config, vector_sizes),
+                     config.action.names(), !config.reward_topic.empty());
     }
-    for (const SkippedBag& s : skipped) writer->AddSkipped(s);
-    writer->Commit();
-    cached = LoadDatasetCache(cache_dir, key);
-    if (!cached)
-      throw std::runtime_error("dataset: cache vanished after writing");
+    for (ConvertedEpisode& episode : episodes) {
+      const oril_recorder::EpisodeLabel* label = labels.Find(bag, episode.id);
+      if (label && label->outcome) episode.outcome = *label->outcome;
+      if (label && label->discarded()) {
+        log("dataset: bag '" + bag + "' episode '" + episode.id +
+            "' is labelled discard (" +
+            oril_recorder::LabelsPath(RecordedFolder(bag).string()) +
+            "): not used");
+        continue;
+      }
+      const auto picked = [&](const BagSelection& selection) {
+        return Selected(selection.sources, episode.source) &&
+               oril_recorder::LabelSelected(selection.labels, label,
+                                            episode.outcome);
+      };
+      if (bags.demonstration_set.count(bag) && picked(config.demonstrations)) {
+        writer->AddEpisode(episode, EpisodeLabel::kDemonstration);
+      } else if (bags.unlabeled_set.count(bag) && picked(config.unlabeled)) {
+        writer->AddEpisode(episode, EpisodeLabel::kUnlabeled);
+      }
+      if (episode.dropped_steps > 0) {
+        log("dataset: bag '" + bag + "' episode '" + episode.id +
+            "': dropped " + std::to_string(episode.dropped_steps) + " steps (" +
+            episode.drop_reason + ")");
+      }
+    }
+    if (done % 50 == 0 || done == all.size()) {
+      log("dataset: converted " + std::to_string(done) + "/" +
+          std::to_string(all.size()) + " bags");
+    }
   }
+  if (!writer) {
+    throw std::runtime_error(
+        "dataset: no bag could be converted (first error: " +
+        skipped.front().reason + ")");
+  }
+  for (const SkippedBag& s : skipped) writer->AddSkipped(s);
+  writer->Commit();
+  std::optional<CachedDataset> cached = LoadDatasetCache(cache_dir, key);
+  if (!cached)
+    throw std::runtime_error("dataset: cache vanished after writing");
+  return std::move(*cached);
+}
+
+// Refuses a dataset without demonstrations or without unlabeled episodes,
+// and says where its actions come from.
+CachedDataset CheckedDataset(const DatasetConfig& config, CachedDataset dataset,
+                             const LogFunction& log) {
   int64_t demos = 0, others = 0;
-  for (const EpisodeRecord& e : cached->episodes) {
+  for (const EpisodeRecord& e : dataset.episodes) {
     (e.label == EpisodeLabel::kDemonstration ? demos : others)++;
   }
-  for (const SkippedBag& s : cached->skipped) {
+  for (const SkippedBag& s : dataset.skipped) {
     log("dataset: skipped bag '" + s.bag + "': " + s.reason);
   }
   if (demos == 0) {
@@ -419,7 +437,7 @@ CachedDataset LoadBagDataset(const DatasetConfig& config,
         "'unlabeled.bags', '.sources' and '.labels')");
   }
   const ActionConfig& a = config.action;
-  cached->action_source =
+  dataset.action_source =
       a.inferred()
           ? "inferred from " + a.topic +
                 ": the velocity reached over the next joint state, "
@@ -432,12 +450,31 @@ CachedDataset LoadBagDataset(const DatasetConfig& config,
                            " joints inferred from the joint states (the "
                            "velocity over the joint-state period holding "
                            "the step)");
-  log("dataset: actions " + cached->action_source);
+  log("dataset: actions " + dataset.action_source);
   log("dataset: " + std::to_string(demos) + " demonstration and " +
       std::to_string(others) + " unlabeled episodes, " +
-      std::to_string(cached->dataset.num_steps()) + " steps, " +
-      std::to_string(cached->skipped.size()) + " bags skipped");
-  return std::move(*cached);
+      std::to_string(dataset.dataset.num_steps()) + " steps, " +
+      std::to_string(dataset.skipped.size()) + " bags skipped");
+  return dataset;
+}
+
+}  // namespace
+
+CachedDataset LoadBagDataset(const DatasetConfig& config,
+                             const LogFunction& log) {
+  const DatasetBags bags = ResolveDatasetBags(config);
+  const CacheAddress cache{
+      DefaultCacheDir(config, bags.demonstrations),
+      DatasetCacheKey(config, bags.demonstrations, bags.unlabeled)};
+  std::optional<CachedDataset> mapped = LoadDatasetCache(cache.dir, cache.key);
+  if (mapped) {
+    log("dataset: mapped cache " + mapped->path + " (" +
+        std::to_string(mapped->dataset.num_steps()) + " steps, " +
+        std::to_string(mapped->episodes.size()) + " episodes)");
+    return CheckedDataset(config, std::move(*mapped), log);
+  }
+  return CheckedDataset(config, ConvertIntoCache(config, bags, cache, log),
+                        log);
 }
 
 }  // namespace oril_learning

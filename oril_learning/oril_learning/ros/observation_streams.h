@@ -20,12 +20,10 @@
 
 #include "oril_learning/core/dataset.h"
 #include "oril_learning/core/dataset_config.h"
+#include "oril_learning/core/observation_layout.h"
 #include "oril_learning/core/step_alignment.h"
 
 namespace oril_learning {
-
-// The observation key of the proprioceptive entry.
-constexpr char kProprioKey[] = "proprio";
 
 // Why no observation could be made at a stamp.
 enum class AssemblyFailure {
