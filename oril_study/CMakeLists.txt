@@ -13,6 +13,10 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
+# The Python package oril_study (src/oril_study, setup.py): the study behind
+# run_study and its report modules. Must come before catkin_package().
+catkin_python_setup()
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_sim_evaluation
@@ -38,8 +42,9 @@ target_link_libraries(evaluate_in_sim ${PROJECT_NAME}_sim_evaluation CLI11::CLI1
 
 catkin_install_python(PROGRAMS scripts/run_study
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-# The report modules run_study imports from its own folder.
-install(FILES scripts/study_report.py scripts/study_stats.py
+# The claims check of a results folder re-evaluated from its runs.csv
+# (`python3 study_report.py <results> --config <study.yaml>`).
+install(FILES scripts/study_report.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS ${PROJECT_NAME}_sim_evaluation
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -15,9 +15,11 @@ import unittest
 import rospkg
 import rostest
 
-SCRIPTS = os.path.join(rospkg.RosPack().get_path("oril_study"), "scripts")
-sys.path.insert(0, SCRIPTS)
-import study_report  # noqa: E402
+PACKAGE = rospkg.RosPack().get_path("oril_study")
+SCRIPTS = os.path.join(PACKAGE, "scripts")
+# The package's source folder (src/oril_study), also when unsourced.
+sys.path.insert(0, os.path.join(PACKAGE, "src"))
+from oril_study import study_report  # noqa: E402
 
 
 def load_run_study():

@@ -10,9 +10,10 @@ import unittest
 import rospkg
 import rostest
 
+# The package's source folder (src/oril_study), also when unsourced.
 sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("oril_study"),
-                                "scripts"))
-import study_report  # noqa: E402
+                                "src"))
+from oril_study import study_report  # noqa: E402
 
 CONFIG = {
     "tasks": ["box", "slide"], "agents": ["BC_all", "BC_pos", "ORIL_P",
