@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
-  message_generation oril_msgs rosbag_storage roscpp roslz4 sensor_msgs
+  message_generation oril_episodes oril_msgs rosbag_storage roscpp roslz4 sensor_msgs
   std_msgs std_srvs topic_tools)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -19,8 +19,8 @@ generate_messages()
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_bag ${PROJECT_NAME}_node
-    ${PROJECT_NAME}_listeners ${PROJECT_NAME}_preview
-  CATKIN_DEPENDS message_runtime oril_msgs rosbag_storage roscpp roslz4 sensor_msgs
+    ${PROJECT_NAME}_preview
+  CATKIN_DEPENDS message_runtime oril_episodes oril_msgs rosbag_storage roscpp roslz4 sensor_msgs
     std_msgs std_srvs topic_tools
   DEPENDS YAML_CPP
 )
@@ -30,7 +30,6 @@ set(ORIL_WARNINGS -Wall -Wextra -Werror)
 
 # ROS-free recorder core: file naming, accounting, summaries, episode cutting.
 add_library(${PROJECT_NAME}_core
-  src/atomic_file.cpp
   src/coverage.cpp
   src/dataset_report.cpp
   src/episode_cutter.cpp
@@ -38,19 +37,21 @@ add_library(${PROJECT_NAME}_core
   src/episode_labels.cpp
   src/episode_operator.cpp
   src/episode_summary.cpp
-  src/evaluation_report.cpp
   src/header_prefix.cpp
   src/joystick_episode_buttons.cpp
   src/robot_router.cpp
   src/topic_stats.cpp
 )
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
-# oril_msgs/robot_frames.h only (header-only, no ROS libraries).
+# oril_msgs/robot_frames.h and oril_episodes/atomic_file.h (no ROS
+# libraries: of oril_episodes only its ROS-free report library).
 target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE
-  ${oril_msgs_INCLUDE_DIRS})
+  ${oril_msgs_INCLUDE_DIRS} ${oril_episodes_INCLUDE_DIRS})
+set(oril_episodes_report_library ${oril_episodes_LIBRARIES})
+list(FILTER oril_episodes_report_library INCLUDE REGEX "oril_episodes_report")
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC yaml-cpp
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json ${oril_episodes_report_library})
 
 # Bag side, on rosbag_storage only (no roscpp): writing, recovery, inspection.
 add_library(${PROJECT_NAME}_bag
@@ -83,17 +84,6 @@ target_include_directories(${PROJECT_NAME}_node SYSTEM PRIVATE ${catkin_INCLUDE_
 target_compile_options(${PROJECT_NAME}_node PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_bag ${catkin_LIBRARIES})
 
-# Who listens before a START (master + bus info) and the recorder's
-# acknowledgements after an END: the operator here, the simulator's episode
-# runner in oril_sim_bridge.
-add_library(${PROJECT_NAME}_listeners src/listener_wait.cpp
-  src/recorder_acks.cpp)
-target_include_directories(${PROJECT_NAME}_listeners PUBLIC include)
-target_include_directories(${PROJECT_NAME}_listeners SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_compile_options(${PROJECT_NAME}_listeners PRIVATE ${ORIL_WARNINGS})
-target_link_libraries(${PROJECT_NAME}_listeners ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_listeners oril_msgs_generate_messages_cpp)
-
 add_executable(recorder_node src/recorder_main.cpp)
 target_include_directories(recorder_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_compile_options(recorder_node PRIVATE ${ORIL_WARNINGS})
@@ -101,7 +91,6 @@ target_link_libraries(recorder_node ${PROJECT_NAME}_node ${catkin_LIBRARIES})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_bag ${PROJECT_NAME}_node
   ${PROJECT_NAME}_preview
-  ${PROJECT_NAME}_listeners
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
 )
@@ -123,7 +112,6 @@ foreach(t episode_operator episode_ctl)
   add_dependencies(${t} ${PROJECT_NAME}_generate_messages_cpp
     oril_msgs_generate_messages_cpp)
 endforeach()
-target_link_libraries(episode_operator ${PROJECT_NAME}_listeners)
 
 install(TARGETS recorder_node oril_dataset episode_operator episode_ctl
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -147,7 +135,6 @@ if(CATKIN_ENABLE_TESTING)
     test/episode_files_test.cpp
     test/episode_labels_test.cpp
     test/episode_summary_test.cpp
-    test/evaluation_report_test.cpp
     test/joystick_episode_buttons_test.cpp
     test/robot_router_test.cpp
     test/topic_stats_test.cpp
@@ -194,7 +181,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(record_crash_test test/record_crash.test
     test/record_crash_test.cpp)
   add_rostest_gtest(operator_test test/operator.test test/operator_test.cpp)
-  target_link_libraries(record_crash_test ${PROJECT_NAME}_listeners)
   foreach(t record_episodes_test record_crash_test operator_test)
     target_include_directories(${t} SYSTEM PRIVATE ${test_include_dirs})
     target_compile_options(${t} PRIVATE ${ORIL_WARNINGS})

@@ -17,6 +17,7 @@
   <build_depend>nlohmann-json-dev</build_depend>
   <exec_depend>message_runtime</exec_depend>
 
+  <depend>oril_episodes</depend>
   <depend>oril_msgs</depend>
   <depend>rosbag_storage</depend>
   <depend>roscpp</depend>

@@ -7,7 +7,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(catkin REQUIRED COMPONENTS
   geometry_msgs
   oril_msgs
-  oril_recorder
+  oril_episodes
   rosgraph_msgs
   roscpp
   sensor_msgs
@@ -24,7 +24,7 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_render ${PROJECT_NAME}_msgs
-  CATKIN_DEPENDS geometry_msgs oril_msgs oril_recorder rosgraph_msgs roscpp sensor_msgs
+  CATKIN_DEPENDS geometry_msgs oril_episodes oril_msgs rosgraph_msgs roscpp sensor_msgs
     tf2_ros
 )
 

@@ -27,7 +27,7 @@
   <depend>geometry_msgs</depend>
   <depend>oril_msgs</depend>
   <!-- listener_wait: the runner waits for the recorder and the actors. -->
-  <depend>oril_recorder</depend>
+  <depend>oril_episodes</depend>
   <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>

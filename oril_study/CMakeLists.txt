@@ -5,7 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
-  geometry_msgs oril_learning oril_sim_bridge sensor_msgs tf2_msgs)
+  geometry_msgs oril_episodes oril_learning oril_sim_bridge sensor_msgs
+  tf2_msgs)
 find_package(Torch REQUIRED)
 set(OpenGL_GL_PREFERENCE GLVND)
 find_package(mujoco REQUIRED)
@@ -20,7 +21,8 @@ catkin_python_setup()
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_sim_evaluation
-  CATKIN_DEPENDS geometry_msgs oril_learning oril_sim_bridge sensor_msgs tf2_msgs
+  CATKIN_DEPENDS geometry_msgs oril_episodes oril_learning oril_sim_bridge
+    sensor_msgs tf2_msgs
 )
 
 # Warnings are errors in our own targets only.

@@ -17,6 +17,7 @@
   <build_depend>cli11</build_depend>
   <depend>yaml-cpp</depend>
   <depend>geometry_msgs</depend>
+  <depend>oril_episodes</depend>
   <depend>oril_learning</depend>
   <depend>oril_sim_bridge</depend>
   <depend>sensor_msgs</depend>

@@ -8,6 +8,7 @@
 result_files:
   install/install_arm_urdf.xml: 1
   install/install_find_oril_bringup.xml: 1
+  install/install_find_oril_episodes.xml: 1
   install/install_find_oril_learning.xml: 1
   install/install_find_oril_msgs.xml: 1
   install/install_find_oril_recorder.xml: 1
@@ -50,6 +51,7 @@ result_files:
   oril_bringup/rosunit-record_multi_robot.xml: 5
   oril_bringup/rosunit-record_sim.xml: 3
   oril_bringup/rosunit-record_sim_realtime.xml: 3
+  oril_episodes/gtest-oril_episodes_report_test.xml: 9
   oril_learning/gtest-oril_learning_core_test.xml: 139
   oril_learning/gtest-oril_learning_deploy_test.xml: 43
   oril_learning/gtest-oril_learning_distributed_test.xml: 17
@@ -70,7 +72,7 @@ result_files:
   oril_learning/rosunit-train_resume.xml: 3
   oril_msgs/gtest-oril_msgs_serialization_test.xml: 12
   oril_recorder/gtest-oril_recorder_bag_test.xml: 12
-  oril_recorder/gtest-oril_recorder_core_test.xml: 73
+  oril_recorder/gtest-oril_recorder_core_test.xml: 64
   oril_recorder/rostest-test_operator.xml: 1
   oril_recorder/rostest-test_operator_acks.xml: 1
   oril_recorder/rostest-test_record_crash.xml: 1

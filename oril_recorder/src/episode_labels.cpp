@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "oril_recorder/atomic_file.h"
+#include "oril_episodes/atomic_file.h"
 #include "oril_recorder/episode_files.h"
 #include "oril_recorder/episode_summary.h"
 
@@ -137,7 +137,7 @@ std::string EpisodeLabels::ToYaml() const {
 
 void EpisodeLabels::Save(const std::string& dir) const {
   try {
-    WriteFileAtomically(LabelsPath(dir), ToYaml());
+    oril_episodes::WriteFileAtomically(LabelsPath(dir), ToYaml());
   } catch (const std::runtime_error& error) {
     throw LabelsError(std::string("labels file: ") + error.what());
   }

@@ -20,15 +20,15 @@
 #include <string>
 #include <vector>
 
+#include "oril_episodes/evaluation_report.h"
+#include "oril_episodes/listener_wait.h"
 #include "oril_recorder/arm_motion.h"
 #include "oril_recorder/episode_event_msg.h"
 #include "oril_recorder/episode_labels.h"
 #include "oril_recorder/episode_operator.h"
 #include "oril_recorder/episode_summary.h"
-#include "oril_recorder/evaluation_report.h"
 #include "oril_recorder/joystick_episode_buttons.h"
 #include "oril_recorder/last_end_ack_wait.h"
-#include "oril_recorder/listener_wait.h"
 
 namespace {
 
@@ -38,7 +38,7 @@ int64_t NowNs() { return static_cast<int64_t>(ros::Time::now().toNSec()); }
 
 struct Options {
   std::string prefix = "episode", task, source = "teleop", dir;
-  oril_recorder::Listeners listeners;
+  oril_episodes::Listeners listeners;
   double wait_timeout = 10.0;  // [s, wall]
   double ack_timeout = 10.0;   // [s, wall]; 0 = never wait
   std::vector<std::string> motion_services;
@@ -170,7 +170,7 @@ class EpisodeOperatorNode {
       return Refused("all " + std::to_string(o_.episodes) +
                      " episodes are done");
     }
-    const std::vector<std::string> missing = oril_recorder::WaitForListeners(
+    const std::vector<std::string> missing = oril_episodes::WaitForListeners(
         o_.listeners, o_.wait_timeout, "episode_operator");
     if (!missing.empty()) {
       return Refused("not started, not everyone listens: " + Join(missing));
@@ -285,7 +285,7 @@ class EpisodeOperatorNode {
                                   << "' ended without an outcome: it counts "
                                      "as no success in the report");
     }
-    oril_recorder::EpisodeResult result;
+    oril_episodes::EpisodeResult result;
     result.index = static_cast<int>(results_.size());
     result.episode_id = episode_id;
     result.task = running_task_;
@@ -299,15 +299,15 @@ class EpisodeOperatorNode {
 
   void WriteReport() {
     if (o_.report_dir.empty()) return;
-    const oril_recorder::ReportInfo info{o_.report_label, o_.task, 0, 0};
+    const oril_episodes::ReportInfo info{o_.report_label, o_.task, 0, 0};
     try {
-      oril_recorder::WriteReport(o_.report_dir, info, results_);
+      oril_episodes::WriteReport(o_.report_dir, info, results_);
     } catch (const std::runtime_error& error) {
       ROS_ERROR_STREAM(error.what());
       return;
     }
     ROS_INFO_STREAM(
-        oril_recorder::SummaryLine(info, oril_recorder::Summarize(results_))
+        oril_episodes::SummaryLine(info, oril_episodes::Summarize(results_))
         << "; report in " << o_.report_dir);
   }
 
@@ -390,7 +390,7 @@ class EpisodeOperatorNode {
   int commands_ = 0;
   bool time_up_ = false;
   std::string running_task_, running_source_, last_ended_;
-  std::vector<oril_recorder::EpisodeResult> results_;
+  std::vector<oril_episodes::EpisodeResult> results_;
 };
 
 }  // namespace

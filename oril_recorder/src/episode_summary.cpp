@@ -8,7 +8,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "oril_recorder/atomic_file.h"
+#include "oril_episodes/atomic_file.h"
 
 namespace oril_recorder {
 namespace {
@@ -186,7 +186,7 @@ EpisodeSummary SummaryFromYaml(const std::string& text,
 
 void WriteSummaryFile(const EpisodeSummary& summary, const std::string& path) {
   try {
-    WriteFileAtomically(path, SummaryToYaml(summary));
+    oril_episodes::WriteFileAtomically(path, SummaryToYaml(summary));
   } catch (const std::runtime_error& error) {
     throw SummaryError(std::string("summary: ") + error.what());
   }

@@ -4,7 +4,7 @@
 
 #include <sstream>
 
-#include "oril_recorder/listener_wait.h"
+#include "oril_episodes/listener_wait.h"
 
 namespace oril_recorder {
 
@@ -15,13 +15,13 @@ LastEndAckWait::LastEndAckWait(const std::string& recorder, double timeout,
       connect_timeout_(connect_timeout) {
   // Subscribed now, so it connects before the first START.
   if (!recorder_.empty() && timeout > 0) {
-    acks_ = std::make_unique<RecorderAcks>(recorder_);
+    acks_ = std::make_unique<oril_episodes::RecorderAcks>(recorder_);
   }
 }
 
 void LastEndAckWait::RememberEnd(const std::string& episode_id) {
   end_id_ = episode_id;
-  end_recorder_uri_ = NodeUri(recorder_);
+  end_recorder_uri_ = oril_episodes::NodeUri(recorder_);
 }
 
 std::string LastEndAckWait::WaitForLastEndAck() {
@@ -29,13 +29,13 @@ std::string LastEndAckWait::WaitForLastEndAck() {
   const std::string id = end_id_;
   end_id_.clear();
   if (id.empty()) return "";
-  if (NodeUri(recorder_) != end_recorder_uri_) {
+  if (oril_episodes::NodeUri(recorder_) != end_recorder_uri_) {
     ROS_WARN_STREAM("recorder " << recorder_ << " restarted after END of " << id
                                 << ", so it cannot acknowledge it;"
                                 << " not waiting for it");
     return "";
   }
-  using Ack = RecorderAcks::Ack;
+  using Ack = oril_episodes::RecorderAcks::Ack;
   switch (acks_->WaitForEnd(id, timeout_)) {
     case Ack::kAcknowledged:
       return "";

@@ -182,7 +182,7 @@ RecorderNode::RecorderNode(const RecorderOptions& options, ros::NodeHandle nh)
   }
   // Latched: a source that connects late still sees the last one.
   acks_pub_ = ros::NodeHandle("~").advertise<oril_msgs::EpisodeEvent>(
-      kAcksTopic, 100, /*latch=*/true);
+      oril_episodes::kAcksTopic, 100, /*latch=*/true);
   writer_ = std::thread(&RecorderNode::WriterLoop, this);
 
   nh_.setCallbackQueue(&callback_queue_);

@@ -27,9 +27,9 @@
 #include <vector>
 
 #include "bag_checks.h"
+#include "oril_episodes/listener_wait.h"
 #include "oril_recorder/episode_files.h"
 #include "oril_recorder/episode_summary.h"
-#include "oril_recorder/listener_wait.h"
 #include "stream_publisher.h"
 
 namespace oril_recorder {
@@ -273,11 +273,12 @@ TEST_F(RecordCrash, TwoPublishersOfOneTopicAreBothRecordedWithoutFalseLoss) {
     _exit(127);
   }
   // The second publisher is up and the recorder connected to it.
-  Listeners listeners;
+  oril_episodes::Listeners listeners;
   listeners.actors = {"/other_joint_publisher"};
   listeners.command_topic = "/joint_states";
   listeners.command_listener = kRecorderName;
-  ASSERT_TRUE(WaitForListeners(listeners, kStartTimeoutS, "test").empty());
+  ASSERT_TRUE(oril_episodes::WaitForListeners(listeners, kStartTimeoutS, "test")
+                  .empty());
   publisher_.PublishEpisode("two_publishers_ep", /*send_end=*/true, 0);
   ros::WallDuration(kDrainS).sleep();
   kill(other, SIGINT);

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "bag_checks.h"
-#include "oril_recorder/acks_topic.h"
+#include "oril_episodes/acks_topic.h"
 #include "oril_recorder/episode_files.h"
 #include "oril_recorder/episode_summary.h"
 
@@ -184,7 +184,7 @@ TEST(RecordEpisodes, RecorderAcknowledgesTheLastEnd) {
   std::mutex mutex;
   std::vector<oril_msgs::EpisodeEvent> acks;
   ros::Subscriber sub = nh.subscribe<oril_msgs::EpisodeEvent>(
-      ros::names::append(p.recorder, kAcksTopic), 10,
+      ros::names::append(p.recorder, oril_episodes::kAcksTopic), 10,
       [&](const oril_msgs::EpisodeEvent::ConstPtr& ack) {
         std::lock_guard<std::mutex> lock(mutex);
         acks.push_back(*ack);

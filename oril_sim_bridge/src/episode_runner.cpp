@@ -8,7 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "oril_recorder/listener_wait.h"
+#include "oril_episodes/listener_wait.h"
 #include "oril_sim_bridge/episode_plan.h"
 #include "oril_sim_bridge/msg_conversion.h"
 #include "oril_sim_bridge/scripted_agents.h"
@@ -117,7 +117,7 @@ bool EpisodeRunner::Run() {
   // Subscribed now, so it connects while we wait for the listeners.
   if (!options_.wait_for_recorder.empty() &&
       options_.recorder_ack_timeout > 0) {
-    acks_ = std::make_unique<oril_recorder::RecorderAcks>(
+    acks_ = std::make_unique<oril_episodes::RecorderAcks>(
         options_.wait_for_recorder);
   }
   if (!WaitForListeners()) return false;
@@ -144,20 +144,20 @@ bool EpisodeRunner::WaitForBridge() {
 }
 
 bool EpisodeRunner::WaitForListeners() {
-  oril_recorder::Listeners listeners;
+  oril_episodes::Listeners listeners;
   listeners.recorder = options_.wait_for_recorder;
   listeners.episode_topic = kEpisodeTopic;
   listeners.actors = options_.wait_for_actors;
   listeners.command_topic = kCommandTopic;
   listeners.command_listener = options_.bridge;
-  return oril_recorder::WaitForListeners(listeners, options_.wait_timeout,
+  return oril_episodes::WaitForListeners(listeners, options_.wait_timeout,
                                          "episode_runner")
       .empty();
 }
 
 void EpisodeRunner::ConnectAcknowledgements() {
   if (!acks_) return;
-  using Connection = oril_recorder::RecorderAcks::Connection;
+  using Connection = oril_episodes::RecorderAcks::Connection;
   switch (acks_->WaitForConnection(options_.wait_timeout)) {
     case Connection::kConnected:
       ROS_INFO(
@@ -243,7 +243,7 @@ bool EpisodeRunner::RunEpisode(int i) {
 
 void EpisodeRunner::WaitForAcknowledgement(const std::string& id) {
   if (!acks_) return;
-  using Ack = oril_recorder::RecorderAcks::Ack;
+  using Ack = oril_episodes::RecorderAcks::Ack;
   const Ack ack = acks_->WaitForEnd(id, options_.recorder_ack_timeout);
   if (ack == Ack::kRecorderGone) {
     ROS_ERROR(
@@ -287,7 +287,7 @@ void EpisodeRunner::RecordResult(int i, const std::string& id,
         id.c_str(), length, options_.episode_length,
         found == starts_.end() ? "missed" : "seen");
   }
-  oril_recorder::EpisodeResult result;
+  oril_episodes::EpisodeResult result;
   result.index = i;
   result.episode_id = id;
   result.task = options_.task;
@@ -308,18 +308,18 @@ bool EpisodeRunner::Report() {
   }
   if (status_sub_ && ros::ok() &&
       static_cast<int>(results_.size()) == options_.episodes) {
-    const oril_recorder::ReportInfo info{options_.report_label, options_.task,
+    const oril_episodes::ReportInfo info{options_.report_label, options_.task,
                                          options_.base_seed,
                                          options_.episode_length};
     try {
-      oril_recorder::WriteReport(options_.report_dir, info, results_);
+      oril_episodes::WriteReport(options_.report_dir, info, results_);
     } catch (const std::exception& error) {
       ROS_FATAL("episode_runner: %s", error.what());
       return false;
     }
     ROS_INFO(
         "episode_runner: %s; report in %s/{episodes.csv,summary.json}",
-        oril_recorder::SummaryLine(info, oril_recorder::Summarize(results_))
+        oril_episodes::SummaryLine(info, oril_episodes::Summarize(results_))
             .c_str(),
         options_.report_dir.c_str());
   }

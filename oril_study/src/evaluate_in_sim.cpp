@@ -10,7 +10,7 @@
 #include <exception>
 #include <string>
 
-#include "oril_recorder/evaluation_report.h"
+#include "oril_episodes/evaluation_report.h"
 #include "oril_study/sim_evaluation.h"
 
 int main(int argc, char** argv) {
@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
     if (!deploy_config.empty()) {
       oril_study::ReadDeployConfig(deploy_config, &options);
     }
-    auto print = [&](const oril_recorder::EpisodeResult& r) {
+    auto print = [&](const oril_episodes::EpisodeResult& r) {
       if (quiet) return;
       std::printf("episode %d seed %u: return %.0f, %s\n", r.index, r.seed,
                   r.episode_return, r.success ? "success" : "failure");
@@ -90,16 +90,16 @@ int main(int argc, char** argv) {
         policy.empty()
             ? oril_study::EvaluateScriptedInSim(source, options, print)
             : oril_study::EvaluatePolicyInSim(policy, name, options, print);
-    oril_recorder::ReportInfo info;
+    oril_episodes::ReportInfo info;
     info.label = policy.empty() ? source : "policy/" + name;
     info.task = options.task;
     info.base_seed = options.base_seed;
     info.episode_length = options.episode_length;
     if (!report_dir.empty()) {
-      oril_recorder::WriteReport(report_dir, info, results);
+      oril_episodes::WriteReport(report_dir, info, results);
     }
-    std::printf("%s\n", oril_recorder::SummaryLine(
-                            info, oril_recorder::Summarize(results))
+    std::printf("%s\n", oril_episodes::SummaryLine(
+                            info, oril_episodes::Summarize(results))
                             .c_str());
   } catch (const std::exception& error) {
     std::fprintf(stderr, "evaluate_in_sim: %s\n", error.what());

@@ -89,11 +89,11 @@ std::string EpisodeId(const SimEvaluationOptions& options, int index) {
       static_cast<std::uint32_t>(options.base_seed + index));
 }
 
-oril_recorder::EpisodeResult Result(const SimEvaluationOptions& options,
+oril_episodes::EpisodeResult Result(const SimEvaluationOptions& options,
                                     int index, const std::string& source,
                                     int length, double episode_return,
                                     bool success) {
-  oril_recorder::EpisodeResult r;
+  oril_episodes::EpisodeResult r;
   r.index = index;
   r.episode_id = EpisodeId(options, index);
   r.task = options.task;
@@ -187,7 +187,7 @@ void ReadDeployConfig(const std::string& path, SimEvaluationOptions* options) {
   });
 }
 
-std::vector<oril_recorder::EpisodeResult> EvaluatePolicyInSim(
+std::vector<oril_episodes::EpisodeResult> EvaluatePolicyInSim(
     const std::string& policy_dir, const std::string& name,
     const SimEvaluationOptions& options, const EpisodeCallback& on_episode) {
   InProcessPolicy node(policy_dir, options);
@@ -220,7 +220,7 @@ std::vector<oril_recorder::EpisodeResult> EvaluatePolicyInSim(
     }
     trace << "\n";
   }
-  std::vector<oril_recorder::EpisodeResult> results;
+  std::vector<oril_episodes::EpisodeResult> results;
   std::vector<std::uint8_t> rgb;
   int64_t clock_steps = 0;
   for (int index = 0; index < options.episodes; ++index) {
@@ -277,7 +277,7 @@ std::vector<oril_recorder::EpisodeResult> EvaluatePolicyInSim(
   return results;
 }
 
-std::vector<oril_recorder::EpisodeResult> EvaluateScriptedInSim(
+std::vector<oril_episodes::EpisodeResult> EvaluateScriptedInSim(
     const std::string& source, const SimEvaluationOptions& options,
     const EpisodeCallback& on_episode) {
   const sim::Task task = sim::ParseTask(options.task);
@@ -288,7 +288,7 @@ std::vector<oril_recorder::EpisodeResult> EvaluateScriptedInSim(
   if (options.filter_scripted) {
     safety.emplace(options.safety, static_cast<size_t>(sim::kNumJoints));
   }
-  std::vector<oril_recorder::EpisodeResult> results;
+  std::vector<oril_episodes::EpisodeResult> results;
   for (int index = 0; index < options.episodes; ++index) {
     const auto seed = static_cast<std::uint32_t>(options.base_seed + index);
     std::unique_ptr<sim::ScriptedAgent> agent = sim::MakeScriptedAgent(source);

@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "oril_recorder/recorder_acks.h"
+#include "oril_episodes/recorder_acks.h"
 
 namespace oril_recorder {
 
@@ -33,7 +33,7 @@ class LastEndAckWait {
   void Poll();
 
  private:
-  using Connection = RecorderAcks::Connection;
+  using Connection = oril_episodes::RecorderAcks::Connection;
 
   // Asked at every START (a recorder may come, go or be replaced by
   // `rosbag record`); said once per change of the answer.
@@ -42,7 +42,7 @@ class LastEndAckWait {
   std::string recorder_;  // resolved; "" = none
   double timeout_;
   double connect_timeout_;
-  std::unique_ptr<RecorderAcks> acks_;
+  std::unique_ptr<oril_episodes::RecorderAcks> acks_;
   std::optional<Connection> last_connection_;
   std::string end_id_;  // the last END, until the next START
   std::string end_recorder_uri_;

@@ -19,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "oril_recorder/acks_topic.h"
+#include "oril_episodes/acks_topic.h"
 #include "oril_recorder/bag_sink.h"
 #include "oril_recorder/episode_cutter.h"
 #include "oril_recorder/raw_message.h"

@@ -17,8 +17,8 @@
 #include <utility>
 #include <vector>
 
-#include "oril_recorder/evaluation_report.h"
-#include "oril_recorder/recorder_acks.h"
+#include "oril_episodes/evaluation_report.h"
+#include "oril_episodes/recorder_acks.h"
 
 namespace oril_sim_bridge {
 
@@ -47,10 +47,11 @@ struct RunnerOptions {
   // a recorder without acknowledgements, `rosbag record`).
   double reset_delay = 0.0;
   // [s, wall] After each END, wait at most this long for the recorder's
-  // acknowledgement of it (<wait_for_recorder>/acks, oril_recorder) before
-  // the next reset, so a recorder that falls behind slows the runner down
-  // instead of losing an episode's beginning. Only when the recorder
-  // publishes acknowledgements; 0 = never wait.
+  // acknowledgement of it (<wait_for_recorder>/acks,
+  // oril_episodes/recorder_acks.h) before the next reset, so a recorder that
+  // falls behind slows the runner down instead of losing an episode's
+  // beginning. Only when the recorder publishes acknowledgements; 0 = never
+  // wait.
   double recorder_ack_timeout = 10.0;
 };
 
@@ -97,12 +98,12 @@ class EpisodeRunner {
   std::int8_t outcome_ = oril_msgs::EpisodeEvent::OUTCOME_UNKNOWN;
   ros::Time end_stamp_;
   std::map<std::string, ros::Time> starts_;
-  oril_recorder::RewardTally tally_;  // ground-truth rewards by step stamp
+  oril_episodes::RewardTally tally_;  // ground-truth rewards by step stamp
   ros::Subscriber event_sub_, status_sub_;
   ros::ServiceClient reset_client_;
-  std::unique_ptr<oril_recorder::RecorderAcks> acks_;
+  std::unique_ptr<oril_episodes::RecorderAcks> acks_;
   std::map<std::string, std::pair<int, int>> successes_;  // source -> (k, n)
-  std::vector<oril_recorder::EpisodeResult> results_;
+  std::vector<oril_episodes::EpisodeResult> results_;
 };
 
 }  // namespace oril_sim_bridge

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "oril_episodes/evaluation_report.h"
 #include "oril_learning/safety/command_safety.h"
-#include "oril_recorder/evaluation_report.h"
 #include "oril_sim_bridge/simulator.h"
 
 namespace oril_study {
@@ -56,7 +56,7 @@ void ReadDeployConfig(const std::string& path, SimEvaluationOptions* options);
 
 // Called after each episode.
 using EpisodeCallback =
-    std::function<void(const oril_recorder::EpisodeResult&)>;
+    std::function<void(const oril_episodes::EpisodeResult&)>;
 
 // Runs `options.episodes` seeded episodes with the policy artifact in
 // `policy_dir` (policy.json, policy.pt, dataset.yaml) acting. The source
@@ -65,7 +65,7 @@ using EpisodeCallback =
 // std::invalid_argument when its dataset config asks for an observation
 // the simulator does not publish (a topic other than joint_states,
 // object_poses, the camera image and /tf).
-std::vector<oril_recorder::EpisodeResult> EvaluatePolicyInSim(
+std::vector<oril_episodes::EpisodeResult> EvaluatePolicyInSim(
     const std::string& policy_dir, const std::string& name,
     const SimEvaluationOptions& options,
     const EpisodeCallback& on_episode = nullptr);
@@ -74,7 +74,7 @@ std::vector<oril_recorder::EpisodeResult> EvaluatePolicyInSim(
 // reference row of a results table. With `options.filter_scripted` its
 // commands go through CommandSafety first, one filter for the whole run as
 // for a policy.
-std::vector<oril_recorder::EpisodeResult> EvaluateScriptedInSim(
+std::vector<oril_episodes::EpisodeResult> EvaluateScriptedInSim(
     const std::string& source, const SimEvaluationOptions& options,
     const EpisodeCallback& on_episode = nullptr);
 

@@ -1,4 +1,4 @@
-#include "oril_recorder/evaluation_report.h"
+#include "oril_episodes/evaluation_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "oril_recorder/atomic_file.h"
+#include "oril_episodes/atomic_file.h"
 
-namespace oril_recorder {
+namespace oril_episodes {
 namespace {
 
 // A CSV field, quoted when it holds a separator, quote or line break.
@@ -159,4 +159,4 @@ void WriteReport(const std::string& dir, const ReportInfo& info,
   }
 }
 
-}  // namespace oril_recorder
+}  // namespace oril_episodes

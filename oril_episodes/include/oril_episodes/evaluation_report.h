@@ -3,15 +3,15 @@
 // summary.json. The simulator's episode runner writes it with ground-truth
 // returns, the episode operator on a real arm with the operator's outcomes
 // and no return. ROS-free.
-#ifndef ORIL_RECORDER_EVALUATION_REPORT_H_
-#define ORIL_RECORDER_EVALUATION_REPORT_H_
+#ifndef ORIL_EPISODES_EVALUATION_REPORT_H_
+#define ORIL_EPISODES_EVALUATION_REPORT_H_
 
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
-namespace oril_recorder {
+namespace oril_episodes {
 
 // One finished episode.
 struct EpisodeResult {
@@ -83,6 +83,6 @@ std::string SummaryLine(const ReportInfo& info, const ReportStatistics& stats);
 void WriteReport(const std::string& dir, const ReportInfo& info,
                  const std::vector<EpisodeResult>& results);
 
-}  // namespace oril_recorder
+}  // namespace oril_episodes
 
-#endif  // ORIL_RECORDER_EVALUATION_REPORT_H_
+#endif  // ORIL_EPISODES_EVALUATION_REPORT_H_

@@ -5,8 +5,8 @@
 // at most one episode ahead of the recorder (or ahead by its timeout), so a
 // recorder that falls behind slows the source down instead of losing an
 // episode's beginning.
-#ifndef ORIL_RECORDER_RECORDER_ACKS_H_
-#define ORIL_RECORDER_RECORDER_ACKS_H_
+#ifndef ORIL_EPISODES_RECORDER_ACKS_H_
+#define ORIL_EPISODES_RECORDER_ACKS_H_
 
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
@@ -14,9 +14,9 @@
 #include <set>
 #include <string>
 
-#include "oril_recorder/acks_topic.h"
+#include "oril_episodes/acks_topic.h"
 
-namespace oril_recorder {
+namespace oril_episodes {
 
 class RecorderAcks {
  public:
@@ -54,6 +54,6 @@ class RecorderAcks {
   std::set<std::string> ended_;
 };
 
-}  // namespace oril_recorder
+}  // namespace oril_episodes
 
-#endif  // ORIL_RECORDER_RECORDER_ACKS_H_
+#endif  // ORIL_EPISODES_RECORDER_ACKS_H_

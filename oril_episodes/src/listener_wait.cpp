@@ -1,4 +1,4 @@
-#include "oril_recorder/listener_wait.h"
+#include "oril_episodes/listener_wait.h"
 
 #include <ros/console.h>
 #include <ros/init.h>
@@ -12,7 +12,7 @@
 #include <map>
 #include <set>
 
-namespace oril_recorder {
+namespace oril_episodes {
 namespace {
 
 using XmlRpc::XmlRpcValue;
@@ -177,4 +177,4 @@ std::vector<std::string> WaitForListeners(const Listeners& listeners,
   return missing;
 }
 
-}  // namespace oril_recorder
+}  // namespace oril_episodes

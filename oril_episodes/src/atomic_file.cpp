@@ -1,4 +1,4 @@
-#include "oril_recorder/atomic_file.h"
+#include "oril_episodes/atomic_file.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 
-namespace oril_recorder {
+namespace oril_episodes {
 
 void WriteFileAtomically(const std::string& path, const std::string& text) {
   const std::string temporary = path + ".tmp";
@@ -32,4 +32,4 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
   }
 }
 
-}  // namespace oril_recorder
+}  // namespace oril_episodes

@@ -1,6 +1,6 @@
 // The evaluation report: statistics against hand-computed values, the
 // reward tally's windows, and the files it writes.
-#include "oril_recorder/evaluation_report.h"
+#include "oril_episodes/evaluation_report.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-namespace oril_recorder {
+namespace oril_episodes {
 namespace {
 
 EpisodeResult Result(int index, const std::string& source, double ret,
@@ -175,4 +175,4 @@ TEST(EvaluationReport, UnwritableFolderThrowsNamingIt) {
 }
 
 }  // namespace
-}  // namespace oril_recorder
+}  // namespace oril_episodes

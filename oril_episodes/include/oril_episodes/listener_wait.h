@@ -5,13 +5,13 @@
 // episode runner (simulation) and the episode operator (a real robot) wait
 // on this before a START, so that the first episode after start-up is
 // recorded whole.
-#ifndef ORIL_RECORDER_LISTENER_WAIT_H_
-#define ORIL_RECORDER_LISTENER_WAIT_H_
+#ifndef ORIL_EPISODES_LISTENER_WAIT_H_
+#define ORIL_EPISODES_LISTENER_WAIT_H_
 
 #include <string>
 #include <vector>
 
-namespace oril_recorder {
+namespace oril_episodes {
 
 struct Listeners {
   // A recorder node ("" = none): it must have subscribed to every topic of
@@ -42,6 +42,6 @@ std::vector<std::string> WaitForListeners(const Listeners& listeners,
                                           double timeout,
                                           const std::string& who);
 
-}  // namespace oril_recorder
+}  // namespace oril_episodes
 
-#endif  // ORIL_RECORDER_LISTENER_WAIT_H_
+#endif  // ORIL_EPISODES_LISTENER_WAIT_H_

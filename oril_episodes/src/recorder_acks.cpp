@@ -1,9 +1,9 @@
-#include "oril_recorder/recorder_acks.h"
+#include "oril_episodes/recorder_acks.h"
 
 #include <oril_msgs/EpisodeEvent.h>
 #include <ros/master.h>
 
-namespace oril_recorder {
+namespace oril_episodes {
 namespace {
 
 constexpr double kPollS = 0.01;  // [s, wall]
@@ -61,4 +61,4 @@ RecorderAcks::Ack RecorderAcks::WaitForEnd(const std::string& episode_id,
 
 void RecorderAcks::Poll() { queue_.callAvailable(); }
 
-}  // namespace oril_recorder
+}  // namespace oril_episodes
