@@ -53,7 +53,7 @@ result_files:
   oril_bringup/rosunit-record_sim_realtime.xml: 3
   oril_episodes/gtest-oril_episodes_report_test.xml: 9
   oril_learning/gtest-oril_learning_core_test.xml: 139
-  oril_learning/gtest-oril_learning_deploy_test.xml: 43
+  oril_learning/gtest-oril_learning_deploy_test.xml: 44
   oril_learning/gtest-oril_learning_distributed_test.xml: 17
   oril_learning/gtest-oril_learning_ros_test.xml: 49
   oril_learning/rostest-test_jaco_driver_bridge.xml: 1
@@ -63,7 +63,7 @@ result_files:
   oril_learning/rostest-test_rollout_runner.xml: 1
   oril_learning/rostest-test_stock_tools.xml: 1
   oril_learning/rostest-test_train_resume.xml: 1
-  oril_learning/rosunit-jaco_driver_bridge_test.xml: 10
+  oril_learning/rosunit-jaco_driver_bridge_test.xml: 11
   oril_learning/rosunit-policy_node_lockstep.xml: 6
   oril_learning/rosunit-policy_node_realtime.xml: 2
   oril_learning/rosunit-reward_by_source.xml: 2

@@ -517,6 +517,7 @@ class JacoDriverBridge {
       std::lock_guard<std::mutex> lock(mutex_);
       if (request.data) {
         guard_.Enable();
+        command_.ForgetCommand();
         command_.ResyncFingers();
       } else {
         guard_.Disable();

@@ -222,6 +222,21 @@ TEST_F(Driver, NoMotionBeforeEnable) {
   EXPECT_EQ(driver_.calls().start, 0) << "in/start before any enable";
 }
 
+// A command the bridge took while disabled is not carried over: after
+// enable, only a new command moves the arm.
+TEST_F(Driver, ACommandFromBeforeEnableDoesNotMoveTheArm) {
+  SendCommand(kSlow);
+  ros::WallDuration(0.02).sleep();  // taken by the bridge, still fresh
+  ASSERT_TRUE(Enable(true));
+  const double enabled = Now();
+  ros::WallDuration(0.5).sleep();  // no command since
+  const auto sent = Since(enabled);
+  EXPECT_GT(sent.size(), 10u);
+  for (const auto& v : sent) {
+    ASSERT_TRUE(AllZero(v.deg)) << "a command from before enable moved it";
+  }
+}
+
 TEST_F(Driver, JointVelocityInDegreesHeldBetweenUpdatesThenLatchedWhenStale) {
   ASSERT_TRUE(Enable(true));
   EXPECT_EQ(driver_.calls().start, 1) << "enable calls in/start";

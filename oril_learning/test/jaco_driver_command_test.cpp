@@ -44,6 +44,17 @@ TEST(JacoDriverCommand, DegreesPerSecondHeldUntilTheTimeoutThenZero) {
   EXPECT_EQ(c.Tick(1.0, false), JointVelocityDeg{}) << "disabled";
 }
 
+TEST(JacoDriverCommand, AForgottenCommandMovesNothing) {
+  JacoDriverCommand c(Options());
+  ASSERT_EQ(c.SetCommand(Names(), {0, 0, 0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, 1.0),
+            "");
+  c.ForgetCommand();  // the bridge's enable
+  EXPECT_FALSE(c.Latest());
+  EXPECT_EQ(c.Tick(1.01, true), JointVelocityDeg{}) << "the old command ran";
+  ASSERT_EQ(c.SetCommand(Names(), {0, 0, 0, 0.1, 0, 0, 0, 0, 0}, 1.02), "");
+  EXPECT_NE(c.Tick(1.03, true), JointVelocityDeg{}) << "a new one does";
+}
+
 TEST(JacoDriverCommand, BadCommandsAreRefusedAndCountAsNone) {
   JacoDriverCommand c(Options());
   std::vector<double> v(9, 0.1);

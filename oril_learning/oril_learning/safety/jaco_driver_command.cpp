@@ -107,6 +107,12 @@ void JacoDriverCommand::SetFingerPositions(
   finger_sent_ = turns;  // where the fingers are: no goal needed yet
 }
 
+void JacoDriverCommand::ForgetCommand() {
+  command_time_.reset();
+  std::fill(arm_.begin(), arm_.end(), 0.0);
+  std::fill(finger_.begin(), finger_.end(), 0.0);
+}
+
 double JacoDriverCommand::CommandAge(double now) const {
   return command_time_ ? now - *command_time_
                        : std::numeric_limits<double>::infinity();

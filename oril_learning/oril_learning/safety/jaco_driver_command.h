@@ -73,6 +73,9 @@ class JacoDriverCommand {
   // Moves the finger target by the finger velocities over the time since
   // the previous call, when `moving` (Tick calls it).
   void AdvanceFingers(double now, bool moving);
+  // Forget the latest command (on enable: only a command received after it
+  // moves the arm, never one sent while it was disabled).
+  void ForgetCommand();
   // Forget the finger target: the next measured finger positions become
   // it (after a stop, so that a goal never starts from a stale target).
   void ResyncFingers();
