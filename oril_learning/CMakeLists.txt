@@ -17,7 +17,7 @@ find_package(CLI11 REQUIRED)
 
 # Headers sit beside their sources in one folder per library
 # (oril_learning/{core,ros,safety,deploy}/); the package root is the include
-# root: #include "oril_learning/core/policy.h".
+# root: #include "oril_learning/core/agents/policy.h".
 catkin_package(
   INCLUDE_DIRS .
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_safety
@@ -30,34 +30,39 @@ catkin_package(
 # Warnings are errors in our own targets only.
 set(ORIL_WARNINGS -Wall -Wextra -Werror)
 
-# ROS-free learning core.
+# ROS-free learning core, a folder per concept: agents/ (the agents and the
+# exported policy), networks/ (encoders, heads, reward model, losses, the
+# optimiser), data/ (dataset, its cache and config, observation layout,
+# step alignment, shards), config/ (agent and training configs, resume
+# checks), training/ (the run, data-parallel, reward diagnostics), runtime/
+# (LibTorch threads and allocator, files, artifact manifests).
 add_library(${PROJECT_NAME}_core
-  oril_learning/core/agent_base.cpp
-  oril_learning/core/artifact_manifest.cpp
-  oril_learning/core/augmentation.cpp
-  oril_learning/core/bc_agent.cpp
-  oril_learning/core/block_cache.cpp
-  oril_learning/core/clipped_adam.cpp
-  oril_learning/core/config.cpp
-  oril_learning/core/crr_agent.cpp
-  oril_learning/core/dataset.cpp
-  oril_learning/core/dataset_cache.cpp
-  oril_learning/core/dataset_config.cpp
-  oril_learning/core/distributed.cpp
-  oril_learning/core/losses.cpp
-  oril_learning/core/network_input.cpp
-  oril_learning/core/networks.cpp
-  oril_learning/core/observation_layout.cpp
-  oril_learning/core/policy.cpp
-  oril_learning/core/resume_settings.cpp
-  oril_learning/core/reward_diagnostics.cpp
-  oril_learning/core/reward_model.cpp
-  oril_learning/core/sharding.cpp
-  oril_learning/core/step_alignment.cpp
-  oril_learning/core/text_file.cpp
-  oril_learning/core/torch_runtime.cpp
-  oril_learning/core/training_config.cpp
-  oril_learning/core/training_run.cpp
+  oril_learning/core/agents/agent_base.cpp
+  oril_learning/core/agents/bc_agent.cpp
+  oril_learning/core/agents/crr_agent.cpp
+  oril_learning/core/agents/policy.cpp
+  oril_learning/core/config/config.cpp
+  oril_learning/core/config/resume_settings.cpp
+  oril_learning/core/config/training_config.cpp
+  oril_learning/core/data/dataset.cpp
+  oril_learning/core/data/dataset_cache.cpp
+  oril_learning/core/data/dataset_config.cpp
+  oril_learning/core/data/observation_layout.cpp
+  oril_learning/core/data/sharding.cpp
+  oril_learning/core/data/step_alignment.cpp
+  oril_learning/core/networks/augmentation.cpp
+  oril_learning/core/networks/clipped_adam.cpp
+  oril_learning/core/networks/losses.cpp
+  oril_learning/core/networks/network_input.cpp
+  oril_learning/core/networks/networks.cpp
+  oril_learning/core/networks/reward_model.cpp
+  oril_learning/core/runtime/artifact_manifest.cpp
+  oril_learning/core/runtime/block_cache.cpp
+  oril_learning/core/runtime/text_file.cpp
+  oril_learning/core/runtime/torch_runtime.cpp
+  oril_learning/core/training/distributed.cpp
+  oril_learning/core/training/reward_diagnostics.cpp
+  oril_learning/core/training/training_run.cpp
 )
 target_include_directories(${PROJECT_NAME}_core PUBLIC .)
 # oril_msgs/robot_frames.h and oril_recorder/episode_labels.h's names only
@@ -67,11 +72,11 @@ target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${ORIL_WARNINGS})
 # c10d's Gloo process group (in libtorch_cpu) compiles only with this set;
 # one file uses it.
-set_source_files_properties(oril_learning/core/distributed.cpp PROPERTIES
+set_source_files_properties(oril_learning/core/training/distributed.cpp PROPERTIES
   COMPILE_DEFINITIONS USE_C10D_GLOO)
 # The fused Adam loop vectorises only where sqrt need not set errno, and at
 # -O3 (a build type's -O2 comes first on the command line).
-set_source_files_properties(oril_learning/core/clipped_adam.cpp PROPERTIES
+set_source_files_properties(oril_learning/core/networks/clipped_adam.cpp PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno")
 target_link_libraries(${PROJECT_NAME}_core
   PUBLIC ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS}

@@ -17,9 +17,9 @@
 #include <thread>
 #include <vector>
 
-#include "oril_learning/core/agent.h"
-#include "oril_learning/core/distributed.h"
-#include "oril_learning/core/torch_runtime.h"
+#include "oril_learning/core/agents/agent.h"
+#include "oril_learning/core/runtime/torch_runtime.h"
+#include "oril_learning/core/training/distributed.h"
 #include "synthetic_dataset.h"
 
 namespace oril_learning {

@@ -18,8 +18,8 @@
 
 #include "../benchmark/synthetic_dataset.h"
 #include "../benchmark/training_loop_mode.h"
-#include "oril_learning/core/agent.h"
-#include "oril_learning/core/torch_runtime.h"
+#include "oril_learning/core/agents/agent.h"
+#include "oril_learning/core/runtime/torch_runtime.h"
 
 namespace oril_learning {
 namespace {

@@ -13,10 +13,10 @@
 #include <filesystem>
 #include <thread>
 
-#include "oril_learning/core/network_config.h"
-#include "oril_learning/core/networks.h"
-#include "oril_learning/core/policy.h"
-#include "oril_learning/core/torch_runtime.h"
+#include "oril_learning/core/agents/policy.h"
+#include "oril_learning/core/networks/network_config.h"
+#include "oril_learning/core/networks/networks.h"
+#include "oril_learning/core/runtime/torch_runtime.h"
 #include "oril_learning/ros/msg_conversion.h"
 #include "oril_learning/safety/command_safety.h"
 #include "oril_learning/safety/latency_stats.h"

@@ -7,7 +7,7 @@
 
 #include <memory>
 
-#include "oril_learning/core/dataset.h"
+#include "oril_learning/core/data/dataset.h"
 
 namespace oril_learning {
 

@@ -9,9 +9,9 @@
 #include <iostream>
 #include <memory>
 
-#include "oril_learning/core/agent.h"
-#include "oril_learning/core/training_config.h"
-#include "oril_learning/core/training_run.h"
+#include "oril_learning/core/agents/agent.h"
+#include "oril_learning/core/config/training_config.h"
+#include "oril_learning/core/training/training_run.h"
 #include "oril_learning/ros/bag_dataset.h"
 #include "oril_learning/ros/learner.h"
 

@@ -19,7 +19,7 @@
 #include <sstream>
 #include <thread>
 
-#include "oril_learning/core/distributed.h"
+#include "oril_learning/core/training/distributed.h"
 #include "oril_learning/ros/learner.h"
 
 namespace {

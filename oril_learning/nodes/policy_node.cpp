@@ -16,7 +16,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "oril_learning/core/torch_runtime.h"
+#include "oril_learning/core/runtime/torch_runtime.h"
 #include "oril_learning/deploy/policy_runner.h"
 #include "oril_learning/ros/msg_conversion.h"
 #include "oril_learning/ros/number_list_param.h"

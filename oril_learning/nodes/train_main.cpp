@@ -6,7 +6,7 @@
 #include <csignal>
 #include <iostream>
 
-#include "oril_learning/core/distributed.h"
+#include "oril_learning/core/training/distributed.h"
 #include "oril_learning/ros/learner.h"
 
 namespace {

@@ -1,6 +1,6 @@
 // Agents end to end on small data: every agent steps, exact resume from a
 // checkpoint, the policy artifact, and bad input.
-#include "oril_learning/core/agent.h"
+#include "oril_learning/core/agents/agent.h"
 
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
@@ -15,11 +15,11 @@
 #include <memory>
 #include <sstream>
 
-#include "oril_learning/core/artifact_manifest.h"
-#include "oril_learning/core/dataset_config.h"
-#include "oril_learning/core/networks.h"
-#include "oril_learning/core/policy.h"
-#include "oril_learning/core/torch_runtime.h"
+#include "oril_learning/core/agents/policy.h"
+#include "oril_learning/core/data/dataset_config.h"
+#include "oril_learning/core/networks/networks.h"
+#include "oril_learning/core/runtime/artifact_manifest.h"
+#include "oril_learning/core/runtime/torch_runtime.h"
 #include "test_data.h"
 
 namespace oril_learning {

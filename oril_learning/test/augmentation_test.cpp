@@ -1,6 +1,6 @@
 // Input augmentation: a random shift is a crop of the border-padded image,
 // the output keeps the input's memory layout, and off means untouched.
-#include "oril_learning/core/augmentation.h"
+#include "oril_learning/core/networks/augmentation.h"
 
 #include <ATen/ATen.h>
 #include <ATen/CPUGeneratorImpl.h>

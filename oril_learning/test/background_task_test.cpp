@@ -1,5 +1,5 @@
 // BackgroundTask and Signal: what the concurrent CRR update relies on.
-#include "oril_learning/core/background_task.h"
+#include "oril_learning/core/training/background_task.h"
 
 #include <gtest/gtest.h>
 

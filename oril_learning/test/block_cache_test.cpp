@@ -1,7 +1,7 @@
 // The block cache (block_cache.h): it reuses large blocks, leaves small ones
 // to malloc, stays within its bound, frees what LibTorch's own allocator
 // made, and does not change a single number of an update.
-#include "oril_learning/core/block_cache.h"
+#include "oril_learning/core/runtime/block_cache.h"
 
 #include <ATen/ATen.h>
 #include <c10/core/CPUAllocator.h>
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/core/agent.h"
-#include "oril_learning/core/torch_runtime.h"
+#include "oril_learning/core/agents/agent.h"
+#include "oril_learning/core/runtime/torch_runtime.h"
 #include "test_data.h"
 
 namespace oril_learning {

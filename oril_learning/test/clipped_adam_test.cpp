@@ -1,4 +1,4 @@
-#include "oril_learning/core/clipped_adam.h"
+#include "oril_learning/core/networks/clipped_adam.h"
 
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>

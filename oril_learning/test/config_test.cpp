@@ -1,4 +1,4 @@
-#include "oril_learning/core/config.h"
+#include "oril_learning/core/config/config.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "oril_learning/core/dataset_config.h"
+#include "oril_learning/core/data/dataset_config.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "oril_learning/core/csv_field.h"
-#include "oril_learning/core/training_config.h"
+#include "oril_learning/core/config/training_config.h"
+#include "oril_learning/core/runtime/csv_field.h"
 
 namespace oril_learning {
 namespace {

@@ -1,4 +1,4 @@
-#include "oril_learning/core/dataset.h"
+#include "oril_learning/core/data/dataset.h"
 
 #include <ATen/ATen.h>
 #include <ATen/CPUGeneratorImpl.h>

@@ -1,7 +1,7 @@
 // Data-parallel training over c10d: options, sharding, the collectives and
 // whole agents, with every rank a thread of this process (each with its own
 // TCPStore client and Gloo process group, over loopback).
-#include "oril_learning/core/distributed.h"
+#include "oril_learning/core/training/distributed.h"
 
 #include <ATen/ATen.h>
 #include <arpa/inet.h>
@@ -27,12 +27,12 @@
 #include <thread>
 #include <vector>
 
-#include "oril_learning/core/agent.h"
-#include "oril_learning/core/networks.h"
-#include "oril_learning/core/policy.h"
-#include "oril_learning/core/sharding.h"
-#include "oril_learning/core/training_config.h"
-#include "oril_learning/core/training_run.h"
+#include "oril_learning/core/agents/agent.h"
+#include "oril_learning/core/agents/policy.h"
+#include "oril_learning/core/config/training_config.h"
+#include "oril_learning/core/data/sharding.h"
+#include "oril_learning/core/networks/networks.h"
+#include "oril_learning/core/training/training_run.h"
 #include "test_data.h"
 
 namespace oril_learning {

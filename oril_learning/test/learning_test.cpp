@@ -9,8 +9,8 @@
 #include <memory>
 #include <random>
 
-#include "oril_learning/core/agent.h"
-#include "oril_learning/core/policy.h"
+#include "oril_learning/core/agents/agent.h"
+#include "oril_learning/core/agents/policy.h"
 #include "test_data.h"
 
 namespace oril_learning {

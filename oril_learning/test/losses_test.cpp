@@ -1,4 +1,4 @@
-#include "oril_learning/core/losses.h"
+#include "oril_learning/core/networks/losses.h"
 
 #include <ATen/ATen.h>
 #include <ATen/CPUGeneratorImpl.h>

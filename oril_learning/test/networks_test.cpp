@@ -1,4 +1,4 @@
-#include "oril_learning/core/networks.h"
+#include "oril_learning/core/networks/networks.h"
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>

@@ -11,9 +11,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "oril_learning/core/network_config.h"
-#include "oril_learning/core/networks.h"
-#include "oril_learning/core/observation_layout.h"
+#include "oril_learning/core/data/observation_layout.h"
+#include "oril_learning/core/networks/network_config.h"
+#include "oril_learning/core/networks/networks.h"
 
 namespace oril_learning {
 namespace {

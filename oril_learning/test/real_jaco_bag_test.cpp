@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/core/dataset_config.h"
+#include "oril_learning/core/data/dataset_config.h"
 #include "oril_learning/ros/bag_converter.h"
 #include "oril_learning/safety/jaco_driver_command.h"
 

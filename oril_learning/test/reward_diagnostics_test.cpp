@@ -1,4 +1,4 @@
-#include "oril_learning/core/reward_diagnostics.h"
+#include "oril_learning/core/training/reward_diagnostics.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "oril_learning/core/step_alignment.h"
+#include "oril_learning/core/data/step_alignment.h"
 
 #include <gtest/gtest.h>
 

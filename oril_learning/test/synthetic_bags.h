@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/core/dataset_config.h"
+#include "oril_learning/core/data/dataset_config.h"
 
 namespace oril_learning {
 namespace testing_bags {

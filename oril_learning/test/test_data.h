@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/core/config.h"
-#include "oril_learning/core/dataset.h"
+#include "oril_learning/core/config/config.h"
+#include "oril_learning/core/data/dataset.h"
 
 namespace oril_learning {
 namespace testing {

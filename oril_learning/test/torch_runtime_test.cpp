@@ -1,4 +1,4 @@
-#include "oril_learning/core/torch_runtime.h"
+#include "oril_learning/core/runtime/torch_runtime.h"
 
 #include <ATen/Parallel.h>
 #include <gtest/gtest.h>

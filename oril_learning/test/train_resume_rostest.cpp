@@ -16,9 +16,9 @@
 #include <thread>
 #include <vector>
 
-#include "oril_learning/core/agent.h"
-#include "oril_learning/core/dataset_config.h"
-#include "oril_learning/core/policy.h"
+#include "oril_learning/core/agents/agent.h"
+#include "oril_learning/core/agents/policy.h"
+#include "oril_learning/core/data/dataset_config.h"
 #include "synthetic_bags.h"
 
 namespace oril_learning {

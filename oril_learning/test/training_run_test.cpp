@@ -1,6 +1,6 @@
 // A training run end to end on bags written here: dataset through the
 // cache, updates, metrics, checkpoints, resume, artifact, annotations.
-#include "oril_learning/core/training_run.h"
+#include "oril_learning/core/training/training_run.h"
 
 #include <gtest/gtest.h>
 #include <rosbag/view.h>
@@ -15,9 +15,9 @@
 #include <map>
 #include <memory>
 
-#include "oril_learning/core/agent.h"
-#include "oril_learning/core/policy.h"
-#include "oril_learning/core/resume_settings.h"
+#include "oril_learning/core/agents/agent.h"
+#include "oril_learning/core/agents/policy.h"
+#include "oril_learning/core/config/resume_settings.h"
 #include "oril_learning/ros/annotated_bag.h"
 #include "oril_learning/ros/bag_converter.h"
 #include "oril_learning/ros/bag_dataset.h"

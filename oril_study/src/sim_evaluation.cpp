@@ -12,8 +12,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "oril_learning/core/dataset_config.h"
-#include "oril_learning/core/torch_runtime.h"
+#include "oril_learning/core/data/dataset_config.h"
+#include "oril_learning/core/runtime/torch_runtime.h"
 #include "oril_learning/deploy/policy_runner.h"
 #include "oril_sim_bridge/command.h"
 #include "oril_sim_bridge/episode_plan.h"

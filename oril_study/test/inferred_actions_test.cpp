@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/core/dataset_config.h"
+#include "oril_learning/core/data/dataset_config.h"
 #include "oril_learning/ros/bag_converter.h"
 #include "oril_sim_bridge/msg_conversion.h"
 #include "oril_sim_bridge/scripted_agents.h"

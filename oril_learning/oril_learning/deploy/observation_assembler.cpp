@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "oril_learning/core/observation_layout.h"
+#include "oril_learning/core/data/observation_layout.h"
 #include "oril_learning/ros/msg_conversion.h"
 #include "oril_learning/ros/vector_messages.h"
 

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/core/dataset.h"
-#include "oril_learning/core/dataset_config.h"
+#include "oril_learning/core/data/dataset.h"
+#include "oril_learning/core/data/dataset_config.h"
 #include "oril_learning/ros/observation_streams.h"
 
 namespace oril_learning {

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/core/dataset_config.h"
-#include "oril_learning/core/policy.h"
+#include "oril_learning/core/agents/policy.h"
+#include "oril_learning/core/data/dataset_config.h"
 #include "oril_learning/deploy/observation_assembler.h"
 #include "oril_learning/safety/command_safety.h"
 #include "oril_learning/safety/latency_stats.h"

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "oril_learning/core/training_run.h"
+#include "oril_learning/core/training/training_run.h"
 
 namespace oril_learning {
 

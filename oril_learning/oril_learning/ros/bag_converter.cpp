@@ -16,7 +16,7 @@
 #include <numeric>
 #include <set>
 
-#include "oril_learning/core/step_alignment.h"
+#include "oril_learning/core/data/step_alignment.h"
 #include "oril_learning/ros/msg_conversion.h"
 #include "oril_learning/ros/observation_streams.h"
 #include "oril_learning/ros/vector_messages.h"

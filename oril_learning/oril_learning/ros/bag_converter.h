@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/core/converted_episode.h"
-#include "oril_learning/core/dataset.h"
-#include "oril_learning/core/dataset_config.h"
+#include "oril_learning/core/data/converted_episode.h"
+#include "oril_learning/core/data/dataset.h"
+#include "oril_learning/core/data/dataset_config.h"
 
 namespace oril_learning {
 

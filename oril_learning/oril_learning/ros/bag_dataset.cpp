@@ -18,7 +18,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "oril_learning/core/observation_layout.h"
+#include "oril_learning/core/data/observation_layout.h"
 #include "oril_learning/ros/bag_converter.h"
 #include "oril_recorder/episode_labels.h"
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "oril_learning/core/dataset_cache.h"
-#include "oril_learning/core/dataset_config.h"
+#include "oril_learning/core/data/dataset_cache.h"
+#include "oril_learning/core/data/dataset_config.h"
 
 namespace oril_learning {
 

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <memory>
 
-#include "oril_learning/core/distributed.h"
-#include "oril_learning/core/sharding.h"
+#include "oril_learning/core/data/sharding.h"
+#include "oril_learning/core/training/distributed.h"
 #include "oril_learning/ros/annotated_bag.h"
 
 namespace oril_learning {

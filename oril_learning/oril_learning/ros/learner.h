@@ -7,8 +7,8 @@
 #include <functional>
 #include <string>
 
-#include "oril_learning/core/training_config.h"
-#include "oril_learning/core/training_run.h"
+#include "oril_learning/core/config/training_config.h"
+#include "oril_learning/core/training/training_run.h"
 #include "oril_learning/ros/bag_dataset.h"
 
 namespace oril_learning {

@@ -18,10 +18,10 @@
 #include <utility>
 #include <vector>
 
-#include "oril_learning/core/dataset.h"
-#include "oril_learning/core/dataset_config.h"
-#include "oril_learning/core/observation_layout.h"
-#include "oril_learning/core/step_alignment.h"
+#include "oril_learning/core/data/dataset.h"
+#include "oril_learning/core/data/dataset_config.h"
+#include "oril_learning/core/data/observation_layout.h"
+#include "oril_learning/core/data/step_alignment.h"
 
 namespace oril_learning {
 
