@@ -22,7 +22,7 @@ catkin_package(
   INCLUDE_DIRS .
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_safety
     ${PROJECT_NAME}_deploy ${PROJECT_NAME}_ros_params
-  CATKIN_DEPENDS actionlib actionlib_msgs diagnostic_updater geometry_msgs oril_msgs
+  CATKIN_DEPENDS actionlib_msgs diagnostic_updater geometry_msgs oril_msgs
     oril_recorder rosbag_storage roscpp
     sensor_msgs std_msgs std_srvs tf2 tf2_msgs topic_tools
 )

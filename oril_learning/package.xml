@@ -33,7 +33,8 @@
   <depend>tf2</depend>
   <depend>tf2_msgs</depend>
   <!-- jaco_driver_bridge: the finger action's client -->
-  <depend>actionlib</depend>
+  <build_depend>actionlib</build_depend>
+  <exec_depend>actionlib</exec_depend>
   <!-- policy node: diagnostics, enable service -->
   <depend>actionlib_msgs</depend>
   <depend>diagnostic_updater</depend>

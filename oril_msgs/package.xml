@@ -15,8 +15,7 @@
   <build_depend>message_generation</build_depend>
   <depend>std_msgs</depend>
   <!-- kinova_finger_action.h (header-only) uses its GoalID and GoalStatus -->
-  <build_export_depend>actionlib_msgs</build_export_depend>
-  <test_depend>actionlib_msgs</test_depend>
+  <depend>actionlib_msgs</depend>
   <exec_depend>message_runtime</exec_depend>
 
   <test_depend>roscpp_serialization</test_depend>

@@ -608,7 +608,6 @@ class JacoDriverBridge {
 
   void OnTimer(const ros::SteadyTimerEvent&) {
     oril_learning::GuardDecision decision;
-    std::optional<oril_learning::FingerTurns> goal;
     const double now = Steady();
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -617,12 +616,15 @@ class JacoDriverBridge {
       if (decision.latched != ArmFault::kNone) OnLatched();
       clamped_ += decision.clamped;
       command_.AdvanceFingers(now, decision.passing);
-      if (decision.passing) goal = command_.FingerGoal(now);
+      // Sent under the lock: a disable or a fault (which cancel every goal
+      // under it) cannot fall between this decision and the goal.
+      if (decision.passing) {
+        if (const auto goal = command_.FingerGoal(now)) fingers_.Send(*goal);
+      }
     }
     velocity_pub_->Publish(
         oril_learning::SerializeJointVelocity(decision.velocity));
     ++sent_;
-    if (goal) fingers_.Send(*goal);
   }
 
   oril_learning::JacoCommandOptions options_;

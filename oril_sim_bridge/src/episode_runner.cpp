@@ -51,6 +51,9 @@ RunnerOptions LoadRunnerOptions(ros::NodeHandle& pnh) {
   pnh.param("reset_delay", o.reset_delay, o.reset_delay);
   pnh.param("recorder_ack_timeout", o.recorder_ack_timeout,
             o.recorder_ack_timeout);
+  if (!(o.recorder_ack_timeout >= 0.0)) {  // before ~mix, as ever
+    throw std::invalid_argument("~recorder_ack_timeout must be >= 0 [s]");
+  }
   // ~mix: a list of {source: <string>, fraction: <number>} (sources hold
   // '/', which a parameter map key cannot).
   XmlRpc::XmlRpcValue mix;

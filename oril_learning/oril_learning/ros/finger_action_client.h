@@ -50,7 +50,7 @@ class FingerActionClient {
   void OnTransition(uint64_t goal, GoalHandle handle);
 
   const std::string action_;
-  std::mutex call_mutex_;  // serialises calls into actionlib
+  std::mutex call_mutex_;  // serialises Send and CancelAll
   // Guards what the callbacks write; never held while calling actionlib
   // (its callbacks run under actionlib's own lock).
   mutable std::mutex state_mutex_;

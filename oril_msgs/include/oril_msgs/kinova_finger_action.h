@@ -75,8 +75,9 @@ struct SetFingersPositionAction {
   SetFingersPositionActionFeedback action_feedback;
 };
 
-// The definitions, as genmsg writes a message's full text: its own fields,
-// then each type it uses once, in order of first use.
+// The definitions in genmsg's full-text layout (a message's own fields,
+// then each type it uses once, in order of first use), without comments
+// and with constants written "NAME=value".
 namespace definition {
 
 inline std::string Section(const std::string& type, const std::string& body) {
