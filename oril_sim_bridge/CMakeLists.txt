@@ -112,6 +112,7 @@ if(CATKIN_ENABLE_TESTING)
     test/scripted_agents_test.cpp
     test/msg_conversion_test.cpp
     test/episode_runner_options_test.cpp
+    test/scene_camera_test.cpp
     src/msg_conversion.cpp
     src/episode_runner.cpp
   )

@@ -1,5 +1,6 @@
 #include "oril_sim_bridge/scene.h"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -187,6 +188,23 @@ std::string TaskObjects(Task task) {
 
 }  // namespace
 
+std::string CameraAxes(const std::array<double, 3>& from,
+                       const std::array<double, 3>& at) {
+  const double f[3] = {at[0] - from[0], at[1] - from[1], at[2] - from[2]};
+  // x = forward x up (right), y = x x forward (up); MuJoCo normalises.
+  const double x[3] = {f[1], -f[0], 0.0};
+  const double norm = std::hypot(x[0], x[1]);
+  if (!(norm > 1e-9)) {
+    throw std::invalid_argument("camera: a vertical view has no up direction");
+  }
+  const double y[3] = {x[1] * f[2] - x[2] * f[1], x[2] * f[0] - x[0] * f[2],
+                       x[0] * f[1] - x[1] * f[0]};
+  char text[160];
+  std::snprintf(text, sizeof(text), "%.6g %.6g %.6g %.6g %.6g %.6g",
+                x[0] / norm, x[1] / norm, x[2] / norm, y[0], y[1], y[2]);
+  return text;
+}
+
 std::string BuildSceneXml(Task task, const SceneOptions& options) {
   std::ostringstream xml;
   xml << "<mujoco model=\"oril_jaco_" << TaskName(task) << "\">\n";
@@ -218,8 +236,19 @@ std::string BuildSceneXml(Task task, const SceneOptions& options) {
 <worldbody>
   <light directional="true" pos="0.4 0.4 2" dir="-0.2 -0.2 -1" diffuse="0.5 0.5 0.5" castshadow="false"/>
   <geom name="table" type="plane" size="1.5 1.5 1.5" rgba="0.72 0.72 0.7 1"/>
-  <camera name="front" pos="0.85 0 0.45" xyaxes="0 1 0 -0.681 0 0.732" fovy="45"/>
 )";
+  const bool aimed = std::isfinite(options.camera_target_x) &&
+                     std::isfinite(options.camera_target_y) &&
+                     std::isfinite(options.camera_target_z);
+  if (!(options.camera_fovy > 0.0 && options.camera_fovy < 180.0)) {
+    throw std::invalid_argument("camera_fovy must be in (0, 180) [deg]");
+  }
+  xml << "  <camera name=\"front\" pos=\"0.85 0 0.45\" xyaxes=\""
+      << (aimed ? CameraAxes({0.85, 0.0, 0.45},
+                             {options.camera_target_x, options.camera_target_y,
+                              options.camera_target_z})
+                : "0 1 0 -0.681 0 0.732")
+      << "\" fovy=\"" << options.camera_fovy << "\"/>\n";
   xml << kArm;
   xml << Format("<body name=\"basket\" pos=\"%g %g 0\">\n", kBasketX, kBasketY,
                 0);

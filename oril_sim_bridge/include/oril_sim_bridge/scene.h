@@ -4,6 +4,7 @@
 #define ORIL_SIM_BRIDGE_SCENE_H_
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -53,7 +54,20 @@ struct SceneOptions {
   bool fast_render = true;
   // Physics timestep [s].
   double timestep = 0.005;
+  // The camera "front": its vertical field of view [deg], and the world
+  // point it looks at [m] from where it stands (0.85, 0, 0.45); NaN = the
+  // default view (towards (0.37, 0, 0) on the table, the whole workspace).
+  // A narrower view of the basket makes its objects larger in the image.
+  double camera_fovy = 45.0;
+  double camera_target_x = std::numeric_limits<double>::quiet_NaN();
+  double camera_target_y = std::numeric_limits<double>::quiet_NaN();
+  double camera_target_z = std::numeric_limits<double>::quiet_NaN();
 };
+
+// The camera's MJCF "xyaxes" (its x axis right, y axis up) looking from
+// `from` at `at`, both world [m]; the view must not be vertical.
+std::string CameraAxes(const std::array<double, 3>& from,
+                       const std::array<double, 3>& at);
 
 // MJCF of the arm, hand, basket, camera "front" and the objects of `task`.
 std::string BuildSceneXml(Task task, const SceneOptions& options = {});

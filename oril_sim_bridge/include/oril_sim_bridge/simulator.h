@@ -49,6 +49,10 @@ void VisitSimKeys(SimOptions& o, Visit&& visit) {
   visit("image_width", o.scene.image_width);
   visit("image_height", o.scene.image_height);
   visit("fast_render", o.scene.fast_render);
+  visit("camera_fovy", o.scene.camera_fovy);
+  visit("camera_target_x", o.scene.camera_target_x);
+  visit("camera_target_y", o.scene.camera_target_y);
+  visit("camera_target_z", o.scene.camera_target_z);
 }
 
 // What a scripted agent may read: the joint state and the task objects.
