@@ -5,7 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
-  actionlib actionlib_msgs diagnostic_updater geometry_msgs oril_msgs oril_recorder
+  actionlib actionlib_msgs diagnostic_updater geometry_msgs oril_episodes
+  oril_msgs oril_recorder
   rosbag_storage roscpp
   sensor_msgs std_msgs
   std_srvs tf2 tf2_msgs topic_tools)
@@ -22,7 +23,8 @@ catkin_package(
   INCLUDE_DIRS .
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_safety
     ${PROJECT_NAME}_deploy ${PROJECT_NAME}_ros_params
-  CATKIN_DEPENDS actionlib_msgs diagnostic_updater geometry_msgs oril_msgs
+  CATKIN_DEPENDS actionlib_msgs diagnostic_updater geometry_msgs oril_episodes
+    oril_msgs
     oril_recorder rosbag_storage roscpp
     sensor_msgs std_msgs std_srvs tf2 tf2_msgs topic_tools
 )
@@ -66,9 +68,13 @@ add_library(${PROJECT_NAME}_core
 )
 target_include_directories(${PROJECT_NAME}_core PUBLIC .)
 # oril_msgs/robot_frames.h and oril_recorder/episode_labels.h's names only
-# (header-only, no ROS libraries).
+# (header-only), and oril_episodes' atomic write (its ROS-free library): no
+# ROS libraries.
 target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE
-  ${oril_msgs_INCLUDE_DIRS} ${oril_recorder_INCLUDE_DIRS})
+  ${oril_msgs_INCLUDE_DIRS} ${oril_recorder_INCLUDE_DIRS}
+  ${oril_episodes_INCLUDE_DIRS})
+set(oril_episodes_report_library ${oril_episodes_LIBRARIES})
+list(FILTER oril_episodes_report_library INCLUDE REGEX "oril_episodes_report")
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${ORIL_WARNINGS})
 # c10d's Gloo process group (in libtorch_cpu) compiles only with this set;
 # one file uses it.
@@ -80,7 +86,7 @@ set_source_files_properties(oril_learning/core/networks/clipped_adam.cpp PROPERT
   COMPILE_OPTIONS "-O3;-fno-math-errno")
 target_link_libraries(${PROJECT_NAME}_core
   PUBLIC ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS}
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${oril_episodes_report_library}
 )
 
 # ROS layer without roscpp: messages and bags -> dataset, annotated bags,

@@ -24,6 +24,7 @@
 
   <!-- ROS layer: bags, messages, tf, images; roscpp for the nodes only -->
   <depend>geometry_msgs</depend>
+  <depend>oril_episodes</depend>
   <depend>oril_msgs</depend>
   <depend>oril_recorder</depend>
   <depend>rosbag_storage</depend>

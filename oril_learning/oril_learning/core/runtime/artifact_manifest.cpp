@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "oril_episodes/atomic_file.h"
 #include "oril_learning/core/runtime/text_file.h"
 
 namespace oril_learning {
@@ -151,7 +152,7 @@ void WriteManifest(const std::string& dir,
     listed[name] = {{"bytes", fs::file_size(path)},
                     {"sha256", FileSha256Hex(path.string())}};
   }
-  WriteTextFileAtomically(
+  oril_episodes::WriteFileAtomically(
       (fs::path(dir) / kManifestFile).string(),
       json({{"format_version", kManifestFormatVersion}, {"files", listed}})
               .dump(2) +

@@ -1,6 +1,5 @@
 #include "oril_learning/core/runtime/text_file.h"
 
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -19,18 +18,6 @@ std::string ReadTextFile(const std::string& path) {
   std::optional<std::string> text = TryReadTextFile(path);
   if (!text) throw std::runtime_error("cannot read '" + path + "'");
   return *std::move(text);
-}
-
-void WriteTextFileAtomically(const std::string& path, const std::string& text) {
-  const std::string partial = path + ".tmp";
-  {
-    std::ofstream out(partial, std::ios::binary);
-    out << text;
-    if (!out.flush()) {
-      throw std::runtime_error("cannot write '" + path + "' (disk full?)");
-    }
-  }
-  std::filesystem::rename(partial, path);
 }
 
 }  // namespace oril_learning

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "oril_episodes/atomic_file.h"
 #include "oril_learning/core/config/config_keys.h"
 #include "oril_learning/core/config/resume_settings.h"
 #include "oril_learning/core/data/dataset_config.h"
@@ -47,7 +48,7 @@ void TruncateMetrics(const fs::path& path, int64_t step) {
     if (std::stoll(line.substr(0, line.find(','))) <= step) kept += line + "\n";
   }
   in.close();
-  WriteTextFileAtomically(path.string(), kept);
+  oril_episodes::WriteFileAtomically(path.string(), kept);
 }
 
 std::string DatasetReport(const CachedDataset& data) {
@@ -197,8 +198,8 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
   if (resumed_from_ > 0) {
     TruncateMetrics(out / kMetricsFile, resumed_from_);
   } else {
-    WriteTextFileAtomically((out / kMetricsFile).string(),
-                            std::string(kMetricsHeader) + "\n");
+    oril_episodes::WriteFileAtomically((out / kMetricsFile).string(),
+                                       std::string(kMetricsHeader) + "\n");
   }
   YAML::Emitter schedule;
   schedule << YAML::BeginMap;
@@ -214,9 +215,10 @@ TrainingRun::TrainingRun(TrainingOptions options, const AgentConfig& config,
     resolved += "distributed:\n  world_size: " +
                 std::to_string(parallel_->world_size()) + "\n";
   }
-  WriteTextFileAtomically((out / kResolvedConfigFile).string(), resolved);
-  WriteTextFileAtomically((out / "dataset_report.yaml").string(),
-                          DatasetReport(*data_));
+  oril_episodes::WriteFileAtomically((out / kResolvedConfigFile).string(),
+                                     resolved);
+  oril_episodes::WriteFileAtomically((out / "dataset_report.yaml").string(),
+                                     DatasetReport(*data_));
 }
 
 void TrainingRun::CheckResumedSettings(const std::string& out_dir,
@@ -274,7 +276,7 @@ void TrainingRun::SaveCheckpoint() {
   const fs::path out(options_.output_dir);
   fs::remove_all(out / kCheckpointNew);
   agent_->SaveCheckpoint((out / kCheckpointNew).string());
-  WriteTextFileAtomically(
+  oril_episodes::WriteFileAtomically(
       (out / kCheckpointNew / kCheckpointSettingsFile).string(),
       AgentConfigToYaml(config_));
   fs::remove_all(out / kCheckpointOld);
@@ -388,7 +390,8 @@ void TrainingRun::WriteAnnotations(const AnnotationCallback& on_annotation) {
       }
       csv << '\n';
     }
-    WriteTextFileAtomically((dir / (e.id + ".csv")).string(), csv.str());
+    oril_episodes::WriteFileAtomically((dir / (e.id + ".csv")).string(),
+                                       csv.str());
     EpisodeRewards rewards;
     rewards.unlabeled = e.label == EpisodeLabel::kUnlabeled;
     rewards.outcome = e.outcome;
@@ -407,8 +410,9 @@ void TrainingRun::WriteAnnotations(const AnnotationCallback& on_annotation) {
             << (e.length > 1 ? sum / (e.length - 1) : 0.0) << '\n';
     if (on_annotation) on_annotation(annotation);
   }
-  WriteTextFileAtomically((dir / "summary.csv").string(), summary.str());
-  WriteTextFileAtomically(
+  oril_episodes::WriteFileAtomically((dir / "summary.csv").string(),
+                                     summary.str());
+  oril_episodes::WriteFileAtomically(
       (dir / kRewardDiagnosticsFile).string(),
       RewardDiagnosticsToJson(ComputeRewardDiagnostics(diagnostic_input)) +
           "\n");
