@@ -42,6 +42,7 @@ add_library(${PROJECT_NAME}_core
   oril_learning/core/agents/agent_base.cpp
   oril_learning/core/agents/bc_agent.cpp
   oril_learning/core/agents/crr_agent.cpp
+  oril_learning/core/agents/offline_evaluation.cpp
   oril_learning/core/agents/policy.cpp
   oril_learning/core/config/config.cpp
   oril_learning/core/config/resume_settings.cpp
@@ -112,6 +113,10 @@ target_compile_options(train PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(train ${PROJECT_NAME}_ros CLI11::CLI11)
 
 # The learner node: the same run, with progress and metrics on topics.
+add_executable(evaluate_offline nodes/evaluate_offline_main.cpp)
+target_compile_options(evaluate_offline PRIVATE ${ORIL_WARNINGS})
+target_link_libraries(evaluate_offline ${PROJECT_NAME}_ros CLI11::CLI11)
+
 add_executable(learner_node nodes/learner_node.cpp)
 target_compile_options(learner_node PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(learner_node ${PROJECT_NAME}_ros)
@@ -202,7 +207,7 @@ target_link_libraries(policy_latency_benchmark ${PROJECT_NAME}_deploy
   ${PROJECT_NAME}_safety CLI11::CLI11)
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_benchmark
-    distributed_benchmark train learner_node bag_conversion_benchmark ${PROJECT_NAME}_safety
+    distributed_benchmark train evaluate_offline learner_node bag_conversion_benchmark ${PROJECT_NAME}_safety
     ${PROJECT_NAME}_deploy policy_node policy_latency_benchmark jaco_driver_bridge
     ${PROJECT_NAME}_ros_params
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

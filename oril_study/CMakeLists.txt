@@ -86,4 +86,9 @@ if(CATKIN_ENABLE_TESTING)
   # the suite's default (scripts/run_tests.py kills a test at its limit).
   set_tests_properties(_ctest_oril_study_rostest_test_closed_loop_learning.test
     PROPERTIES TIMEOUT 1800)
+  # BC_pos from camera + joints against the image blanked: about 5 minutes
+  # idle (the camera agent's 1500 updates).
+  add_rostest(test/camera_learning.test)
+  set_tests_properties(_ctest_oril_study_rostest_test_camera_learning.test
+    PROPERTIES TIMEOUT 1500)
 endif()

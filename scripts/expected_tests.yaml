@@ -52,10 +52,10 @@ result_files:
   oril_bringup/rosunit-record_sim.xml: 3
   oril_bringup/rosunit-record_sim_realtime.xml: 3
   oril_episodes/gtest-oril_episodes_report_test.xml: 9
-  oril_learning/gtest-oril_learning_core_test.xml: 139
+  oril_learning/gtest-oril_learning_core_test.xml: 141
   oril_learning/gtest-oril_learning_deploy_test.xml: 44
   oril_learning/gtest-oril_learning_distributed_test.xml: 17
-  oril_learning/gtest-oril_learning_ros_test.xml: 49
+  oril_learning/gtest-oril_learning_ros_test.xml: 50
   oril_learning/rostest-test_jaco_driver_bridge.xml: 1
   oril_learning/rostest-test_policy_node_lockstep.xml: 1
   oril_learning/rostest-test_policy_node_realtime.xml: 1
@@ -98,9 +98,11 @@ result_files:
   oril_sim_bridge/rosunit-slow_recorder.xml: 1
   oril_study/gtest-oril_study_inferred_actions_test.xml: 1
   oril_study/gtest-oril_study_scripted_evaluation_test.xml: 2
+  oril_study/rostest-test_camera_learning.xml: 1
   oril_study/rostest-test_closed_loop_learning.xml: 1
   oril_study/rostest-test_evaluation_matches_ros.xml: 1
   oril_study/rostest-test_study_report.xml: 3
+  oril_study/rosunit-camera_learning.xml: 2
   oril_study/rosunit-closed_loop_learning.xml: 3
   oril_study/rosunit-evaluation_matches_ros.xml: 3
   oril_study/rosunit-run_study_records.xml: 9

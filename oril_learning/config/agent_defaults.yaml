@@ -74,3 +74,5 @@ input_augmentation:      # policy and critic inputs (DrQ's random shift), each s
 
 auxiliary:               # losses on the image encoder, every agent alike
   final_state: 0.0       # weight of hindsight final-state prediction: the image features -> the normalised last state of the D_E episode a transition is in (for reach, the arm at the target); 0 = off
+  episode_contrast: 0.0  # weight of an InfoNCE loss: the image features of two random steps of one episode pick each other out among contrast_pairs episodes of D_E + D_U (what stays within an episode: where the objects are); 0 = off
+  contrast_pairs: 32     # episodes per update of episode_contrast (all of them when fewer)

@@ -15,6 +15,7 @@
 #include <memory>
 #include <sstream>
 
+#include "oril_learning/core/agents/offline_evaluation.h"
 #include "oril_learning/core/agents/policy.h"
 #include "oril_learning/core/data/dataset_config.h"
 #include "oril_learning/core/networks/networks.h"
@@ -210,6 +211,36 @@ TEST(FinalStateAuxiliary, OffByDefaultLearnsWhereTheDemonstrationEnds) {
     FAIL() << "a state dataset was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("auxiliary.final_state"),
+              std::string::npos);
+  }
+}
+
+// Each episode shows its square in one place: the episode contrast learns
+// to tell the episodes apart from the image, over D_E and D_U alike.
+TEST(EpisodeContrastAuxiliary, OffByDefaultLearnsToTellEpisodesApart) {
+  for (const std::string agent : {"BC_pos", "ORIL_P"}) {
+    AgentConfig config = TinyConfig(agent);
+    EXPECT_EQ(
+        MakeAgent(config, SquareTargetData())->Step().count("contrast_loss"),
+        0u)
+        << agent << ": off by default";
+    config.auxiliary.episode_contrast = 1.0;
+    config.auxiliary.contrast_pairs = 64;  // more than the 8 episodes
+    auto learner = MakeAgent(config, SquareTargetData());
+    const double first = learner->Step().at("contrast_loss");
+    // Chance: log(8) for 8 episodes, whatever contrast_pairs asks.
+    EXPECT_NEAR(first, std::log(8.0), 0.5) << agent;
+    double last = first;
+    for (int i = 0; i < 150; ++i) last = learner->Step().at("contrast_loss");
+    EXPECT_LT(last, 0.5 * first) << agent;
+  }
+  AgentConfig state_only = TinyConfig("BC_pos");
+  state_only.auxiliary.episode_contrast = 1.0;
+  try {
+    MakeAgent(state_only, PointData());
+    FAIL() << "a state dataset was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("auxiliary.episode_contrast"),
               std::string::npos);
   }
 }
@@ -563,6 +594,53 @@ TEST(PolicyArtifact, LoadsAndActsWithinLimits) {
   bad = observation;
   bad.vectors["proprio"][0] = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THROW(policy.Act(bad, true), std::invalid_argument);
+  std::filesystem::remove_all(dir);
+}
+
+// The offline action error is Act's action against the recorded one on
+// every step, in units of the policy's action std; another dataset's
+// observation is refused, naming both.
+TEST(OfflineEvaluation, ActionErrorIsActsErrorOnEveryStep) {
+  const auto dataset = PixelData();
+  auto agent = MakeAgent(TinyConfig("BC_pos"), dataset);
+  for (int i = 0; i < 2; ++i) agent->Step();
+  const std::string dir = TempDir("offline_evaluation");
+  agent->ExportPolicy(dir);
+  Policy policy(dir, "cpu", 1);
+  const ActionErrorReport report =
+      EvaluateActionError(policy, *dataset, true, /*batch_size=*/5);
+  ASSERT_EQ(report.episodes.size(), dataset->episodes().size());
+  EXPECT_EQ(report.steps, dataset->num_steps());
+  const EpisodeInfo& episode = dataset->episodes()[1];
+  double squared = 0.0;
+  for (int64_t t = episode.begin; t < episode.begin + episode.length; ++t) {
+    const ObservationBatch one = dataset->Observations(at::tensor({t}));
+    StepObservation observation;
+    observation.vectors["proprio"] =
+        std::vector<float>(one.state.data_ptr<float>(),
+                           one.state.data_ptr<float>() + one.state.numel());
+    observation.image =
+        std::vector<uint8_t>(one.image.data_ptr<uint8_t>(),
+                             one.image.data_ptr<uint8_t>() + one.image.numel());
+    const std::vector<float> action = policy.Act(observation, true);
+    for (size_t k = 0; k < action.size(); ++k) {
+      const double error =
+          (action[k] - dataset->actions()[t][k].item<float>()) /
+          policy.spec().action_std[k];
+      squared += error * error;
+    }
+  }
+  EXPECT_EQ(report.episodes[1].id, episode.id);
+  EXPECT_EQ(report.episodes[1].steps, episode.length);
+  EXPECT_NEAR(report.episodes[1].mean_squared_error,
+              squared / (episode.length * dataset->action_size()), 1e-4);
+  try {
+    EvaluateActionError(policy, *PointData());
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_TRUE(Mentions(error, "is not the policy's")) << error.what();
+    EXPECT_TRUE(Mentions(error, "image 16x16")) << error.what();
+  }
   std::filesystem::remove_all(dir);
 }
 

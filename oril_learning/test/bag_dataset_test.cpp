@@ -137,6 +137,25 @@ TEST_F(BagDatasetTest, CameraAtHalfTheControlRateKeepsEveryStep) {
   EXPECT_NEAR(mapped.episodes[1].ages[1].max, 0.0, 1e-6);
 }
 
+// Evaluating a policy on recorded episodes (evaluate_offline) needs some
+// episodes, not both kinds: demonstrations alone load for evaluation and
+// are refused for training, naming the key to check.
+TEST_F(BagDatasetTest, DemonstrationsAloneLoadForEvaluationNotForTraining) {
+  WriteBag(Bag("demo_0"), {});
+  DatasetConfig config = Config(dir_);
+  config.unlabeled.bags.clear();
+  const CachedDataset data =
+      LoadBagDataset(config, Log(), DatasetPurpose::kEvaluation);
+  ASSERT_EQ(data.episodes.size(), 1u);
+  EXPECT_EQ(data.episodes[0].label, EpisodeLabel::kDemonstration);
+  try {
+    LoadBagDataset(config, Log());
+    FAIL() << "training without unlabeled episodes was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_TRUE(Has(error.what(), "unlabeled.bags")) << error.what();
+  }
+}
+
 // A camera recorded compressed (image_raw/compressed, as most labs record
 // it) converts like its raw twin: png exactly, jpeg at quality 90 within a
 // small error after the same resize (measured: printed).

@@ -415,10 +415,10 @@ CachedDataset ConvertIntoCache(const DatasetConfig& config,
   return std::move(*cached);
 }
 
-// Refuses a dataset without demonstrations or without unlabeled episodes,
-// and says where its actions come from.
+// Refuses a dataset without demonstrations or without unlabeled episodes
+// (for evaluation: without episodes), and says where its actions come from.
 CachedDataset CheckedDataset(const DatasetConfig& config, CachedDataset dataset,
-                             const LogFunction& log) {
+                             const LogFunction& log, DatasetPurpose purpose) {
   int64_t demos = 0, others = 0;
   for (const EpisodeRecord& e : dataset.episodes) {
     (e.label == EpisodeLabel::kDemonstration ? demos : others)++;
@@ -426,12 +426,17 @@ CachedDataset CheckedDataset(const DatasetConfig& config, CachedDataset dataset,
   for (const SkippedBag& s : dataset.skipped) {
     log("dataset: skipped bag '" + s.bag + "': " + s.reason);
   }
-  if (demos == 0) {
+  if (purpose == DatasetPurpose::kEvaluation && demos + others == 0) {
+    throw std::invalid_argument(
+        "dataset: no episode (check 'demonstrations.bags', 'unlabeled.bags', "
+        "their '.sources' and '.labels')");
+  }
+  if (purpose == DatasetPurpose::kTraining && demos == 0) {
     throw std::invalid_argument(
         "dataset: no demonstration episode (check "
         "'demonstrations.bags', '.sources' and '.labels')");
   }
-  if (others == 0) {
+  if (purpose == DatasetPurpose::kTraining && others == 0) {
     throw std::invalid_argument(
         "dataset: no unlabeled episode (check "
         "'unlabeled.bags', '.sources' and '.labels')");
@@ -461,7 +466,7 @@ CachedDataset CheckedDataset(const DatasetConfig& config, CachedDataset dataset,
 }  // namespace
 
 CachedDataset LoadBagDataset(const DatasetConfig& config,
-                             const LogFunction& log) {
+                             const LogFunction& log, DatasetPurpose purpose) {
   const DatasetBags bags = ResolveDatasetBags(config);
   const CacheAddress cache{
       DefaultCacheDir(config, bags.demonstrations),
@@ -471,10 +476,10 @@ CachedDataset LoadBagDataset(const DatasetConfig& config,
     log("dataset: mapped cache " + mapped->path + " (" +
         std::to_string(mapped->dataset.num_steps()) + " steps, " +
         std::to_string(mapped->episodes.size()) + " episodes)");
-    return CheckedDataset(config, std::move(*mapped), log);
+    return CheckedDataset(config, std::move(*mapped), log, purpose);
   }
-  return CheckedDataset(config, ConvertIntoCache(config, bags, cache, log),
-                        log);
+  return CheckedDataset(config, ConvertIntoCache(config, bags, cache, log), log,
+                        purpose);
 }
 
 }  // namespace oril_learning

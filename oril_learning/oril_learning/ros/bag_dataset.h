@@ -28,12 +28,18 @@ std::string DatasetCacheKey(const DatasetConfig& config,
 
 using LogFunction = std::function<void(const std::string&)>;
 
+// Training needs both demonstrations and unlabeled episodes; evaluating a
+// policy on recorded episodes (evaluate_offline) needs only some episodes.
+enum class DatasetPurpose { kTraining, kEvaluation };
+
 // Loads (from cache) or converts the dataset. Throws std::invalid_argument /
 // std::runtime_error before any training when the config matches no bag,
-// when `strict` and a bag fails, or when no demonstration or no unlabeled
-// episode remains. Progress and every skipped bag go to `log`.
-CachedDataset LoadBagDataset(const DatasetConfig& config,
-                             const LogFunction& log);
+// when `strict` and a bag fails, or when no episode remains (for training:
+// no demonstration or no unlabeled episode). Progress and every skipped bag
+// go to `log`.
+CachedDataset LoadBagDataset(
+    const DatasetConfig& config, const LogFunction& log,
+    DatasetPurpose purpose = DatasetPurpose::kTraining);
 
 }  // namespace oril_learning
 

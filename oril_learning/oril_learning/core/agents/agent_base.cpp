@@ -25,6 +25,10 @@ namespace {
 
 using nlohmann::json;
 constexpr int kCheckpointFormatVersion = 1;
+// auxiliary.episode_contrast: the projection's width and the softmax
+// temperature of the cosine similarities (SimCLR's 0.1).
+constexpr int64_t kContrastProjection = 32;
+constexpr double kContrastTemperature = 0.1;
 
 std::vector<float> ToVector(const at::Tensor& tensor) {
   const at::Tensor host = tensor.to(at::kCPU).to(at::kFloat).contiguous();
@@ -112,6 +116,64 @@ AgentBase::AgentBase(const AgentConfig& config,
     final_state_head_->to(device_);
     RegisterModule("final_state_head", final_state_head_.get());
   }
+  if (config.auxiliary.episode_contrast > 0.0) {
+    if (!dataset_->spec().has_image()) {
+      throw std::invalid_argument(
+          "auxiliary.episode_contrast compares images, and the dataset has "
+          "none (set it to 0)");
+    }
+    std::vector<int64_t> episodes;
+    for (const EpisodeInfo& e : dataset_->episodes()) {
+      if (e.length < 2) continue;
+      episodes.push_back(e.begin);
+      episodes.push_back(e.length);
+    }
+    if (episodes.size() < 4) {
+      throw std::invalid_argument(
+          "auxiliary.episode_contrast needs at least 2 episodes of 2 or more "
+          "steps");
+    }
+    contrast_episodes_ =
+        at::tensor(episodes, at::kLong)
+            .view({static_cast<int64_t>(episodes.size() / 2), 2});
+    contrast_head_ =
+        torch::nn::Linear(config.network.image_embedding, kContrastProjection);
+    contrast_head_->to(device_);
+    RegisterModule("episode_contrast_head", contrast_head_.get());
+  }
+}
+
+at::Tensor AgentBase::EpisodeContrastLoss() {
+  if (!contrast_head_) return {};
+  const int64_t pairs =
+      std::min(config_.auxiliary.contrast_pairs, contrast_episodes_.size(0));
+  const at::Tensor picked = contrast_episodes_.index_select(
+      0, at::randperm(contrast_episodes_.size(0), host_generator_, at::kLong)
+             .narrow(0, 0, pairs));
+  const at::Tensor begin = picked.select(1, 0), length = picked.select(1, 1);
+  // Two steps of each episode, drawn apart (uniform over the episode).
+  const auto draw = [&] {
+    return begin + (at::rand({pairs}, host_generator_, at::kDouble) *
+                    length.to(at::kDouble))
+                       .floor()
+                       .to(at::kLong)
+                       .clamp_max(length - 1);
+  };
+  const at::Tensor steps = at::cat({draw(), draw()});
+  const NetworkInput input =
+      AugmentInput(Prepare(dataset_->Observations(steps)));
+  const at::Tensor projected =
+      contrast_head_->forward(encoder_->ImageFeatures(input.image));
+  const at::Tensor z =
+      projected / projected.norm(2, {1}, /*keepdim=*/true).clamp_min(1e-8);
+  const at::Tensor logits =
+      at::matmul(z.narrow(0, 0, pairs), z.narrow(0, pairs, pairs).t()) /
+      kContrastTemperature;
+  const at::Tensor labels =
+      at::arange(pairs, logits.options().dtype(at::kLong));
+  return (at::cross_entropy_loss(logits, labels) +
+          at::cross_entropy_loss(logits.t(), labels)) *
+         (0.5 * config_.auxiliary.episode_contrast);
 }
 
 at::Tensor AgentBase::FinalStateLoss(const at::Tensor& features,
@@ -131,8 +193,20 @@ at::Tensor AgentBase::FinalStateLoss(const at::Tensor& features,
 }
 
 std::vector<at::Tensor> AgentBase::AuxiliaryParameters() const {
-  if (!final_state_head_) return {};
-  return final_state_head_->parameters();
+  std::vector<at::Tensor> parameters;
+  for (const auto* head : {&final_state_head_, &contrast_head_}) {
+    if (!*head) continue;
+    for (const at::Tensor& p : (*head)->parameters()) parameters.push_back(p);
+  }
+  return parameters;
+}
+
+double AgentBase::AuxiliaryFlopsPerStep() const {
+  if (!contrast_head_) return 0.0;
+  const double images =
+      2.0 * static_cast<double>(std::min(config_.auxiliary.contrast_pairs,
+                                         contrast_episodes_.size(0)));
+  return 3.0 * images * encoder_->ImageFlops();
 }
 
 void AgentBase::BroadcastInitialState() {

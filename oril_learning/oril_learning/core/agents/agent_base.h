@@ -66,8 +66,13 @@ class AgentBase : public Agent {
   // the batch's D_E transitions. Undefined when off.
   at::Tensor FinalStateLoss(const at::Tensor& features,
                             const TransitionBatch& batch);
+  // auxiliary.episode_contrast: the weighted InfoNCE loss of its own
+  // sample of episode pairs (config.h); undefined when off.
+  at::Tensor EpisodeContrastLoss();
   // The auxiliary heads' parameters (to step with the encoder's).
   std::vector<at::Tensor> AuxiliaryParameters() const;
+  // Forward + backward FLOPs of the auxiliary losses' own inputs per update.
+  double AuxiliaryFlopsPerStep() const;
 
   // Checks sizes of observations handed in from outside.
   void CheckObservations(const ObservationBatch& observations) const;
@@ -95,6 +100,8 @@ class AgentBase : public Agent {
   ObservationEncoder encoder_{nullptr};
   PolicyNet policy_{nullptr};
   torch::nn::Linear final_state_head_{nullptr};  // auxiliary.final_state
+  torch::nn::Linear contrast_head_{nullptr};     // auxiliary.episode_contrast
+  at::Tensor contrast_episodes_;  // [E, 2] int64 begin, length (>= 2 steps)
 
  private:
   std::string Signature() const;

@@ -64,6 +64,12 @@ class BcAgent : public AgentBase {
       CheckFinite(metrics["final_state_loss"], "final-state loss");
       loss = loss + final_state;
     }
+    const at::Tensor contrast = EpisodeContrastLoss();
+    if (contrast.defined()) {
+      metrics["contrast_loss"] = contrast.item<double>();
+      CheckFinite(metrics["contrast_loss"], "episode-contrast loss");
+      loss = loss + contrast;
+    }
     optimizer_->ClearGradients();
     loss.backward();
     SyncGradients(optimizer_->param_groups()[0].params());
@@ -73,7 +79,8 @@ class BcAgent : public AgentBase {
 
   double FlopsPerStep() const override {
     return 3.0 * static_cast<double>(config_.bc.batch_size) *
-           (encoder_->ForwardFlops() + policy_->ForwardFlops());
+               (encoder_->ForwardFlops() + policy_->ForwardFlops()) +
+           AuxiliaryFlopsPerStep();
   }
 
  private:

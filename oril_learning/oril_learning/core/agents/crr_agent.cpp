@@ -321,7 +321,7 @@ class CrrAgent : public AgentBase {
         flops += batch * crr.n_step * reward_->ForwardFlops();
       }
     }
-    return flops;
+    return flops + AuxiliaryFlopsPerStep();
   }
 
  private:
@@ -524,6 +524,13 @@ class CrrAgent : public AgentBase {
       CheckFinite(final_state_value, "final-state loss");
       loss = loss + final_state;
     }
+    const at::Tensor contrast = EpisodeContrastLoss();
+    double contrast_value = 0.0;
+    if (contrast.defined()) {
+      contrast_value = contrast.item<double>();
+      CheckFinite(contrast_value, "episode-contrast loss");
+      loss = loss + contrast;
+    }
     critic_optimizer_->ClearGradients();
     policy_optimizer_->ClearGradients();
     loss.backward();
@@ -536,6 +543,7 @@ class CrrAgent : public AgentBase {
     metrics["critic_loss"] = critic_value;
     metrics["policy_loss"] = policy_value;
     if (final_state.defined()) metrics["final_state_loss"] = final_state_value;
+    if (contrast.defined()) metrics["contrast_loss"] = contrast_value;
     metrics["q_mean"] = q_values.mean().item<double>();
     metrics["advantage_mean"] = advantages.mean().item<double>();
     metrics["weight_mean"] = weights.mean().item<double>();

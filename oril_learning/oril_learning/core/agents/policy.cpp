@@ -23,6 +23,15 @@ namespace {
 
 using nlohmann::json;
 
+std::string ShapeText(const at::Tensor& tensor) {
+  if (!tensor.defined()) return "(none)";
+  std::string text = "[";
+  for (int64_t d = 0; d < tensor.dim(); ++d) {
+    text += (d ? ", " : "") + std::to_string(tensor.size(d));
+  }
+  return text + "]";
+}
+
 json NetworkToJson(const NetworkConfig& network) {
   json j = json::object();
   ForEachNetworkField([&](const auto& field) {
@@ -321,6 +330,29 @@ std::vector<float> Policy::Act(const StepObservation& observation,
         at::tensor(at::ArrayRef<uint8_t>(observation.image), at::kByte)
             .view({1, spec.image_height, spec.image_width, 3});
   }
+  const at::Tensor action = ActBatch(batch, deterministic);
+  return std::vector<float>(action.data_ptr<float>(),
+                            action.data_ptr<float>() + action.numel());
+}
+
+at::Tensor Policy::ActBatch(const ObservationBatch& batch, bool deterministic) {
+  const ObservationSpec& spec = spec_.observation;
+  if (batch.state.dim() != 2 || batch.state.size(1) != spec.state_size()) {
+    throw std::invalid_argument("policy: state batch has shape " +
+                                ShapeText(batch.state) + ", expected [B, " +
+                                std::to_string(spec.state_size()) + "]");
+  }
+  if (spec.has_image() &&
+      (!batch.image.defined() || batch.image.dim() != 4 ||
+       batch.image.size(0) != batch.state.size(0) ||
+       batch.image.size(1) != spec.image_height ||
+       batch.image.size(2) != spec.image_width || batch.image.size(3) != 3)) {
+    throw std::invalid_argument("policy: image batch '" + spec.image_key +
+                                "' has shape " + ShapeText(batch.image) +
+                                ", expected [B, " +
+                                std::to_string(spec.image_height) + ", " +
+                                std::to_string(spec.image_width) + ", 3]");
+  }
   if (!batch.state.isfinite().all().item<bool>()) {
     throw std::invalid_argument("policy: observation has NaN or inf");
   }
@@ -335,10 +367,8 @@ std::vector<float> Policy::Act(const StepObservation& observation,
           ? GmmMean(mixture)
           : GmmMode(mixture);
   const at::Tensor action = at::max(
-      at::min(normalization_.DenormalizeAction(normalised)[0], high_), low_);
-  const at::Tensor host = action.to(at::kCPU).contiguous();
-  return std::vector<float>(host.data_ptr<float>(),
-                            host.data_ptr<float>() + host.numel());
+      at::min(normalization_.DenormalizeAction(normalised), high_), low_);
+  return action.to(at::kCPU).contiguous();
 }
 
 }  // namespace oril_learning

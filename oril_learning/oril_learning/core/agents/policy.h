@@ -68,6 +68,11 @@ class Policy {
   // sizes.
   std::vector<float> Act(const StepObservation& observation,
                          bool deterministic);
+  // Actions [B, A] on the CPU [action units] for a raw batch (the dataset's
+  // layout, state not normalised), as Act computes each. Throws
+  // std::invalid_argument on a state or image of the wrong size, or a
+  // non-finite state.
+  at::Tensor ActBatch(const ObservationBatch& batch, bool deterministic);
   const PolicySpec& spec() const { return spec_; }
 
  private:

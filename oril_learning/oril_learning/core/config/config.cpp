@@ -113,6 +113,8 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
   });
   keys.Section("auxiliary", [&](auto& auxiliary) {
     auxiliary.Key("final_state", config.auxiliary.final_state);
+    auxiliary.Key("episode_contrast", config.auxiliary.episode_contrast);
+    auxiliary.Key("contrast_pairs", config.auxiliary.contrast_pairs);
   });
 }
 
@@ -230,6 +232,10 @@ void ValidateAgentConfig(const AgentConfig& config) {
   Require(config.bc.batch_size >= 1, "bc.batch_size", ">= 1");
   RequireAugmentation(config.input_augmentation, "input_augmentation");
   Require(config.auxiliary.final_state >= 0.0, "auxiliary.final_state", ">= 0");
+  Require(config.auxiliary.episode_contrast >= 0.0,
+          "auxiliary.episode_contrast", ">= 0");
+  Require(config.auxiliary.contrast_pairs >= 2, "auxiliary.contrast_pairs",
+          ">= 2");
 }
 
 }  // namespace oril_learning

@@ -81,6 +81,15 @@ struct AuxiliaryConfig {
   // (where the arm ends up: for reach, at the target). Its weight beside
   // the agent's loss; 0 = off. Needs an image.
   double final_state = 0.0;
+  // Episode contrast (InfoNCE): the image features of two random steps of
+  // one episode must pick each other out among `contrast_pairs` episodes
+  // drawn from the whole dataset (D_E + D_U, no labels needed). What stays
+  // the same within an episode and differs between episodes is where the
+  // task's objects are, so the encoder learns to see them from every
+  // episode, not from the demonstrations alone. Its weight beside the
+  // agent's loss; 0 = off. Needs an image.
+  double episode_contrast = 0.0;
+  int64_t contrast_pairs = 32;  // episodes per update (fewer if fewer exist)
 };
 
 // Batch parts of Algorithm 1: B_E + B_U^1 + B_U^2.

@@ -172,6 +172,14 @@ torch::Tensor ObservationEncoderImpl::forward(const torch::Tensor& state,
   return parts.size() == 1 ? parts[0] : torch::cat(parts, 1);
 }
 
+torch::Tensor ObservationEncoderImpl::ImageFeatures(
+    const torch::Tensor& image) {
+  if (!cnn_) {
+    throw std::logic_error("ObservationEncoder::ImageFeatures: no image");
+  }
+  return cnn_->forward(image);
+}
+
 double ObservationEncoderImpl::ForwardFlops() const {
   double flops = 0.0;
   if (state_linear_) {

@@ -71,8 +71,13 @@ class ObservationEncoderImpl : public torch::nn::Module {
                          const NetworkConfig& config);
   // state: normalised [B, D]; image: float [B, 3, H, W] or undefined.
   torch::Tensor forward(const torch::Tensor& state, const torch::Tensor& image);
+  // The image part of forward's output alone: [B, image_embedding]. Needs
+  // an image in the spec.
+  torch::Tensor ImageFeatures(const torch::Tensor& image);
   int64_t output_size() const { return output_size_; }
   double ForwardFlops() const;
+  // The image part's share of ForwardFlops (0 without an image).
+  double ImageFlops() const { return cnn_ ? cnn_->ForwardFlops() : 0.0; }
 
  private:
   torch::nn::Linear state_linear_{nullptr};
