@@ -81,7 +81,7 @@ result_files:
   oril_recorder/rosunit-record_crash.xml: 10
   oril_recorder/rosunit-record_episodes.xml: 3
   oril_recorder/rosunit-slow_recorder.xml: 3
-  oril_sim_bridge/gtest-oril_sim_bridge_core_test.xml: 36
+  oril_sim_bridge/gtest-oril_sim_bridge_core_test.xml: 37
   oril_sim_bridge/gtest-oril_sim_bridge_render_test.xml: 4
   oril_sim_bridge/gtest-oril_sim_bridge_urdf_test.xml: 3
   oril_sim_bridge/rostest-test_arm_tf.xml: 1

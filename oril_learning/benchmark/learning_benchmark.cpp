@@ -1,6 +1,8 @@
 // Prints update steps/s of every agent on synthetic data, for a 40-d state
 // and for 64x64-pixel observations, with peak RSS and the achieved GFLOP/s
-// as a fraction of this machine's sgemm rate measured in the same run.
+// as a fraction of this machine's sgemm rate measured in the same run (and,
+// for pixels, of the image encoder's own forward + backward rate at the
+// update's batch and shapes: what the convolutions can do here).
 // With --config train.yaml: the real dataset of that training config instead,
 // each agent's update-only rate beside the rate of the real training loop
 // (training_loop_mode.h). Not a test: figures only.
@@ -19,6 +21,7 @@
 #include "../benchmark/synthetic_dataset.h"
 #include "../benchmark/training_loop_mode.h"
 #include "oril_learning/core/agents/agent.h"
+#include "oril_learning/core/networks/networks.h"
 #include "oril_learning/core/runtime/torch_runtime.h"
 
 namespace oril_learning {
@@ -66,6 +69,28 @@ double SgemmGflops() {
   const double flops =
       2.0 * kSgemmSize * kSgemmSize * kSgemmSize * kSgemmRepeats;
   return flops / Seconds(start) / 1e9;
+}
+
+// GFLOP/s of the image encoder alone, forward + backward on a batch of
+// `batch` 64x64 images in the layout training feeds it (ImageToFloat's
+// channels-last view of uint8 HxWx3): the rate its convolutions reach at
+// the shapes of an update, on the current thread setting.
+double EncoderGflops(const NetworkConfig& network, int64_t batch) {
+  constexpr int64_t kSide = 64;
+  constexpr int kRepeats = 5;
+  ImpalaCnn cnn(network.cnn_channels, kSide, kSide, network.image_embedding,
+                network.image_head);
+  const at::Tensor image =
+      ImageToFloat(at::randint(0, 256, {batch, kSide, kSide, 3}, at::kByte));
+  const auto pass = [&] {
+    cnn->zero_grad();
+    cnn->forward(image).sum().backward();
+  };
+  pass();  // warm up
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < kRepeats; ++i) pass();
+  return 3.0 * cnn->ForwardFlops() * static_cast<double>(batch) * kRepeats /
+         Seconds(start) / 1e9;
 }
 
 }  // namespace
@@ -151,10 +176,19 @@ int main(int argc, char** argv) {
     std::printf("sgemm %ldx%ldx%ld on %d BLAS thread(s): %.1f GFLOP/s\n",
                 kSgemmSize, kSgemmSize, kSgemmSize, sgemm_runtime.blas_threads,
                 sgemm);
+    double encoder = 0.0;
+    for (const std::string& input : inputs) {
+      if (input != "pixels") continue;
+      encoder = EncoderGflops(NetworkPreset(preset, "--preset"), 96);
+      std::printf(
+          "image encoder forward + backward, batch 96 at 64x64: %.1f GFLOP/s "
+          "(%%conv below)\n",
+          encoder);
+    }
     const std::vector<bool> cache_settings = BlockCacheSettings(block_cache);
-    std::printf("%-7s %-7s %5s %9s %10s %8s %8s %12s %9s\n", "input", "agent",
-                "cache", "steps/s", "GFLOP/step", "GFLOP/s", "%sgemm",
-                "faults/step", "RSS MiB");
+    std::printf("%-7s %-7s %5s %9s %10s %8s %8s %7s %12s %9s\n", "input",
+                "agent", "cache", "steps/s", "GFLOP/step", "GFLOP/s", "%sgemm",
+                "%conv", "faults/step", "RSS MiB");
     for (const std::string& input : inputs) {
       const bool pixels = input == "pixels";
       if (!pixels && input != "state") {
@@ -183,10 +217,16 @@ int main(int argc, char** argv) {
           const double faults =
               static_cast<double>(PageFaults() - faults_before) / steps;
           const double gflop = agent->FlopsPerStep() / 1e9;
-          std::printf("%-7s %-7s %5s %9.2f %10.3f %8.2f %7.1f%% %12.0f %9.0f\n",
-                      input.c_str(), agent->name().c_str(),
-                      cache ? "on" : "off", rate, gflop, gflop * rate,
-                      100.0 * gflop * rate / sgemm, faults, PeakRssMiB());
+          const std::string conv =
+              pixels ? std::to_string(static_cast<int>(
+                           100.0 * gflop * rate / encoder + 0.5)) +
+                           "%"
+                     : "-";
+          std::printf(
+              "%-7s %-7s %5s %9.2f %10.3f %8.2f %7.1f%% %7s %12.0f %9.0f\n",
+              input.c_str(), agent->name().c_str(), cache ? "on" : "off", rate,
+              gflop, gflop * rate, 100.0 * gflop * rate / sgemm, conv.c_str(),
+              faults, PeakRssMiB());
           if (!cache) rate_without_cache = rate;
           if (cache && rate_without_cache > 0.0) {
             std::printf("%-7s %-7s block cache on / off: %.2fx\n",

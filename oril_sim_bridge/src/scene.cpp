@@ -213,9 +213,16 @@ std::string BuildSceneXml(Task task, const SceneOptions& options) {
       << "\" integrator=\"Euler\" cone=\"elliptic\"/>\n";
   xml << "<visual><global offwidth=\"" << options.image_width
       << "\" offheight=\"" << options.image_height << "\"/>";
-  if (options.fast_render)
-    xml << "<quality shadowsize=\"0\" offsamples=\"0\" numslices=\"12\" "
-           "numstacks=\"6\" numquads=\"1\"/>";
+  if (options.shadow_size < 0) {
+    throw std::invalid_argument("shadow_size must be >= 0 [px]");
+  }
+  if (options.fast_render) {
+    xml << "<quality shadowsize=\"" << options.shadow_size
+        << "\" offsamples=\"0\" numslices=\"12\" numstacks=\"6\" "
+           "numquads=\"1\"/>";
+  } else if (options.shadow_size > 0) {
+    xml << "<quality shadowsize=\"" << options.shadow_size << "\"/>";
+  }
   xml << "<headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.5 0.5 0.5\"/>";
   xml << "</visual>\n";
   xml << R"(<default>
@@ -234,9 +241,12 @@ std::string BuildSceneXml(Task task, const SceneOptions& options) {
   <default class="fixture"><geom rgba="0.3 0.55 0.8 1"/></default>
 </default>
 <worldbody>
-  <light directional="true" pos="0.4 0.4 2" dir="-0.2 -0.2 -1" diffuse="0.5 0.5 0.5" castshadow="false"/>
-  <geom name="table" type="plane" size="1.5 1.5 1.5" rgba="0.72 0.72 0.7 1"/>
 )";
+  xml << "  <light directional=\"true\" pos=\"0.4 0.4 2\" dir=\"-0.2 -0.2 -1\" "
+         "diffuse=\"0.5 0.5 0.5\" castshadow=\""
+      << (options.shadow_size > 0 ? "true" : "false") << "\"/>\n";
+  xml << "  <geom name=\"table\" type=\"plane\" size=\"1.5 1.5 1.5\" "
+         "rgba=\"0.72 0.72 0.7 1\"/>\n";
   const bool aimed = std::isfinite(options.camera_target_x) &&
                      std::isfinite(options.camera_target_y) &&
                      std::isfinite(options.camera_target_z);

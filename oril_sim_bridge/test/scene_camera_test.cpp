@@ -1,5 +1,5 @@
 // The camera "front" of the scene: its default view, and a view aimed at a
-// point with a narrower field (SceneOptions camera_*).
+// point with a narrower field (SceneOptions camera_*); its light's shadows.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -55,6 +55,28 @@ TEST(SceneCamera, AnAimedNarrowViewCompilesAndPointsThere) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(look[i], to[i] / n, 1e-6) << i;
   mj_deleteData(d);
   options.camera_fovy = 0.0;
+  EXPECT_THROW(BuildSceneXml(Task::kReach, options), std::invalid_argument);
+}
+
+// Shadows are off by default (the scene as before); shadow_size turns on the
+// light's shadow and sizes its map.
+TEST(SceneShadows, OffByDefaultOnWithAShadowMapSize) {
+  const std::string plain = BuildSceneXml(Task::kReach);
+  EXPECT_NE(plain.find("castshadow=\"false\""), std::string::npos);
+  EXPECT_NE(plain.find("shadowsize=\"0\""), std::string::npos);
+  SceneOptions options;
+  options.shadow_size = 512;
+  for (const bool fast : {true, false}) {
+    options.fast_render = fast;
+    const std::string xml = BuildSceneXml(Task::kReach, options);
+    EXPECT_NE(xml.find("castshadow=\"true\""), std::string::npos) << fast;
+    EXPECT_NE(xml.find("shadowsize=\"512\""), std::string::npos) << fast;
+    MujocoModel model = MujocoModel::FromXmlString(xml);
+    EXPECT_EQ(model.model()->vis.quality.shadowsize, 512);
+    ASSERT_EQ(model.model()->nlight, 1);
+    EXPECT_EQ(model.model()->light_castshadow[0], 1);
+  }
+  options.shadow_size = -1;
   EXPECT_THROW(BuildSceneXml(Task::kReach, options), std::invalid_argument);
 }
 

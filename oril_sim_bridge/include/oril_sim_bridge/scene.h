@@ -62,6 +62,10 @@ struct SceneOptions {
   double camera_target_x = std::numeric_limits<double>::quiet_NaN();
   double camera_target_y = std::numeric_limits<double>::quiet_NaN();
   double camera_target_z = std::numeric_limits<double>::quiet_NaN();
+  // Shadows of the scene's light [px of its shadow map]; 0 = none. A
+  // floating reach target's depth along the camera's view is invisible
+  // without its shadow on the basket floor (results/camera_levers/).
+  int shadow_size = 0;
 };
 
 // The camera's MJCF "xyaxes" (its x axis right, y axis up) looking from

@@ -53,6 +53,7 @@ void VisitSimKeys(SimOptions& o, Visit&& visit) {
   visit("camera_target_x", o.scene.camera_target_x);
   visit("camera_target_y", o.scene.camera_target_y);
   visit("camera_target_z", o.scene.camera_target_z);
+  visit("shadow_size", o.scene.shadow_size);
 }
 
 // What a scripted agent may read: the joint state and the task objects.
