@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
     std::cout << std::fixed << std::setprecision(4) << policy_dir << " ("
               << policy.spec().agent << ", " << policy.spec().step
               << " updates) on " << report.episodes.size() << " episodes, "
-              << report.steps << " steps: action error " << std::setw(0)
+              << report.steps << " steps: action error "
               << report.mean_squared_error << " (mean squared, in action std; "
               << (sampled ? "sampled" : "deterministic") << ")";
     if (bags.empty()) {

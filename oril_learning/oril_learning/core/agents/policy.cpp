@@ -23,13 +23,9 @@ namespace {
 
 using nlohmann::json;
 
+// "[B, H, W, 3]" as ATen prints sizes, "(none)" for an undefined tensor.
 std::string ShapeText(const at::Tensor& tensor) {
-  if (!tensor.defined()) return "(none)";
-  std::string text = "[";
-  for (int64_t d = 0; d < tensor.dim(); ++d) {
-    text += (d ? ", " : "") + std::to_string(tensor.size(d));
-  }
-  return text + "]";
+  return tensor.defined() ? c10::str(tensor.sizes()) : "(none)";
 }
 
 json NetworkToJson(const NetworkConfig& network) {
