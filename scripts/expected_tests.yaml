@@ -42,7 +42,7 @@ result_files:
   oril_bringup/rostest-test_record_sim.xml: 1
   oril_bringup/rostest-test_record_sim_realtime.xml: 1
   oril_bringup/rosunit-compressed_camera.xml: 3
-  oril_bringup/rosunit-dataset_inputs.xml: 2
+  oril_bringup/rosunit-dataset_inputs.xml: 3
   oril_bringup/rosunit-demo_pipeline.xml: 8
   oril_bringup/rosunit-deploy_jaco_config.xml: 5
   oril_bringup/rosunit-message_roundtrip.xml: 4
@@ -52,8 +52,8 @@ result_files:
   oril_bringup/rosunit-record_sim.xml: 3
   oril_bringup/rosunit-record_sim_realtime.xml: 3
   oril_episodes/gtest-oril_episodes_report_test.xml: 9
-  oril_learning/gtest-oril_learning_core_test.xml: 141
-  oril_learning/gtest-oril_learning_deploy_test.xml: 44
+  oril_learning/gtest-oril_learning_core_test.xml: 142
+  oril_learning/gtest-oril_learning_deploy_test.xml: 45
   oril_learning/gtest-oril_learning_distributed_test.xml: 17
   oril_learning/gtest-oril_learning_ros_test.xml: 50
   oril_learning/rostest-test_jaco_driver_bridge.xml: 1
@@ -81,7 +81,7 @@ result_files:
   oril_recorder/rosunit-record_crash.xml: 10
   oril_recorder/rosunit-record_episodes.xml: 3
   oril_recorder/rosunit-slow_recorder.xml: 3
-  oril_sim_bridge/gtest-oril_sim_bridge_core_test.xml: 37
+  oril_sim_bridge/gtest-oril_sim_bridge_core_test.xml: 39
   oril_sim_bridge/gtest-oril_sim_bridge_render_test.xml: 4
   oril_sim_bridge/gtest-oril_sim_bridge_urdf_test.xml: 3
   oril_sim_bridge/rostest-test_arm_tf.xml: 1

@@ -13,6 +13,7 @@
   <arg name="episode_length" default="150" doc="Control steps per episode (0.05 s each)."/>
   <arg name="topics" default="[joint_states, object_poses, command, task_status, /tf, /tf_static]" doc="Recorded topics; the demo learns from state, so no camera by default."/>
   <arg name="report_dir" default="" doc="Optional evaluation report of the generated episodes (ground truth per source)."/>
+  <arg name="side_camera" default="false" doc="true: the simulator adds its second camera (side_camera/image_raw, for two-camera datasets such as dataset_sim_two_cameras.yaml); false: bridge_config decides (none by default)."/>
   <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
   <arg name="output" default="screen" doc="where node output goes: screen | log"/>
 
@@ -29,6 +30,7 @@
     <arg name="base_seed" value="$(arg base_seed)"/>
     <arg name="episode_length" value="$(arg episode_length)"/>
     <arg name="runner_config" value="$(arg runner_config)"/>
+    <arg name="side_camera" value="$(arg side_camera)"/>
   </include>
   <!-- After the include: these override the runner's preset. -->
   <!-- No START before the recorder listens on every recorded topic and the

@@ -19,6 +19,7 @@
   <arg name="deterministic" default="true" doc="Mode of the most likely mixture component (false: sample actions)."/>
   <arg name="episode_timeout" default="120" doc="Give up on an episode after this long [s, wall]."/>
   <arg name="bridge_config" default="$(find oril_bringup)/config/sim.yaml" doc="simulator parameters (YAML)"/>
+  <arg name="side_camera" default="false" doc="true: the simulator adds its second camera (side_camera/image_raw, for two-camera datasets such as dataset_sim_two_cameras.yaml); false: bridge_config decides (none by default)."/>
   <arg name="runner_config" default="$(find oril_bringup)/config/evaluate.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
   <arg name="output" default="screen" doc="where node output goes: screen | log"/>
   <arg name="wait_for_recorder" default="" doc="A recorder node (e.g. `rosbag record __name:=eval_recorder ...`) the runner waits for before the first START, so that every step of the evaluation is recorded; empty = none."/>
@@ -35,6 +36,7 @@
     <arg name="base_seed" value="$(arg base_seed)"/>
     <arg name="episode_length" value="$(arg episode_length)"/>
     <arg name="bridge_config" value="$(arg bridge_config)"/>
+    <arg name="side_camera" value="$(arg side_camera)"/>
     <arg name="runner_config" value="$(arg runner_config)"/>
     <arg name="wait_for_recorder" value="$(arg wait_for_recorder)"/>
   </include>

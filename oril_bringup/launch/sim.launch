@@ -20,6 +20,7 @@
   <arg name="base_seed" default="0" doc="episode i uses seed base_seed + i"/>
   <arg name="episode_length" default="400" doc="Control steps per episode (20 s at 20 Hz)."/>
   <arg name="bridge_config" default="$(find oril_bringup)/config/sim.yaml" doc="simulator parameters (YAML)"/>
+  <arg name="side_camera" default="false" doc="true: the simulator adds its second camera (side_camera/image_raw, for two-camera datasets such as dataset_sim_two_cameras.yaml); false: bridge_config decides (none by default)."/>
   <arg name="runner_config" default="$(find oril_bringup)/config/sim_runner.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
   <arg name="robot_state_publisher" default="false" doc="true: robot_state_publisher publishes the arm's frames from the URDF and joint_states (as on the real arm); false: the simulator publishes them, exact for every step at any rate."/>
   <arg name="rviz" default="false" doc="Start rviz showing the arm, the camera image and the object and goal frames (needs Debian's rviz and a display)."/>
@@ -36,6 +37,7 @@
     <arg name="base_seed" value="$(arg base_seed)"/>
     <arg name="episode_length" value="$(arg episode_length)"/>
     <arg name="bridge_config" value="$(arg bridge_config)"/>
+    <arg name="side_camera" value="$(arg side_camera)"/>
     <arg name="runner_config" value="$(arg runner_config)"/>
     <arg name="wait_for_recorder" value="$(arg wait_for_recorder)"/>
     <arg name="robot_state_publisher" value="$(arg robot_state_publisher)"/>

@@ -41,8 +41,10 @@ def privileged_inputs(path, topics, frames):
                              "test: check them and add them to "
                              "KNOWN_INPUTS" % (path, sorted(unknown)))
     found = []
+    image = observation.get("image") or {}
     named = [("proprio", (observation.get("proprio") or {}).get("topic")),
-             ("image", (observation.get("image") or {}).get("topic"))]
+             ("image", image.get("topic"))]
+    named += [("image", t) for t in image.get("more_topics") or []]
     named += [("vectors", v.get("topic"))
               for v in observation.get("vectors") or []]
     for kind, topic in named:
@@ -73,6 +75,7 @@ class DatasetInputs(unittest.TestCase):
             self.assertEqual(privileged_inputs(path, self.topics,
                                                self.frames), [], name)
         self.assertIn("dataset_sim_camera.yaml", checked)
+        self.assertIn("dataset_sim_two_cameras.yaml", checked)
         self.assertIn("dataset_real_jaco.yaml", checked)
 
     def test_the_check_finds_the_privileged_state_inputs(self):
@@ -84,6 +87,21 @@ class DatasetInputs(unittest.TestCase):
             "observation.transforms tool_in_object: frame object",
             "observation.transforms object_in_goal: frame goal",
             "observation.transforms object_in_goal: frame object"])
+
+    def test_the_check_reads_every_camera(self):
+        path = os.path.join(self.configs, "dataset_sim_two_cameras.yaml")
+        with open(path) as f:
+            config = yaml.safe_load(f)
+        config["observation"]["image"]["more_topics"] = ["object_poses"]
+        spoiled = os.path.join(os.environ.get("TMPDIR", "/tmp"),
+                               "dataset_spoiled_camera_%d.yaml" % os.getpid())
+        with open(spoiled, "w") as f:
+            yaml.safe_dump(config, f)
+        try:
+            found = privileged_inputs(spoiled, self.topics, self.frames)
+        finally:
+            os.remove(spoiled)
+        self.assertEqual(found, ["observation.image: topic object_poses"])
 
 
 if __name__ == "__main__":

@@ -171,20 +171,21 @@ class PolicyNode {
           kTfStaticTopic, kQueue,
           [&r](const tf2_msgs::TFMessage::ConstPtr& m) { r.OnTfStatic(*m); }));
     }
-    if (r.spec().observation.has_image()) {
+    const std::vector<std::string> cameras = config.image.topics();
+    for (size_t c = 0; c < cameras.size(); ++c) {
       // Raw sensor_msgs/Image or CompressedImage (jpeg, png: a camera's
       // image_raw/compressed), whichever the topic carries.
       Feed<topic_tools::ShapeShifter>(
-          config.image.topic, 2,
-          [&r](const topic_tools::ShapeShifter& m, const RunnerTime& t) {
+          cameras[c], 2,
+          [&r, c](const topic_tools::ShapeShifter& m, const RunnerTime& t) {
             if (m.getDataType() == "sensor_msgs/CompressedImage") {
-              return r.OnImage(*m.instantiate<sensor_msgs::CompressedImage>(),
-                               t);
+              return r.OnImage(
+                  c, *m.instantiate<sensor_msgs::CompressedImage>(), t);
             }
             if (m.getDataType() == "sensor_msgs/Image") {
-              return r.OnImage(*m.instantiate<sensor_msgs::Image>(), t);
+              return r.OnImage(c, *m.instantiate<sensor_msgs::Image>(), t);
             }
-            return r.OnWrongImageType(m.getDataType(), t);
+            return r.OnWrongImageType(c, m.getDataType(), t);
           });
     }
   }

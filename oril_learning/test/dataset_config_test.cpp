@@ -102,6 +102,38 @@ TEST(ParseDatasetConfig, UnknownKeyIsNamedWithItsPath) {
   EXPECT_NE(error.find("bad.yaml"), std::string::npos) << error;
 }
 
+TEST(ParseDatasetConfig, MoreCamerasWidenTheModelsImage) {
+  std::string yaml = kFull;
+  const std::string one = "image: {topic: camera/image_raw,";
+  yaml.replace(yaml.find(one), one.size(),
+               "image: {topic: camera/image_raw, more_topics: "
+               "[side_camera/image_raw],");
+  const DatasetConfig c = ParseDatasetConfig(yaml, "two.yaml");
+  EXPECT_EQ(
+      c.image.topics(),
+      (std::vector<std::string>{"camera/image_raw", "side_camera/image_raw"}));
+  EXPECT_EQ(c.image.tiled_width(), 64);
+  EXPECT_EQ(
+      ParseDatasetConfig(DatasetConfigToYaml(c), "written").image.topics(),
+      c.image.topics());
+  EXPECT_EQ(ParseDatasetConfig(kFull, "one.yaml").image.tiled_width(), 32);
+
+  std::string twice = kFull;
+  twice.replace(twice.find(one), one.size(),
+                "image: {topic: camera/image_raw, more_topics: "
+                "[camera/image_raw],");
+  std::string error = ErrorOf(twice);
+  EXPECT_NE(error.find("observation.image.more_topics[0]"), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("twice"), std::string::npos) << error;
+  std::string alone = kFull;
+  alone.replace(alone.find(one), one.size(),
+                "image: {more_topics: [side_camera/image_raw],");
+  error = ErrorOf(alone);
+  EXPECT_NE(error.find("needs observation.image.topic"), std::string::npos)
+      << error;
+}
+
 TEST(ParseDatasetConfig, LabelsSelectByKnownNamesOnly) {
   std::string yaml = kFull;
   yaml.replace(yaml.find("sources: [teleop]"), 17,

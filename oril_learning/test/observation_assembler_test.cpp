@@ -8,6 +8,8 @@
 #include <rosbag/view.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 
@@ -67,10 +69,12 @@ class ObservationAssemblerTest : public ::testing::Test {
         assembler->AddJointState(*m.instantiate<sensor_msgs::JointState>(),
                                  receipt);
       } else if (m.getTopic() == "/camera/image_raw") {
-        assembler->AddImage(*m.instantiate<sensor_msgs::Image>(), receipt);
+        assembler->AddImage(0, *m.instantiate<sensor_msgs::Image>(), receipt);
       } else if (m.getTopic() == "/camera/image_raw/compressed") {
         assembler->AddCompressedImage(
-            *m.instantiate<sensor_msgs::CompressedImage>(), receipt);
+            0, *m.instantiate<sensor_msgs::CompressedImage>(), receipt);
+      } else if (m.getTopic() == "/side_camera/image_raw") {
+        assembler->AddImage(1, *m.instantiate<sensor_msgs::Image>(), receipt);
       } else if (m.getTopic() == "/object_poses") {
         assembler->AddVector(0, *m.instantiate<geometry_msgs::PoseArray>(),
                              receipt);
@@ -160,6 +164,79 @@ TEST_F(ObservationAssemblerTest, HalfRateCameraGivesTheConvertersImages) {
   }
 }
 
+// Adds a second camera on /side_camera/image_raw: an rgb8 image of the
+// model's size at each control step but `skipped`, every pixel (k, 7, 9).
+void AppendSideCamera(const std::string& path, int width, int height,
+                      int skipped) {
+  rosbag::Bag bag(path, rosbag::bagmode::Append);
+  for (int k = 0; k < kSteps; ++k) {
+    if (k == skipped) continue;
+    sensor_msgs::Image image;
+    image.header.stamp = At(kStart + k * kControl);
+    image.encoding = "rgb8";
+    image.width = width;
+    image.height = height;
+    image.step = width * 3;
+    for (int p = 0; p < width * height; ++p) {
+      image.data.insert(image.data.end(), {static_cast<uint8_t>(k), 7, 9});
+    }
+    bag.write("/side_camera/image_raw", image.header.stamp, image);
+  }
+}
+
+// Two cameras: each step's image is the first camera's and the second's
+// side by side, row by row, in the converter and the live node alike; a
+// step without the second camera's image is missing, named by its topic.
+TEST_F(ObservationAssemblerTest, TwoCamerasSitSideBySide) {
+  constexpr int kSkipped = 6;
+  std::vector<int64_t> sizes;
+  const std::vector<ConvertedEpisode> one = ConvertBag(bag_, config_, &sizes);
+  AppendSideCamera(bag_, config_.image.width, config_.image.height, kSkipped);
+  config_.image.more_topics = {"side_camera/image_raw"};
+  config_.image.max_age = 0.01;  // the step's own images only
+  const std::vector<ConvertedEpisode> two = ConvertBag(bag_, config_, &sizes);
+  ASSERT_EQ(one.size(), 1u);
+  ASSERT_EQ(two.size(), 1u);
+  // The step without the side camera's image is dropped, and only it.
+  ASSERT_EQ(two[0].steps.size(), one[0].steps.size() - 1);
+  EXPECT_EQ(two[0].dropped_steps, one[0].dropped_steps + 1);
+  const ObservationSpec spec = SpecFor(config_, sizes);
+  EXPECT_EQ(spec.image_width, 2 * config_.image.width);
+  ObservationAssembler assembler(config_, spec, 1000);
+  Feed(&assembler);
+  const size_t row = static_cast<size_t>(config_.image.width) * 3;
+  size_t s = 0;
+  for (const ConvertedStep& step : two[0].steps) {
+    while (one[0].steps[s].stamp != step.stamp) ++s;
+    const std::vector<uint8_t>& front = one[0].steps[s].observation.image;
+    const std::vector<uint8_t>& tiled = step.observation.image;
+    ASSERT_EQ(tiled.size(), 2 * front.size());
+    const uint8_t k = static_cast<uint8_t>(
+        std::llround((step.stamp * 1e-9 - kStart) / kControl));
+    for (size_t y = 0; y < static_cast<size_t>(config_.image.height); ++y) {
+      ASSERT_TRUE(std::equal(front.begin() + y * row,
+                             front.begin() + (y + 1) * row,
+                             tiled.begin() + 2 * y * row))
+          << "row " << y;
+      for (size_t x = 0; x < row; x += 3) {
+        ASSERT_EQ(tiled[(2 * y + 1) * row + x], k) << "row " << y;
+        ASSERT_EQ(tiled[(2 * y + 1) * row + x + 2], 9) << "row " << y;
+      }
+    }
+    AssemblyFailure failure;
+    std::string detail;
+    const auto live = assembler.Assemble(step.stamp, &failure, &detail);
+    ASSERT_TRUE(live) << "step at " << step.stamp << ": " << detail;
+    EXPECT_EQ(live->observation.image, tiled);
+  }
+  AssemblyFailure failure;
+  std::string detail;
+  EXPECT_FALSE(assembler.Assemble(Ns(At(kStart + kSkipped * kControl)),
+                                  &failure, &detail));
+  EXPECT_EQ(failure, AssemblyFailure::kMissing);
+  EXPECT_NE(detail.find("side_camera/image_raw"), std::string::npos) << detail;
+}
+
 TEST_F(ObservationAssemblerTest, NothingWithinTheToleranceIsMissing) {
   std::vector<int64_t> sizes;
   ConvertBag(bag_, config_, &sizes);
@@ -211,7 +288,7 @@ TEST_F(ObservationAssemblerTest, UnconvertibleImageIsASpecMismatch) {
   image.width = image.height = 4;
   image.step = 8;
   image.data.resize(32);
-  EXPECT_THROW(assembler.AddImage(image, 0), SpecMismatch);
+  EXPECT_THROW(assembler.AddImage(0, image, 0), SpecMismatch);
 }
 
 TEST_F(ObservationAssemblerTest, NonFiniteJointStateFailsThatStepOnly) {

@@ -10,6 +10,7 @@
   <arg name="episode_length" default="400" doc="control steps per episode (0.05 s each)"/>
   <arg name="source" default="scripted/expert" doc="who acts: EpisodeEvent.source of the episodes (scripted/expert, policy/&lt;name&gt;)"/>
   <arg name="bridge_config" default="" doc="simulator parameters (YAML; empty = the node's defaults, which oril_bringup/config/sim.yaml lists)"/>
+  <arg name="side_camera" default="false" doc="true: the simulator adds its second camera (side_camera/image_raw, for two-camera datasets such as dataset_sim_two_cameras.yaml); false: bridge_config decides (none by default)."/>
   <arg name="runner_config" default="$(find oril_sim_bridge)/config/runner.yaml" doc="episode runner parameters (YAML: the mix of sources, delays)"/>
   <arg name="wait_for_recorder" default="" doc="The runner starts no episode before this recorder listens on every topic it records (empty = record nothing, start at once) and before the scripted agent's command reaches the bridge."/>
 
@@ -24,6 +25,7 @@
   </node>
   <node pkg="oril_sim_bridge" type="sim_bridge_node" name="sim_bridge" output="screen" required="true">
     <rosparam if="$(eval bridge_config != '')" command="load" file="$(arg bridge_config)"/>
+    <param if="$(arg side_camera)" name="side_camera" value="true"/>
     <param name="task" value="$(arg task)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="source" value="$(arg source)"/>

@@ -119,12 +119,32 @@ std::string FromMessages(Task task, int step,
   return "";
 }
 
+std::vector<CameraTopics> SceneCameras(bool side_camera) {
+  if (side_camera) return {kFrontCamera, kSideCamera};
+  return {kFrontCamera};
+}
+
+const CameraTopics* CameraOfImageTopic(const std::string& topic) {
+  const auto ends_with = [&topic](const std::string& name) {
+    return topic == name || (topic.size() > name.size() &&
+                             topic.compare(topic.size() - name.size() - 1,
+                                           std::string::npos, "/" + name) == 0);
+  };
+  for (const CameraTopics* camera : {&kFrontCamera, &kSideCamera}) {
+    if (ends_with(camera->image) || ends_with(camera->compressed)) {
+      return camera;
+    }
+  }
+  return nullptr;
+}
+
 sensor_msgs::Image ToImage(const std::vector<std::uint8_t>& rgb, int width,
                            int height, const ros::Time& stamp,
-                           const std::string& frame_prefix) {
+                           const std::string& frame_prefix,
+                           const std::string& frame) {
   sensor_msgs::Image msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = oril_msgs::RobotFrame(frame_prefix, kCameraFrame);
+  msg.header.frame_id = oril_msgs::RobotFrame(frame_prefix, frame);
   msg.width = width;
   msg.height = height;
   msg.encoding = "rgb8";
@@ -137,7 +157,7 @@ sensor_msgs::Image ToImage(const std::vector<std::uint8_t>& rgb, int width,
 sensor_msgs::CompressedImage ToCompressedImage(
     const std::vector<std::uint8_t>& rgb, int width, int height,
     const ros::Time& stamp, const std::string& format, int jpeg_quality,
-    const std::string& frame_prefix) {
+    const std::string& frame_prefix, const std::string& frame) {
   if (format != "jpeg" && format != "png") {
     throw std::invalid_argument(
         "compressed image format must be jpeg or "
@@ -150,7 +170,7 @@ sensor_msgs::CompressedImage ToCompressedImage(
   cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
   sensor_msgs::CompressedImage msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = oril_msgs::RobotFrame(frame_prefix, kCameraFrame);
+  msg.header.frame_id = oril_msgs::RobotFrame(frame_prefix, frame);
   // As image_transport's compressed plugin names it.
   msg.format = "rgb8; " + format + " compressed bgr8";
   const std::vector<int> params =
@@ -166,10 +186,11 @@ sensor_msgs::CompressedImage ToCompressedImage(
 
 sensor_msgs::CameraInfo ToCameraInfo(double fovy_deg, int width, int height,
                                      const ros::Time& stamp,
-                                     const std::string& frame_prefix) {
+                                     const std::string& frame_prefix,
+                                     const std::string& frame) {
   sensor_msgs::CameraInfo msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = oril_msgs::RobotFrame(frame_prefix, kCameraFrame);
+  msg.header.frame_id = oril_msgs::RobotFrame(frame_prefix, frame);
   msg.width = width;
   msg.height = height;
   msg.distortion_model = "plumb_bob";
@@ -252,15 +273,18 @@ std::vector<geometry_msgs::TransformStamped> StaticTransforms(
   }
   // MuJoCo cameras look along -z with y up; the optical frame looks along
   // +z with y down: flip y and z.
-  const int cam = mj_name2id(m, mjOBJ_CAMERA, "front");
-  Frame camera{kCameraFrame, {}, {}};
-  for (int i = 0; i < 3; ++i) camera.pos[i] = d->cam_xpos[3 * cam + i];
-  for (int r = 0; r < 3; ++r) {
-    camera.mat[3 * r + 0] = d->cam_xmat[9 * cam + 3 * r + 0];
-    camera.mat[3 * r + 1] = -d->cam_xmat[9 * cam + 3 * r + 1];
-    camera.mat[3 * r + 2] = -d->cam_xmat[9 * cam + 3 * r + 2];
+  for (const CameraTopics* topics : {&kFrontCamera, &kSideCamera}) {
+    const int cam = mj_name2id(m, mjOBJ_CAMERA, topics->camera);
+    if (cam < 0) continue;  // a scene without the side camera
+    Frame camera{topics->frame, {}, {}};
+    for (int i = 0; i < 3; ++i) camera.pos[i] = d->cam_xpos[3 * cam + i];
+    for (int r = 0; r < 3; ++r) {
+      camera.mat[3 * r + 0] = d->cam_xmat[9 * cam + 3 * r + 0];
+      camera.mat[3 * r + 1] = -d->cam_xmat[9 * cam + 3 * r + 1];
+      camera.mat[3 * r + 2] = -d->cam_xmat[9 * cam + 3 * r + 2];
+    }
+    out.push_back(Relative(world, camera, stamp));
   }
-  out.push_back(Relative(world, camera, stamp));
   out.push_back(Relative(world, BodyFrame(m, d, kBasketFrame), stamp));
   Prefix(frame_prefix, &out);
   return out;

@@ -259,6 +259,11 @@ std::string BuildSceneXml(Task task, const SceneOptions& options) {
                               options.camera_target_z})
                 : "0 1 0 -0.681 0 0.732")
       << "\" fovy=\"" << options.camera_fovy << "\"/>\n";
+  if (options.side_camera) {
+    xml << "  <camera name=\"side\" pos=\"0.45 0.45 0.28\" xyaxes=\""
+        << CameraAxes({0.45, 0.45, 0.28}, {0.45, 0.0, 0.1})
+        << "\" fovy=\"45\"/>\n";
+  }
   xml << kArm;
   xml << Format("<body name=\"basket\" pos=\"%g %g 0\">\n", kBasketX, kBasketY,
                 0);

@@ -14,6 +14,8 @@
 #include <chrono>
 #include <ctime>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "oril_sim_bridge/command.h"
 #include "oril_sim_bridge/episode_plan.h"
@@ -62,13 +64,25 @@ class SimBridge {
   SimBridge(ros::NodeHandle& nh, ros::NodeHandle& pnh)
       : nh_(nh), pnh_(pnh), options_(LoadOptions(pnh)), sim_(options_.sim) {
     nh_.param("/use_sim_time", use_sim_time_, false);
-    renderer_ = std::make_unique<Renderer>(options_.sim.scene.image_width,
-                                           options_.sim.scene.image_height);
-    ROS_INFO("sim_bridge: %s mode, EGL %s, %dx%d images, %d substeps of %g s",
-             options_.lockstep ? "lockstep" : "real-time",
-             renderer_->platform().c_str(), options_.sim.scene.image_width,
-             options_.sim.scene.image_height, sim_.substeps(),
-             options_.sim.scene.timestep);
+    for (const CameraTopics& topics :
+         SceneCameras(options_.sim.scene.side_camera)) {
+      Camera camera{
+          topics,
+          std::make_unique<Renderer>(options_.sim.scene.image_width,
+                                     options_.sim.scene.image_height,
+                                     topics.camera),
+          nh_.advertise<sensor_msgs::Image>(topics.image, 10),
+          nh_.advertise<sensor_msgs::CompressedImage>(topics.compressed, 10),
+          nh_.advertise<sensor_msgs::CameraInfo>(topics.info, 10)};
+      cameras_.push_back(std::move(camera));
+    }
+    ROS_INFO(
+        "sim_bridge: %s mode, EGL %s, %zu camera(s) of %dx%d, %d substeps of "
+        "%g s",
+        options_.lockstep ? "lockstep" : "real-time",
+        cameras_.front().renderer->platform().c_str(), cameras_.size(),
+        options_.sim.scene.image_width, options_.sim.scene.image_height,
+        sim_.substeps(), options_.sim.scene.timestep);
     if (!options_.frame_prefix.empty()) {
       ROS_INFO(
           "sim_bridge: frames prefixed by ~frame_prefix: %s",
@@ -82,10 +96,6 @@ class SimBridge {
             options_.frame_prefix.c_str());
       }
     }
-    image_pub_ = nh_.advertise<sensor_msgs::Image>(kImageTopic, 10);
-    info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>(kCameraInfoTopic, 10);
-    compressed_pub_ =
-        nh_.advertise<sensor_msgs::CompressedImage>(kCompressedImageTopic, 10);
     joints_pub_ = nh_.advertise<sensor_msgs::JointState>(kJointStatesTopic, 10);
     poses_pub_ = nh_.advertise<geometry_msgs::PoseArray>(kObjectPosesTopic, 10);
     status_pub_ = nh_.advertise<oril_msgs::TaskStatus>(kTaskStatusTopic, 10);
@@ -119,6 +129,13 @@ class SimBridge {
   }
 
  private:
+  // One per scene camera (front; side with sim setting side_camera).
+  struct Camera {
+    CameraTopics topics;
+    std::unique_ptr<Renderer> renderer;
+    ros::Publisher image, compressed, info;
+  };
+
   static BridgeOptions LoadOptions(ros::NodeHandle& pnh) {
     BridgeOptions o;
     std::string mode = "lockstep";
@@ -253,26 +270,7 @@ class SimBridge {
       tf_.sendTransform(SimulatorTransforms(sim_, stamp_, options_.frame_prefix,
                                             options_.publish_arm_tf));
     }
-    const bool raw = image_pub_.getNumSubscribers() > 0;
-    const bool compressed = compressed_pub_.getNumSubscribers() > 0;
-    if (raw || compressed || info_pub_.getNumSubscribers() > 0) {
-      renderer_->Render(sim_.model(), sim_.mujoco().data(), &rgb_);
-      const int camera = mj_name2id(sim_.model(), mjOBJ_CAMERA, "front");
-      info_pub_.publish(ToCameraInfo(sim_.model()->cam_fovy[camera],
-                                     renderer_->width(), renderer_->height(),
-                                     stamp_, options_.frame_prefix));
-      if (raw) {
-        image_pub_.publish(ToImage(rgb_, renderer_->width(),
-                                   renderer_->height(), stamp_,
-                                   options_.frame_prefix));
-      }
-      if (compressed) {
-        compressed_pub_.publish(
-            ToCompressedImage(rgb_, renderer_->width(), renderer_->height(),
-                              stamp_, options_.compressed_format,
-                              options_.jpeg_quality, options_.frame_prefix));
-      }
-    }
+    for (Camera& camera : cameras_) PublishCamera(&camera);
     poses_pub_.publish(ToPoseArray(obs.objects, stamp_, options_.frame_prefix));
     oril_msgs::TaskStatus status;
     status.header.stamp = stamp_;
@@ -284,6 +282,32 @@ class SimBridge {
     joints_pub_.publish(ToJointState(obs, stamp_, options_.frame_prefix));
     published_ = true;
     published_wall_ = ros::WallTime::now();
+  }
+
+  // Renders and publishes one camera's image, compressed image and info,
+  // each while it has subscribers.
+  void PublishCamera(Camera* camera) {
+    const bool raw = camera->image.getNumSubscribers() > 0;
+    const bool compressed = camera->compressed.getNumSubscribers() > 0;
+    if (!raw && !compressed && camera->info.getNumSubscribers() == 0) return;
+    const Renderer& renderer = *camera->renderer;
+    camera->renderer->Render(sim_.model(), sim_.mujoco().data(), &rgb_);
+    const int id =
+        mj_name2id(sim_.model(), mjOBJ_CAMERA, camera->topics.camera);
+    const std::string& prefix = options_.frame_prefix;
+    const char* frame = camera->topics.frame;
+    camera->info.publish(ToCameraInfo(sim_.model()->cam_fovy[id],
+                                      renderer.width(), renderer.height(),
+                                      stamp_, prefix, frame));
+    if (raw) {
+      camera->image.publish(ToImage(rgb_, renderer.width(), renderer.height(),
+                                    stamp_, prefix, frame));
+    }
+    if (compressed) {
+      camera->compressed.publish(ToCompressedImage(
+          rgb_, renderer.width(), renderer.height(), stamp_,
+          options_.compressed_format, options_.jpeg_quality, prefix, frame));
+    }
   }
 
   // Applies one command, advances the clock, ends or continues the episode.
@@ -403,10 +427,9 @@ class SimBridge {
   ros::NodeHandle nh_, pnh_;
   BridgeOptions options_;
   Simulator sim_;
-  std::unique_ptr<Renderer> renderer_;
+  std::vector<Camera> cameras_;
   bool use_sim_time_ = false;
-  ros::Publisher image_pub_, compressed_pub_, info_pub_, joints_pub_,
-      poses_pub_, status_pub_, episode_pub_, clock_pub_;
+  ros::Publisher joints_pub_, poses_pub_, status_pub_, episode_pub_, clock_pub_;
   ros::Subscriber command_sub_;
   ros::ServiceServer reset_srv_;
   tf2_ros::TransformBroadcaster tf_;

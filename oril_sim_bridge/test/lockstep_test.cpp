@@ -1,5 +1,6 @@
 // rostest node: a lockstep episode has exactly episode_length steps whose
-// messages share one stamp; the reset service; bad commands; the runner.
+// messages (both cameras' images too) share one stamp; the reset service;
+// bad commands; the runner.
 #include <geometry_msgs/PoseArray.h>
 #include <gtest/gtest.h>
 #include <oril_msgs/ActionCommand.h>
@@ -8,6 +9,7 @@
 #include <oril_msgs/TaskStatus.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 
 #include <cmath>
@@ -30,6 +32,10 @@ class Observer {
     poses_ = nh_.subscribe("object_poses", 100, &Observer::OnPoses, this);
     commands_ = nh_.subscribe("command", 100, &Observer::OnCommand, this);
     episodes_ = nh_.subscribe("episode", 100, &Observer::OnEpisode, this);
+    // lockstep.test turns on the side camera.
+    image_ = nh_.subscribe("camera/image_raw", 100, &Observer::OnImage, this);
+    side_image_ = nh_.subscribe("side_camera/image_raw", 100,
+                                &Observer::OnSideImage, this);
     reset_ = nh_.serviceClient<oril_msgs::ResetEpisode>("reset_episode");
     command_pub_ = nh_.advertise<oril_msgs::ActionCommand>("command", 10);
     reset_.waitForExistence();
@@ -40,6 +46,8 @@ class Observer {
                  status_.getNumPublishers() > 0 &&
                  poses_.getNumPublishers() > 0 &&
                  episodes_.getNumPublishers() > 0 &&
+                 image_.getNumPublishers() > 0 &&
+                 side_image_.getNumPublishers() > 0 &&
                  commands_.getNumPublishers() > 1;
         },
         10.0);
@@ -94,7 +102,9 @@ class Observer {
     return out;
   }
 
-  std::set<ros::Time> joint_stamps, status_stamps, pose_stamps, command_stamps;
+  std::set<ros::Time> joint_stamps, status_stamps, pose_stamps, command_stamps,
+      image_stamps, side_image_stamps;
+  std::set<std::string> image_frames;  // both cameras'
   // Joint states in arrival order, one per stamp.
   std::vector<sensor_msgs::JointState> joints;
   std::vector<EpisodeEvent> events;
@@ -108,6 +118,14 @@ class Observer {
   }
   void OnPoses(const geometry_msgs::PoseArray& m) {
     pose_stamps.insert(m.header.stamp);
+  }
+  void OnImage(const sensor_msgs::Image& m) {
+    image_stamps.insert(m.header.stamp);
+    image_frames.insert(m.header.frame_id);
+  }
+  void OnSideImage(const sensor_msgs::Image& m) {
+    side_image_stamps.insert(m.header.stamp);
+    image_frames.insert(m.header.frame_id);
   }
   void OnCommand(const oril_msgs::ActionCommand& m) {
     command_stamps.insert(m.header.stamp);
@@ -123,7 +141,8 @@ class Observer {
   }
 
   ros::NodeHandle nh_;
-  ros::Subscriber joints_, status_, poses_, commands_, episodes_;
+  ros::Subscriber joints_, status_, poses_, commands_, episodes_, image_,
+      side_image_;
   ros::ServiceClient reset_;
   ros::Publisher command_pub_;
   std::string episode_;
@@ -145,6 +164,12 @@ TEST(Lockstep, AnEpisodeHasEpisodeLengthStepsSharingOneStampEach) {
   EXPECT_EQ(o.Window(o.status_stamps), steps);
   EXPECT_EQ(o.Window(o.pose_stamps), steps);
   EXPECT_EQ(o.Window(o.command_stamps), steps);
+  // Both cameras' images of every step, each in its own optical frame.
+  EXPECT_EQ(o.Window(o.image_stamps), steps);
+  EXPECT_EQ(o.Window(o.side_image_stamps), steps);
+  EXPECT_EQ(o.image_frames,
+            (std::set<std::string>{"camera_optical_frame",
+                                   "side_camera_optical_frame"}));
   ASSERT_FALSE(o.joints.empty());
   EXPECT_EQ(o.joints.front().name.size(), 9u);
   EXPECT_EQ(o.joints.front().velocity.size(), 9u);

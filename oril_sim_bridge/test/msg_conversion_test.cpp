@@ -5,6 +5,7 @@
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <vector>
 
 #include "oril_sim_bridge/scripted_agents.h"
 
@@ -216,6 +217,45 @@ TEST(MsgConversion, ExpertOnMessagesActsAsTheReferenceExpert) {
       ++step;
     }
   }
+}
+
+// The side camera: its optical frame on /tf_static and its topics only in a
+// scene that has it; image topics name their camera, namespaced or not.
+TEST(MsgConversion, SideCameraHasItsFrameAndTopics) {
+  Simulator plain;
+  plain.Reset(Task::kReach, 0);
+  SimOptions options;
+  options.scene.side_camera = true;
+  Simulator sided(options);
+  sided.Reset(Task::kReach, 0);
+  const auto children = [](const Simulator& sim) {
+    std::vector<std::string> out;
+    for (const auto& t :
+         StaticTransforms(sim.model(), sim.data(), ros::Time(3), "", false)) {
+      out.push_back(t.child_frame_id);
+    }
+    return out;
+  };
+  EXPECT_EQ(children(plain),
+            (std::vector<std::string>{"base_link", "camera_optical_frame",
+                                      "basket"}));
+  EXPECT_EQ(children(sided),
+            (std::vector<std::string>{"base_link", "camera_optical_frame",
+                                      "side_camera_optical_frame", "basket"}));
+  EXPECT_EQ(SceneCameras(false).size(), 1u);
+  ASSERT_EQ(SceneCameras(true).size(), 2u);
+  EXPECT_STREQ(SceneCameras(true)[1].image, "side_camera/image_raw");
+  EXPECT_EQ(CameraOfImageTopic("camera/image_raw"), &kFrontCamera);
+  EXPECT_EQ(CameraOfImageTopic("/robot_1/camera/image_raw/compressed"),
+            &kFrontCamera);
+  EXPECT_EQ(CameraOfImageTopic("side_camera/image_raw"), &kSideCamera);
+  EXPECT_EQ(CameraOfImageTopic("/side_camera/image_raw/compressed"),
+            &kSideCamera);
+  EXPECT_EQ(CameraOfImageTopic("wrist_camera/image_raw"), nullptr);
+  EXPECT_EQ(CameraOfImageTopic("mycamera/image_raw"), nullptr);
+  EXPECT_EQ(ToImage({0, 0, 0}, 1, 1, ros::Time(1), "", kSideCameraFrame)
+                .header.frame_id,
+            "side_camera_optical_frame");
 }
 
 }  // namespace

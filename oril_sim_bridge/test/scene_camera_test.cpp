@@ -1,5 +1,6 @@
 // The camera "front" of the scene: its default view, and a view aimed at a
-// point with a narrower field (SceneOptions camera_*); its light's shadows.
+// point with a narrower field (SceneOptions camera_*); its light's shadows;
+// the optional camera "side".
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -78,6 +79,26 @@ TEST(SceneShadows, OffByDefaultOnWithAShadowMapSize) {
   }
   options.shadow_size = -1;
   EXPECT_THROW(BuildSceneXml(Task::kReach, options), std::invalid_argument);
+}
+
+// The side camera is there only when asked for (the default scene as
+// before), and looks across the front camera's view at the basket.
+TEST(SceneSideCamera, OnlyWhenAskedLookingAtTheBasketFromItsSide) {
+  EXPECT_EQ(BuildSceneXml(Task::kReach).find("\"side\""), std::string::npos);
+  SceneOptions options;
+  options.side_camera = true;
+  MujocoModel model =
+      MujocoModel::FromXmlString(BuildSceneXml(Task::kReach, options));
+  const int cam = mj_name2id(model.model(), mjOBJ_CAMERA, "side");
+  ASSERT_GE(cam, 0);
+  mjData* d = mj_makeData(model.model());
+  mj_forward(model.model(), d);
+  const double* m = d->cam_xmat + 9 * cam;
+  const double look[3] = {-m[2], -m[5], -m[8]};
+  // Mostly along -y: at right angles to the front camera's view (-x).
+  EXPECT_LT(look[1], -0.9);
+  EXPECT_NEAR(look[0], 0.0, 1e-6);
+  mj_deleteData(d);
 }
 
 }  // namespace

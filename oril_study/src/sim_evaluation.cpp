@@ -11,6 +11,9 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "oril_learning/core/data/dataset_config.h"
 #include "oril_learning/core/runtime/torch_runtime.h"
@@ -75,11 +78,13 @@ void CheckTopics(const ol::DatasetConfig& config, const std::string& origin) {
                                   ") is not the simulator's object_poses");
     }
   }
-  if (!config.image.topic.empty() &&
-      config.image.topic.find("image") == std::string::npos) {
-    throw std::invalid_argument(origin + ": image topic '" +
-                                config.image.topic +
-                                "' is not the simulator's camera image");
+  for (const std::string& topic : config.image.topics()) {
+    if (sim::CameraOfImageTopic(topic) == nullptr) {
+      throw std::invalid_argument(
+          origin + ": image topic '" + topic +
+          "' is not a simulator camera's (" + sim::kImageTopic + ", " +
+          sim::kSideImageTopic + " or their /compressed)");
+    }
   }
 }
 
@@ -121,7 +126,7 @@ class InProcessPolicy {
   const ol::PolicySpec& spec() const { return runner_.spec(); }
   // The state vector of the last observation acted on (for the trace).
   const std::vector<float>& last_state() const { return runner_.last_state(); }
-  bool needs_image() const { return spec().observation.has_image(); }
+  const ol::DatasetConfig& config() const { return runner_.config(); }
 
   // A fresh observation history per episode (the clock never goes back),
   // with the bridge's latched fixed frames. The safety filter is kept for
@@ -132,17 +137,21 @@ class InProcessPolicy {
     if (!runner_.config().transforms.empty()) runner_.OnTfStatic(tf_static);
   }
 
-  // The command answering the step stamped `stamp` [ns].
+  // The command answering the step stamped `stamp` [ns]; `images`: one per
+  // camera of config().image.topics(), in order.
   std::vector<double> Answer(const sensor_msgs::JointState& joints,
                              const geometry_msgs::PoseArray& poses,
                              const tf2_msgs::TFMessage& tf,
-                             const sensor_msgs::Image* image, int64_t stamp) {
+                             const std::vector<sensor_msgs::Image>& images,
+                             int64_t stamp) {
     const ol::RunnerTime now{stamp * 1e-9, stamp};
     if (!runner_.config().transforms.empty()) runner_.OnTf(tf, now);
     for (size_t i = 0; i < runner_.config().vectors.size(); ++i) {
       runner_.OnVector(i, poses, now);
     }
-    if (image != nullptr) runner_.OnImage(*image, now);
+    for (size_t c = 0; c < images.size(); ++c) {
+      runner_.OnImage(c, images[c], now);
+    }
     ol::RunnerCommands commands = runner_.OnJointState(joints, now);
     // Everything of the step has been fed: a step still incomplete is
     // answered with the zero that names what it lacks.
@@ -195,10 +204,21 @@ std::vector<oril_episodes::EpisodeResult> EvaluatePolicyInSim(
   sim::SimOptions sim_options = options.sim;
   sim_options.episode_length = options.episode_length;
   sim::Simulator simulator(sim_options);
-  std::unique_ptr<sim::Renderer> renderer;
-  if (node.needs_image()) {
-    renderer = std::make_unique<sim::Renderer>(sim_options.scene.image_width,
-                                               sim_options.scene.image_height);
+  // One renderer per camera the policy reads, in its order.
+  std::vector<
+      std::pair<const sim::CameraTopics*, std::unique_ptr<sim::Renderer>>>
+      cameras;
+  for (const std::string& topic : node.config().image.topics()) {
+    const sim::CameraTopics* camera = sim::CameraOfImageTopic(topic);
+    if (camera == &sim::kSideCamera && !sim_options.scene.side_camera) {
+      throw std::invalid_argument(
+          policy_dir + ": the policy reads " + topic +
+          ", and the sim config has no side camera (side_camera: true)");
+    }
+    cameras.emplace_back(
+        camera, std::make_unique<sim::Renderer>(sim_options.scene.image_width,
+                                                sim_options.scene.image_height,
+                                                camera->camera));
   }
   const std::string source = "policy/" + name;
   std::ofstream trace;
@@ -238,16 +258,18 @@ std::vector<oril_episodes::EpisodeResult> EvaluatePolicyInSim(
       const sim::AgentObservation obs = simulator.Observe();
       tf2_msgs::TFMessage tf;
       tf.transforms = sim::SimulatorTransforms(simulator, stamp);
-      std::optional<sensor_msgs::Image> image;
-      if (renderer) {
+      std::vector<sensor_msgs::Image> images;
+      for (auto& [camera, renderer] : cameras) {
         renderer->Render(simulator.model(), simulator.mujoco().data(), &rgb);
-        image = sim::ToImage(rgb, renderer->width(), renderer->height(), stamp);
+        images.push_back(sim::ToImage(rgb, renderer->width(),
+                                      renderer->height(), stamp, "",
+                                      camera->frame));
       }
       episode_return += simulator.Reward();
       ++length;
       const std::vector<double> command = node.Answer(
           sim::ToJointState(obs, stamp), sim::ToPoseArray(obs.objects, stamp),
-          tf, image ? &*image : nullptr, static_cast<int64_t>(stamp.toNSec()));
+          tf, images, static_cast<int64_t>(stamp.toNSec()));
       if (trace.is_open()) {
         const sim::Pose tool = simulator.ToolPose();
         trace << index << ',' << length - 1 << ',' << simulator.Reward();

@@ -13,7 +13,9 @@ namespace {
 std::vector<std::string> ConfiguredTopics(const DatasetConfig& config) {
   std::vector<std::string> topics = {config.proprio.topic};
   for (const VectorTopicConfig& v : config.vectors) topics.push_back(v.topic);
-  topics.push_back(config.image.topic);
+  for (const std::string& camera : config.image.topics()) {
+    topics.push_back(camera);
+  }
   return topics;
 }
 
@@ -145,39 +147,41 @@ template void ObservationAssembler::AddVector(
 template void ObservationAssembler::AddVector(
     size_t, const std_msgs::Float32MultiArray&, int64_t);
 
-void ObservationAssembler::AddImage(const sensor_msgs::Image& message,
+void ObservationAssembler::AddImage(size_t camera,
+                                    const sensor_msgs::Image& message,
                                     int64_t receipt) {
+  const ImageConfig& image = config_.image;
   StreamEntry entry;
   try {
-    entry.image = ImageToRgb(message, static_cast<int>(spec_.image_width),
-                             static_cast<int>(spec_.image_height));
+    entry.image = ImageToRgb(message, image.width, image.height);
   } catch (const std::invalid_argument& error) {
-    throw SpecMismatch(config_.image.topic,
-                       "an rgb8/bgr8/rgba8/bgra8/mono8 image convertible to " +
-                           std::to_string(spec_.image_width) + "x" +
-                           std::to_string(spec_.image_height),
-                       std::to_string(message.width) + "x" +
-                           std::to_string(message.height) + " '" +
-                           message.encoding + "' (" + error.what() + ")");
+    throw SpecMismatch(
+        image.topics().at(camera),
+        "an rgb8/bgr8/rgba8/bgra8/mono8 image convertible to " +
+            std::to_string(image.width) + "x" + std::to_string(image.height),
+        std::to_string(message.width) + "x" + std::to_string(message.height) +
+            " '" + message.encoding + "' (" + error.what() + ")");
   }
-  streams_.AddImage(StampOr(message.header.stamp, receipt), std::move(entry));
+  streams_.AddImage(camera, StampOr(message.header.stamp, receipt),
+                    std::move(entry));
 }
 
 void ObservationAssembler::AddCompressedImage(
-    const sensor_msgs::CompressedImage& message, int64_t receipt) {
+    size_t camera, const sensor_msgs::CompressedImage& message,
+    int64_t receipt) {
+  const ImageConfig& image = config_.image;
   StreamEntry entry;
   try {
-    entry.image =
-        CompressedImageToRgb(message, static_cast<int>(spec_.image_width),
-                             static_cast<int>(spec_.image_height));
+    entry.image = CompressedImageToRgb(message, image.width, image.height);
   } catch (const std::invalid_argument& error) {
-    throw SpecMismatch(config_.image.topic,
+    throw SpecMismatch(image.topics().at(camera),
                        "a jpeg or png image convertible to " +
-                           std::to_string(spec_.image_width) + "x" +
-                           std::to_string(spec_.image_height),
+                           std::to_string(image.width) + "x" +
+                           std::to_string(image.height),
                        "'" + message.format + "' (" + error.what() + ")");
   }
-  streams_.AddImage(StampOr(message.header.stamp, receipt), std::move(entry));
+  streams_.AddImage(camera, StampOr(message.header.stamp, receipt),
+                    std::move(entry));
 }
 
 void ObservationAssembler::AddTf(const tf2_msgs::TFMessage& message,

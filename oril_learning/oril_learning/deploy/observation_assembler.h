@@ -63,9 +63,12 @@ class ObservationAssembler {
   // config.vectors[vector].
   template <typename M>
   void AddVector(size_t vector, const M& message, int64_t receipt);
-  void AddImage(const sensor_msgs::Image& message, int64_t receipt);
+  // `camera`: the index in config.image.topics() of the message's topic.
+  void AddImage(size_t camera, const sensor_msgs::Image& message,
+                int64_t receipt);
   // The same for sensor_msgs/CompressedImage (jpeg, png).
-  void AddCompressedImage(const sensor_msgs::CompressedImage& message,
+  void AddCompressedImage(size_t camera,
+                          const sensor_msgs::CompressedImage& message,
                           int64_t receipt);
   void AddTf(const tf2_msgs::TFMessage& message, bool is_static);
 

@@ -95,8 +95,18 @@ PolicyRunner::PolicyRunner(const PolicyRunnerOptions& options, Log log,
   }
   if (spec.observation.has_image()) {
     image_stream_ = streams_.size();
-    streams_.push_back({config_.image.topic, NAN});
+    for (const std::string& camera : config_.image.topics()) {
+      streams_.push_back({camera, NAN});
+    }
   }
+}
+
+size_t PolicyRunner::CameraStream(size_t camera) const {
+  if (image_stream_ == 0 || camera >= config_.image.topics().size()) {
+    throw std::out_of_range("policy runner: no camera " +
+                            std::to_string(camera));
+  }
+  return image_stream_ + camera;
 }
 
 void PolicyRunner::Report(Severity severity, const std::string& message) const {
@@ -173,23 +183,26 @@ template RunnerCommands PolicyRunner::OnVector(
 template RunnerCommands PolicyRunner::OnVector(
     size_t, const std_msgs::Float32MultiArray&, const RunnerTime&);
 
-RunnerCommands PolicyRunner::OnImage(const sensor_msgs::Image& m,
+RunnerCommands PolicyRunner::OnImage(size_t camera, const sensor_msgs::Image& m,
                                      const RunnerTime& now) {
-  return Receive(image_stream_, now,
-                 [&](int64_t receipt) { assembler_->AddImage(m, receipt); });
-}
-
-RunnerCommands PolicyRunner::OnImage(const sensor_msgs::CompressedImage& m,
-                                     const RunnerTime& now) {
-  return Receive(image_stream_, now, [&](int64_t receipt) {
-    assembler_->AddCompressedImage(m, receipt);
+  return Receive(CameraStream(camera), now, [&](int64_t receipt) {
+    assembler_->AddImage(camera, m, receipt);
   });
 }
 
-RunnerCommands PolicyRunner::OnWrongImageType(const std::string& type,
+RunnerCommands PolicyRunner::OnImage(size_t camera,
+                                     const sensor_msgs::CompressedImage& m,
+                                     const RunnerTime& now) {
+  return Receive(CameraStream(camera), now, [&](int64_t receipt) {
+    assembler_->AddCompressedImage(camera, m, receipt);
+  });
+}
+
+RunnerCommands PolicyRunner::OnWrongImageType(size_t camera,
+                                              const std::string& type,
                                               const RunnerTime& now) {
-  return Receive(image_stream_, now, [&](int64_t) {
-    throw SpecMismatch(config_.image.topic,
+  return Receive(CameraStream(camera), now, [&](int64_t) {
+    throw SpecMismatch(config_.image.topics().at(camera),
                        "sensor_msgs/Image or sensor_msgs/CompressedImage",
                        type);
   });

@@ -110,14 +110,16 @@ class PolicyRunner {
   // M: a vector message type (vector_messages.h) of config.vectors[vector].
   template <typename M>
   RunnerCommands OnVector(size_t vector, const M& m, const RunnerTime& now);
-  RunnerCommands OnImage(const sensor_msgs::Image& m, const RunnerTime& now);
-  RunnerCommands OnImage(const sensor_msgs::CompressedImage& m,
+  // `camera`: the index in config().image.topics() of the message's topic.
+  RunnerCommands OnImage(size_t camera, const sensor_msgs::Image& m,
+                         const RunnerTime& now);
+  RunnerCommands OnImage(size_t camera, const sensor_msgs::CompressedImage& m,
                          const RunnerTime& now);
   RunnerCommands OnTf(const tf2_msgs::TFMessage& m, const RunnerTime& now);
   // /tf_static: never stale, and not a stream the watchdog waits for.
   void OnTfStatic(const tf2_msgs::TFMessage& m);
-  // The image topic carries a type the policy cannot read (`type`).
-  RunnerCommands OnWrongImageType(const std::string& type,
+  // A camera's topic carries a type the policy cannot read (`type`).
+  RunnerCommands OnWrongImageType(size_t camera, const std::string& type,
                                   const RunnerTime& now);
 
   // Observation mode: answers the pending step now, whether or not the
@@ -158,6 +160,7 @@ class PolicyRunner {
 
   template <typename Add>
   RunnerCommands Receive(size_t stream, const RunnerTime& now, Add&& add);
+  size_t CameraStream(size_t camera) const;
   void AnswerPending(const RunnerTime& now, RunnerCommands* out);
   void SettlePending(const RunnerTime& now, RunnerCommands* out);
   void Act(const std::optional<AssembledObservation>& observation,
@@ -181,7 +184,8 @@ class PolicyRunner {
   std::unique_ptr<ObservationAssembler> assembler_;
   std::unique_ptr<CommandSafety> safety_;
   std::vector<Stream> streams_;
-  size_t tf_stream_ = 0, image_stream_ = 0;  // 0 = none (0 is proprio)
+  size_t tf_stream_ = 0;     // 0 = none (0 is proprio)
+  size_t image_stream_ = 0;  // the first camera's; the others follow it
   RunnerStatus status_;
   std::optional<int64_t> pending_, last_answered_;
   std::optional<RunnerCommand> last_answer_;

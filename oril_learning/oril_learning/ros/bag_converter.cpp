@@ -289,8 +289,8 @@ std::vector<EpisodeSpan> EpisodeSpans(
 
 // The bag's topics for what the config reads, each checked for its type.
 struct BagTopics {
-  std::string proprio, action, image, reward, episode;  // "" = none
-  std::vector<std::string> vectors, tf;
+  std::string proprio, action, reward, episode;  // "" = none
+  std::vector<std::string> vectors, images, tf;  // images: one per camera
 };
 
 BagTopics ResolveBagTopics(const std::map<std::string, std::string>& types,
@@ -307,11 +307,15 @@ BagTopics ResolveBagTopics(const std::map<std::string, std::string>& types,
         ResolveTopic(types, path, v.topic, "observation.vectors." + v.key));
     CheckType(types, path, t.vectors.back(), v.type);
   }
-  if (!config.image.topic.empty()) {
-    t.image = ResolveTopic(types, path, config.image.topic,
-                           "observation.image.topic");
-    if (types.at(t.image) != "sensor_msgs/CompressedImage") {
-      CheckType(types, path, t.image, "sensor_msgs/Image");
+  const std::vector<std::string> cameras = config.image.topics();
+  for (size_t c = 0; c < cameras.size(); ++c) {
+    t.images.push_back(ResolveTopic(
+        types, path, cameras[c],
+        c == 0
+            ? std::string("observation.image.topic")
+            : "observation.image.more_topics[" + std::to_string(c - 1) + "]"));
+    if (types.at(t.images.back()) != "sensor_msgs/CompressedImage") {
+      CheckType(types, path, t.images.back(), "sensor_msgs/Image");
     }
   }
   if (!config.reward_topic.empty()) {
@@ -428,8 +432,8 @@ class BagConversion {
     std::vector<std::string> wanted = {topics_.proprio, topics_.action};
     for (const std::string& t : topics_.vectors) wanted.push_back(t);
     for (const std::string& t : topics_.tf) wanted.push_back(t);
-    for (const std::string& t :
-         {topics_.image, topics_.reward, topics_.episode}) {
+    for (const std::string& t : topics_.images) wanted.push_back(t);
+    for (const std::string& t : {topics_.reward, topics_.episode}) {
       if (!t.empty()) wanted.push_back(t);
     }
     rosbag::View view(bag_, rosbag::TopicQuery(wanted));
@@ -486,8 +490,36 @@ class BagConversion {
     std::vector<std::string> stream_topics = {topics.proprio};
     stream_topics.insert(stream_topics.end(), topics.vectors.begin(),
                          topics.vectors.end());
-    stream_topics.push_back(topics.image);
+    stream_topics.insert(stream_topics.end(), topics.images.begin(),
+                         topics.images.end());
     return stream_topics;
+  }
+
+  // The index of `topic` among the cameras; images.size() if none.
+  size_t CameraOf(const std::string& topic) const {
+    return static_cast<size_t>(
+        std::find(topics_.images.begin(), topics_.images.end(), topic) -
+        topics_.images.begin());
+  }
+
+  void ReadImage(size_t camera, const rosbag::MessageInstance& m) {
+    const std::string& topic = m.getTopic();
+    const int width = config_.image.width, height = config_.image.height;
+    if (m.getDataType() == "sensor_msgs/CompressedImage") {
+      const auto msg = m.instantiate<sensor_msgs::CompressedImage>();
+      const int64_t t = StampOf(*msg, m);
+      streams_.AddImage(camera, t,
+                        StreamEntry::Image(Converted(path_, topic, t, [&] {
+                          return CompressedImageToRgb(*msg, width, height);
+                        })));
+    } else {
+      const auto msg = m.instantiate<sensor_msgs::Image>();
+      const int64_t t = StampOf(*msg, m);
+      streams_.AddImage(camera, t,
+                        StreamEntry::Image(Converted(path_, topic, t, [&] {
+                          return ImageToRgb(*msg, width, height);
+                        })));
+    }
   }
 
   void ReadMessage(const rosbag::MessageInstance& m) {
@@ -499,21 +531,9 @@ class BagConversion {
         auto [t, action] = ReadAction(m, config_.action, action_mask_, path_);
         actions_.Add(t, std::move(action));
       }
-    } else if (topic == topics_.image &&
-               m.getDataType() == "sensor_msgs/CompressedImage") {
-      const auto msg = m.instantiate<sensor_msgs::CompressedImage>();
-      const int64_t t = StampOf(*msg, m);
-      streams_.AddImage(t, StreamEntry::Image(Converted(path_, topic, t, [&] {
-                          return CompressedImageToRgb(*msg, config_.image.width,
-                                                      config_.image.height);
-                        })));
-    } else if (topic == topics_.image) {
-      const auto msg = m.instantiate<sensor_msgs::Image>();
-      const int64_t t = StampOf(*msg, m);
-      streams_.AddImage(t, StreamEntry::Image(Converted(path_, topic, t, [&] {
-                          return ImageToRgb(*msg, config_.image.width,
-                                            config_.image.height);
-                        })));
+    } else if (const size_t camera = CameraOf(topic);
+               camera < topics_.images.size()) {
+      ReadImage(camera, m);
     } else if (topic == topics_.reward) {
       const auto msg = m.instantiate<oril_msgs::TaskStatus>();
       rewards_.Add(StampOf(*msg, m), msg->reward);
@@ -592,9 +612,10 @@ class BagConversion {
   void AddSteps(const EpisodeSpan& span, ConvertedEpisode* episode) {
     const int64_t period =
         static_cast<int64_t>(std::llround(config_.step_period * 1e9));
-    // Ages of the messages used, per stream: proprio, vectors, image.
+    // Ages of the messages used, per stream: proprio, vectors, images.
     const size_t vectors_count = config_.vectors.size();
-    std::vector<std::vector<int64_t>> ages(vectors_count + 2);
+    std::vector<std::vector<int64_t>> ages(1 + vectors_count +
+                                           topics_.images.size());
     std::vector<int64_t> step_ages(ages.size(), 0);
     for (const auto& [t, a] :
          StepTimes(actions_.stamps, span.begin, span.end, period)) {
@@ -645,8 +666,9 @@ class BagConversion {
     for (size_t i = 0; i < vectors_count; ++i) {
       episode->ages.push_back(SummariseAges(topics_.vectors[i], ages[1 + i]));
     }
-    if (!topics_.image.empty()) {
-      episode->ages.push_back(SummariseAges(topics_.image, ages.back()));
+    for (size_t c = 0; c < topics_.images.size(); ++c) {
+      episode->ages.push_back(
+          SummariseAges(topics_.images[c], ages[1 + vectors_count + c]));
     }
   }
 

@@ -135,6 +135,8 @@ std::string ConversionSettings(const DatasetConfig& c) {
   }
   out << c.image.topic << ',' << c.image.width << ',' << c.image.height << ','
       << c.image.max_age << ';';
+  // Absent for one camera, so one camera's caches keep their key.
+  if (!c.image.more_topics.empty()) list(c.image.more_topics);
   out << c.action.topic << ',' << c.action.type << ','
       << c.action.joint_state_field << ';';
   list(c.action.joints);

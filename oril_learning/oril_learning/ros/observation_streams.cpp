@@ -16,10 +16,11 @@ ObservationStreams::ObservationStreams(const DatasetConfig& config,
       tolerance_(static_cast<int64_t>(config.alignment_tolerance * 1e9)),
       image_max_age_(static_cast<int64_t>(config.image.max_age * 1e9)),
       proprio_(history),
-      image_(history),
+      images_(config.image.topics().size(),
+              StampedStream<StreamEntry>(history)),
       vectors_(config.vectors.size(), StampedStream<StreamEntry>(history)),
       tf_(ros::Duration(tf_cache)) {
-  topics_.resize(config.vectors.size() + 2);
+  topics_.resize(1 + config.vectors.size() + images_.size());
   for (const TransformConfig& t : config.transforms) {
     frames_.emplace_back(t.parent, t.child);
   }
@@ -34,8 +35,9 @@ void ObservationStreams::AddVector(size_t vector, int64_t stamp,
   vectors_.at(vector).Add(stamp, std::move(entry));
 }
 
-void ObservationStreams::AddImage(int64_t stamp, StreamEntry entry) {
-  image_.Add(stamp, std::move(entry));
+void ObservationStreams::AddImage(size_t camera, int64_t stamp,
+                                  StreamEntry entry) {
+  images_.at(camera).Add(stamp, std::move(entry));
 }
 
 void ObservationStreams::AddTf(const tf2_msgs::TFMessage& message,
@@ -113,11 +115,28 @@ std::optional<AssembledObservation> ObservationStreams::Assemble(
       return std::nullopt;
     }
   }
-  if (!config_.image.topic.empty()) {
+  if (images_.size() == 1) {
     const StreamEntry* entry =
-        use(image_, image_max_age_, topics_.back(), "image.max_age");
+        use(images_[0], image_max_age_, topics_.back(), "image.max_age");
     if (entry == nullptr) return std::nullopt;
     out.observation.image = entry->image;
+  } else if (!images_.empty()) {
+    // Row y of the model's image is row y of each camera, left to right
+    // (each entry is width x height: the callers convert it so).
+    const size_t row = static_cast<size_t>(config_.image.width) * 3;
+    const size_t rows = static_cast<size_t>(config_.image.height);
+    std::vector<uint8_t>& tiled = out.observation.image;
+    tiled.resize(row * rows * images_.size());
+    for (size_t c = 0; c < images_.size(); ++c) {
+      const StreamEntry* entry =
+          use(images_[c], image_max_age_, topics_[1 + vectors_.size() + c],
+              "image.max_age");
+      if (entry == nullptr) return std::nullopt;
+      for (size_t y = 0; y < rows; ++y) {
+        std::copy_n(entry->image.begin() + y * row, row,
+                    tiled.begin() + (y * images_.size() + c) * row);
+      }
+    }
   }
   *failure = AssemblyFailure::kNone;
   detail->clear();

@@ -2,8 +2,9 @@
 // converter fills it with every message of a bag, the policy node's
 // ObservationAssembler with the newest messages of live topics; both then
 // ask for the observation at a stamp t: the latest message of each topic
-// stamped in [t - tolerance, t] (the image in [t - image.max_age, t]) and
-// the transforms looked up at t. Values come in converted (msg_conversion.h)
+// stamped in [t - tolerance, t] (each camera's image in
+// [t - image.max_age, t], side by side in the config's order) and the
+// transforms looked up at t. Values come in converted (msg_conversion.h)
 // and checked by the caller; no roscpp.
 #ifndef ORIL_LEARNING_ROS_OBSERVATION_STREAMS_H_
 #define ORIL_LEARNING_ROS_OBSERVATION_STREAMS_H_
@@ -37,7 +38,7 @@ struct AssembledObservation {
   int64_t stamp = 0;         // [ns] the stamp it was assembled at
   int64_t oldest_stamp = 0;  // [ns] stamp of the oldest message used
   // [ns] stamp of the message used per stream: proprio, each vector, then
-  // the image when there is one.
+  // each camera's image.
   std::vector<int64_t> used;
 };
 
@@ -59,7 +60,8 @@ struct StreamEntry {
 class ObservationStreams {
  public:
   // `topics`: how failures name the streams (proprio, each of
-  // config.vectors, then the image): the bag's topics for the converter,
+  // config.vectors, then each camera of config.image.topics()): the bag's
+  // topics for the converter,
   // the configured names live. `history`: entries kept per stream (newest
   // win). `tf_cache`: transforms kept [s].
   ObservationStreams(const DatasetConfig& config,
@@ -69,7 +71,9 @@ class ObservationStreams {
 
   void AddProprio(int64_t stamp, StreamEntry entry);
   void AddVector(size_t vector, int64_t stamp, StreamEntry entry);
-  void AddImage(int64_t stamp, StreamEntry entry);
+  // `camera`: the index in config.image.topics(); each image is
+  // image.width x image.height rgb8.
+  void AddImage(size_t camera, int64_t stamp, StreamEntry entry);
   void AddTf(const tf2_msgs::TFMessage& message, bool is_static);
 
   // The frames each config.transforms entry is looked up between (parent,
@@ -92,7 +96,8 @@ class ObservationStreams {
   std::vector<std::string> topics_;
   int64_t tolerance_;      // [ns] the config's alignment_tolerance
   int64_t image_max_age_;  // [ns] the config's image.max_age
-  StampedStream<StreamEntry> proprio_, image_;
+  StampedStream<StreamEntry> proprio_;
+  std::vector<StampedStream<StreamEntry>> images_;  // one per camera
   std::vector<StampedStream<StreamEntry>> vectors_;
   std::vector<std::pair<std::string, std::string>> frames_;
   tf2::BufferCore tf_;

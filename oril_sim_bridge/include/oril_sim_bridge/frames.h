@@ -12,6 +12,8 @@ constexpr char kWorldFrame[] = "world";
 constexpr char kBaseFrame[] = "base_link";
 constexpr char kToolFrame[] = "tool_frame";
 constexpr char kCameraFrame[] = "camera_optical_frame";
+// The optical frame of the optional second camera "side".
+constexpr char kSideCameraFrame[] = "side_camera_optical_frame";
 constexpr char kBasketFrame[] = "basket";
 // The task's frames of progress (Simulator::ObjectPose / GoalPose).
 constexpr char kObjectFrame[] = "object";

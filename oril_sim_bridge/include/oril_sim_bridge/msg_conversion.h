@@ -26,6 +26,9 @@ constexpr char kImageTopic[] = "camera/image_raw";
 constexpr char kCameraInfoTopic[] = "camera/camera_info";
 // image_transport's name for the compressed twin of kImageTopic.
 constexpr char kCompressedImageTopic[] = "camera/image_raw/compressed";
+constexpr char kSideImageTopic[] = "side_camera/image_raw";
+constexpr char kSideCameraInfoTopic[] = "side_camera/camera_info";
+constexpr char kSideCompressedImageTopic[] = "side_camera/image_raw/compressed";
 constexpr char kJointStatesTopic[] = "joint_states";
 constexpr char kObjectPosesTopic[] = "object_poses";
 constexpr char kCommandTopic[] = "command";
@@ -33,6 +36,24 @@ constexpr char kEpisodeTopic[] = "episode";
 constexpr char kTaskStatusTopic[] = "task_status";
 constexpr char kResetService[] = "reset_episode";
 // Frame names: frames.h; the multi-robot prefix: oril_msgs/robot_frames.h.
+
+// A scene camera (SceneXml) and what the bridge publishes of it.
+struct CameraTopics {
+  const char* camera;  // MJCF camera name
+  const char* frame;   // its optical frame
+  const char *image, *info, *compressed;
+};
+inline constexpr CameraTopics kFrontCamera{"front", kCameraFrame, kImageTopic,
+                                           kCameraInfoTopic,
+                                           kCompressedImageTopic};
+inline constexpr CameraTopics kSideCamera{"side", kSideCameraFrame,
+                                          kSideImageTopic, kSideCameraInfoTopic,
+                                          kSideCompressedImageTopic};
+// The cameras of a scene built with `side_camera`.
+std::vector<CameraTopics> SceneCameras(bool side_camera);
+// The camera whose image (or compressed image) `topic` names, compared by
+// the name's end so a namespaced topic matches; nullptr if none.
+const CameraTopics* CameraOfImageTopic(const std::string& topic);
 
 // Every frame_id below is oril_msgs::RobotFrame(frame_prefix, <default name>).
 
@@ -52,19 +73,23 @@ std::string FromMessages(Task task, int step,
                          const geometry_msgs::PoseArray& objects,
                          AgentObservation* obs);
 
+// `frame`: the camera's optical frame (kFrontCamera's by default).
 sensor_msgs::Image ToImage(const std::vector<std::uint8_t>& rgb, int width,
                            int height, const ros::Time& stamp,
-                           const std::string& frame_prefix = "");
+                           const std::string& frame_prefix = "",
+                           const std::string& frame = kCameraFrame);
 // The same image as image_transport's compressed plugin sends it: "jpeg"
 // (quality 0..100) or "png"; throws std::invalid_argument on another format.
 sensor_msgs::CompressedImage ToCompressedImage(
     const std::vector<std::uint8_t>& rgb, int width, int height,
     const ros::Time& stamp, const std::string& format = "jpeg",
-    int jpeg_quality = 90, const std::string& frame_prefix = "");
+    int jpeg_quality = 90, const std::string& frame_prefix = "",
+    const std::string& frame = kCameraFrame);
 // Pinhole model of a MuJoCo camera with vertical field of view `fovy_deg`.
 sensor_msgs::CameraInfo ToCameraInfo(double fovy_deg, int width, int height,
                                      const ros::Time& stamp,
-                                     const std::string& frame_prefix = "");
+                                     const std::string& frame_prefix = "",
+                                     const std::string& frame = kCameraFrame);
 
 // The arm's moving frames, for /tf each step: base_link -> j2n6s300_link_1
 // .. _6 -> each finger link, one transform per joint (what
@@ -76,7 +101,8 @@ std::vector<geometry_msgs::TransformStamped> ArmTransforms(
     const std::string& frame_prefix = "");
 
 // The fixed frames, for /tf_static once: world -> base_link, world ->
-// camera_optical_frame (z forward, x right, y down), world -> basket and,
+// camera_optical_frame (z forward, x right, y down; and
+// side_camera_optical_frame if the scene has it), world -> basket and,
 // `with_arm`, the arm's own: j2n6s300_link_6 -> tool_frame (false: a
 // robot_state_publisher publishes those from the URDF).
 std::vector<geometry_msgs::TransformStamped> StaticTransforms(

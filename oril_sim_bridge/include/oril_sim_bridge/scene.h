@@ -66,6 +66,9 @@ struct SceneOptions {
   // floating reach target's depth along the camera's view is invisible
   // without its shadow on the basket floor (results/camera_levers/).
   int shadow_size = 0;
+  // A second camera "side", looking across the front camera's view at the
+  // basket from its side; false = the scene has only "front".
+  bool side_camera = false;
 };
 
 // The camera's MJCF "xyaxes" (its x axis right, y axis up) looking from

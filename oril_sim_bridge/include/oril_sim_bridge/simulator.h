@@ -54,6 +54,7 @@ void VisitSimKeys(SimOptions& o, Visit&& visit) {
   visit("camera_target_y", o.scene.camera_target_y);
   visit("camera_target_z", o.scene.camera_target_z);
   visit("shadow_size", o.scene.shadow_size);
+  visit("side_camera", o.scene.side_camera);
 }
 
 // What a scripted agent may read: the joint state and the task objects.

@@ -2,6 +2,7 @@
 
 #include <oril_msgs/robot_frames.h>
 
+#include <algorithm>
 #include <utility>
 
 #include "oril_learning/core/config/config_keys.h"
@@ -80,6 +81,7 @@ void VisitDatasetKeys(Config& c, Keys& keys) {
     });
     observation.FlowSection("image", [&](auto& image) {
       image.Key("topic", c.image.topic);
+      image.Key("more_topics", c.image.more_topics);
       image.Key("width", c.image.width);
       image.Key("height", c.image.height);
       image.Key("max_age", c.image.max_age);
@@ -146,6 +148,21 @@ void ValidateObservation(const DatasetConfig& config,
     throw YamlMapReader::KeyError(origin, "observation.image.width",
                                   "and height must be > 0");
   }
+  const std::vector<std::string> cameras = config.image.topics();
+  for (size_t i = 0; i < config.image.more_topics.size(); ++i) {
+    const std::string& topic = config.image.more_topics[i];
+    const std::string key =
+        "observation.image.more_topics[" + std::to_string(i) + "]";
+    if (config.image.topic.empty()) {
+      throw YamlMapReader::KeyError(origin, key,
+                                    "needs observation.image.topic");
+    }
+    if (topic.empty()) throw YamlMapReader::KeyError(origin, key, "is empty");
+    if (std::count(cameras.begin(), cameras.end(), topic) > 1) {
+      throw YamlMapReader::KeyError(origin, key,
+                                    "'" + topic + "' is listed twice");
+    }
+  }
   if (!(config.image.max_age >= 0.0)) {
     throw YamlMapReader::KeyError(origin, "observation.image.max_age",
                                   "must be >= 0 [s]");
@@ -202,6 +219,17 @@ void ValidateAction(const DatasetConfig& config, const std::string& origin) {
 }
 
 }  // namespace
+
+std::vector<std::string> ImageConfig::topics() const {
+  if (topic.empty()) return {};
+  std::vector<std::string> all{topic};
+  all.insert(all.end(), more_topics.begin(), more_topics.end());
+  return all;
+}
+
+int ImageConfig::tiled_width() const {
+  return width * static_cast<int>(1 + more_topics.size());
+}
 
 DatasetConfig ParseDatasetConfig(const std::string& yaml,
                                  const std::string& origin) {

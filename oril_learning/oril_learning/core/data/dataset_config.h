@@ -60,6 +60,11 @@ struct TransformConfig {
 
 struct ImageConfig {
   std::string topic;  // empty = no image observation
+  // Further cameras (e.g. a side view, which sees the depth the first one
+  // cannot). Each image is resized to width x height and placed right of
+  // the previous one: the model sees one image (1 + more_topics) * width
+  // wide, and step t needs every camera's image within max_age.
+  std::vector<std::string> more_topics;
   // The model's image size [px]; other sizes are resized to it with
   // cv::INTER_AREA, exactly as the policy node does.
   int width = 64;
@@ -69,6 +74,11 @@ struct ImageConfig {
   // default keeps every step of a camera at half a 20 Hz rate with 50 ms of
   // jitter. The other streams use alignment_tolerance.
   double max_age = 0.15;
+
+  // topic, then more_topics; empty without an image.
+  std::vector<std::string> topics() const;
+  // The model's image width: one width per camera [px].
+  int tiled_width() const;
 };
 
 struct ActionConfig {

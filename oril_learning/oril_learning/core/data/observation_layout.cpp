@@ -17,7 +17,7 @@ ObservationSpec SpecFor(const DatasetConfig& config,
   if (!config.image.topic.empty()) {
     spec.image_key = "image";
     spec.image_height = config.image.height;
-    spec.image_width = config.image.width;
+    spec.image_width = config.image.tiled_width();
   }
   return spec;
 }
