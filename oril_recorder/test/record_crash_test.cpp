@@ -434,10 +434,12 @@ TEST_F(RecordCrash, UpstreamLossIsCountedByHeaderSeq) {
   const EpisodeSummary s = ReadSummaryFile(EpisodeSummaryPath(dir, "seq_ep"));
   const TopicStats& t = s.topics.at("/joint_states");
   // The first message has no predecessor to measure a jump from: a loss
-  // before it is invisible to seq (and shows as a late start instead).
-  const uint64_t first_seen_at = kBurst - t.count - t.seq_missing;
-  EXPECT_LE(first_seen_at, static_cast<uint64_t>(kBurst) / 2)
-      << "count " << t.count << ", seq_missing " << t.seq_missing;
+  // before it is invisible to seq (and shows as a late start instead). How
+  // late the first one comes depends on the machine's load (1302 of 2000
+  // beside two training runs), so only its being within the burst is
+  // asserted; from it on, every message is counted or missing.
+  ASSERT_GT(t.count, 0u) << "the recorder saw none of the burst (seq_missing "
+                         << t.seq_missing << ")";
   EXPECT_GT(t.seq_missing, 0u) << "a queue of 1 took a burst of " << kBurst;
   EXPECT_GT(t.seq_gaps, 0u);
   EXPECT_EQ(t.dropped, 0u) << "not the recorder's own loss";

@@ -26,16 +26,19 @@ using oril_msgs::EpisodeEvent;
 // Everything one test sees on the bridge's topics.
 class Observer {
  public:
-  Observer() {
+  // `cameras`: also wait for both cameras' images (lockstep.test turns on
+  // the side camera; runner.test has none).
+  explicit Observer(bool cameras = false) {
     joints_ = nh_.subscribe("joint_states", 100, &Observer::OnJoints, this);
     status_ = nh_.subscribe("task_status", 100, &Observer::OnStatus, this);
     poses_ = nh_.subscribe("object_poses", 100, &Observer::OnPoses, this);
     commands_ = nh_.subscribe("command", 100, &Observer::OnCommand, this);
     episodes_ = nh_.subscribe("episode", 100, &Observer::OnEpisode, this);
-    // lockstep.test turns on the side camera.
-    image_ = nh_.subscribe("camera/image_raw", 100, &Observer::OnImage, this);
-    side_image_ = nh_.subscribe("side_camera/image_raw", 100,
-                                &Observer::OnSideImage, this);
+    if (cameras) {
+      image_ = nh_.subscribe("camera/image_raw", 100, &Observer::OnImage, this);
+      side_image_ = nh_.subscribe("side_camera/image_raw", 100,
+                                  &Observer::OnSideImage, this);
+    }
     reset_ = nh_.serviceClient<oril_msgs::ResetEpisode>("reset_episode");
     command_pub_ = nh_.advertise<oril_msgs::ActionCommand>("command", 10);
     reset_.waitForExistence();
@@ -46,8 +49,8 @@ class Observer {
                  status_.getNumPublishers() > 0 &&
                  poses_.getNumPublishers() > 0 &&
                  episodes_.getNumPublishers() > 0 &&
-                 image_.getNumPublishers() > 0 &&
-                 side_image_.getNumPublishers() > 0 &&
+                 (!cameras || (image_.getNumPublishers() > 0 &&
+                               side_image_.getNumPublishers() > 0)) &&
                  commands_.getNumPublishers() > 1;
         },
         10.0);
@@ -153,7 +156,7 @@ class Observer {
 constexpr int kEpisodeLength = 30;  // lockstep.test sets it
 
 TEST(Lockstep, AnEpisodeHasEpisodeLengthStepsSharingOneStampEach) {
-  Observer o;
+  Observer o(/*cameras=*/true);
   const auto srv = o.Reset("lift", 3, "scripted/expert");
   ASSERT_TRUE(srv.response.ok) << srv.response.message;
   EXPECT_FALSE(srv.response.episode_id.empty());
