@@ -16,8 +16,10 @@ observation:
              j2n6s300_joint_4, j2n6s300_joint_5, j2n6s300_joint_6,
              j2n6s300_joint_finger_1, j2n6s300_joint_finger_2,
              j2n6s300_joint_finger_3]
-    # JointState fields, in order [rad, rad/s].
-    fields: [position, velocity]
+    # JointState fields, in order [rad]. Positions only: with two cameras,
+    # joint velocities cost BC_pos 7-9 of 40 reach episodes
+    # (results/camera_levers/, sixth round).
+    fields: [position]
   transforms:
     # Tool pose in the arm's base frame [m, quat].
     - {key: tool_pose, parent: base_link, child: tool_frame}
