@@ -115,12 +115,7 @@ std::optional<AssembledObservation> ObservationStreams::Assemble(
       return std::nullopt;
     }
   }
-  if (images_.size() == 1) {
-    const StreamEntry* entry =
-        use(images_[0], image_max_age_, topics_.back(), "image.max_age");
-    if (entry == nullptr) return std::nullopt;
-    out.observation.image = entry->image;
-  } else if (!images_.empty()) {
+  if (!images_.empty()) {
     // Row y of the model's image is row y of each camera, left to right
     // (each entry is width x height: the callers convert it so).
     const size_t row = static_cast<size_t>(config_.image.width) * 3;
