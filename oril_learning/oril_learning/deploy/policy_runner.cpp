@@ -102,7 +102,8 @@ PolicyRunner::PolicyRunner(const PolicyRunnerOptions& options, Log log,
 }
 
 size_t PolicyRunner::CameraStream(size_t camera) const {
-  if (image_stream_ == 0 || camera >= config_.image.topics().size()) {
+  // Camera 0 is image.topic, then one per image.more_topics.
+  if (image_stream_ == 0 || camera > config_.image.more_topics.size()) {
     throw std::out_of_range("policy runner: no camera " +
                             std::to_string(camera));
   }
