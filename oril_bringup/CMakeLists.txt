@@ -12,8 +12,9 @@ catkin_python_setup()
 
 catkin_package()
 
-# The demo pipeline (record -> split -> train -> evaluate in simulation).
-catkin_install_python(PROGRAMS scripts/run_demo
+# The demo pipeline (record -> split -> train -> evaluate in simulation) and
+# the flywheel (rounds of deploy -> record -> retrain -> evaluate).
+catkin_install_python(PROGRAMS scripts/run_demo scripts/flywheel
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch config
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

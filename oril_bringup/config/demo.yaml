@@ -18,6 +18,9 @@ base_seed: 0
 runner_config: ""
 # Recorded topics as a YAML list ("" = demo.launch's state topics).
 topics: ""
+# The simulator's second camera (side_camera/image_raw), recorded and seen
+# by the policy when `topics` and `dataset` name it (dataset_sim_two_cameras).
+side_camera: false
 
 # --- demonstrations (the paper: each success picked with chance 1/16) ---
 # D_E = min(successes, max(min_demos, round(demo_fraction * successes)))
