@@ -54,6 +54,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/demo_pipeline.test)
   # A jpeg camera (CompressedImage) recorded, trained on and deployed.
   add_rostest(test/compressed_camera.test)
+  # The flywheel: two rounds at a tiny size, interrupted and resumed.
+  add_rostest(test/flywheel.test)
+  # The flywheel's pure parts: rounds, splits, intervals, resumption.
+  add_rostest(test/flywheel_module.test)
   # The Python package of run_demo and run_study: the D_E split rule, the
   # symlink splits, logged commands (pure Python; rostest only hosts it).
   add_rostest(test/pipeline_module.test)

@@ -34,6 +34,8 @@ result_files:
   oril_bringup/rostest-test_compressed_camera.xml: 1
   oril_bringup/rostest-test_dataset_inputs.xml: 1
   oril_bringup/rostest-test_demo_pipeline.xml: 1
+  oril_bringup/rostest-test_flywheel.xml: 1
+  oril_bringup/rostest-test_flywheel_module.xml: 1
   oril_bringup/rostest-test_deploy_jaco_config.xml: 1
   oril_bringup/rostest-test_message_roundtrip.xml: 1
   oril_bringup/rostest-test_pipeline_module.xml: 1
@@ -45,6 +47,8 @@ result_files:
   oril_bringup/rosunit-dataset_inputs.xml: 3
   oril_bringup/rosunit-demo_pipeline.xml: 8
   oril_bringup/rosunit-deploy_jaco_config.xml: 5
+  oril_bringup/rosunit-flywheel.xml: 7
+  oril_bringup/rosunit-flywheel_module.xml: 7
   oril_bringup/rosunit-message_roundtrip.xml: 4
   oril_bringup/rosunit-pipeline_module.xml: 10
   oril_bringup/rosunit-record_jaco.xml: 1

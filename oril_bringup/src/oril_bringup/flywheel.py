@@ -75,6 +75,16 @@ def seed_of(episode_id):
     return int(match.group(1)) if match else None
 
 
+def next_rollout_seed(base, recorded):
+    """The first seed of a round's rollouts when `recorded` (read_episodes)
+    are done already: base, or past every seed they used, so that an
+    interrupted round resumed never repeats an episode (nor the one it was
+    interrupted in)."""
+    seeds = [seed_of(e["episode_id"]) for e in recorded]
+    return max([s + 1 for s in seeds if s is not None] +
+               [base + len(recorded)])
+
+
 def read_episodes(bags):
     """The complete, not discarded episodes of a folder of bags: dicts of
     episode_id, source, round, outcome (labels.yaml's, else the END's),
@@ -279,11 +289,8 @@ class Flywheel:
         if not os.path.isfile(os.path.join(policy, "dataset.yaml")):
             raise PipelineError("rollouts of round %d: no policy in %s"
                                 % (k, policy))
-        # A resumed round goes on after the last seed it recorded.
-        seeds = [seed_of(e["episode_id"]) for e in mine]
-        base = self.s["rollout_base_seed"] + SEED_STRIDE * k
-        first = max([s + 1 for s in seeds if s is not None] + [base + len(
-            mine)])
+        first = next_rollout_seed(
+            self.s["rollout_base_seed"] + SEED_STRIDE * k, mine)
         remaining = wanted - len(mine)
         report = os.path.join(self.round_dir(k), "rollouts",
                               "report_from_%d" % first)

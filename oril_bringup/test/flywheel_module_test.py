@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""The flywheel's pure parts (oril_bringup.flywheel): which round an
+episode belongs to, which episodes a round's split reads (labels, discards,
+incomplete bags, added successes), the binomial interval of its table, the
+settings a resumed run may change, and the warm start's copy. Temporary
+folders only."""
+
+import os
+import shutil
+import sys
+import tempfile
+import unittest
+
+import rostest
+from oril_bringup import PipelineError, flywheel, splits
+
+
+def summary(episode_id, source, outcome, status="complete"):
+    return ("episode_id: %s\ntask: reach\nsource: %s\noutcome: %s\n"
+            "status: %s\nbag: %s.bag\n" % (episode_id, source, outcome,
+                                           status, episode_id))
+
+
+class FlywheelModule(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="oril_flywheel_module_")
+        self.bags = os.path.join(self.dir, "bags")
+        os.makedirs(self.bags)
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def episode(self, episode_id, source, outcome, status="complete",
+                bag=True):
+        with open(os.path.join(self.bags, episode_id + ".yaml"), "w") as f:
+            f.write(summary(episode_id, source, outcome, status))
+        if bag:
+            open(os.path.join(self.bags, episode_id + ".bag"), "w").close()
+
+    def test_rounds_and_seeds_of_sources_and_ids(self):
+        self.assertEqual(flywheel.round_source(3), "policy/round_3")
+        self.assertEqual(flywheel.round_of("policy/round_3"), 3)
+        self.assertEqual(flywheel.round_of("policy/round_12"), 12)
+        # Anything else is the initial dataset's, a deployed policy too.
+        for source in ("scripted/expert", "policy/oril_p", "", None,
+                       "policy/round_", "policy/round_2x"):
+            self.assertEqual(flywheel.round_of(source), 0, source)
+        self.assertEqual(flywheel.seed_of("lift_20261224T1_00003_s310002"),
+                         310002)
+        self.assertIsNone(flywheel.seed_of("jaco_7"))
+
+    def test_a_resumed_round_goes_on_after_its_seeds(self):
+        def recorded(*seeds):
+            return [{"episode_id": "lift_x_%05d_s%d" % (i, s)}
+                    for i, s in enumerate(seeds)]
+
+        self.assertEqual(flywheel.next_rollout_seed(310000, []), 310000)
+        self.assertEqual(flywheel.next_rollout_seed(
+            310000, recorded(310000, 310001)), 310002)
+        # Seed 310001 was interrupted (no complete bag): not again.
+        self.assertEqual(flywheel.next_rollout_seed(
+            310000, recorded(310000, 310002)), 310003)
+        # A real arm's ids carry no seed: the count of rollouts moves on.
+        self.assertEqual(flywheel.next_rollout_seed(
+            310000, [{"episode_id": "rollout_1"}]), 310001)
+
+    def test_only_complete_kept_episodes_with_their_labels(self):
+        self.episode("e0", "scripted/expert", "success")
+        self.episode("e1", "scripted/random", "failure")
+        self.episode("e2", "policy/round_1", "failure")
+        self.episode("e3", "policy/round_1", "success", status="incomplete")
+        self.episode("e4", "policy/round_2", "success", bag=False)
+        self.episode("e5", "policy/round_2", "success")
+        with open(os.path.join(self.bags, "labels.yaml"), "w") as f:
+            f.write("e1: {role: demonstration}\ne2: {outcome: success}\n"
+                    "e5: {role: discard}\n")
+        episodes = flywheel.read_episodes(self.bags)
+        self.assertEqual([(e["episode_id"], e["round"], e["outcome"],
+                           e["role"]) for e in episodes],
+                         [("e0", 0, "success", ""),
+                          ("e1", 0, "failure", "demonstration"),
+                          ("e2", 1, "success", "")])
+        self.assertEqual(episodes[0]["bag_path"],
+                         os.path.join(self.bags, "e0.bag"))
+
+    def split(self, episodes, k, add_successes=False):
+        return flywheel.round_split(episodes, k, 0.0, 2, 0, add_successes)
+
+    def test_split_keeps_round_zeros_demonstrations(self):
+        def ep(i, k, outcome):
+            return {"episode_id": "e%02d" % i, "round": k,
+                    "outcome": outcome, "role": ""}
+
+        episodes = ([ep(i, 0, "success") for i in range(5)] +
+                    [ep(i, 0, "failure") for i in range(5, 10)] +
+                    [ep(10, 1, "success"), ep(11, 1, "failure"),
+                     ep(12, 2, "success")])
+        demos, unlabeled = self.split(episodes, 0)
+        # Round 0 is run_demo's draw: the same rule and seed.
+        self.assertEqual(demos, splits.pick_demos(
+            ["e%02d" % i for i in range(5)], 2, 0))
+        self.assertEqual(len(unlabeled), 8)
+        for k in (1, 2):
+            demos_k, unlabeled_k = self.split(episodes, k)
+            self.assertEqual(demos_k, demos)
+            self.assertEqual(unlabeled_k, {e["episode_id"] for e in episodes
+                                           if e["round"] <= k} - demos)
+        # The added successes of rounds 1..k join D_E, later ones do not.
+        demos_1, unlabeled_1 = self.split(episodes, 1, add_successes=True)
+        self.assertEqual(demos_1, demos | {"e10"})
+        self.assertNotIn("e12", demos_1 | unlabeled_1)
+        # A lab's labelled demonstrations are D_E, not a draw.
+        episodes[7]["role"] = splits.DEMONSTRATION
+        self.assertEqual(self.split(episodes, 2)[0], {"e07"})
+        with self.assertRaises(PipelineError):
+            self.split([ep(0, 0, "failure"), ep(1, 1, "success")], 1)
+
+    def test_wilson_interval(self):
+        low, high = flywheel.wilson_interval(8, 20)
+        self.assertAlmostEqual(low, 0.2188, places=3)
+        self.assertAlmostEqual(high, 0.6134, places=3)
+        self.assertEqual(flywheel.wilson_interval(0, 10)[0], 0.0)
+        self.assertAlmostEqual(flywheel.wilson_interval(0, 10)[1], 0.2775,
+                               places=3)
+        self.assertEqual(flywheel.wilson_interval(10, 10)[1], 1.0)
+        self.assertEqual(flywheel.wilson_interval(0, 0), (0.0, 1.0))
+
+    def test_a_resumed_run_may_add_rounds_only(self):
+        before = {"rounds": 1, "rollouts": 100, "jaco_args": "", "steps": 5}
+        self.assertEqual(flywheel.changed_settings(
+            before, dict(before, rounds=3, jaco_args="deadman:=joy")), [])
+        self.assertEqual(flywheel.changed_settings(
+            before, dict(before, rollouts=50, steps=6)),
+            ["rollouts: 100 -> 50", "steps: 5 -> 6"])
+
+    def test_warm_copy_leaves_the_old_policy_behind(self):
+        previous = os.path.join(self.dir, "round_0", "ORIL_P")
+        for sub in ("checkpoint", "policy", "annotations"):
+            os.makedirs(os.path.join(previous, sub))
+            open(os.path.join(previous, sub, "x"), "w").close()
+        for name in ("metrics.csv", "resolved_config.yaml",
+                     "learner_defaults"):
+            with open(os.path.join(previous, name), "w") as f:
+                f.write(name)
+        folder = os.path.join(self.dir, "round_1", "ORIL_P")
+        flywheel.warm_copy(previous, folder)
+        self.assertEqual(sorted(os.listdir(folder)), [
+            "checkpoint", "learner_defaults", "metrics.csv",
+            "resolved_config.yaml"])
+        self.assertTrue(os.path.isfile(os.path.join(folder, "checkpoint",
+                                                    "x")))
+
+
+if __name__ == "__main__":
+    rostest.rosrun("oril_bringup", "flywheel_module", FlywheelModule,
+                   sys.argv)
