@@ -10,6 +10,7 @@ import shutil
 import sys
 import tempfile
 import unittest
+from unittest import mock
 
 import rostest
 from oril_bringup import PipelineError, flywheel, splits
@@ -149,6 +150,57 @@ class FlywheelModule(unittest.TestCase):
             "resolved_config.yaml"])
         self.assertTrue(os.path.isfile(os.path.join(folder, "checkpoint",
                                                     "x")))
+
+    def test_on_the_arm_rollout_jaco_records_with_the_operator(self):
+        """robot: jaco: the rollouts run rollout_jaco.launch on the arm's
+        own master (no private one, no timeout: the operator starts and
+        judges each), with jaco_args; no simulated evaluation."""
+        for i in range(3):
+            self.episode("jaco_%d" % i, "teleop/joystick",
+                         "success" if i == 0 else "failure")
+        run = os.path.join(self.dir, "run")
+        policy = os.path.join(run, "round_0", "train", "ORIL_P", "policy")
+        os.makedirs(policy)
+        open(os.path.join(policy, "dataset.yaml"), "w").close()
+        settings = {"agents": "ORIL_P,BC_all", "deploy_agent": "ORIL_P",
+                    "robot": "jaco", "rollouts": 2, "bags_dir": self.bags,
+                    "rollout_base_seed": 300000, "task": "reach",
+                    "jaco_args": "deadman:=joy driver:=j2n6s300_driver",
+                    "episode_length": 200, "deterministic": True,
+                    "topics": "", "side_camera": False}
+        console = mock.Mock()
+        wheel = flywheel.Flywheel(settings, run, console)
+        launched = []
+
+        def operator(command, log_path, **options):
+            launched.append((command, options))
+            for i in range(2):  # the operator's two rollouts
+                self.episode("rollout_%d" % i, "policy/round_1", "success")
+            return 0
+
+        with mock.patch.object(flywheel.process, "run_logged", operator), \
+                mock.patch.object(flywheel.demo_stages, "roslaunch") as sim:
+            self.assertEqual(wheel.rollouts(1), "2 rollouts, 2 successful")
+            self.assertTrue(wheel.rollouts(1).startswith("skipped"))
+        sim.assert_not_called()
+        self.assertEqual(len(launched), 1)
+        command, options = launched[0]
+        self.assertEqual(command[:3], ["roslaunch", "oril_bringup",
+                                       "rollout_jaco.launch"])
+        self.assertIn("policy:=" + policy, command)
+        self.assertIn("dir:=" + self.bags, command)
+        self.assertIn("source:=policy/round_1", command)
+        self.assertIn("episodes:=2", command)
+        self.assertEqual(command[-2:], ["deadman:=joy",
+                                        "driver:=j2n6s300_driver"])
+        self.assertNotIn("timeout", options)
+        self.assertFalse(any(a.startswith("base_seed") for a in command))
+        # A lab's folder is round 0 as it is; jaco never generates one.
+        self.assertEqual(wheel.initial_data(), "3 episodes in " + self.bags)
+        with self.assertRaises(PipelineError):
+            flywheel.Flywheel(dict(settings, robot="ur5"), run, console)
+        with self.assertRaises(PipelineError):
+            flywheel.Flywheel(dict(settings, deploy_agent="FR"), run, console)
 
 
 if __name__ == "__main__":
