@@ -42,7 +42,8 @@ add_executable(evaluate_in_sim src/evaluate_in_sim.cpp)
 target_compile_options(evaluate_in_sim PRIVATE ${ORIL_WARNINGS})
 target_link_libraries(evaluate_in_sim ${PROJECT_NAME}_sim_evaluation CLI11::CLI11)
 
-catkin_install_python(PROGRAMS scripts/run_study
+# flywheel_report: oril_bringup's flywheel runs across seeds.
+catkin_install_python(PROGRAMS scripts/run_study scripts/flywheel_report
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # The claims check of a results folder re-evaluated from its runs.csv
 # (`python3 study_report.py <results> --config <study.yaml>`).

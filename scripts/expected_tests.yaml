@@ -105,10 +105,11 @@ result_files:
   oril_study/rostest-test_camera_learning.xml: 1
   oril_study/rostest-test_closed_loop_learning.xml: 1
   oril_study/rostest-test_evaluation_matches_ros.xml: 1
-  oril_study/rostest-test_study_report.xml: 3
+  oril_study/rostest-test_study_report.xml: 4
   oril_study/rosunit-camera_learning.xml: 2
   oril_study/rosunit-closed_loop_learning.xml: 3
   oril_study/rosunit-evaluation_matches_ros.xml: 3
+  oril_study/rosunit-flywheel_report.xml: 4
   oril_study/rosunit-run_study_records.xml: 9
   oril_study/rosunit-study_report.xml: 7
   oril_study/rosunit-study_stats.xml: 6
