@@ -48,7 +48,7 @@ result_files:
   oril_bringup/rosunit-demo_pipeline.xml: 8
   oril_bringup/rosunit-deploy_jaco_config.xml: 5
   oril_bringup/rosunit-flywheel.xml: 7
-  oril_bringup/rosunit-flywheel_module.xml: 8
+  oril_bringup/rosunit-flywheel_module.xml: 9
   oril_bringup/rosunit-message_roundtrip.xml: 4
   oril_bringup/rosunit-pipeline_module.xml: 10
   oril_bringup/rosunit-record_jaco.xml: 1
@@ -86,7 +86,7 @@ result_files:
   oril_recorder/rosunit-record_episodes.xml: 3
   oril_recorder/rosunit-slow_recorder.xml: 3
   oril_sim_bridge/gtest-oril_sim_bridge_core_test.xml: 39
-  oril_sim_bridge/gtest-oril_sim_bridge_render_test.xml: 4
+  oril_sim_bridge/gtest-oril_sim_bridge_render_test.xml: 5
   oril_sim_bridge/gtest-oril_sim_bridge_urdf_test.xml: 3
   oril_sim_bridge/rostest-test_arm_tf.xml: 1
   oril_sim_bridge/rostest-test_lockstep.xml: 1
@@ -109,7 +109,7 @@ result_files:
   oril_study/rosunit-camera_learning.xml: 2
   oril_study/rosunit-closed_loop_learning.xml: 3
   oril_study/rosunit-evaluation_matches_ros.xml: 3
-  oril_study/rosunit-flywheel_report.xml: 4
+  oril_study/rosunit-flywheel_report.xml: 5
   oril_study/rosunit-run_study_records.xml: 9
   oril_study/rosunit-study_report.xml: 7
   oril_study/rosunit-study_stats.xml: 6

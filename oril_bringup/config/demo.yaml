@@ -42,6 +42,9 @@ agents: ORIL_P,BC_all,BC_pos
 steps: 10000
 # Checkpoint period [steps]: an interrupted run resumes from the last one.
 checkpoint_every: 1000
+# Also export the policy every N updates (train/<agent>/snapshots/step_<N>;
+# 0 = only the final policy/). The flywheel scores a round over them.
+snapshot_every: 0
 # Learner seed (initialisation, sampling, the D_U split).
 train_seed: 0
 # Network preset: cpu (width 256, 2 blocks) or paper (width 1024, 4 blocks).

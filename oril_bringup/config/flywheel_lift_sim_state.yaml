@@ -13,6 +13,10 @@ min_demos: 12
 dataset: dataset_sim_state.yaml
 agents: ORIL_P,BC_all
 steps: 10000
-# 50 episodes per agent and round: a 95% interval of about +/- 14 points.
+checkpoint_every: 2500
+# Each round is scored over the snapshots at 5000, 7500 and 10000 updates,
+# 50 episodes each: one policy's success on lift swings from 10% to 70%
+# between snapshots of one run (results/lift_budget).
+snapshot_every: 2500
 eval_episodes: 50
 eval_base_seed: 100000

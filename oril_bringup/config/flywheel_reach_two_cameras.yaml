@@ -17,6 +17,8 @@ agents: ORIL_P,BC_all
 # Pixel updates cost ~50x state ones (ORIL_P ~2 updates/s on 2 cores).
 steps: 2000
 checkpoint_every: 250
+# Scored over the snapshots at 1000, 1500 and 2000 updates.
+snapshot_every: 500
 # The reward model sees what the policy sees.
 reward_keys: ""
 eval_episodes: 50

@@ -116,6 +116,18 @@ class FlywheelModule(unittest.TestCase):
         with self.assertRaises(PipelineError):
             self.split([ep(0, 0, "failure"), ep(1, 1, "success")], 1)
 
+    def test_a_round_is_scored_over_its_own_second_half(self):
+        snapshots = [2500, 5000, 7500, 10000]
+        self.assertEqual(flywheel.scored_steps(snapshots, 0, 10000),
+                         [5000, 7500, 10000])
+        # A warm round k trains from round k-1's last step: its own half.
+        self.assertEqual(flywheel.scored_steps([12500, 15000], 10000, 15000),
+                         [12500, 15000])
+        # Without snapshots: the final policy alone.
+        self.assertEqual(flywheel.scored_steps([], 0, 10000), [10000])
+        self.assertEqual(flywheel.snapshot_name("ORIL_P", 5000),
+                         "ORIL_P_step_00005000")
+
     def test_wilson_interval(self):
         low, high = flywheel.wilson_interval(8, 20)
         self.assertAlmostEqual(low, 0.2188, places=3)
@@ -136,7 +148,7 @@ class FlywheelModule(unittest.TestCase):
 
     def test_warm_copy_leaves_the_old_policy_behind(self):
         previous = os.path.join(self.dir, "round_0", "ORIL_P")
-        for sub in ("checkpoint", "policy", "annotations"):
+        for sub in ("checkpoint", "policy", "annotations", "snapshots"):
             os.makedirs(os.path.join(previous, sub))
             open(os.path.join(previous, sub, "x"), "w").close()
         for name in ("metrics.csv", "resolved_config.yaml",

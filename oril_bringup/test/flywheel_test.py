@@ -11,7 +11,8 @@ recorder, train, evaluate.launch). Checks the rounds' data, not the gain:
 - resumption: a second run for more rounds skips the finished ones, a run
   interrupted inside its rollouts resumes them without recording a seed
   twice, and a rerun with another setting is refused;
-- the table: a row per round and agent with its evaluation."""
+- the table: a row per round and agent with its evaluation, round 0 scored
+  over its second half's snapshots."""
 
 import csv
 import glob
@@ -44,6 +45,7 @@ def command(run_dir, rounds, *more):
             "--task", "reach", "--episodes", str(EPISODES),
             "--episode-length", "60", "--min-demos", "2",
             "--steps", str(STEPS), "--checkpoint-every", "50",
+            "--snapshot-every", "50",
             "--warm-start", "true", "--warm-steps", str(WARM_STEPS),
             "--eval-episodes", "1", "--reference", "",
             "--agents", ",".join(AGENTS), "--rollouts", str(ROLLOUTS),
@@ -217,6 +219,14 @@ class Flywheel(unittest.TestCase):
                                  float(row["success_rate"]))
             self.assertLessEqual(float(row["success_rate"]),
                                  float(row["ci95_high"]))
+        # Round 0 is scored over its snapshots at 50 and 100 updates; the
+        # warm rounds' second halves hold their final policies alone.
+        self.assertEqual([r["score_snapshots"] for r in rows],
+                         ["2", "2", "", "", "", ""])
+        for agent in AGENTS:
+            self.assertTrue(os.path.isfile(self.path(
+                "round_0", "eval", "%s_step_00000050" % agent,
+                "summary.json")))
         self.assertEqual([r["added_episodes"] for r in rows[::2]],
                          [str(EPISODES), str(ROLLOUTS), str(ROLLOUTS)])
         with open(self.path("flywheel.md")) as f:

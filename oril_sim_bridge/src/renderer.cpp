@@ -3,11 +3,20 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
+#include <mutex>
 
 namespace oril_sim_bridge {
 namespace {
+
+std::string ToHex(EGLint value) {
+  char text[16];
+  std::snprintf(text, sizeof(text), "%04x", static_cast<unsigned>(value));
+  return text;
+}
 
 // Scene capacity (geoms) of the abstract scene.
 constexpr int kMaxGeoms = 500;
@@ -47,6 +56,29 @@ EGLDisplay OpenDisplay(std::string* platform) {
       "display); install libegl1-mesa-dev and libgl1-mesa-dri");
 }
 
+// eglInitialize and eglTerminate are not counted (EGL 1.5): the display
+// is the same for every Renderer of the process, so a Renderer that
+// terminated it would pull it from under the others (two cameras, one
+// Renderer each). The Renderers of a display are counted here instead,
+// and the last one terminates it.
+std::mutex display_mutex;
+std::map<EGLDisplay, int> display_users;
+
+EGLDisplay AcquireDisplay(std::string* platform) {
+  std::lock_guard<std::mutex> lock(display_mutex);
+  EGLDisplay display = OpenDisplay(platform);
+  ++display_users[display];
+  return display;
+}
+
+void ReleaseDisplay(EGLDisplay display) {
+  std::lock_guard<std::mutex> lock(display_mutex);
+  auto user = display_users.find(display);
+  if (user == display_users.end() || --user->second > 0) return;
+  display_users.erase(user);
+  eglTerminate(display);
+}
+
 }  // namespace
 
 Renderer::Renderer(int width, int height, const std::string& camera)
@@ -60,7 +92,7 @@ Renderer::Renderer(int width, int height, const std::string& camera)
   // calling thread gave 1.5-2x the frames/s (sim_benchmark, README). A
   // user's own LP_NUM_THREADS wins; other drivers ignore the variable.
   setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
-  EGLDisplay display = OpenDisplay(&platform_);
+  EGLDisplay display = AcquireDisplay(&platform_);
   display_ = display;
   // Surfaceless displays offer pbuffer (or no-surface) configs only.
   EGLConfig config;
@@ -76,18 +108,18 @@ Renderer::Renderer(int width, int height, const std::string& camera)
       break;
   }
   if (configs < 1) {
-    eglTerminate(display);
+    ReleaseDisplay(display);
     throw RenderError("EGL: no RGB8 + depth24 OpenGL config");
   }
   if (!eglBindAPI(EGL_OPENGL_API)) {
-    eglTerminate(display);
+    ReleaseDisplay(display);
     throw RenderError("EGL: cannot bind the OpenGL API");
   }
   EGLContext context =
       eglCreateContext(display, config, EGL_NO_CONTEXT, nullptr);
   if (context == EGL_NO_CONTEXT ||
       !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
-    eglTerminate(display);
+    ReleaseDisplay(display);
     throw RenderError("EGL: cannot make a pbuffer-less OpenGL context current");
   }
   context_ = context;
@@ -106,7 +138,7 @@ Renderer::~Renderer() {
   EGLDisplay display = display_;
   eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(display, static_cast<EGLContext>(context_));
-  eglTerminate(display);
+  ReleaseDisplay(display);
 }
 
 void Renderer::Bind(const mjModel* model) {
@@ -132,9 +164,12 @@ void Renderer::Bind(const mjModel* model) {
 
 void Renderer::Render(const mjModel* model, mjData* data,
                       std::vector<std::uint8_t>* rgb) {
-  if (eglGetCurrentContext() != static_cast<EGLContext>(context_)) {
-    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE,
-                   static_cast<EGLContext>(context_));
+  if (eglGetCurrentContext() != static_cast<EGLContext>(context_) &&
+      !eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE,
+                      static_cast<EGLContext>(context_))) {
+    throw RenderError("EGL: cannot make the '" + camera_name_ +
+                      "' camera's context current (error 0x" +
+                      ToHex(eglGetError()) + ")");
   }
   Bind(model);
   mjv_updateScene(model, data, &option_, nullptr, &camera_, mjCAT_ALL, &scene_);

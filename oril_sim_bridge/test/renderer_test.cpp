@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "oril_sim_bridge/simulator.h"
 
 namespace oril_sim_bridge {
@@ -37,6 +39,27 @@ TEST(Renderer, ImageIsNotBlankAndChangesWhenTheArmMoves) {
   for (std::size_t i = 0; i < first.size(); ++i)
     changed += first[i] != second[i];
   EXPECT_GT(changed, 100);
+}
+
+TEST(Renderer, OneRendererEndingLeavesTheOthersDisplay) {
+  // Two cameras, one Renderer each, share the process's EGL display; the
+  // first destroyed must not terminate it under the second.
+  Simulator sim;
+  sim.Reset(Task::kReach, 0);
+  auto front = std::make_unique<Renderer>(64, 64, "front");
+  Renderer other(64, 64, "front");
+  std::vector<std::uint8_t> before, after, from_front;
+  front->Render(sim.model(), sim.mujoco().data(), &from_front);
+  other.Render(sim.model(), sim.mujoco().data(), &before);
+  front.reset();
+  other.Render(sim.model(), sim.mujoco().data(), &after);
+  EXPECT_EQ(after, before);
+  EXPECT_EQ(after, from_front);
+  // The display still serves a Renderer made now.
+  Renderer again(64, 64, "front");
+  std::vector<std::uint8_t> fresh;
+  again.Render(sim.model(), sim.mujoco().data(), &fresh);
+  EXPECT_EQ(fresh, before);
 }
 
 TEST(Renderer, SameStateSameImage) {

@@ -85,6 +85,18 @@ class FlywheelReport(unittest.TestCase):
         self.assertIn("beyond noise: **does not hold** (+10 points", text)
         self.assertIn("than at round 0: **does not hold** (+10 points", text)
 
+    def test_the_snapshot_score_comes_before_the_final_policy(self):
+        folder = os.path.join(self.dir, "scored")
+        os.makedirs(folder)
+        with open(os.path.join(folder, "flywheel.csv"), "w") as f:
+            f.write(HEADER.rstrip() + ",score_snapshots,score_success_rate,"
+                    "score_ci95_low,score_ci95_high\n"
+                    "0,ORIL_P,12,228,initial,240,85,50,10,0.200,0,1,1,1,"
+                    "3,0.300,0.2,0.4\n"
+                    "1,ORIL_P,12,328,x,100,30,50,20,0.400,0,1,1,1,,,,\n")
+        self.assertEqual(flywheel_report.read_run(folder),
+                         {(0, "ORIL_P"): 0.3, (1, "ORIL_P"): 0.4})
+
     def test_one_seed_is_not_tested(self):
         folder = self.run_folder("s0", {(0, "ORIL_P"): 0.2,
                                         (3, "ORIL_P"): 0.6})

@@ -34,6 +34,7 @@ SETTINGS = {
     "dataset": str,
     "steps": int,
     "checkpoint_every": int,
+    "snapshot_every": int,
     "train_seed": int,
     "network": str,
     "reward_keys": str,
@@ -323,11 +324,12 @@ class Demo:
                 "intra_op_threads: 1, network: {preset: %s}, "
                 "reward: {observation_keys: [%s]}}\n"
                 "training: {output_dir: %s, steps: %d, log_every: %d, "
-                "checkpoint_every: %d, resume: true}\n"
+                "checkpoint_every: %d, snapshot_every: %d, resume: true}\n"
                 "annotate_bags: false\n"
                 % (dataset, agent, self.s["train_seed"], self.s["network"],
                    ", ".join(keys), self.train_dir(agent), self.s["steps"],
-                   log_every, self.s["checkpoint_every"]))
+                   log_every, self.s["checkpoint_every"],
+                   self.s["snapshot_every"]))
         self.log("train %s: %d steps -> %s" % (agent, self.s["steps"],
                                            self.train_dir(agent)))
         rc = process.run_logged(

@@ -146,6 +146,21 @@ def round_split(episodes, k, demo_fraction, min_demos, split_seed,
     return demos, unlabeled
 
 
+def scored_steps(snapshot_steps, start, end):
+    """The updates a round's agent is scored at: the snapshots of the second
+    half of its own training (start + (end - start) / 2 .. end, the study's
+    protocol) and the final policy at `end`. One policy's success says
+    little: on lift it swings from 10% to 70% from snapshot to snapshot of
+    one run (results/lift_budget)."""
+    half = start + (end - start) / 2.0
+    return sorted({s for s in snapshot_steps if half <= s < end} | {end})
+
+
+def snapshot_name(agent, step):
+    """The evaluation folder of an agent's snapshot."""
+    return "%s_step_%08d" % (agent, step)
+
+
 def wilson_interval(successes, trials, z=1.96):
     """The Wilson score interval of a binomial proportion (95% for the
     default z): (low, high); (0, 1) without trials."""
@@ -167,11 +182,11 @@ def changed_settings(before, now):
 
 def warm_copy(previous, folder):
     """Round k's training folder made from round k-1's: its checkpoint,
-    metrics and settings, not its exported policy (the learner exports the
-    round's own when its steps are done)."""
+    metrics and settings, not its exported policy and snapshots (the round
+    exports its own)."""
     os.makedirs(folder, exist_ok=True)
     for name in os.listdir(previous):
-        if name in ("policy", "annotations"):
+        if name in ("policy", "annotations", "snapshots"):
             continue
         source = os.path.join(previous, name)
         target = os.path.join(folder, name + ".copying")
@@ -383,10 +398,36 @@ class Flywheel:
                      "checkpoint (%s)" % (agent, k, k - 1, previous))
         return stages.train(agent)
 
+    def scored(self, k, agent):
+        """The steps round k's `agent` is scored at (scored_steps): its
+        training starts at round k-1's last step with a warm start."""
+        start = (self.round_settings(k - 1)["steps"]
+                 if self.s["warm_start"] and k > 0 else 0)
+        folder = os.path.join(self.stages(k).train_dir(agent), "snapshots")
+        steps = []
+        if os.path.isdir(folder):
+            for name in os.listdir(folder):
+                match = re.fullmatch(r"step_(\d+)", name)
+                if match and os.path.isfile(os.path.join(folder, name,
+                                                         "dataset.yaml")):
+                    steps.append(int(match.group(1)))
+        return scored_steps(steps, start, self.round_settings(k)["steps"])
+
     def evaluate(self, k, agent):
+        """The final policy (eval/<agent>), then the round's other scored
+        snapshots (eval/<agent>_step_<N>), on the same seeds."""
         stages = self.stages(k)
-        return stages.evaluate(agent, "policy/" + agent.lower(),
-                               os.path.join(stages.train_dir(agent), "policy"))
+        notes = [stages.evaluate(agent, "policy/" + agent.lower(),
+                                 os.path.join(stages.train_dir(agent),
+                                              "policy"))]
+        final = self.round_settings(k)["steps"]
+        for step in self.scored(k, agent):
+            if step != final:
+                notes.append(stages.evaluate(
+                    snapshot_name(agent, step), "policy/" + agent.lower(),
+                    os.path.join(stages.train_dir(agent), "snapshots",
+                                 "step_%08d" % step)))
+        return "; ".join(notes)
 
     def run_round(self, k):
         stages = self.stages(k)
@@ -444,15 +485,32 @@ class Flywheel:
                     "added_source": round_source(k) if k else "initial",
                     "added_successes": sum(e["outcome"] == "success"
                                            for e in added),
-                    "report": self.summary(k, agent)})
+                    "report": self.summary(k, agent),
+                    "score": self.score(k, agent)})
         return rows
+
+    def score(self, k, agent):
+        """The round's score of an agent: its success over the scored
+        steps' evaluations (each the same seeds), None until all exist."""
+        final = self.round_settings(k)["steps"]
+        reports = [self.summary(k, agent if step == final
+                                else snapshot_name(agent, step))
+                   for step in self.scored(k, agent)]
+        if not reports or any(r is None for r in reports):
+            return None
+        return {"snapshots": len(reports),
+                "success_rate": sum(r["success_rate"] for r in reports) /
+                len(reports),
+                "successes": sum(r["successes"] for r in reports),
+                "episodes": sum(r["episodes"] for r in reports)}
 
     def table(self, echo=False):
         rows = self.rows()
         fields = ["round", "agent", "demos", "unlabeled", "added_source",
                   "added_episodes", "added_successes", "eval_episodes",
                   "successes", "success_rate", "ci95_low", "ci95_high",
-                  "return_mean", "return_std"]
+                  "return_mean", "return_std", "score_snapshots",
+                  "score_success_rate", "score_ci95_low", "score_ci95_high"]
         csv_rows = []
         by_round = {}  # round -> (data cells, {agent: success cell})
         for row in rows:
@@ -475,6 +533,21 @@ class Flywheel:
                 success = "%.2f (%d/%d) [%.2f, %.2f]; %.1f" % (
                     r["success_rate"], r["successes"], r["episodes"], low,
                     high, r["return_mean"])
+            score = row["score"]
+            if score and score["snapshots"] > 1:
+                low, high = wilson_interval(score["successes"],
+                                            score["episodes"])
+                values.update({
+                    "score_snapshots": score["snapshots"],
+                    "score_success_rate": "%.3f" % score["success_rate"],
+                    "score_ci95_low": "%.3f" % low,
+                    "score_ci95_high": "%.3f" % high})
+                success = ("**%.2f** over %d snapshots (%d/%d) [%.2f, %.2f]; "
+                           "final policy %s" % (score["success_rate"],
+                                         score["snapshots"],
+                                         score["successes"],
+                                         score["episodes"], low, high,
+                                         success))
             csv_rows.append(values)
             data = ["%d (%s, %d successful)" % (
                 row["added"], row["added_source"], row["added_successes"]),
@@ -485,6 +558,7 @@ class Flywheel:
                    "D_E / D_U episodes"] +
                   ["%s: success [95%% interval]; return" % a
                    for a in self.agents])
+
         lines = [[str(k)] + data + [cells.get(a, "-") for a in self.agents]
                  for k, (data, cells) in sorted(by_round.items())]
         markdown = demo_stages.markdown_table(header, lines) + "\n"
@@ -505,10 +579,17 @@ class Flywheel:
                      if self.sim else "success = the operator's outcomes of "
                      "the next round's rollouts"))
         reference = ""
+        if any(row["score"] and row["score"]["snapshots"] > 1
+               for row in rows):
+            reference = ("\nSuccess in **bold**: over the snapshots of the "
+                         "second half of the round's training (snapshot_every"
+                         " %d; each on the same seeds, the interval pooled), "
+                         "then the final policy's alone (the deployed one)."
+                         "\n" % s["snapshot_every"])
         ref = self.summary(0, "reference_" + s["reference"].split("/")[-1]) \
             if s["reference"] else None
         if ref:
-            reference = ("\nReference %s on the same seeds: success %.2f "
+            reference += ("\nReference %s on the same seeds: success %.2f "
                          "(%d/%d), return %.1f +/- %.1f.\n" % (
                              s["reference"], ref["success_rate"],
                              ref["successes"], ref["episodes"],
@@ -526,13 +607,15 @@ class Flywheel:
                 ", " + self.path("flywheel.png") if plot else ""))
 
     def plot(self, rows):
-        """flywheel.png: success per round and agent with its 95% interval;
+        """flywheel.png: success per round and agent (the score over the
+        scored snapshots, else the final policy's) with its 95% interval;
         False when nothing is evaluated yet or matplotlib is missing."""
         points = {}
         for row in rows:
-            if row["report"]:
+            shown = row["score"] or row["report"]
+            if shown:
                 points.setdefault(row["agent"], []).append(
-                    (row["round"], row["report"]))
+                    (row["round"], shown))
         if not points:
             return False
         try:

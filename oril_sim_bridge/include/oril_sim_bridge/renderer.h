@@ -1,7 +1,8 @@
 // Headless offscreen rendering of the scene's "front" camera through EGL:
 // a surfaceless display (Mesa's software rasteriser on machines without a
 // GPU), else an EGL device (a GPU driver), else the default display.
-// ROS-free. One Renderer per thread; it owns the EGL context.
+// ROS-free. One Renderer per thread; it owns its EGL context, and shares
+// the process's display with the other Renderers (the last one ends it).
 #ifndef ORIL_SIM_BRIDGE_RENDERER_H_
 #define ORIL_SIM_BRIDGE_RENDERER_H_
 

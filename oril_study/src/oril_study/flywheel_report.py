@@ -20,7 +20,8 @@ TARGET_GAIN = 15.0
 
 def read_run(folder):
     """{(round, agent): success rate} of a run folder's flywheel.csv (only
-    evaluated rows), and the folder's name."""
+    evaluated rows): the score over the second half's snapshots where the
+    run has one, else the final policy's success."""
     path = os.path.join(folder, "flywheel.csv")
     if not os.path.isfile(path):
         raise ValueError("%s: no flywheel.csv (not a flywheel run folder, "
@@ -28,9 +29,9 @@ def read_run(folder):
     rates = {}
     with open(path) as f:
         for row in csv.DictReader(f):
-            if row["success_rate"]:
-                rates[(int(row["round"]), row["agent"])] = float(
-                    row["success_rate"])
+            rate = row.get("score_success_rate") or row["success_rate"]
+            if rate:
+                rates[(int(row["round"]), row["agent"])] = float(rate)
     return rates
 
 
