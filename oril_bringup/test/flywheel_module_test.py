@@ -140,11 +140,19 @@ class FlywheelModule(unittest.TestCase):
 
     def test_a_resumed_run_may_add_rounds_only(self):
         before = {"rounds": 1, "rollouts": 100, "jaco_args": "", "steps": 5}
+        defaults = {"snapshot_every": 0}
         self.assertEqual(flywheel.changed_settings(
-            before, dict(before, rounds=3, jaco_args="deadman:=joy")), [])
+            before, dict(before, rounds=3, jaco_args="deadman:=joy"),
+            defaults), [])
         self.assertEqual(flywheel.changed_settings(
-            before, dict(before, rollouts=50, steps=6)),
+            before, dict(before, rollouts=50, steps=6), defaults),
             ["rollouts: 100 -> 50", "steps: 5 -> 6"])
+        # A setting the run's file does not know had its default then.
+        self.assertEqual(flywheel.changed_settings(
+            before, dict(before, snapshot_every=0), defaults), [])
+        self.assertEqual(flywheel.changed_settings(
+            before, dict(before, snapshot_every=500), defaults),
+            ["snapshot_every: 0 -> 500"])
 
     def test_warm_copy_leaves_the_old_policy_behind(self):
         previous = os.path.join(self.dir, "round_0", "ORIL_P")

@@ -173,11 +173,16 @@ def wilson_interval(successes, trials, z=1.96):
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
-def changed_settings(before, now):
-    """'name: before -> now' for each setting but RESUMABLE that differs."""
-    return ["%s: %r -> %r" % (name, before.get(name), now[name])
-            for name in sorted(now)
-            if name not in RESUMABLE and before.get(name) != now[name]]
+def changed_settings(before, now, defaults):
+    """'name: before -> now' for each setting but RESUMABLE that differs.
+    A setting newer than the run's file had its default value then (the
+    code before it behaved as its default does)."""
+    changes = []
+    for name in sorted(now):
+        then = before.get(name, defaults.get(name))
+        if name not in RESUMABLE and then != now[name]:
+            changes.append("%s: %r -> %r" % (name, then, now[name]))
+    return changes
 
 
 def warm_copy(previous, folder):
@@ -211,10 +216,13 @@ def write_atomically(path, text):
 
 class Flywheel:
     """The rounds of one run folder. `settings`: demo_stages.SETTINGS and
-    SETTINGS by name."""
+    SETTINGS by name; `defaults`: those of flywheel.yaml and demo.yaml."""
 
-    def __init__(self, settings, run_dir, console):
+    def __init__(self, settings, run_dir, console, defaults=None):
         self.s = settings
+        # The settings files' values (no command-line option): what a
+        # setting newer than a resumed run's file was then.
+        self.defaults = defaults or {}
         self.run = os.path.abspath(run_dir)
         self.console = console
         self.log = console.log
@@ -259,7 +267,8 @@ class Flywheel:
         rounds) would mix two experiments in one folder, and is refused."""
         state = self.path(STATE_FILE)
         if os.path.isfile(state):
-            changes = changed_settings(demo_stages.load_yaml(state), self.s)
+            changes = changed_settings(demo_stages.load_yaml(state), self.s,
+                                       self.defaults)
             if changes:
                 raise PipelineError(
                     "%s: this run was started with other settings (then -> "
