@@ -64,7 +64,9 @@ def report(folders, deployed="ORIL_P", control="BC_all", title=""):
     last = rounds[-1]
     lines = ["# " + (title or "Flywheel across seeds"), "",
              "%d run(s): %s. Success per round: mean +/- std over seeds "
-             "(each seed's, in %%)." % (len(folders), ", ".join(
+             "(each seed's, in %%); a run's success is its score over the "
+             "snapshots of each round's second half where it has them, else "
+             "its final policy's." % (len(folders), ", ".join(
                  os.path.basename(os.path.normpath(f)) for f in folders)),
              "",
              "| round | " + " | ".join(agents) + " |",
