@@ -187,7 +187,8 @@ class FlywheelModule(unittest.TestCase):
                     "rollout_base_seed": 300000, "task": "reach",
                     "jaco_args": "deadman:=joy driver:=j2n6s300_driver",
                     "episode_length": 200, "deterministic": True,
-                    "topics": "", "side_camera": False}
+                    "topics": "", "side_camera": False,
+                    "warm_start": False, "steps": 100, "warm_steps": 0}
         console = mock.Mock()
         wheel = flywheel.Flywheel(settings, run, console)
         launched = []

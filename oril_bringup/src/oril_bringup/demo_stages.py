@@ -104,6 +104,23 @@ def resolve_settings(kinds, options, config_files):
     return settings
 
 
+def episode_summaries(bags):
+    """The recorder's episode summaries in a folder of bags (<id>.yaml
+    beside <id>.bag), each with its bag's path as `bag_path`, by name."""
+    episodes = []
+    if not os.path.isdir(bags):
+        return episodes
+    for name in sorted(os.listdir(bags)):
+        if not name.endswith(".yaml"):
+            continue
+        summary = load_yaml(os.path.join(bags, name))
+        bag = os.path.join(bags, summary.get("bag", ""))
+        if summary.get("episode_id") and os.path.isfile(bag):
+            summary["bag_path"] = bag
+            episodes.append(summary)
+    return episodes
+
+
 def markdown_table(header, rows):
     """A Markdown table, its columns padded to their widest cell."""
     widths = [max(len(str(row[i])) for row in [header] + rows)
@@ -170,19 +187,7 @@ class Demo:
         self.log("%s: %.1f s%s" % (stage, seconds, " (%s)" % note if note else ""))
 
     def summaries(self):
-        """Episode summaries of the recorder (<id>.yaml beside <id>.bag)."""
-        episodes = []
-        if not os.path.isdir(self.bags):
-            return episodes
-        for name in sorted(os.listdir(self.bags)):
-            if not name.endswith(".yaml"):
-                continue
-            summary = load_yaml(os.path.join(self.bags, name))
-            bag = os.path.join(self.bags, summary.get("bag", ""))
-            if summary.get("episode_id") and os.path.isfile(bag):
-                summary["bag_path"] = bag
-                episodes.append(summary)
-        return episodes
+        return episode_summaries(self.bags)
 
     # --- stages ------------------------------------------------------------
     def generate(self):

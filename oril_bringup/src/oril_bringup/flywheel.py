@@ -94,18 +94,10 @@ def read_episodes(bags):
     if os.path.isfile(labels_path):
         labels = demo_stages.load_yaml(labels_path)
     episodes = []
-    if not os.path.isdir(bags):
-        return episodes
-    for name in sorted(os.listdir(bags)):
-        if not name.endswith(".yaml") or name == "labels.yaml":
-            continue
-        summary = demo_stages.load_yaml(os.path.join(bags, name))
-        bag = os.path.join(bags, summary.get("bag", ""))
-        if (not summary.get("episode_id") or not os.path.isfile(bag) or
-                summary.get("status") != "complete"):
-            continue
+    for summary in demo_stages.episode_summaries(bags):
         label = labels.get(summary["episode_id"]) or {}
-        if label.get("role") == "discard":
+        if (summary.get("status") != "complete" or
+                label.get("role") == "discard"):
             continue
         episodes.append({
             "episode_id": summary["episode_id"],
@@ -114,7 +106,7 @@ def read_episodes(bags):
             "outcome": label.get("outcome") or summary.get("outcome", ""),
             "role": label.get("role", ""),
             "task": summary.get("task", ""),
-            "bag_path": bag})
+            "bag_path": summary["bag_path"]})
     return episodes
 
 
@@ -308,8 +300,8 @@ class Flywheel:
         mine = [e for e in read_episodes(self.bags) if e["round"] == k]
         if len(mine) >= wanted:
             return "skipped: %d rollouts of %s" % (len(mine), round_source(k))
-        policy = os.path.join(self.round_dir(k - 1), "train",
-                              self.s["deploy_agent"], "policy")
+        policy = os.path.join(
+            self.stages(k - 1).train_dir(self.s["deploy_agent"]), "policy")
         if not os.path.isfile(os.path.join(policy, "dataset.yaml")):
             raise PipelineError("rollouts of round %d: no policy in %s"
                                 % (k, policy))
