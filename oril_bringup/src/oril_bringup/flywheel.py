@@ -22,6 +22,7 @@ train/<agent>/, eval/<agent>/, logs/).
 """
 
 import csv
+import io
 import json
 import math
 import os
@@ -563,11 +564,11 @@ class Flywheel:
         lines = [[str(k)] + data + [cells.get(a, "-") for a in self.agents]
                  for k, (data, cells) in sorted(by_round.items())]
         markdown = demo_stages.markdown_table(header, lines) + "\n"
-        with open(self.path("flywheel.csv.tmp"), "w", newline="") as out:
-            writer = csv.DictWriter(out, fieldnames=fields)
-            writer.writeheader()
-            writer.writerows(csv_rows)
-        os.replace(self.path("flywheel.csv.tmp"), self.path("flywheel.csv"))
+        table = io.StringIO()
+        writer = csv.DictWriter(table, fieldnames=fields, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(csv_rows)
+        write_atomically(self.path("flywheel.csv"), table.getvalue())
         s = self.s
         title = ("ORIL-ROS flywheel: task %s, %d rounds of %d rollouts of %s "
                  "(%s, %s), %s" % (
