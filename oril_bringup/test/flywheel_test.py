@@ -7,6 +7,7 @@ recorder, train, evaluate.launch). Checks the rounds' data, not the gain:
   source policy/round_<k>, on their own seeds, none twice;
 - each round's split: round 0's demonstrations, every other episode of
   rounds 0..k unlabeled;
+- every episode converts to its length in steps;
 - warm start: round k trains on from round k-1's checkpoint;
 - resumption: a second run for more rounds skips the finished ones, a run
   interrupted inside its rollouts resumes them without recording a seed
@@ -29,9 +30,11 @@ import unittest
 
 import rospkg
 import rostest
+import yaml
 from oril_bringup import flywheel, splits
 
 EPISODES = 6
+LENGTH = 60
 ROLLOUTS = 3
 STEPS = 100
 WARM_STEPS = 50
@@ -43,7 +46,7 @@ SCRIPT = os.path.join(rospkg.RosPack().get_path("oril_bringup"), "scripts",
 def command(run_dir, rounds, *more):
     return ["/usr/bin/python3", SCRIPT, "--run-dir", run_dir,
             "--task", "reach", "--episodes", str(EPISODES),
-            "--episode-length", "60", "--min-demos", "2",
+            "--episode-length", str(LENGTH), "--min-demos", "2",
             "--steps", str(STEPS), "--checkpoint-every", "50",
             "--snapshot-every", "50",
             "--warm-start", "true", "--warm-steps", str(WARM_STEPS),
@@ -174,6 +177,17 @@ class Flywheel(unittest.TestCase):
                 # Round k's metrics go on from round 0's first updates.
                 self.assertLess(min(steps), STEPS, (k, agent))
                 self.assertEqual(max(steps), STEPS + k * WARM_STEPS)
+
+    def test_4b_every_episode_converts_to_its_length(self):
+        # A launch's last rollout is followed by the policy node's
+        # watchdog zeros, stamped like its last step; they are no steps.
+        with open(self.path("round_2", "train", "ORIL_P",
+                            "dataset_report.yaml")) as f:
+            report = yaml.safe_load(f)
+        lengths = {e["id"]: e["length"] for e in report["episodes"]}
+        self.assertEqual(len(lengths), EPISODES + 2 * ROLLOUTS)
+        self.assertEqual({i: n for i, n in lengths.items() if n != LENGTH},
+                         {})
 
     def test_5_a_rerun_resumes(self):
         out = self.resumed.stdout

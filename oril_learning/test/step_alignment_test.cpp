@@ -33,6 +33,15 @@ TEST(StepTimes, OnePerCommandWithoutAPeriod) {
   EXPECT_EQ(steps[2], std::make_pair(int64_t{30}, int64_t{3}));
 }
 
+TEST(StepTimes, RepeatedStampsAreOneStepWithTheFirstCommand) {
+  // A lockstep episode's last step answered, then the policy node's
+  // watchdog zeros stamped like it until the launch ends.
+  const std::vector<int64_t> commands = {10, 20, 30, 30, 30};
+  const auto steps = StepTimes(commands, 10, 40, 0);
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(steps[2], std::make_pair(int64_t{30}, int64_t{2}));
+}
+
 TEST(StepTimes, AFastCommandStreamGivesStepsAtThePeriodHoldingTheLatest) {
   // Commands at 100 Hz for 1 s [ms as ns units], steps every 50.
   std::vector<int64_t> commands;

@@ -118,7 +118,8 @@ std::string ConversionSettings(const DatasetConfig& c) {
   // 3: the tf cache keeps every transform of the bag. 4: quaternions with
   // qw >= 0. 5: episodes the recorder's summary marks incomplete are not
   // used. 6: the image's own maximum age; episodes carry per-stream ages.
-  out << "conversion 6;";
+  // 7: one step per command stamp (the first of repeated ones).
+  out << "conversion 7;";
   const auto list = [&out](const std::vector<std::string>& items) {
     for (const std::string& item : items) out << item << ',';
     out << ';';

@@ -23,6 +23,10 @@ std::vector<std::pair<int64_t, int64_t>> StepTimes(
       std::lower_bound(command_stamps.begin(), command_stamps.end(), end);
   if (period <= 0) {
     for (auto it = first; it != stop; ++it) {
+      // Of several commands at one stamp, the first: the answer a lockstep
+      // simulator executed (a policy node's watchdog zeros after the last
+      // step of a launch carry that step's stamp too).
+      if (it != first && *it == *(it - 1)) continue;
       steps.emplace_back(*it, it - command_stamps.begin());
     }
     return steps;

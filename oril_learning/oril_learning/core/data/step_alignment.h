@@ -22,7 +22,8 @@ int64_t LatestAtOrBefore(const std::vector<int64_t>& stamps, int64_t t,
 
 // The control steps of one episode, [begin, end) [ns], over the command
 // stamps (ascending): each step's stamp and the index of its command.
-// period 0: one step per command in the span. period > 0 [ns]: a step every
+// period 0: one step per command stamp in the span (of several commands at
+// one stamp, the first). period > 0 [ns]: a step every
 // period from the span's first command to its last, each taking the latest
 // command in (t - period, t] (held between commands), or -1 when there is
 // none (a pause in the commands).
