@@ -42,6 +42,7 @@ add_library(${PROJECT_NAME}_core
   oril_learning/core/agents/agent_base.cpp
   oril_learning/core/agents/bc_agent.cpp
   oril_learning/core/agents/crr_agent.cpp
+  oril_learning/core/agents/target_reward_cache.cpp
   oril_learning/core/agents/offline_evaluation.cpp
   oril_learning/core/agents/policy.cpp
   oril_learning/core/config/config.cpp
@@ -247,6 +248,7 @@ if(CATKIN_ENABLE_TESTING)
     test/networks_test.cpp
     test/reward_diagnostics_test.cpp
     test/step_alignment_test.cpp
+    test/target_reward_cache_test.cpp
     test/torch_runtime_test.cpp
   )
   target_compile_options(${PROJECT_NAME}_core_test PRIVATE ${ORIL_WARNINGS})

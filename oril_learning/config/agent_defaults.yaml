@@ -59,6 +59,7 @@ crr:                     # FR, ORIL_*, CRR_GT
   gradient_clip: 40.0    # global gradient norm per network
   schedule: joint        # joint (Algorithm 1) | two_phase (reward first, annotate, then CRR)
   reward_steps: 5000     # two_phase: reward-model updates before CRR
+  reward_cache: false    # joint, learned rewards: true = each state's target reward computed once per target period and kept, equal up to float rounding (README "Reward cache"); false = a reward pass per sampled state
 
 bc:                      # BC_pos, BC_all
   learning_rate: 0.0003  # Adam

@@ -7,6 +7,7 @@
 #include <torch/serialize/input-archive.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -92,6 +93,36 @@ TEST(CrrOptions, ExpWeightsMaxBaselineUnboundedPuAndTwoPhase) {
   EXPECT_LE(third.at("weight_mean"), config.crr.weight_clip);
   EXPECT_GT(third.at("reward_mean"), 0.0);
   EXPECT_LT(third.at("reward_mean"), 1.0);
+}
+
+// crr.reward_cache keeps each state's target reward until the reward target
+// network changes: the updates of a reward pass per sampled state (one-step
+// and n-step targets, state and pixels), with fewer passes. Equal up to
+// float rounding, not bit for bit: a state's reward is computed in another
+// batch (the last digits differ from the first update on).
+TEST(CrrOptions, RewardCacheGivesTheSameUpdatesWithFewerRewardPasses) {
+  for (const auto& dataset : {PointData(), PixelData()}) {
+    for (const int64_t n_step : {int64_t{1}, int64_t{5}}) {
+      AgentConfig uncached = TinyConfig("ORIL_P");
+      uncached.crr.n_step = n_step;
+      uncached.crr.target_update_period = 3;
+      uncached.crr.reward_cache = false;
+      AgentConfig cached = uncached;
+      cached.crr.reward_cache = true;
+      auto per_sample = MakeAgent(uncached, dataset);
+      auto kept = MakeAgent(cached, dataset);
+      for (int i = 0; i < 7; ++i) {
+        const Metrics expected = per_sample->Step();
+        const Metrics got = kept->Step();
+        ASSERT_EQ(got.size(), expected.size());
+        for (const auto& [key, value] : expected) {
+          EXPECT_NEAR(got.at(key), value, 1e-4 * (1.0 + std::abs(value)))
+              << key << ", n_step " << n_step << ", step " << i + 1;
+        }
+      }
+      EXPECT_LT(kept->FlopsPerStep(), per_sample->FlopsPerStep());
+    }
+  }
 }
 
 // crr.n_step > 1 sums the rewards of n transitions before bootstrapping:
@@ -365,6 +396,7 @@ struct ResumeCase {
   std::string agent;
   Schedule schedule;
   bool pixels;
+  bool reward_cache = false;  // checkpointed with the run
 
   std::shared_ptr<const Dataset> Data() const {
     return pixels ? PixelData() : PointData();
@@ -374,6 +406,7 @@ struct ResumeCase {
     config.crr.schedule = schedule;
     config.crr.reward_steps = reward_steps;
     config.crr.target_update_period = target_period;
+    config.crr.reward_cache = reward_cache;
     return config;
   }
 };
@@ -414,6 +447,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(ResumeCase{"ORIL_P", Schedule::kJoint, false},
                       ResumeCase{"ORIL_T", Schedule::kTwoPhase, false},
                       ResumeCase{"ORIL_R", Schedule::kJoint, true},
+                      ResumeCase{"ORIL_P", Schedule::kJoint, true, true},
                       ResumeCase{"BC_all", Schedule::kJoint, false}));
 
 // update_threads 0 (auto) takes a second thread, except where one was

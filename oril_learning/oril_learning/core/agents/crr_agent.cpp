@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "oril_learning/core/agents/agent_base.h"
+#include "oril_learning/core/agents/target_reward_cache.h"
 #include "oril_learning/core/networks/clipped_adam.h"
 #include "oril_learning/core/networks/reward_model.h"
 #include "oril_learning/core/runtime/torch_runtime.h"
@@ -166,6 +167,10 @@ class CrrAgent : public AgentBase {
       RegisterModule("target_reward", reward_->target().get());
       RegisterOptimizer("reward", &reward_->optimizer());
       RegisterTensor("annotations", &annotations_);
+      if (config.crr.reward_cache && config.crr.schedule == Schedule::kJoint) {
+        reward_cache_.emplace(dataset_->num_steps(), device_);
+        RegisterTensor("reward_cache", reward_cache_->values());
+      }
     }
   }
 
@@ -281,6 +286,7 @@ class CrrAgent : public AgentBase {
     if (update) {
       UpdateTargets();
       if (reward_ && !two_phase) reward_->UpdateTarget();
+      if (reward_cache_) reward_cache_->Clear();
     }
     metrics["target_update"] = update ? 1.0 : 0.0;
     return metrics;
@@ -316,9 +322,14 @@ class CrrAgent : public AgentBase {
       if (early_expert_) reward_batch += 2.0 * config_.batch.early;
       flops += 3.0 * reward_batch * reward_->ForwardFlops();
       // Joint: R(s_{t+1}) of every transition of the batch's n-step windows
-      // (two-phase looks its rewards up).
+      // (two-phase looks its rewards up); with the cache, the states it has
+      // computed per update so far.
       if (crr.schedule == Schedule::kJoint) {
-        flops += batch * crr.n_step * reward_->ForwardFlops();
+        const double per_update =
+            reward_cache_ && step_ > 0
+                ? static_cast<double>(reward_cache_->computed()) / step_
+                : batch * crr.n_step;
+        flops += per_update * reward_->ForwardFlops();
       }
     }
     return flops + AuxiliaryFlopsPerStep();
@@ -382,8 +393,9 @@ class CrrAgent : public AgentBase {
       case RewardSource::kGroundTruth:
         return batch.reward.to(device_);
       case RewardSource::kLearned:
-        return two_phase ? annotations_.index_select(0, steps.to(device_))
-                         : reward_->Reward(next, /*use_target=*/true);
+        if (two_phase) return annotations_.index_select(0, steps.to(device_));
+        if (reward_cache_) return CachedTargetRewards(steps + 1);
+        return reward_->Reward(next, /*use_target=*/true);
     }
     throw std::logic_error("unknown reward source");
   }
@@ -409,12 +421,24 @@ class CrrAgent : public AgentBase {
           return annotations_.index_select(0, transitions.to(device_))
               .view({size, n});
         }
+        if (reward_cache_) {
+          return CachedTargetRewards(transitions + 1).view({size, n});
+        }
         return reward_
             ->Reward(Prepare(dataset_->Observations(transitions + 1)),
                      /*use_target=*/true)
             .view({size, n});
     }
     throw std::logic_error("unknown reward source");
+  }
+
+  // R(s) of the target reward model for dataset steps `states`, each
+  // computed once per target period.
+  at::Tensor CachedTargetRewards(const at::Tensor& states) {
+    return reward_cache_->Lookup(states, [this](const at::Tensor& todo) {
+      return reward_->Reward(Prepare(dataset_->Observations(todo)),
+                             /*use_target=*/true);
+    });
   }
 
   // The state a TD target bootstraps from: the target encoder's features
@@ -562,6 +586,7 @@ class CrrAgent : public AgentBase {
   CriticNet target_critic_{nullptr};
   at::Tensor support_;
   at::Tensor annotations_;  // two-phase: R(s_{t+1}) per step t
+  std::optional<TargetRewardCache> reward_cache_;  // joint, crr.reward_cache
   std::unique_ptr<ClippedAdam> critic_optimizer_, policy_optimizer_;
   std::vector<at::Tensor> synced_parameters_;  // critic + encoder + policy
 };

@@ -102,6 +102,7 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
     crr.Key("gradient_clip", c.gradient_clip);
     crr.Choice("schedule", kScheduleNames, c.schedule);
     crr.Key("reward_steps", c.reward_steps);
+    crr.Key("reward_cache", c.reward_cache);
   });
   keys.Section("bc", [&](auto& bc) {
     bc.Key("learning_rate", config.bc.learning_rate);

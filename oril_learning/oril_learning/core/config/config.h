@@ -65,6 +65,9 @@ struct CrrConfig {
   double gradient_clip = 40.0;               // global norm per network
   Schedule schedule = Schedule::kJoint;      // Algorithm 1, or two-phase
   int64_t reward_steps = 5000;               // two-phase: reward updates first
+  // Joint: keep each state's target reward until the reward target network
+  // changes (TargetRewardCache), instead of recomputing it per sample.
+  bool reward_cache = false;
 };
 
 // Behaviour cloning (BC_pos, BC_all).

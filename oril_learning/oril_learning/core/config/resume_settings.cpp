@@ -19,9 +19,11 @@ const std::set<std::string>& FreeOnResume() {
 }
 
 // Settings added after runs were made without them, with the value those
-// runs had: a one-step critic before crr.n_step existed.
+// runs had: a one-step critic before crr.n_step existed, a reward pass per
+// sampled state before crr.reward_cache.
 const std::map<std::string, std::string>& ImpliedInOlderRuns() {
-  static const std::map<std::string, std::string> keys = {{"crr.n_step", "1"}};
+  static const std::map<std::string, std::string> keys = {
+      {"crr.n_step", "1"}, {"crr.reward_cache", "false"}};
   return keys;
 }
 
