@@ -435,8 +435,8 @@ class CrrAgent : public AgentBase {
   // R(s) of the target reward model for dataset steps `states`, each
   // computed once per target period.
   at::Tensor CachedTargetRewards(const at::Tensor& states) {
-    return reward_cache_->Lookup(states, [this](const at::Tensor& todo) {
-      return reward_->Reward(Prepare(dataset_->Observations(todo)),
+    return reward_cache_->Lookup(states, [this](const at::Tensor& missing) {
+      return reward_->Reward(Prepare(dataset_->Observations(missing)),
                              /*use_target=*/true);
     });
   }

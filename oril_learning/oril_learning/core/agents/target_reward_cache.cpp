@@ -16,17 +16,18 @@ at::Tensor TargetRewardCache::Lookup(const at::Tensor& states,
   const at::Tensor index = flat.to(values_.device());
   const at::Tensor missing = at::isnan(values_.index_select(0, index)).cpu();
   if (missing.any().item<bool>()) {
-    const at::Tensor todo =
+    const at::Tensor missing_states =
         std::get<0>(at::_unique(flat.masked_select(missing), /*sorted=*/true));
-    const at::Tensor rewards = compute(todo).reshape({-1});
-    if (rewards.size(0) != todo.size(0)) {
+    const at::Tensor rewards = compute(missing_states).reshape({-1});
+    if (rewards.size(0) != missing_states.size(0)) {
       throw std::logic_error("TargetRewardCache: compute returned " +
                              std::to_string(rewards.size(0)) + " rewards for " +
-                             std::to_string(todo.size(0)) + " states");
+                             std::to_string(missing_states.size(0)) +
+                             " states");
     }
-    values_.index_copy_(0, todo.to(values_.device()),
+    values_.index_copy_(0, missing_states.to(values_.device()),
                         rewards.to(values_.device(), at::kFloat));
-    computed_ += todo.size(0);
+    computed_ += missing_states.size(0);
   }
   return values_.index_select(0, index).view(states.sizes());
 }
