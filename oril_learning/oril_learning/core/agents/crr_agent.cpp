@@ -378,8 +378,7 @@ class CrrAgent : public AgentBase {
       const int64_t count = std::min(kAnnotationBatch, steps - 1 - begin);
       const at::Tensor next =
           at::arange(begin + 1, begin + 1 + count, at::kLong);
-      annotations_.narrow(0, begin, count)
-          .copy_(reward_->Reward(Prepare(dataset_->Observations(next)), true));
+      annotations_.narrow(0, begin, count).copy_(TargetRewardsOf(next));
     }
   }
 
@@ -424,20 +423,21 @@ class CrrAgent : public AgentBase {
         if (reward_cache_) {
           return CachedTargetRewards(transitions + 1).view({size, n});
         }
-        return reward_
-            ->Reward(Prepare(dataset_->Observations(transitions + 1)),
-                     /*use_target=*/true)
-            .view({size, n});
+        return TargetRewardsOf(transitions + 1).view({size, n});
     }
     throw std::logic_error("unknown reward source");
   }
 
-  // R(s) of the target reward model for dataset steps `states`, each
-  // computed once per target period.
+  // R(s) of the target reward model for dataset steps `states`.
+  at::Tensor TargetRewardsOf(const at::Tensor& states) {
+    return reward_->Reward(Prepare(dataset_->Observations(states)),
+                           /*use_target=*/true);
+  }
+
+  // The same, each state computed once per target period.
   at::Tensor CachedTargetRewards(const at::Tensor& states) {
     return reward_cache_->Lookup(states, [this](const at::Tensor& missing) {
-      return reward_->Reward(Prepare(dataset_->Observations(missing)),
-                             /*use_target=*/true);
+      return TargetRewardsOf(missing);
     });
   }
 
