@@ -44,13 +44,13 @@ result_files:
   oril_bringup/rostest-test_record_sim.xml: 1
   oril_bringup/rostest-test_record_sim_realtime.xml: 1
   oril_bringup/rosunit-compressed_camera.xml: 3
-  oril_bringup/rosunit-dataset_inputs.xml: 3
+  oril_bringup/rosunit-dataset_inputs.xml: 4
   oril_bringup/rosunit-demo_pipeline.xml: 8
   oril_bringup/rosunit-deploy_jaco_config.xml: 5
   oril_bringup/rosunit-flywheel.xml: 8
   oril_bringup/rosunit-flywheel_module.xml: 9
   oril_bringup/rosunit-message_roundtrip.xml: 4
-  oril_bringup/rosunit-pipeline_module.xml: 10
+  oril_bringup/rosunit-pipeline_module.xml: 13
   oril_bringup/rosunit-record_jaco.xml: 1
   oril_bringup/rosunit-record_multi_robot.xml: 5
   oril_bringup/rosunit-record_sim.xml: 3

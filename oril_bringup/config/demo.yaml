@@ -49,6 +49,16 @@ snapshot_every: 0
 train_seed: 0
 # Network preset: cpu (width 256, 2 blocks) or paper (width 1024, 4 blocks).
 network: cpu
+# LibTorch threads per training run (intra_op_threads; 0 = the learner's
+# choice: 2 with an image, 1 for state). The agents train one after another.
+threads: 1
+# joint: reward model and CRR updated together (the paper's Algorithm 1);
+# two_phase: the reward model alone for reward_steps updates, every
+# transition annotated once, then `steps` CRR updates (about 3x faster per
+# update on pixels: oril_learning/doc/benchmarks.md). Agents without a
+# reward model train `steps` updates either way.
+schedule: joint
+reward_steps: 0
 # Observation keys the reward model sees, comma-separated ("" = all): the
 # tool's position in the task object's frame and the object's in the goal's
 # (dataset_sim_state.yaml). The whole state would let it tell the few

@@ -78,6 +78,25 @@ class DatasetInputs(unittest.TestCase):
         self.assertIn("dataset_sim_two_cameras.yaml", checked)
         self.assertIn("dataset_real_jaco.yaml", checked)
 
+    def test_camera_pipelines_train_on_a_real_arm_config(self):
+        # The camera demo and flywheel: their `dataset` is one of the
+        # configs checked above.
+        pipelines = [path for pattern in ("demo_*camera*.yaml",
+                                          "flywheel_*camera*.yaml")
+                     for path in glob.glob(os.path.join(self.configs,
+                                                        pattern))]
+        self.assertIn("demo_camera.yaml",
+                      [os.path.basename(p) for p in pipelines])
+        for path in pipelines:
+            with open(path) as f:
+                dataset = yaml.safe_load(f)["dataset"]
+            name = os.path.basename(path)
+            self.assertTrue(any(m in dataset for m in REAL_ARM_MARKERS),
+                            "%s: dataset %s" % (name, dataset))
+            self.assertEqual(privileged_inputs(
+                os.path.join(self.configs, dataset), self.topics,
+                self.frames), [], name)
+
     def test_the_check_finds_the_privileged_state_inputs(self):
         found = privileged_inputs(
             os.path.join(self.configs, "dataset_sim_state.yaml"),

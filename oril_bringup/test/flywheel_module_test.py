@@ -188,8 +188,13 @@ class FlywheelModule(unittest.TestCase):
                     "jaco_args": "deadman:=joy driver:=j2n6s300_driver",
                     "episode_length": 200, "deterministic": True,
                     "topics": "", "side_camera": False,
-                    "warm_start": False, "steps": 100, "warm_steps": 0}
+                    "warm_start": False, "steps": 100, "warm_steps": 0,
+                    "schedule": "two_phase", "threads": 1}
         console = mock.Mock()
+        # Snapshots and warm starts count policy updates: no reward phase.
+        with self.assertRaisesRegex(PipelineError, "'schedule'"):
+            flywheel.Flywheel(settings, run, console)
+        settings["schedule"] = "joint"
         wheel = flywheel.Flywheel(settings, run, console)
         launched = []
 

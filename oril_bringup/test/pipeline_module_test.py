@@ -14,7 +14,9 @@ import unittest
 from unittest import mock
 
 import rostest
-from oril_bringup import learner_defaults, paths, process, splits
+import yaml
+from oril_bringup import (PipelineError, demo_stages, learner_defaults, paths,
+                          process, splits)
 
 
 class PipelineModule(unittest.TestCase):
@@ -144,6 +146,51 @@ class PipelineModule(unittest.TestCase):
         self.assertIsNone(learner_defaults.recorded(run))
         learner_defaults.record(run, five)
         self.assertEqual(learner_defaults.recorded(run), five)
+
+    def demo(self, **changed):
+        """A Demo of demo.yaml's settings with `changed` (no stage run)."""
+        config = os.path.join(paths.package_path("oril_bringup"), "config",
+                              "demo.yaml")
+        options = mock.Mock(**{name: None for name in demo_stages.SETTINGS})
+        settings = demo_stages.resolve_settings(demo_stages.SETTINGS,
+                                                options, [config])
+        settings.update(changed)
+        return demo_stages.Demo(settings, self.dir, mock.Mock())
+
+    def test_train_config_of_the_state_demo(self):
+        demo = self.demo()
+        config = yaml.safe_load(demo.train_config("ORIL_P"))
+        self.assertEqual(config["agent"]["intra_op_threads"], 1)
+        self.assertNotIn("crr", config["agent"])
+        self.assertEqual(config["agent"]["reward"]["observation_keys"],
+                         ["tool_in_object", "object_in_goal"])
+        self.assertEqual(config["training"]["steps"], demo.s["steps"])
+        self.assertEqual(demo.steps_note("ORIL_P"), str(demo.s["steps"]))
+
+    def test_two_phase_agents_get_their_reward_steps_on_top(self):
+        demo = self.demo(schedule="two_phase", reward_steps=30, steps=20,
+                         threads=0, reward_keys="image")
+        oril = yaml.safe_load(demo.train_config("ORIL_P"))
+        self.assertEqual(oril["agent"]["crr"],
+                         {"schedule": "two_phase", "reward_steps": 30})
+        self.assertEqual(oril["training"]["steps"], 50)
+        self.assertEqual(oril["agent"]["intra_op_threads"], 0)
+        self.assertEqual(oril["agent"]["reward"]["observation_keys"],
+                         ["image"])
+        self.assertEqual(demo.steps_note("ORIL_P"), "30 + 20")
+        # Every policy gets `steps` updates; agents without a reward model
+        # have no reward phase.
+        for agent in ("BC_pos", "BC_all", "CRR_GT", "FR"):
+            config = yaml.safe_load(demo.train_config(agent))
+            self.assertEqual(config["training"]["steps"], 20, agent)
+            self.assertNotIn("crr", config["agent"], agent)
+        self.assertFalse(demo.trained("ORIL_P"))
+
+    def test_bad_schedule_or_threads_named(self):
+        with self.assertRaisesRegex(PipelineError, "'schedule'.*'twophase'"):
+            self.demo(schedule="twophase")
+        with self.assertRaisesRegex(PipelineError, "'threads'"):
+            self.demo(threads=-1)
 
     def test_strip_colour(self):
         self.assertEqual(process.strip_colour("\x1b[31mERROR\x1b[0m x"),

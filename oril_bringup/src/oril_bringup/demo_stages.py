@@ -37,12 +37,19 @@ SETTINGS = {
     "snapshot_every": int,
     "train_seed": int,
     "network": str,
+    "threads": int,
+    "schedule": str,
+    "reward_steps": int,
     "reward_keys": str,
     "eval_episodes": int,
     "eval_base_seed": int,
     "deterministic": bool,
     "reference": str,
 }
+# Agents with a learned reward model: the ones `schedule: two_phase` trains
+# in two phases (oril_learning's crr.schedule), the model first.
+REWARD_MODEL_AGENTS = ("ORIL", "ORIL_P", "ORIL_R", "ORIL_T")
+SCHEDULES = ("joint", "two_phase")
 
 
 def load_yaml(path):
@@ -173,6 +180,12 @@ class Demo:
         self.failures = []  # stages that failed without stopping the run
         self.agents = [a.strip() for a in settings["agents"].split(",")
                        if a.strip()]
+        if settings["schedule"] not in SCHEDULES:
+            raise PipelineError("setting 'schedule': '%s' is not one of %s"
+                                % (settings["schedule"], ", ".join(SCHEDULES)))
+        if settings["threads"] < 0:
+            raise PipelineError("setting 'threads': %d is not >= 0"
+                                % settings["threads"])
         self._learner_defaults = None  # looked up by the first train stage
 
     # --- helpers -----------------------------------------------------------
@@ -280,6 +293,23 @@ class Demo:
     def train_dir(self, agent):
         return self.path("train", agent)
 
+    def two_phase(self, agent):
+        return (self.s["schedule"] == "two_phase" and
+                agent in REWARD_MODEL_AGENTS)
+
+    def training_steps(self, agent):
+        """The learner's steps for `agent`: `steps` policy updates, after
+        `reward_steps` reward-model updates when it trains in two phases,
+        so that every agent's policy gets the same number of updates."""
+        return self.s["steps"] + (self.s["reward_steps"]
+                                  if self.two_phase(agent) else 0)
+
+    def steps_note(self, agent):
+        """The training steps as the table shows them."""
+        if self.two_phase(agent):
+            return "%d + %d" % (self.s["reward_steps"], self.s["steps"])
+        return str(self.s["steps"])
+
     def trained(self, agent):
         out = self.train_dir(agent)
         try:
@@ -287,7 +317,7 @@ class Demo:
                 step = json.load(f).get("step", 0)
         except (OSError, ValueError):
             return False
-        return (step >= self.s["steps"] and os.path.isfile(
+        return (step >= self.training_steps(agent) and os.path.isfile(
             os.path.join(out, "policy", "dataset.yaml")))
 
     def defaults_fingerprint(self):
@@ -295,6 +325,29 @@ class Demo:
         if self._learner_defaults is None:
             self._learner_defaults = learner_defaults.fingerprint()
         return self._learner_defaults
+
+    def train_config(self, agent):
+        """oril_learning's train config for `agent` (YAML text)."""
+        # A name of oril_bringup/config, or a path.
+        dataset = os.path.join(paths.package_path("oril_bringup"), "config",
+                               self.s["dataset"])
+        steps = self.training_steps(agent)
+        keys = [k.strip() for k in self.s["reward_keys"].split(",")
+                if k.strip()]
+        schedule = (", crr: {schedule: two_phase, reward_steps: %d}"
+                    % self.s["reward_steps"] if self.two_phase(agent) else "")
+        return ("# Written by run_demo; bags come from the command line.\n"
+                "dataset: %s\n"
+                "agent: {agent: %s, seed: %d, device: cpu, "
+                "intra_op_threads: %d, network: {preset: %s}, "
+                "reward: {observation_keys: [%s]}%s}\n"
+                "training: {output_dir: %s, steps: %d, log_every: %d, "
+                "checkpoint_every: %d, snapshot_every: %d, resume: true}\n"
+                "annotate_bags: false\n"
+                % (dataset, agent, self.s["train_seed"], self.s["threads"],
+                   self.s["network"], ", ".join(keys), schedule,
+                   self.train_dir(agent), steps, max(1, steps // 10),
+                   self.s["checkpoint_every"], self.s["snapshot_every"]))
 
     def train(self, agent):
         # A run folder trained (or started) under other learner defaults is
@@ -310,32 +363,14 @@ class Demo:
                 "--run-dir" % (agent, self.train_dir(agent), made_under,
                                defaults))
         if self.trained(agent):
-            return "skipped: %d steps done in %s" % (self.s["steps"],
-                                                     self.train_dir(agent))
+            return "skipped: %d steps done in %s" % (
+                self.training_steps(agent), self.train_dir(agent))
         learner_defaults.record(self.train_dir(agent), defaults)
         config = self.path("config", "train_%s.yaml" % agent)
         os.makedirs(os.path.dirname(config), exist_ok=True)
-        # A name of oril_bringup/config, or a path.
-        dataset = os.path.join(paths.package_path("oril_bringup"), "config",
-                               self.s["dataset"])
-        log_every = max(1, self.s["steps"] // 10)
-        keys = [k.strip() for k in self.s["reward_keys"].split(",")
-                if k.strip()]
         with open(config, "w") as out:
-            out.write(
-                "# Written by run_demo; bags come from the command line.\n"
-                "dataset: %s\n"
-                "agent: {agent: %s, seed: %d, device: cpu, "
-                "intra_op_threads: 1, network: {preset: %s}, "
-                "reward: {observation_keys: [%s]}}\n"
-                "training: {output_dir: %s, steps: %d, log_every: %d, "
-                "checkpoint_every: %d, snapshot_every: %d, resume: true}\n"
-                "annotate_bags: false\n"
-                % (dataset, agent, self.s["train_seed"], self.s["network"],
-                   ", ".join(keys), self.train_dir(agent), self.s["steps"],
-                   log_every, self.s["checkpoint_every"],
-                   self.s["snapshot_every"]))
-        self.log("train %s: %d steps -> %s" % (agent, self.s["steps"],
+            out.write(self.train_config(agent))
+        self.log("train %s: %s steps -> %s" % (agent, self.steps_note(agent),
                                            self.train_dir(agent)))
         rc = process.run_logged(
             ["rosrun", "oril_learning", "train", "--config", config] +
@@ -347,7 +382,7 @@ class Demo:
         if rc != 0 or not self.trained(agent):
             raise PipelineError("train %s: failed (exit %d); see %s" % (
                 agent, rc, self.path("logs", "train_%s.log" % agent)))
-        return "%d steps" % self.s["steps"]
+        return "%s steps" % self.steps_note(agent)
 
     def eval_dir(self, name):
         return self.path("eval", name)
@@ -485,7 +520,7 @@ class Demo:
                     self.console.error(str(error))
                     self.failures.append(str(error))
                 rows.append((agent, "policy/" + agent.lower(),
-                             str(self.s["steps"])))
+                             self.steps_note(agent)))
         self.table(rows)
         if self.failures:
             raise PipelineError("%d stage(s) failed:\n  " % len(

@@ -234,6 +234,11 @@ class Flywheel:
         if not 0 < settings["rollouts"] < SEED_STRIDE:
             raise PipelineError("setting 'rollouts': %d is not in 1..%d" %
                                 (settings["rollouts"], SEED_STRIDE - 1))
+        if settings["schedule"] != "joint":
+            # Its snapshots and warm starts count policy updates only.
+            raise PipelineError("setting 'schedule': the flywheel trains "
+                                "with the joint schedule only, not '%s'"
+                                % settings["schedule"])
         self.sim = settings["robot"] == "sim"
 
     def path(self, *parts):
