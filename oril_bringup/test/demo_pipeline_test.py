@@ -176,8 +176,12 @@ class DemoPipeline(unittest.TestCase):
                 time.sleep(0.1)
             else:
                 self.fail("the policy node did not subscribe within 60 s")
+            # --delay: rosbag play publishes a topic's first message 0.2 s
+            # after advertising it; on a loaded machine the node has not
+            # connected by then and the first observation is lost.
             played = subprocess.run(["rosbag", "play", "--clock", "-q",
-                                     bag_path], stdout=subprocess.PIPE,
+                                     "--delay", "2", bag_path],
+                                    stdout=subprocess.PIPE,
                                     stderr=subprocess.STDOUT, text=True,
                                     timeout=120)
             self.assertEqual(played.returncode, 0, played.stdout[-2000:])
