@@ -313,6 +313,32 @@ TEST(AnnotateEpisode, RewardOfEverySuccessorState) {
   EXPECT_THROW(AnnotateEpisode(*bc, *dataset, 0), std::logic_error);
 }
 
+// Two-phase: once the reward model is final, the episode's annotation is
+// the one CRR trains on, not a second pass of the reward network; it is
+// what that pass would give.
+TEST(AnnotateEpisode, TwoPhaseGivesTheRewardsCrrTrainsOn) {
+  const auto dataset = PointData();
+  AgentConfig config = TinyConfig("ORIL_P");
+  config.crr.schedule = Schedule::kTwoPhase;
+  config.crr.reward_steps = 2;
+  auto agent = MakeAgent(config, dataset);
+  const EpisodeInfo& episode = dataset->episodes()[1];
+  const int64_t last = episode.begin + episode.length - 1;
+  agent->Step();
+  EXPECT_FALSE(agent->HeldRewards(episode.begin, last).defined());
+  for (int i = 0; i < 3; ++i) agent->Step();  // phase 2 from step 3
+  const at::Tensor held = agent->HeldRewards(episode.begin, last);
+  ASSERT_TRUE(held.defined());
+  const at::Tensor rewards = AnnotateEpisode(*agent, *dataset, 1);
+  EXPECT_TRUE(at::equal(rewards, held));
+  const at::Tensor recomputed = agent->RewardOf(dataset->Observations(
+      at::arange(episode.begin + 1, last + 1, at::kLong)));
+  EXPECT_TRUE(at::allclose(rewards, recomputed));
+  auto joint = MakeAgent(TinyConfig("ORIL_P"), dataset);
+  for (int i = 0; i < 4; ++i) joint->Step();
+  EXPECT_FALSE(joint->HeldRewards(episode.begin, last).defined());
+}
+
 // With reward.observation_keys the reward model sees only those keys: two
 // states that differ in the others get the same reward, and so do pixel
 // observations with different images when the image is left out.

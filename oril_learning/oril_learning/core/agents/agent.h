@@ -76,6 +76,11 @@ class Agent {
   // episode, for annotation), [B]. Throws std::logic_error without a reward
   // model, std::invalid_argument on sizes that do not match the dataset.
   virtual at::Tensor RewardOf(const ObservationBatch& observations) = 0;
+  // RewardOf(s_{t+1}) of the dataset's transitions t in [begin, end) when
+  // the agent holds them already and they are what RewardOf would give now
+  // (the two-phase schedule annotates every transition once its reward
+  // model is final), [end - begin] on the CPU; else an undefined tensor.
+  virtual at::Tensor HeldRewards(int64_t begin, int64_t end) const = 0;
 
   // Estimated floating-point operations of one Step() (Linear and Conv
   // layers; backward = 2x forward), for the benchmark.

@@ -470,6 +470,10 @@ at::Tensor AnnotateEpisode(Agent& agent, const Dataset& dataset,
                            size_t episode) {
   constexpr int64_t kAnnotationBatch = 256;  // states per forward pass
   const EpisodeInfo& info = dataset.episodes().at(episode);
+  if (info.length < 2) return at::zeros({0});
+  const at::Tensor held =
+      agent.HeldRewards(info.begin, info.begin + info.length - 1);
+  if (held.defined()) return held;
   std::vector<at::Tensor> parts;
   for (int64_t t = 1; t < info.length; t += kAnnotationBatch) {
     const int64_t end = std::min(info.length, t + kAnnotationBatch);

@@ -301,6 +301,13 @@ class CrrAgent : public AgentBase {
     return reward_->Reward(Prepare(observations), /*use_target=*/true);
   }
 
+  // Phase 2 never updates the reward model, so the annotation made when it
+  // began is the final model's.
+  at::Tensor HeldRewards(int64_t begin, int64_t end) const override {
+    if (!annotations_.defined()) return {};
+    return annotations_.slice(0, begin, end).to(at::kCPU);
+  }
+
   int update_threads() const override { return concurrent_ ? 2 : 1; }
 
   double FlopsPerStep() const override {
