@@ -254,7 +254,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(${PROJECT_NAME}_core_test PRIVATE ${ORIL_WARNINGS})
   target_compile_definitions(${PROJECT_NAME}_core_test PRIVATE
     ORIL_LEARNING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core GTest::gtest_main)
+  target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core GTest::gtest_main
+    yaml-cpp)
 
   # Data-parallel training: two ranks as threads over loopback (c10d Gloo).
   catkin_add_gtest(${PROJECT_NAME}_distributed_test test/distributed_test.cpp

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <iostream>
 
+#include "oril_learning/core/config/config.h"
 #include "oril_learning/core/training/distributed.h"
 #include "oril_learning/ros/learner.h"
 
@@ -24,8 +25,12 @@ int main(int argc, char** argv) {
   int64_t steps = 0;
   std::vector<std::string> demonstrations, unlabeled;
   bool fresh = false;
-  app.add_option("-c,--config", config_path, "training config YAML")
-      ->required();
+  bool list_agents = false;
+  CLI::Option* config = app.add_option("-c,--config", config_path,
+                                       "training config YAML (required)");
+  app.add_flag("--list-agents", list_agents,
+               "print each agent's kind as YAML and exit")
+      ->excludes(config);
   app.add_option("-o,--output", output_dir,
                  "output folder (overrides training.output_dir)");
   app.add_option("-s,--steps", steps,
@@ -59,6 +64,14 @@ int main(int argc, char** argv) {
       "--dist-timeout", dist.timeout,
       "[s] a rank that dies or hangs fails the others after this long");
   CLI11_PARSE(app, argc, argv);
+  if (list_agents) {
+    std::cout << oril_learning::AgentKindsYaml();
+    return 0;
+  }
+  if (!config->count()) {
+    std::cerr << "train: --config is required\n" << app.help();
+    return 2;
+  }
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);

@@ -1,6 +1,7 @@
 #include "oril_learning/core/config/config.h"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <string>
 
@@ -110,6 +111,22 @@ TEST(AgentConfig, RejectsBadInputNamingFileAndKey) {
   ExpectRejected("crr: [1, 2", "not valid YAML");
   EXPECT_THROW(LoadAgentConfig("/nonexistent/learner.yaml"),
                std::invalid_argument);
+}
+
+// `train --list-agents`: scripts read which agents learn a reward from it.
+TEST(AgentKinds, TheYamlListsEveryAgentOnce) {
+  const YAML::Node listed = YAML::Load(AgentKindsYaml());
+  ASSERT_TRUE(listed.IsMap());
+  EXPECT_EQ(listed.size(), AgentKinds().size());
+  for (const AgentKind& kind : AgentKinds()) {
+    ASSERT_TRUE(listed[kind.name]) << kind.name;
+    EXPECT_EQ(listed[kind.name]["learns_reward"].as<bool>(),
+              kind.learns_reward());
+  }
+  EXPECT_TRUE(listed["ORIL_T"]["learns_reward"].as<bool>());
+  EXPECT_FALSE(listed["CRR_GT"]["learns_reward"].as<bool>());
+  EXPECT_EQ(listed["BC_pos"]["learner"].as<std::string>(), "bc");
+  EXPECT_TRUE(listed["BC_pos"]["demonstrations_only"].as<bool>());
 }
 
 }  // namespace

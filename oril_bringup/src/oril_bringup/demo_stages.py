@@ -46,10 +46,25 @@ SETTINGS = {
     "deterministic": bool,
     "reference": str,
 }
-# Agents with a learned reward model: the ones `schedule: two_phase` trains
-# in two phases (oril_learning's crr.schedule), the model first.
-REWARD_MODEL_AGENTS = ("ORIL", "ORIL_P", "ORIL_R", "ORIL_T")
 SCHEDULES = ("joint", "two_phase")
+_learner_agents = None
+
+
+def learner_agents():
+    """The learner's own table of its agents (`train --list-agents`):
+    name -> {learner, learns_reward, demonstrations_only}; ORIL is ORIL_P."""
+    global _learner_agents
+    if _learner_agents is None:
+        command = ["rosrun", "oril_learning", "train", "--list-agents"]
+        try:
+            text = subprocess.check_output(command, text=True)
+        except (OSError, subprocess.CalledProcessError) as error:
+            raise PipelineError("%s failed (%s): is the workspace built and "
+                                "sourced?" % (" ".join(command), error))
+        agents = yaml.safe_load(text)
+        agents["ORIL"] = agents["ORIL_P"]
+        _learner_agents = agents
+    return _learner_agents
 
 
 def load_yaml(path):
@@ -294,8 +309,10 @@ class Demo:
         return self.path("train", agent)
 
     def two_phase(self, agent):
+        """`schedule: two_phase` trains the agents that learn a reward in
+        two phases (oril_learning's crr.schedule), the model first."""
         return (self.s["schedule"] == "two_phase" and
-                agent in REWARD_MODEL_AGENTS)
+                learner_agents().get(agent, {}).get("learns_reward", False))
 
     def training_steps(self, agent):
         """The learner's steps for `agent`: `steps` policy updates, after

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "oril_learning/core/config/config_keys.h"
@@ -121,7 +122,7 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
 
 }  // namespace
 
-AgentKind AgentKindOf(const std::string& name, const std::string& parameter) {
+const std::vector<AgentKind>& AgentKinds() {
   using Learner = AgentKind::Learner;
   using Reward = AgentKind::Reward;
   static const std::vector<AgentKind> kKinds = {
@@ -133,8 +134,24 @@ AgentKind AgentKindOf(const std::string& name, const std::string& parameter) {
       {"BC_pos", Learner::kBc, Reward::kNone, true},
       {"BC_all", Learner::kBc, Reward::kNone, false},
   };
+  return kKinds;
+}
+
+std::string AgentKindsYaml() {
+  std::ostringstream out;
+  out << std::boolalpha;
+  for (const AgentKind& kind : AgentKinds()) {
+    out << kind.name << ": {learner: "
+        << (kind.learner == AgentKind::Learner::kCrr ? "crr" : "bc")
+        << ", learns_reward: " << kind.learns_reward()
+        << ", demonstrations_only: " << kind.demonstrations_only << "}\n";
+  }
+  return out.str();
+}
+
+AgentKind AgentKindOf(const std::string& name, const std::string& parameter) {
   const std::string canonical = name == "ORIL" ? "ORIL_P" : name;
-  for (const AgentKind& kind : kKinds) {
+  for (const AgentKind& kind : AgentKinds()) {
     if (kind.name == canonical) return kind;
   }
   throw std::invalid_argument(

@@ -158,6 +158,13 @@ struct AgentKind {
   }
 };
 
+// Every agent the learner trains, in the table's order (agent.h).
+const std::vector<AgentKind>& AgentKinds();
+// One YAML line per agent, e.g. "ORIL_P: {learner: crr, learns_reward:
+// true, demonstrations_only: false}": `train --list-agents`, for scripts
+// that must know which agents learn a reward without repeating the table.
+std::string AgentKindsYaml();
+
 // The kind of agent `name` (ORIL is ORIL_P); throws std::invalid_argument
 // naming `parameter` for an unknown name.
 AgentKind AgentKindOf(const std::string& name,
