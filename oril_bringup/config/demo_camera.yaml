@@ -3,7 +3,7 @@
 # the tool pose from the arm's kinematics (dataset_sim_two_cameras.yaml);
 # nothing from simulator object or goal frames. Settings left out here are
 # demo.yaml's. What it gives and how it was chosen: results/camera_levers/
-# (ninth round).
+# (ninth and tenth rounds).
 
 task: reach
 # 1920 episodes: 1/16 of their ~1200 successes gives ~75 demonstrations.
@@ -18,8 +18,9 @@ min_demos: 6
 dataset: dataset_sim_two_cameras.yaml
 agents: ORIL_P,BC_pos
 # Policy updates per agent; ORIL_P's reward model trains reward_steps
-# updates before them (two_phase).
-steps: 5000
+# updates before them (two_phase). 3000: each agent's best snapshot on the
+# tuning seeds 200000 (results/camera_levers/, tenth round).
+steps: 3000
 checkpoint_every: 500
 threads: 0
 schedule: two_phase
