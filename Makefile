@@ -4,7 +4,7 @@
 
 help:
 	@echo "make demo   install deps, build, run the demo pipeline"
-	@echo "make demo-camera  the same from camera + joints only (reach, ~56 min)"
+	@echo "make demo-camera  the same from camera + joints only (reach, ~38 min)"
 	@echo "make test   install deps, build, run every gtest/rostest + lint"
 	@echo "make test-load  the same with two CPU hogs (stress-ng) running beside it"
 	@echo "make study  install deps, build, run the paper's experiments (hours; resumable)"
