@@ -186,6 +186,21 @@ class PipelineModule(unittest.TestCase):
             self.assertNotIn("crr", config["agent"], agent)
         self.assertFalse(demo.trained("ORIL_P"))
 
+    def test_a_longer_run_in_the_folder_is_refused(self):
+        # E.g. a camera demo folder of 5000 updates, now configured for
+        # 3000: the learner would export the longer run again.
+        demo = self.demo(steps=20)
+        checkpoint = os.path.join(demo.train_dir("BC_pos"), "checkpoint")
+        os.makedirs(checkpoint)
+        with open(os.path.join(checkpoint, "checkpoint.json"), "w") as f:
+            f.write('{"step": 50}')
+        learner_defaults.record(demo.train_dir("BC_pos"),
+                                demo.defaults_fingerprint())
+        self.assertEqual(demo.checkpoint_step("BC_pos"), 50)
+        with self.assertRaisesRegex(PipelineError,
+                                    "50 steps, more than the 20.*--fresh"):
+            demo.train("BC_pos")
+
     def test_bad_schedule_or_threads_named(self):
         with self.assertRaisesRegex(PipelineError, "'schedule'.*'twophase'"):
             self.demo(schedule="twophase")

@@ -68,10 +68,7 @@ int main(int argc, char** argv) {
     std::cout << oril_learning::AgentKindsYaml();
     return 0;
   }
-  if (!config->count()) {
-    std::cerr << "train: --config is required\n" << app.help();
-    return 2;
-  }
+  if (!config->count()) return app.exit(CLI::RequiredError("--config"));
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);

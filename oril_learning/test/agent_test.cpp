@@ -321,22 +321,32 @@ TEST(AnnotateEpisode, TwoPhaseGivesTheRewardsCrrTrainsOn) {
   AgentConfig config = TinyConfig("ORIL_P");
   config.crr.schedule = Schedule::kTwoPhase;
   config.crr.reward_steps = 2;
+  config.crr.target_update_period = 1;  // phase 2 copies targets every step
   auto agent = MakeAgent(config, dataset);
   const EpisodeInfo& episode = dataset->episodes()[1];
   const int64_t last = episode.begin + episode.length - 1;
   agent->Step();
-  EXPECT_FALSE(agent->HeldRewards(episode.begin, last).defined());
-  for (int i = 0; i < 3; ++i) agent->Step();  // phase 2 from step 3
-  const at::Tensor held = agent->HeldRewards(episode.begin, last);
+  EXPECT_FALSE(agent->HeldRewards(*dataset, episode.begin, last).defined());
+  for (int i = 0; i < 5; ++i) agent->Step();  // phase 2 from step 3
+  const at::Tensor held = agent->HeldRewards(*dataset, episode.begin, last);
   ASSERT_TRUE(held.defined());
   const at::Tensor rewards = AnnotateEpisode(*agent, *dataset, 1);
+  ASSERT_EQ(rewards.numel(), episode.length - 1);
   EXPECT_TRUE(at::equal(rewards, held));
   const at::Tensor recomputed = agent->RewardOf(dataset->Observations(
       at::arange(episode.begin + 1, last + 1, at::kLong)));
   EXPECT_TRUE(at::allclose(rewards, recomputed));
+  // A copy: the caller cannot change the rewards CRR trains on.
+  rewards.fill_(-1.0);
+  EXPECT_TRUE(
+      at::equal(agent->HeldRewards(*dataset, episode.begin, last), held));
+  // Only for the agent's own dataset, and only in two phases.
+  const auto other = PointData();
+  EXPECT_FALSE(agent->HeldRewards(*other, episode.begin, last).defined());
+  EXPECT_TRUE(at::allclose(AnnotateEpisode(*agent, *other, 1), recomputed));
   auto joint = MakeAgent(TinyConfig("ORIL_P"), dataset);
   for (int i = 0; i < 4; ++i) joint->Step();
-  EXPECT_FALSE(joint->HeldRewards(episode.begin, last).defined());
+  EXPECT_FALSE(joint->HeldRewards(*dataset, episode.begin, last).defined());
 }
 
 // With reward.observation_keys the reward model sees only those keys: two
@@ -465,6 +475,12 @@ TEST_P(Resume, StopSaveLoadContinueEqualsUninterrupted) {
   EXPECT_EQ(resumed->Step(), last);  // every metric, bit for bit
 
   ExpectSamePolicy(*uninterrupted, *resumed);
+  // Two phases: the annotation comes back with the checkpoint.
+  const at::Tensor held = uninterrupted->HeldRewards(*dataset, 0, 5);
+  ASSERT_EQ(held.defined(), param.schedule == Schedule::kTwoPhase);
+  if (held.defined()) {
+    EXPECT_TRUE(at::equal(resumed->HeldRewards(*dataset, 0, 5), held));
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -57,12 +57,14 @@ def learner_agents():
     if _learner_agents is None:
         command = ["rosrun", "oril_learning", "train", "--list-agents"]
         try:
-            text = subprocess.check_output(command, text=True)
-        except (OSError, subprocess.CalledProcessError) as error:
-            raise PipelineError("%s failed (%s): is the workspace built and "
-                                "sourced?" % (" ".join(command), error))
-        agents = yaml.safe_load(text)
-        agents["ORIL"] = agents["ORIL_P"]
+            agents = yaml.safe_load(subprocess.check_output(command,
+                                                            text=True))
+            agents["ORIL"] = agents["ORIL_P"]
+        except (OSError, subprocess.CalledProcessError, yaml.YAMLError,
+                TypeError, KeyError) as error:
+            raise PipelineError("%s failed (%s): is the workspace built "
+                                "(and rebuilt) and sourced?"
+                                % (" ".join(command), error))
         _learner_agents = agents
     return _learner_agents
 
@@ -327,15 +329,21 @@ class Demo:
             return "%d + %d" % (self.s["reward_steps"], self.s["steps"])
         return str(self.s["steps"])
 
-    def trained(self, agent):
-        out = self.train_dir(agent)
+    def checkpoint_step(self, agent):
+        """The step of the checkpoint in the agent's train folder, 0
+        without one."""
+        path = os.path.join(self.train_dir(agent), "checkpoint",
+                            "checkpoint.json")
         try:
-            with open(os.path.join(out, "checkpoint", "checkpoint.json")) as f:
-                step = json.load(f).get("step", 0)
-        except (OSError, ValueError):
-            return False
-        return (step >= self.training_steps(agent) and os.path.isfile(
-            os.path.join(out, "policy", "dataset.yaml")))
+            with open(path) as f:
+                return int(json.load(f).get("step", 0))
+        except (OSError, ValueError, TypeError, AttributeError):
+            return 0
+
+    def trained(self, agent):
+        return (self.checkpoint_step(agent) >= self.training_steps(agent)
+                and os.path.isfile(os.path.join(self.train_dir(agent),
+                                                "policy", "dataset.yaml")))
 
     def defaults_fingerprint(self):
         """The learner defaults' fingerprint, looked up once per run."""
@@ -379,6 +387,15 @@ class Demo:
                 "(fingerprint %s, now %s); run with --fresh or another "
                 "--run-dir" % (agent, self.train_dir(agent), made_under,
                                defaults))
+        # The learner resumes a longer run by exporting it again: a smaller
+        # budget would pass its policy off as this config's.
+        done = self.checkpoint_step(agent)
+        if done > self.training_steps(agent):
+            raise PipelineError(
+                "train %s: %s holds a run of %d steps, more than the %d this "
+                "config trains; run with --fresh or another --run-dir"
+                % (agent, self.train_dir(agent), done,
+                   self.training_steps(agent)))
         if self.trained(agent):
             return "skipped: %d steps done in %s" % (
                 self.training_steps(agent), self.train_dir(agent))

@@ -76,11 +76,13 @@ class Agent {
   // episode, for annotation), [B]. Throws std::logic_error without a reward
   // model, std::invalid_argument on sizes that do not match the dataset.
   virtual at::Tensor RewardOf(const ObservationBatch& observations) = 0;
-  // RewardOf(s_{t+1}) of the dataset's transitions t in [begin, end) when
-  // the agent holds them already and they are what RewardOf would give now
-  // (the two-phase schedule annotates every transition once its reward
-  // model is final), [end - begin] on the CPU; else an undefined tensor.
-  virtual at::Tensor HeldRewards(int64_t begin, int64_t end) const = 0;
+  // RewardOf(s_{t+1}) of transitions t in [begin, end) of `dataset` when
+  // it is the agent's own and the agent holds them already, as RewardOf
+  // would give them now (the two-phase schedule annotates every transition
+  // once its reward model is final): a CPU copy, [end - begin]. Else an
+  // undefined tensor.
+  virtual at::Tensor HeldRewards(const Dataset& dataset, int64_t begin,
+                                 int64_t end) const = 0;
 
   // Estimated floating-point operations of one Step() (Linear and Conv
   // layers; backward = 2x forward), for the benchmark.
@@ -95,8 +97,9 @@ class Agent {
 };
 
 // The learned reward R_target(s_{t+1}) of every transition t of one episode
-// of `dataset` ([length - 1], in (0, 1)), computed in batches: the
-// annotation the learner writes per episode. Throws like RewardOf, and
+// of `dataset` ([length - 1], in (0, 1)): the annotation the learner writes
+// per episode. The agent's held rewards when it has them (HeldRewards),
+// else computed in batches. Throws like RewardOf, and
 // std::out_of_range for an unknown episode index.
 at::Tensor AnnotateEpisode(Agent& agent, const Dataset& dataset,
                            size_t episode);

@@ -472,15 +472,14 @@ at::Tensor AnnotateEpisode(Agent& agent, const Dataset& dataset,
   const EpisodeInfo& info = dataset.episodes().at(episode);
   if (info.length < 2) return at::zeros({0});
   const at::Tensor held =
-      agent.HeldRewards(info.begin, info.begin + info.length - 1);
-  if (held.defined()) return held;
+      agent.HeldRewards(dataset, info.begin, info.begin + info.length - 1);
+  if (held.defined() && held.numel() == info.length - 1) return held;
   std::vector<at::Tensor> parts;
   for (int64_t t = 1; t < info.length; t += kAnnotationBatch) {
     const int64_t end = std::min(info.length, t + kAnnotationBatch);
     parts.push_back(agent.RewardOf(dataset.Observations(
         at::arange(info.begin + t, info.begin + end, at::kLong))));
   }
-  if (parts.empty()) return at::zeros({0});
   return at::cat(parts).to(at::kCPU);
 }
 

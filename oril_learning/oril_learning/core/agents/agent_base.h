@@ -32,7 +32,9 @@ class AgentBase : public Agent {
                     const std::string& dataset_yaml = "") const override;
   bool has_reward_model() const override { return false; }
   at::Tensor RewardOf(const ObservationBatch& observations) override;
-  at::Tensor HeldRewards(int64_t, int64_t) const override { return {}; }
+  at::Tensor HeldRewards(const Dataset&, int64_t, int64_t) const override {
+    return {};
+  }
   std::vector<std::string> ShardNotes() const override { return shard_notes_; }
 
   // Data-parallel: copies rank 0's parameters and buffers of every

@@ -301,11 +301,17 @@ class CrrAgent : public AgentBase {
     return reward_->Reward(Prepare(observations), /*use_target=*/true);
   }
 
-  // Phase 2 never updates the reward model, so the annotation made when it
-  // began is the final model's.
-  at::Tensor HeldRewards(int64_t begin, int64_t end) const override {
-    if (!annotations_.defined()) return {};
-    return annotations_.slice(0, begin, end).to(at::kCPU);
+  // Annotate() copies the online reward network into the target, which
+  // RewardOf reads, and phase 2 updates neither: the annotation made when
+  // phase 2 began is what RewardOf gives after it.
+  at::Tensor HeldRewards(const Dataset& dataset, int64_t begin,
+                         int64_t end) const override {
+    if (!annotations_.defined() || &dataset != dataset_.get() ||
+        annotations_.size(0) != dataset_->num_steps() || begin < 0 ||
+        end > annotations_.size(0) || begin > end) {
+      return {};
+    }
+    return annotations_.slice(0, begin, end).to(at::kCPU).clone();
   }
 
   int update_threads() const override { return concurrent_ ? 2 : 1; }

@@ -141,8 +141,16 @@ std::string AgentKindsYaml() {
   std::ostringstream out;
   out << std::boolalpha;
   for (const AgentKind& kind : AgentKinds()) {
-    out << kind.name << ": {learner: "
-        << (kind.learner == AgentKind::Learner::kCrr ? "crr" : "bc")
+    const char* learner = "crr";
+    switch (kind.learner) {
+      case AgentKind::Learner::kCrr:
+        learner = "crr";
+        break;
+      case AgentKind::Learner::kBc:
+        learner = "bc";
+        break;
+    }
+    out << kind.name << ": {learner: " << learner
         << ", learns_reward: " << kind.learns_reward()
         << ", demonstrations_only: " << kind.demonstrations_only << "}\n";
   }
