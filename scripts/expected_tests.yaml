@@ -50,13 +50,13 @@ result_files:
   oril_bringup/rosunit-flywheel.xml: 8
   oril_bringup/rosunit-flywheel_module.xml: 9
   oril_bringup/rosunit-message_roundtrip.xml: 4
-  oril_bringup/rosunit-pipeline_module.xml: 14
+  oril_bringup/rosunit-pipeline_module.xml: 15
   oril_bringup/rosunit-record_jaco.xml: 1
   oril_bringup/rosunit-record_multi_robot.xml: 5
   oril_bringup/rosunit-record_sim.xml: 3
   oril_bringup/rosunit-record_sim_realtime.xml: 3
   oril_episodes/gtest-oril_episodes_report_test.xml: 9
-  oril_learning/gtest-oril_learning_core_test.xml: 149
+  oril_learning/gtest-oril_learning_core_test.xml: 151
   oril_learning/gtest-oril_learning_deploy_test.xml: 45
   oril_learning/gtest-oril_learning_distributed_test.xml: 17
   oril_learning/gtest-oril_learning_ros_test.xml: 50

@@ -47,6 +47,10 @@ checkpoint_every: 1000
 snapshot_every: 0
 # Learner seed (initialisation, sampling, the D_U split).
 train_seed: 0
+# The exported policy: a moving average of its weights over the policy
+# updates with this decay per update (oril_learning's policy_average;
+# training unchanged); 0 = the last weights.
+policy_average: 0.0
 # Network preset: cpu (width 256, 2 blocks) or paper (width 1024, 4 blocks).
 network: cpu
 # LibTorch threads per training run (intra_op_threads; 0 = the learner's

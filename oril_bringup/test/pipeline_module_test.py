@@ -142,6 +142,12 @@ class PipelineModule(unittest.TestCase):
         five = fingerprint("crr:\n  n_step: 5  # five\n")
         self.assertEqual(fingerprint("# header\ncrr: {n_step: 5}\n"), five)
         self.assertNotEqual(fingerprint("crr: {n_step: 1}\n"), five)
+        # A key added later at the value that changes nothing: folders
+        # made before it still match; any other value does not.
+        self.assertEqual(
+            fingerprint("policy_average: 0.0\ncrr: {n_step: 5}\n"), five)
+        self.assertNotEqual(
+            fingerprint("policy_average: 0.999\ncrr: {n_step: 5}\n"), five)
         run = os.path.join(self.dir, "run")
         self.assertIsNone(learner_defaults.recorded(run))
         learner_defaults.record(run, five)
@@ -166,6 +172,13 @@ class PipelineModule(unittest.TestCase):
                          ["tool_in_object", "object_in_goal"])
         self.assertEqual(config["training"]["steps"], demo.s["steps"])
         self.assertEqual(demo.steps_note("ORIL_P"), str(demo.s["steps"]))
+        self.assertNotIn("policy_average", config["agent"])
+
+    def test_policy_average_reaches_every_agent(self):
+        demo = self.demo(policy_average=0.999)
+        for agent in ("ORIL_P", "BC_pos"):
+            config = yaml.safe_load(demo.train_config(agent))
+            self.assertEqual(config["agent"]["policy_average"], 0.999, agent)
 
     def test_two_phase_agents_get_their_reward_steps_on_top(self):
         demo = self.demo(schedule="two_phase", reward_steps=30, steps=20,

@@ -8,6 +8,7 @@ device: cpu              # cpu | cuda | cuda:N
 intra_op_threads: 1      # ATen threads [count]; 0 = by input: 2 with an image (faster on an idle machine, much slower beside other load: doc/benchmarks.md), 1 for state
 blas_threads: 1          # OpenBLAS threads [count]; 0 = leave as is
 update_threads: 0        # CRR agents: 2 = rewards, TD target and reward step on a second thread beside the critic/policy step (same numbers; the reward step overlaps the backward pass; speed-up in doc/benchmarks.md); 1 = one thread; 0 = auto: 2 in a single process when 2 x intra_op_threads <= usable cores, else 1
+policy_average: 0.0      # the exported policy: a moving average of the encoder's and policy's weights over the policy updates, this decay per update (e.g. 0.999; Polyak averaging, training unchanged; README "Policy average"); 0 = the last weights
 
 network:
   preset: cpu            # cpu (width 256, 2 blocks) | paper (width 1024, 4 blocks, 256-d embeddings); keys below override it

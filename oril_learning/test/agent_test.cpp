@@ -7,6 +7,7 @@
 #include <torch/serialize/input-archive.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -432,7 +433,8 @@ struct ResumeCase {
   std::string agent;
   Schedule schedule;
   bool pixels;
-  bool reward_cache = false;  // checkpointed with the run
+  bool reward_cache = false;    // checkpointed with the run
+  double policy_average = 0.0;  // the exported average, checkpointed too
 
   std::shared_ptr<const Dataset> Data() const {
     return pixels ? PixelData() : PointData();
@@ -443,6 +445,7 @@ struct ResumeCase {
     config.crr.reward_steps = reward_steps;
     config.crr.target_update_period = target_period;
     config.crr.reward_cache = reward_cache;
+    config.policy_average = policy_average;
     return config;
   }
 };
@@ -490,7 +493,59 @@ INSTANTIATE_TEST_SUITE_P(
                       ResumeCase{"ORIL_T", Schedule::kTwoPhase, false},
                       ResumeCase{"ORIL_R", Schedule::kJoint, true},
                       ResumeCase{"ORIL_P", Schedule::kJoint, true, true},
-                      ResumeCase{"BC_all", Schedule::kJoint, false}));
+                      ResumeCase{"BC_all", Schedule::kJoint, false},
+                      ResumeCase{"ORIL_P", Schedule::kTwoPhase, false, false,
+                                 0.9}));
+
+// policy_average exports a moving average of the encoder's and policy's
+// weights over the policy updates (phase 2 only, in two phases), with
+// TensorFlow's short memory over the first updates, and trains as without
+// it; a checkpoint without the average is not resumed with one.
+TEST(PolicyAverage, ExportsTheMovingAverageAndTrainsAsWithout) {
+  const auto dataset = PixelData();
+  for (const std::string agent : {"BC_pos", "ORIL_P"}) {
+    AgentConfig plain_config = TinyConfig(agent);
+    plain_config.crr.schedule = Schedule::kTwoPhase;
+    plain_config.crr.reward_steps = 3;
+    AgentConfig averaged_config = plain_config;
+    averaged_config.policy_average = 0.8;
+    auto plain = MakeAgent(plain_config, dataset);
+    auto averaged = MakeAgent(averaged_config, dataset);
+    std::map<std::string, at::Tensor> expected =
+        PolicyParameters(*plain, "initial");
+    int64_t updates = 0;
+    for (int i = 1; i <= 9; ++i) {
+      ASSERT_EQ(averaged->Step(), plain->Step()) << agent << " step " << i;
+      if (agent == "ORIL_P" && i <= 3) continue;  // the reward phase
+      const double decay = std::min(0.8, (1.0 + updates) / (10.0 + updates));
+      ++updates;
+      for (auto& [key, value] : PolicyParameters(*plain, "live")) {
+        expected[key] = expected[key] * decay + value * (1.0 - decay);
+      }
+    }
+    const auto live = PolicyParameters(*plain, "live");
+    const auto exported = PolicyParameters(*averaged, "averaged");
+    ASSERT_EQ(exported.size(), expected.size());
+    bool differs = false;
+    for (const auto& [key, value] : exported) {
+      EXPECT_TRUE(at::allclose(value, expected.at(key), 1e-5, 1e-6))
+          << agent << " " << key;
+      differs = differs || !at::equal(value, live.at(key));
+    }
+    EXPECT_TRUE(differs) << agent << ": the export is the last weights";
+
+    const std::string dir = TempDir("average_" + agent);
+    plain->SaveCheckpoint(dir);
+    auto resumed = MakeAgent(averaged_config, dataset);
+    try {
+      resumed->LoadCheckpoint(dir);
+      ADD_FAILURE() << agent << ": a checkpoint without the average loaded";
+    } catch (const std::runtime_error& error) {
+      EXPECT_TRUE(Mentions(error, "policy_average")) << error.what();
+    }
+    std::filesystem::remove_all(dir);
+  }
+}
 
 // update_threads 0 (auto) takes a second thread, except where one was
 // measured faster: without the block cache, a learned reward that reads the

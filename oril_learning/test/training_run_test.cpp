@@ -312,6 +312,12 @@ TEST(ChangedLearningSettings, OlderRunsHadOneStepTargets) {
   EXPECT_EQ(ChangedLearningSettings("crr: {discount: 0.99}",
                                     "crr: {discount: 0.99, n_step: 5}"),
             std::vector<std::string>{"crr.n_step: 1 -> 5"});
+  // Before policy_average, the last weights were exported.
+  EXPECT_TRUE(ChangedLearningSettings("seed: 0", "seed: 0\npolicy_average: 0.0")
+                  .empty());
+  EXPECT_EQ(
+      ChangedLearningSettings("seed: 0", "seed: 0\npolicy_average: 0.999"),
+      std::vector<std::string>{"policy_average: 0 -> 0.999"});
 }
 
 TEST_F(TrainingRunTest, MissingOutputDirIsRefused) {

@@ -41,6 +41,7 @@ SETTINGS = {
     "schedule": str,
     "reward_steps": int,
     "reward_keys": str,
+    "policy_average": float,
     "eval_episodes": int,
     "eval_base_seed": int,
     "deterministic": bool,
@@ -361,16 +362,19 @@ class Demo:
                 if k.strip()]
         schedule = (", crr: {schedule: two_phase, reward_steps: %d}"
                     % self.s["reward_steps"] if self.two_phase(agent) else "")
+        # Named only when on: a config without it trains as before.
+        average = (", policy_average: %s" % repr(self.s["policy_average"])
+                   if self.s["policy_average"] > 0 else "")
         return ("# Written by run_demo; bags come from the command line.\n"
                 "dataset: %s\n"
                 "agent: {agent: %s, seed: %d, device: cpu, "
-                "intra_op_threads: %d, network: {preset: %s}, "
+                "intra_op_threads: %d%s, network: {preset: %s}, "
                 "reward: {observation_keys: [%s]}%s}\n"
                 "training: {output_dir: %s, steps: %d, log_every: %d, "
                 "checkpoint_every: %d, snapshot_every: %d, resume: true}\n"
                 "annotate_bags: false\n"
                 % (dataset, agent, self.s["train_seed"], self.s["threads"],
-                   self.s["network"], ", ".join(keys), schedule,
+                   average, self.s["network"], ", ".join(keys), schedule,
                    self.train_dir(agent), steps, max(1, steps // 10),
                    self.s["checkpoint_every"], self.s["snapshot_every"]))
 

@@ -16,6 +16,10 @@ import yaml
 from oril_bringup import paths
 
 FILE = "learner_defaults"
+# Keys added after runs were fingerprinted, at the default that trains and
+# exports exactly as before they existed: left out of the fingerprint, so
+# those run folders still count as made under these defaults.
+NEUTRAL_ADDITIONS = {"policy_average": 0.0}
 
 
 def fingerprint():
@@ -24,6 +28,9 @@ def fingerprint():
                         "agent_defaults.yaml")
     with open(path) as f:
         values = yaml.safe_load(f)
+    for key, neutral in NEUTRAL_ADDITIONS.items():
+        if key in values and values[key] == neutral:
+            del values[key]
     text = json.dumps(values, sort_keys=True).encode()
     return hashlib.sha256(text).hexdigest()[:16]
 

@@ -44,6 +44,27 @@ uint64_t MixSeed(uint64_t seed, uint64_t rank, uint64_t step) {
   return z ^ (z >> 31);
 }
 
+void CopyWeights(const torch::nn::Module& from, torch::nn::Module& to) {
+  torch::NoGradGuard no_grad;
+  const auto source = from.parameters(), target = to.parameters();
+  for (size_t i = 0; i < source.size(); ++i) target[i].copy_(source[i]);
+  const auto buffers = from.buffers(), copies = to.buffers();
+  for (size_t i = 0; i < buffers.size(); ++i) copies[i].copy_(buffers[i]);
+}
+
+// average <- decay * average + (1 - decay) * live, parameter by parameter;
+// buffers are copied.
+void MoveAverage(const torch::nn::Module& live, torch::nn::Module& average,
+                 double decay) {
+  torch::NoGradGuard no_grad;
+  const auto source = live.parameters(), target = average.parameters();
+  for (size_t i = 0; i < source.size(); ++i) {
+    target[i].lerp_(source[i], 1.0 - decay);
+  }
+  const auto buffers = live.buffers(), copies = average.buffers();
+  for (size_t i = 0; i < buffers.size(); ++i) copies[i].copy_(buffers[i]);
+}
+
 // intra_op_threads 0 (opt-in; the default is 1) picks by input: 2 threads
 // (at most the machine's cores) with an image, else 1. Measured on 2 cores
 // (README "Benchmark", threads): on an idle machine the CNN's oneDNN
@@ -105,6 +126,24 @@ AgentBase::AgentBase(const AgentConfig& config,
                       config.network);
   encoder_->to(device_);
   policy_->to(device_);
+  if (config.policy_average > 0.0) {
+    // Built without drawing from the global generator, so that the networks
+    // built after these start as they would with the average off.
+    at::Generator global = at::detail::getDefaultCPUGenerator();
+    const at::Tensor global_state = global.get_state();
+    average_encoder_ = ObservationEncoder(dataset_->spec(), config.network);
+    average_policy_ = PolicyNet(encoder_->output_size(),
+                                dataset_->action_size(), config.network);
+    global.set_state(global_state);
+    average_encoder_->to(device_);
+    average_policy_->to(device_);
+    CopyWeights(*encoder_, *average_encoder_);
+    CopyWeights(*policy_, *average_policy_);
+    average_updates_ = at::zeros({}, at::kLong);
+    RegisterModule("average_encoder", average_encoder_.get());
+    RegisterModule("average_policy", average_policy_.get());
+    RegisterTensor("average_updates", &average_updates_);
+  }
   if (config.auxiliary.final_state > 0.0) {
     if (!dataset_->spec().has_image()) {
       throw std::invalid_argument(
@@ -209,6 +248,18 @@ double AgentBase::AuxiliaryFlopsPerStep() const {
   return 3.0 * images * encoder_->ImageFlops();
 }
 
+void AgentBase::UpdatePolicyAverage() {
+  if (!average_policy_) return;
+  // TensorFlow's ExponentialMovingAverage with num_updates: a short memory
+  // over the first updates, so that the initial weights fade out of it.
+  const double updates = static_cast<double>(average_updates_.item<int64_t>());
+  const double decay =
+      std::min(config_.policy_average, (1.0 + updates) / (10.0 + updates));
+  MoveAverage(*encoder_, *average_encoder_, decay);
+  MoveAverage(*policy_, *average_policy_, decay);
+  average_updates_ += 1;
+}
+
 void AgentBase::BroadcastInitialState() {
   if (!parallel_) return;
   std::vector<at::Tensor> state;
@@ -281,6 +332,10 @@ std::string AgentBase::Signature() const {
   // under n = 1; BC has no critic.
   if (kind_.learner == AgentKind::Learner::kCrr && config_.crr.n_step != 1) {
     signature["n_step"] = config_.crr.n_step;
+  }
+  // An averaged export is resumed only with its average; off is not named.
+  if (config_.policy_average > 0.0) {
+    signature["policy_average"] = config_.policy_average;
   }
   // Likewise only a spatial-softmax image head is named.
   if (n.image_head == ImageHead::kSpatialSoftmax) {
@@ -357,8 +412,8 @@ void AgentBase::LoadCheckpoint(const std::string& dir) {
   if (signature != Signature()) {
     throw std::runtime_error(
         "checkpoint '" + meta +
-        "' was made by another agent, dataset spec, network config or "
-        "crr.n_step: it holds " +
+        "' was made by another agent, dataset spec, network config, "
+        "crr.n_step or policy_average: it holds " +
         signature + ", this agent is " + Signature());
   }
   try {
@@ -430,7 +485,12 @@ void AgentBase::ExportPolicy(const std::string& dir,
   spec.action_mean = ToVector(normalization_.action_mean);
   spec.action_std = ToVector(normalization_.action_std);
   spec.network = config_.network;
-  WritePolicyArtifact(dir, spec, encoder_, policy_, dataset_yaml);
+  if (average_policy_) {
+    WritePolicyArtifact(dir, spec, average_encoder_, average_policy_,
+                        dataset_yaml);
+  } else {
+    WritePolicyArtifact(dir, spec, encoder_, policy_, dataset_yaml);
+  }
 }
 
 at::Tensor AgentBase::RewardOf(const ObservationBatch&) {

@@ -77,6 +77,10 @@ class AgentBase : public Agent {
   // Forward + backward FLOPs of the auxiliary losses' own inputs per update.
   double AuxiliaryFlopsPerStep() const;
 
+  // policy_average: after each update of the policy (and encoder), moves
+  // the exported copies toward them; a no-op when off.
+  void UpdatePolicyAverage();
+
   // Checks sizes of observations handed in from outside.
   void CheckObservations(const ObservationBatch& observations) const;
   // Throws std::runtime_error naming the step unless finite.
@@ -113,6 +117,11 @@ class AgentBase : public Agent {
   std::vector<std::pair<std::string, torch::optim::Optimizer*>> optimizers_;
   std::vector<std::pair<std::string, at::Tensor*>> tensors_;
   std::vector<std::string> shard_notes_;
+  // policy_average: the averaged encoder and policy that ExportPolicy
+  // writes, and the updates averaged so far (int64 scalar); null when off.
+  ObservationEncoder average_encoder_{nullptr};
+  PolicyNet average_policy_{nullptr};
+  at::Tensor average_updates_;
   // Rank 0 of a data-parallel run: every rank's host RNG state, gathered
   // at update `gathered_step_` (saved only by a checkpoint of that update).
   std::vector<at::Tensor> rank_rng_states_;

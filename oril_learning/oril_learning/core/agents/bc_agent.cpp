@@ -74,6 +74,7 @@ class BcAgent : public AgentBase {
     loss.backward();
     SyncGradients(optimizer_->param_groups()[0].params());
     optimizer_->ClipAndStep();
+    UpdatePolicyAverage();
     return metrics;
   }
 

@@ -282,6 +282,7 @@ class CrrAgent : public AgentBase {
     // and training stops; no caller goes on with the agent.
     side_task.Join();
     Merge(metrics, side.metrics);
+    UpdatePolicyAverage();
     const bool update = IsTargetUpdateStep(step_, crr.target_update_period);
     if (update) {
       UpdateTargets();

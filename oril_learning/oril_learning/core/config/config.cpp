@@ -55,6 +55,7 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
   keys.Key("intra_op_threads", config.runtime.intra_op_threads);
   keys.Key("blas_threads", config.runtime.blas_threads);
   keys.Key("update_threads", config.update_threads);
+  keys.Key("policy_average", config.policy_average);
   keys.Section("network", [&](auto& network) {
     network.Key("preset", config.network_preset);
     auto& n = config.network;
@@ -218,6 +219,8 @@ void ValidateAgentConfig(const AgentConfig& config) {
           ">= 0 (0 = by input)");
   Require(config.update_threads >= 0 && config.update_threads <= 2,
           "update_threads", "0 (auto), 1 or 2");
+  Require(config.policy_average >= 0.0 && config.policy_average < 1.0,
+          "policy_average", "in [0, 1) (0 = off)");
   const NetworkConfig& n = config.network;
   Require(n.state_embedding >= 1, "network.state_embedding", ">= 1");
   Require(!n.cnn_channels.empty(), "network.cnn_channels", "non-empty");

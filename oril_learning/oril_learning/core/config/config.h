@@ -118,6 +118,10 @@ struct AgentConfig {
   // auto: 2 in a single process when 2 x intra-op threads <= the usable
   // cores, else 1. BC: no effect.
   int update_threads = 0;
+  // The exported policy (encoder + GMM head): an exponential moving average
+  // of their weights over the policy updates with this decay per update
+  // (Polyak averaging; training is unchanged), 0 = the last weights.
+  double policy_average = 0.0;
   std::string network_preset = "cpu";  // base of `network` (cpu | paper)
   NetworkConfig network;
   BatchConfig batch;

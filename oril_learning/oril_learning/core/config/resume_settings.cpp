@@ -20,10 +20,13 @@ const std::set<std::string>& FreeOnResume() {
 
 // Settings added after runs were made without them, with the value those
 // runs had: a one-step critic before crr.n_step existed, a reward pass per
-// sampled state before crr.reward_cache.
+// sampled state before crr.reward_cache, the last weights exported before
+// policy_average.
 const std::map<std::string, std::string>& ImpliedInOlderRuns() {
   static const std::map<std::string, std::string> keys = {
-      {"crr.n_step", "1"}, {"crr.reward_cache", "false"}};
+      {"crr.n_step", "1"},
+      {"crr.reward_cache", "false"},
+      {"policy_average", "0"}};
   return keys;
 }
 
