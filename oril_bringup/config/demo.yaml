@@ -51,6 +51,9 @@ train_seed: 0
 # updates with this decay per update (oril_learning's policy_average;
 # training unchanged); 0 = the last weights.
 policy_average: 0.0
+# DrQ's random shift of the policy's and critic's image inputs, up to this
+# many pixels (oril_learning's input_augmentation.image_shift); 0 = off.
+input_shift: 0
 # Network preset: cpu (width 256, 2 blocks) or paper (width 1024, 4 blocks).
 network: cpu
 # LibTorch threads per training run (intra_op_threads; 0 = the learner's

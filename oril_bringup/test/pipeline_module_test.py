@@ -173,12 +173,15 @@ class PipelineModule(unittest.TestCase):
         self.assertEqual(config["training"]["steps"], demo.s["steps"])
         self.assertEqual(demo.steps_note("ORIL_P"), str(demo.s["steps"]))
         self.assertNotIn("policy_average", config["agent"])
+        self.assertNotIn("input_augmentation", config["agent"])
 
-    def test_policy_average_reaches_every_agent(self):
-        demo = self.demo(policy_average=0.999)
+    def test_policy_average_and_input_shift_reach_every_agent(self):
+        demo = self.demo(policy_average=0.999, input_shift=4)
         for agent in ("ORIL_P", "BC_pos"):
             config = yaml.safe_load(demo.train_config(agent))
             self.assertEqual(config["agent"]["policy_average"], 0.999, agent)
+            self.assertEqual(config["agent"]["input_augmentation"],
+                             {"enabled": True, "image_shift": 4}, agent)
 
     def test_two_phase_agents_get_their_reward_steps_on_top(self):
         demo = self.demo(schedule="two_phase", reward_steps=30, steps=20,

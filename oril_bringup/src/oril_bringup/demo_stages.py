@@ -42,6 +42,7 @@ SETTINGS = {
     "reward_steps": int,
     "reward_keys": str,
     "policy_average": float,
+    "input_shift": int,
     "eval_episodes": int,
     "eval_base_seed": int,
     "deterministic": bool,
@@ -362,9 +363,12 @@ class Demo:
                 if k.strip()]
         schedule = (", crr: {schedule: two_phase, reward_steps: %d}"
                     % self.s["reward_steps"] if self.two_phase(agent) else "")
-        # Named only when on: a config without it trains as before.
-        average = (", policy_average: %s" % repr(self.s["policy_average"])
+        # Named only when on: a config without them trains as before.
+        options = (", policy_average: %s" % repr(self.s["policy_average"])
                    if self.s["policy_average"] > 0 else "")
+        if self.s["input_shift"] > 0:
+            options += (", input_augmentation: {enabled: true, image_shift: "
+                        "%d}" % self.s["input_shift"])
         return ("# Written by run_demo; bags come from the command line.\n"
                 "dataset: %s\n"
                 "agent: {agent: %s, seed: %d, device: cpu, "
@@ -374,7 +378,7 @@ class Demo:
                 "checkpoint_every: %d, snapshot_every: %d, resume: true}\n"
                 "annotate_bags: false\n"
                 % (dataset, agent, self.s["train_seed"], self.s["threads"],
-                   average, self.s["network"], ", ".join(keys), schedule,
+                   options, self.s["network"], ", ".join(keys), schedule,
                    self.train_dir(agent), steps, max(1, steps // 10),
                    self.s["checkpoint_every"], self.s["snapshot_every"]))
 
