@@ -217,11 +217,42 @@ class PipelineModule(unittest.TestCase):
                                     "50 steps, more than the 20.*--fresh"):
             demo.train("BC_pos")
 
+    def test_a_finished_run_of_other_agent_settings_is_refused(self):
+        # E.g. --policy-average 0.999 on a folder trained without it: its
+        # old policy would be evaluated under the new setting.
+        demo = self.demo(steps=20)
+        checkpoint = os.path.join(demo.train_dir("BC_pos"), "checkpoint")
+        os.makedirs(checkpoint)
+        with open(os.path.join(checkpoint, "checkpoint.json"), "w") as f:
+            f.write('{"step": 20}')
+        policy = os.path.join(demo.train_dir("BC_pos"), "policy")
+        os.makedirs(policy)
+        open(os.path.join(policy, "dataset.yaml"), "w").close()
+        learner_defaults.record(demo.train_dir("BC_pos"),
+                                demo.defaults_fingerprint())
+        os.makedirs(demo.path("config"))
+        with open(demo.path("config", "train_BC_pos.yaml"), "w") as f:
+            # Written from another checkout: other paths, same settings.
+            f.write(demo.train_config("BC_pos").replace(self.dir, "/moved"))
+        self.assertTrue(demo.train("BC_pos").startswith("skipped"))
+        faster = demo_stages.Demo(dict(demo.s, threads=2), self.dir,
+                                  mock.Mock())
+        self.assertTrue(faster.train("BC_pos").startswith("skipped"))
+        averaged = demo_stages.Demo(dict(demo.s, policy_average=0.999),
+                                    self.dir, mock.Mock())
+        with self.assertRaisesRegex(PipelineError,
+                                    "other agent settings.*--fresh"):
+            averaged.train("BC_pos")
+
     def test_bad_schedule_or_threads_named(self):
         with self.assertRaisesRegex(PipelineError, "'schedule'.*'twophase'"):
             self.demo(schedule="twophase")
         with self.assertRaisesRegex(PipelineError, "'threads'"):
             self.demo(threads=-1)
+        with self.assertRaisesRegex(PipelineError, "'policy_average'"):
+            self.demo(policy_average=1.0)
+        with self.assertRaisesRegex(PipelineError, "'input_shift'"):
+            self.demo(input_shift=-2)
 
     def test_strip_colour(self):
         self.assertEqual(process.strip_colour("\x1b[31mERROR\x1b[0m x"),

@@ -498,9 +498,10 @@ INSTANTIATE_TEST_SUITE_P(
                                  0.9}));
 
 // policy_average exports a moving average of the encoder's and policy's
-// weights over the policy updates (phase 2 only, in two phases), with
-// TensorFlow's short memory over the first updates, and trains as without
-// it; a checkpoint without the average is not resumed with one.
+// weights over the policy updates (phase 2 only, in two phases), with a
+// short memory over the first updates ((1 + n) / (10 + n)) until the decay
+// caps it (0.3: from the third update on), and trains as without it; a
+// checkpoint without the average is not resumed with one.
 TEST(PolicyAverage, ExportsTheMovingAverageAndTrainsAsWithout) {
   const auto dataset = PixelData();
   for (const std::string agent : {"BC_pos", "ORIL_P"}) {
@@ -508,7 +509,8 @@ TEST(PolicyAverage, ExportsTheMovingAverageAndTrainsAsWithout) {
     plain_config.crr.schedule = Schedule::kTwoPhase;
     plain_config.crr.reward_steps = 3;
     AgentConfig averaged_config = plain_config;
-    averaged_config.policy_average = 0.8;
+    constexpr double kDecay = 0.3;
+    averaged_config.policy_average = kDecay;
     auto plain = MakeAgent(plain_config, dataset);
     auto averaged = MakeAgent(averaged_config, dataset);
     std::map<std::string, at::Tensor> expected =
@@ -517,7 +519,7 @@ TEST(PolicyAverage, ExportsTheMovingAverageAndTrainsAsWithout) {
     for (int i = 1; i <= 9; ++i) {
       ASSERT_EQ(averaged->Step(), plain->Step()) << agent << " step " << i;
       if (agent == "ORIL_P" && i <= 3) continue;  // the reward phase
-      const double decay = std::min(0.8, (1.0 + updates) / (10.0 + updates));
+      const double decay = std::min(kDecay, (1.0 + updates) / (10.0 + updates));
       ++updates;
       for (auto& [key, value] : PolicyParameters(*plain, "live")) {
         expected[key] = expected[key] * decay + value * (1.0 - decay);

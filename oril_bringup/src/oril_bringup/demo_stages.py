@@ -71,6 +71,33 @@ def learner_agents():
     return _learner_agents
 
 
+def read_text(path):
+    """The text of a file, None when there is none."""
+    try:
+        with open(path) as f:
+            return f.read()
+    except FileNotFoundError:
+        return None
+
+
+# Agent keys that change how fast a run goes, not what it learns (the
+# learner lets a resumed run change them too).
+RUNTIME_KEYS = ("device", "intra_op_threads", "blas_threads",
+                "update_threads")
+
+
+def agent_settings(train_config):
+    """The `agent` mapping of a train config's text without its runtime
+    keys (what the learner learns with), None without a readable one."""
+    try:
+        agent = yaml.safe_load(train_config or "")["agent"]
+    except (yaml.YAMLError, TypeError, KeyError):
+        return None
+    if not isinstance(agent, dict):
+        return None
+    return {k: v for k, v in agent.items() if k not in RUNTIME_KEYS}
+
+
 def load_yaml(path):
     """The top-level mapping of a YAML file (the demo config, the
     recorder's episode summaries)."""
@@ -205,6 +232,12 @@ class Demo:
         if settings["threads"] < 0:
             raise PipelineError("setting 'threads': %d is not >= 0"
                                 % settings["threads"])
+        if not 0.0 <= settings["policy_average"] < 1.0:
+            raise PipelineError("setting 'policy_average': %s is not in "
+                                "[0, 1) (0 = off)" % settings["policy_average"])
+        if settings["input_shift"] < 0:
+            raise PipelineError("setting 'input_shift': %d is not >= 0 "
+                                "(0 = off)" % settings["input_shift"])
         self._learner_defaults = None  # looked up by the first train stage
 
     # --- helpers -----------------------------------------------------------
@@ -404,11 +437,23 @@ class Demo:
                 "config trains; run with --fresh or another --run-dir"
                 % (agent, self.train_dir(agent), done,
                    self.training_steps(agent)))
+        config = self.path("config", "train_%s.yaml" % agent)
         if self.trained(agent):
+            # A finished run of other agent settings (e.g. --policy-average
+            # on a folder trained without it) is not passed off as this
+            # one's. Paths may differ: a folder moved, another checkout.
+            then = agent_settings(read_text(config))
+            now = agent_settings(self.train_config(agent))
+            if then is not None and then != now:
+                raise PipelineError(
+                    "train %s: %s was trained with other agent settings (%s: "
+                    "%s; now %s); run with --fresh or another --run-dir"
+                    % (agent, self.train_dir(agent), config,
+                       json.dumps(then, sort_keys=True),
+                       json.dumps(now, sort_keys=True)))
             return "skipped: %d steps done in %s" % (
                 self.training_steps(agent), self.train_dir(agent))
         learner_defaults.record(self.train_dir(agent), defaults)
-        config = self.path("config", "train_%s.yaml" % agent)
         os.makedirs(os.path.dirname(config), exist_ok=True)
         with open(config, "w") as out:
             out.write(self.train_config(agent))

@@ -50,13 +50,13 @@ class Agent {
   virtual int64_t step() const = 0;
   virtual const std::string& name() const = 0;
 
-  // Writes/reads <dir>/checkpoint.pt (networks, target networks,
-  // optimisers, RNG states, step, annotations) and <dir>/checkpoint.json
-  // (what made it) and <dir>/manifest.json (their sizes and SHA-256,
-  // artifact_manifest.h). Loading a checkpoint of another agent, dataset
-  // spec or network config, or a corrupt, truncated or missing file, throws
-  // std::runtime_error naming the file; the agent is then unchanged or must
-  // be discarded.
+  // Writes/reads <dir>/checkpoint.pt (networks, target networks, the
+  // policy average, optimisers, RNG states, step, annotations) and
+  // <dir>/checkpoint.json (what made it) and <dir>/manifest.json (their sizes
+  // and SHA-256, artifact_manifest.h). Loading a checkpoint of another agent,
+  // dataset spec or network config, or a corrupt, truncated or missing file,
+  // throws std::runtime_error naming the file; the agent is then unchanged or
+  // must be discarded.
   virtual void SaveCheckpoint(const std::string& dir) const = 0;
   virtual void LoadCheckpoint(const std::string& dir) = 0;
   // Data-parallel: a collective every rank calls right before rank 0
@@ -65,7 +65,8 @@ class Agent {
   virtual void GatherRankStates() = 0;
 
   // Writes the policy artifact (policy.h) into `dir`, with `dataset_yaml`
-  // as its dataset.yaml when not empty.
+  // as its dataset.yaml when not empty: the last weights, or their moving
+  // average when the config's policy_average is on.
   virtual void ExportPolicy(const std::string& dir,
                             const std::string& dataset_yaml = "") const = 0;
 

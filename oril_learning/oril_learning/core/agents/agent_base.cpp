@@ -44,25 +44,19 @@ uint64_t MixSeed(uint64_t seed, uint64_t rank, uint64_t step) {
   return z ^ (z >> 31);
 }
 
-void CopyWeights(const torch::nn::Module& from, torch::nn::Module& to) {
-  torch::NoGradGuard no_grad;
-  const auto source = from.parameters(), target = to.parameters();
-  for (size_t i = 0; i < source.size(); ++i) target[i].copy_(source[i]);
-  const auto buffers = from.buffers(), copies = to.buffers();
-  for (size_t i = 0; i < buffers.size(); ++i) copies[i].copy_(buffers[i]);
-}
-
-// average <- decay * average + (1 - decay) * live, parameter by parameter;
-// buffers are copied.
+// average <- decay * average + (1 - decay) * live, parameter by parameter
+// (by name); buffers are copied.
 void MoveAverage(const torch::nn::Module& live, torch::nn::Module& average,
                  double decay) {
   torch::NoGradGuard no_grad;
-  const auto source = live.parameters(), target = average.parameters();
-  for (size_t i = 0; i < source.size(); ++i) {
-    target[i].lerp_(source[i], 1.0 - decay);
+  auto averaged = average.named_parameters(/*recurse=*/true);
+  for (const auto& item : live.named_parameters(/*recurse=*/true)) {
+    averaged[item.key()].lerp_(item.value(), 1.0 - decay);
   }
-  const auto buffers = live.buffers(), copies = average.buffers();
-  for (size_t i = 0; i < buffers.size(); ++i) copies[i].copy_(buffers[i]);
+  auto buffers = average.named_buffers(/*recurse=*/true);
+  for (const auto& item : live.named_buffers(/*recurse=*/true)) {
+    buffers[item.key()].copy_(item.value());
+  }
 }
 
 // intra_op_threads 0 (opt-in; the default is 1) picks by input: 2 threads
@@ -119,6 +113,13 @@ AgentBase::AgentBase(const AgentConfig& config,
     generator_ = at::globalContext().defaultGenerator(device_);
     generator_.set_current_seed(config.seed + rank_);
   }
+  if (config.policy_average > 0.0) {
+    // Built before the global generator is seeded below, so that every
+    // network starts as it would with the average off; they start as copies.
+    average_encoder_ = ObservationEncoder(dataset_->spec(), config.network);
+    average_policy_ = PolicyNet(average_encoder_->output_size(),
+                                dataset_->action_size(), config.network);
+  }
   // Parameter initialisation draws from the global generator: seed it.
   torch::manual_seed(config.seed);
   encoder_ = ObservationEncoder(dataset_->spec(), config.network);
@@ -126,20 +127,13 @@ AgentBase::AgentBase(const AgentConfig& config,
                       config.network);
   encoder_->to(device_);
   policy_->to(device_);
-  if (config.policy_average > 0.0) {
-    // Built without drawing from the global generator, so that the networks
-    // built after these start as they would with the average off.
-    at::Generator global = at::detail::getDefaultCPUGenerator();
-    const at::Tensor global_state = global.get_state();
-    average_encoder_ = ObservationEncoder(dataset_->spec(), config.network);
-    average_policy_ = PolicyNet(encoder_->output_size(),
-                                dataset_->action_size(), config.network);
-    global.set_state(global_state);
+  if (average_policy_) {
     average_encoder_->to(device_);
     average_policy_->to(device_);
-    CopyWeights(*encoder_, *average_encoder_);
-    CopyWeights(*policy_, *average_policy_);
-    average_updates_ = at::zeros({}, at::kLong);
+    CopyParameters(*encoder_, *average_encoder_);
+    CopyParameters(*policy_, *average_policy_);
+    average_updates_ =
+        at::zeros({}, at::TensorOptions(at::kLong).device(device_));
     RegisterModule("average_encoder", average_encoder_.get());
     RegisterModule("average_policy", average_policy_.get());
     RegisterTensor("average_updates", &average_updates_);
@@ -250,8 +244,10 @@ double AgentBase::AuxiliaryFlopsPerStep() const {
 
 void AgentBase::UpdatePolicyAverage() {
   if (!average_policy_) return;
-  // TensorFlow's ExponentialMovingAverage with num_updates: a short memory
-  // over the first updates, so that the initial weights fade out of it.
+  // As TensorFlow's ExponentialMovingAverage with num_updates: a short
+  // memory over the first updates, so that the initial weights fade out of
+  // it. The cap `policy_average` binds from n = (10 d - 1) / (1 - d)
+  // updates on (0.999: ~9000); before, the average is the warm-up's.
   const double updates = static_cast<double>(average_updates_.item<int64_t>());
   const double decay =
       std::min(config_.policy_average, (1.0 + updates) / (10.0 + updates));

@@ -1,6 +1,7 @@
 // What every agent shares (private to the package): data pools and
 // samplers, normalisation, RNGs, the step counter, the observation encoder
-// and GMM policy that the artifact holds, and checkpointing of whatever
+// and GMM policy that the artifact holds (or their moving average, with
+// policy_average), and checkpointing of whatever
 // modules, optimisers and tensors the agent registers.
 #ifndef ORIL_LEARNING_CORE_AGENTS_AGENT_BASE_H_
 #define ORIL_LEARNING_CORE_AGENTS_AGENT_BASE_H_
