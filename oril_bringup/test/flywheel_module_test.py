@@ -189,7 +189,8 @@ class FlywheelModule(unittest.TestCase):
                     "episode_length": 200, "deterministic": True,
                     "topics": "", "side_camera": False,
                     "warm_start": False, "steps": 100, "warm_steps": 0,
-                    "schedule": "two_phase", "threads": 1}
+                    "schedule": "two_phase", "threads": 1,
+                    "policy_average": 0.0, "input_shift": 0}
         console = mock.Mock()
         # Snapshots and warm starts count policy updates: no reward phase.
         with self.assertRaisesRegex(PipelineError, "'schedule'"):
