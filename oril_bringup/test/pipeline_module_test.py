@@ -202,16 +202,25 @@ class PipelineModule(unittest.TestCase):
             self.assertNotIn("crr", config["agent"], agent)
         self.assertFalse(demo.trained("ORIL_P"))
 
+    def trained_folder(self, demo, agent, step, exported=False):
+        """A train folder of `agent` whose checkpoint is at `step`, made
+        under this code's learner defaults (policy exported if asked)."""
+        checkpoint = os.path.join(demo.train_dir(agent), "checkpoint")
+        os.makedirs(checkpoint)
+        with open(os.path.join(checkpoint, "checkpoint.json"), "w") as f:
+            f.write('{"step": %d}' % step)
+        if exported:
+            policy = os.path.join(demo.train_dir(agent), "policy")
+            os.makedirs(policy)
+            open(os.path.join(policy, "dataset.yaml"), "w").close()
+        learner_defaults.record(demo.train_dir(agent),
+                                demo.defaults_fingerprint())
+
     def test_a_longer_run_in_the_folder_is_refused(self):
         # E.g. a camera demo folder of 5000 updates, now configured for
         # 3000: the learner would export the longer run again.
         demo = self.demo(steps=20)
-        checkpoint = os.path.join(demo.train_dir("BC_pos"), "checkpoint")
-        os.makedirs(checkpoint)
-        with open(os.path.join(checkpoint, "checkpoint.json"), "w") as f:
-            f.write('{"step": 50}')
-        learner_defaults.record(demo.train_dir("BC_pos"),
-                                demo.defaults_fingerprint())
+        self.trained_folder(demo, "BC_pos", 50)
         self.assertEqual(demo.checkpoint_step("BC_pos"), 50)
         with self.assertRaisesRegex(PipelineError,
                                     "50 steps, more than the 20.*--fresh"):
@@ -221,15 +230,7 @@ class PipelineModule(unittest.TestCase):
         # E.g. --policy-average 0.999 on a folder trained without it: its
         # old policy would be evaluated under the new setting.
         demo = self.demo(steps=20)
-        checkpoint = os.path.join(demo.train_dir("BC_pos"), "checkpoint")
-        os.makedirs(checkpoint)
-        with open(os.path.join(checkpoint, "checkpoint.json"), "w") as f:
-            f.write('{"step": 20}')
-        policy = os.path.join(demo.train_dir("BC_pos"), "policy")
-        os.makedirs(policy)
-        open(os.path.join(policy, "dataset.yaml"), "w").close()
-        learner_defaults.record(demo.train_dir("BC_pos"),
-                                demo.defaults_fingerprint())
+        self.trained_folder(demo, "BC_pos", 20, exported=True)
         os.makedirs(demo.path("config"))
         with open(demo.path("config", "train_BC_pos.yaml"), "w") as f:
             # Written from another checkout: other paths, same settings.
