@@ -40,6 +40,7 @@ reward:                  # ORIL_R, ORIL_P, ORIL_T
   split_unlabeled: true  # reward model sees only D_U^1 (policy and critic see all)
   early_steps: 10        # ORIL_T early states: t < early_steps
   observation_keys: []   # observation keys the reward model sees (vector keys, image key); [] = all
+  average: 0.0           # the target network (CRR's rewards, the two-phase annotation) copies a moving average of the online weights, this decay per reward update (e.g. 0.999); 0 = the last weights
   augmentation:
     enabled: true
     image_shift: 4       # random shift/crop up to +/- [px]

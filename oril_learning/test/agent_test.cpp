@@ -21,6 +21,7 @@
 #include "oril_learning/core/agents/policy.h"
 #include "oril_learning/core/data/dataset_config.h"
 #include "oril_learning/core/networks/networks.h"
+#include "oril_learning/core/networks/reward_model.h"
 #include "oril_learning/core/runtime/artifact_manifest.h"
 #include "oril_learning/core/runtime/torch_runtime.h"
 #include "test_data.h"
@@ -435,6 +436,7 @@ struct ResumeCase {
   bool pixels;
   bool reward_cache = false;    // checkpointed with the run
   double policy_average = 0.0;  // the exported average, checkpointed too
+  double reward_average = 0.0;  // the target reward's average, likewise
 
   std::shared_ptr<const Dataset> Data() const {
     return pixels ? PixelData() : PointData();
@@ -446,6 +448,7 @@ struct ResumeCase {
     config.crr.target_update_period = target_period;
     config.crr.reward_cache = reward_cache;
     config.policy_average = policy_average;
+    config.reward.average = reward_average;
     return config;
   }
 };
@@ -489,13 +492,14 @@ TEST_P(Resume, StopSaveLoadContinueEqualsUninterrupted) {
 
 INSTANTIATE_TEST_SUITE_P(
     Agents, Resume,
-    ::testing::Values(ResumeCase{"ORIL_P", Schedule::kJoint, false},
-                      ResumeCase{"ORIL_T", Schedule::kTwoPhase, false},
-                      ResumeCase{"ORIL_R", Schedule::kJoint, true},
-                      ResumeCase{"ORIL_P", Schedule::kJoint, true, true},
-                      ResumeCase{"BC_all", Schedule::kJoint, false},
-                      ResumeCase{"ORIL_P", Schedule::kTwoPhase, false, false,
-                                 0.9}));
+    ::testing::Values(
+        ResumeCase{"ORIL_P", Schedule::kJoint, false},
+        ResumeCase{"ORIL_T", Schedule::kTwoPhase, false},
+        ResumeCase{"ORIL_R", Schedule::kJoint, true},
+        ResumeCase{"ORIL_P", Schedule::kJoint, true, true},
+        ResumeCase{"BC_all", Schedule::kJoint, false},
+        ResumeCase{"ORIL_P", Schedule::kTwoPhase, false, false, 0.9},
+        ResumeCase{"ORIL_R", Schedule::kJoint, false, false, 0.0, 0.9}));
 
 // policy_average exports a moving average of the encoder's and policy's
 // weights over the policy updates (phase 2 only, in two phases), with a
@@ -547,6 +551,82 @@ TEST(PolicyAverage, ExportsTheMovingAverageAndTrainsAsWithout) {
     }
     std::filesystem::remove_all(dir);
   }
+}
+
+// A module of an agent's checkpoint, as a reward network of `config`.
+std::map<std::string, at::Tensor> RewardModule(const Agent& agent,
+                                               const ObservationSpec& spec,
+                                               const AgentConfig& config,
+                                               const std::string& key) {
+  const std::string dir = TempDir("reward_module");
+  agent.SaveCheckpoint(dir);
+  torch::serialize::InputArchive archive, part;
+  archive.load_from(dir + "/" + kCheckpointFile);
+  archive.read("module/" + key, part);
+  RewardNet net(RewardObservationSpec(spec, config.reward), config.network);
+  net->load(part);
+  std::map<std::string, at::Tensor> parameters;
+  for (const auto& item : net->named_parameters()) {
+    parameters[item.key()] = item.value().detach().clone();
+  }
+  std::filesystem::remove_all(dir);
+  return parameters;
+}
+
+// reward.average: the target reward network, and so the two-phase
+// annotation, copies a moving average of the online reward network over the
+// reward updates (the policy average's warm-up and cap; 0.3 caps from the
+// third update), and the reward phase trains as without it; a checkpoint
+// without the average is not resumed with one.
+TEST(RewardAverage, AnnotatesWithTheMovingAverageAndTrainsAsWithout) {
+  const auto dataset = PixelData();
+  AgentConfig plain_config = TinyConfig("ORIL_P");
+  plain_config.crr.schedule = Schedule::kTwoPhase;
+  constexpr int kRewardSteps = 5;
+  plain_config.crr.reward_steps = kRewardSteps;
+  AgentConfig averaged_config = plain_config;
+  constexpr double kDecay = 0.3;
+  averaged_config.reward.average = kDecay;
+  auto plain = MakeAgent(plain_config, dataset);
+  auto averaged = MakeAgent(averaged_config, dataset);
+  const ObservationSpec& spec = dataset->spec();
+  auto expected = RewardModule(*plain, spec, plain_config, "reward");
+  for (int i = 0; i < kRewardSteps; ++i) {
+    ASSERT_EQ(averaged->Step(), plain->Step()) << "reward step " << i + 1;
+    const double decay = std::min(kDecay, (1.0 + i) / (10.0 + i));
+    for (auto& [key, value] :
+         RewardModule(*plain, spec, plain_config, "reward")) {
+      expected[key] = expected[key] * decay + value * (1.0 - decay);
+    }
+  }
+  // The first policy update annotates every transition.
+  averaged->Step();
+  plain->Step();
+  const auto live = RewardModule(*plain, spec, plain_config, "reward");
+  const auto target =
+      RewardModule(*averaged, spec, averaged_config, "target_reward");
+  ASSERT_EQ(target.size(), expected.size());
+  bool differs = false;
+  for (const auto& [key, value] : target) {
+    EXPECT_TRUE(at::allclose(value, expected.at(key), 1e-5, 1e-6)) << key;
+    differs = differs || !at::equal(value, live.at(key));
+  }
+  EXPECT_TRUE(differs) << "the target is the last weights";
+  const int64_t steps = dataset->num_steps();
+  EXPECT_FALSE(at::allclose(averaged->HeldRewards(*dataset, 0, steps),
+                            plain->HeldRewards(*dataset, 0, steps)))
+      << "the annotation is the last weights'";
+
+  const std::string dir = TempDir("reward_average");
+  plain->SaveCheckpoint(dir);
+  auto resumed = MakeAgent(averaged_config, dataset);
+  try {
+    resumed->LoadCheckpoint(dir);
+    ADD_FAILURE() << "a checkpoint without the reward average loaded";
+  } catch (const std::runtime_error& error) {
+    EXPECT_TRUE(Mentions(error, "reward.average")) << error.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 // update_threads 0 (auto) takes a second thread, except where one was

@@ -318,6 +318,13 @@ TEST(ChangedLearningSettings, OlderRunsHadOneStepTargets) {
   EXPECT_EQ(
       ChangedLearningSettings("seed: 0", "seed: 0\npolicy_average: 0.999"),
       std::vector<std::string>{"policy_average: 0 -> 0.999"});
+  // Before reward.average, the target reward copied the last weights.
+  EXPECT_TRUE(ChangedLearningSettings("reward: {eta: 0.5}",
+                                      "reward: {eta: 0.5, average: 0.0}")
+                  .empty());
+  EXPECT_EQ(ChangedLearningSettings("reward: {eta: 0.5}",
+                                    "reward: {eta: 0.5, average: 0.999}"),
+            std::vector<std::string>{"reward.average: 0 -> 0.999"});
 }
 
 TEST_F(TrainingRunTest, MissingOutputDirIsRefused) {

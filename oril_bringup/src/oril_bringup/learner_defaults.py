@@ -18,8 +18,9 @@ from oril_bringup import paths
 FILE = "learner_defaults"
 # Keys added after runs were fingerprinted, at the default that trains and
 # exports exactly as before they existed: left out of the fingerprint, so
-# those run folders still count as made under these defaults.
-NEUTRAL_ADDITIONS = {"policy_average": 0.0}
+# those run folders still count as made under these defaults. A dotted key
+# names a key of a section.
+NEUTRAL_ADDITIONS = {"policy_average": 0.0, "reward.average": 0.0}
 
 
 def fingerprint():
@@ -28,9 +29,13 @@ def fingerprint():
                         "agent_defaults.yaml")
     with open(path) as f:
         values = yaml.safe_load(f)
-    for key, neutral in NEUTRAL_ADDITIONS.items():
-        if key in values and values[key] == neutral:
-            del values[key]
+    for dotted, neutral in NEUTRAL_ADDITIONS.items():
+        *sections, key = dotted.split(".")
+        section = values
+        for name in sections:
+            section = section.get(name) or {}
+        if key in section and section[key] == neutral:
+            del section[key]
     text = json.dumps(values, sort_keys=True).encode()
     return hashlib.sha256(text).hexdigest()[:16]
 

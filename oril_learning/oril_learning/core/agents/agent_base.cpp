@@ -44,21 +44,6 @@ uint64_t MixSeed(uint64_t seed, uint64_t rank, uint64_t step) {
   return z ^ (z >> 31);
 }
 
-// average <- decay * average + (1 - decay) * live, parameter by parameter
-// (by name); buffers are copied.
-void MoveAverage(const torch::nn::Module& live, torch::nn::Module& average,
-                 double decay) {
-  torch::NoGradGuard no_grad;
-  auto averaged = average.named_parameters(/*recurse=*/true);
-  for (const auto& item : live.named_parameters(/*recurse=*/true)) {
-    averaged[item.key()].lerp_(item.value(), 1.0 - decay);
-  }
-  auto buffers = average.named_buffers(/*recurse=*/true);
-  for (const auto& item : live.named_buffers(/*recurse=*/true)) {
-    buffers[item.key()].copy_(item.value());
-  }
-}
-
 // intra_op_threads 0 (opt-in; the default is 1) picks by input: 2 threads
 // (at most the machine's cores) with an image, else 1. Measured on 2 cores
 // (README "Benchmark", threads): on an idle machine the CNN's oneDNN
@@ -244,13 +229,8 @@ double AgentBase::AuxiliaryFlopsPerStep() const {
 
 void AgentBase::UpdatePolicyAverage() {
   if (!average_policy_) return;
-  // As TensorFlow's ExponentialMovingAverage with num_updates: a short
-  // memory over the first updates, so that the initial weights fade out of
-  // it. The cap `policy_average` binds from n = (10 d - 1) / (1 - d)
-  // updates on (0.999: ~9000); before, the average is the warm-up's.
-  const double updates = static_cast<double>(average_updates_.item<int64_t>());
   const double decay =
-      std::min(config_.policy_average, (1.0 + updates) / (10.0 + updates));
+      AverageDecay(config_.policy_average, average_updates_.item<int64_t>());
   MoveAverage(*encoder_, *average_encoder_, decay);
   MoveAverage(*policy_, *average_policy_, decay);
   average_updates_ += 1;
@@ -333,6 +313,9 @@ std::string AgentBase::Signature() const {
   if (config_.policy_average > 0.0) {
     signature["policy_average"] = config_.policy_average;
   }
+  if (kind_.learns_reward() && config_.reward.average > 0.0) {
+    signature["reward_average"] = config_.reward.average;
+  }
   // Likewise only a spatial-softmax image head is named.
   if (n.image_head == ImageHead::kSpatialSoftmax) {
     signature["image_head"] = "spatial_softmax";
@@ -409,7 +392,7 @@ void AgentBase::LoadCheckpoint(const std::string& dir) {
     throw std::runtime_error(
         "checkpoint '" + meta +
         "' was made by another agent, dataset spec, network config, "
-        "crr.n_step or policy_average: it holds " +
+        "crr.n_step, policy_average or reward.average: it holds " +
         signature + ", this agent is " + Signature());
   }
   try {

@@ -166,6 +166,10 @@ class CrrAgent : public AgentBase {
       RegisterModule("reward", reward_->net().get());
       RegisterModule("target_reward", reward_->target().get());
       RegisterOptimizer("reward", &reward_->optimizer());
+      if (reward_->average()) {
+        RegisterModule("reward_average", reward_->average().get());
+        RegisterTensor("reward_average_updates", &reward_->average_updates());
+      }
       RegisterTensor("annotations", &annotations_);
       if (config.crr.reward_cache && config.crr.schedule == Schedule::kJoint) {
         reward_cache_.emplace(dataset_->num_steps(), device_);

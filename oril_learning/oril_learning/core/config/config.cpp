@@ -86,6 +86,7 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
     reward.Key("split_unlabeled", r.split_unlabeled);
     reward.Key("early_steps", r.early_steps);
     reward.Key("observation_keys", r.observation_keys);
+    reward.Key("average", r.average);
     reward.Section("augmentation", [&](auto& augmentation) {
       VisitAugmentationKeys(r.augmentation, augmentation);
     });
@@ -245,6 +246,8 @@ void ValidateAgentConfig(const AgentConfig& config) {
   Require(r.learning_rate > 0.0, "reward.learning_rate", "> 0");
   Require(r.gradient_clip > 0.0, "reward.gradient_clip", "> 0");
   Require(r.early_steps >= 1, "reward.early_steps", ">= 1");
+  Require(r.average >= 0.0 && r.average < 1.0, "reward.average",
+          "in [0, 1) (0 = off)");
   RequireAugmentation(r.augmentation, "reward.augmentation");
   const CrrConfig& c = config.crr;
   Require(c.discount >= 0.0 && c.discount < 1.0, "crr.discount", "in [0, 1)");

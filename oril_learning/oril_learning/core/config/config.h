@@ -44,6 +44,11 @@ struct RewardConfig {
   // of a few demonstrations from telling them apart by it alone.
   std::vector<std::string> observation_keys;
   AugmentationConfig augmentation;
+  // The target network (what CRR's rewards and the two-phase annotation
+  // read) copies a moving average of the online network's weights over the
+  // reward updates, this decay per update, instead of its last weights
+  // (e.g. 0.999); 0 = off. Training of the online network is unchanged.
+  double average = 0.0;
 };
 
 enum class AdvantageBaseline { kMean, kMax };

@@ -6,6 +6,7 @@
 #include <torch/nn/functional/padding.h>
 #include <torch/nn/functional/pooling.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace oril_learning {
@@ -303,6 +304,24 @@ void CopyParameters(const torch::nn::Module& source,
   auto to_buffers = target.named_buffers(/*recurse=*/true);
   for (const auto& item : from_buffers)
     to_buffers[item.key()].copy_(item.value());
+}
+
+void MoveAverage(const torch::nn::Module& live, torch::nn::Module& average,
+                 double decay) {
+  torch::NoGradGuard no_grad;
+  auto averaged = average.named_parameters(/*recurse=*/true);
+  for (const auto& item : live.named_parameters(/*recurse=*/true)) {
+    averaged[item.key()].lerp_(item.value(), 1.0 - decay);
+  }
+  auto buffers = average.named_buffers(/*recurse=*/true);
+  for (const auto& item : live.named_buffers(/*recurse=*/true)) {
+    buffers[item.key()].copy_(item.value());
+  }
+}
+
+double AverageDecay(double cap, int64_t updates) {
+  const double n = static_cast<double>(updates);
+  return std::min(cap, (1.0 + n) / (10.0 + n));
 }
 
 void LoadModuleChecked(torch::nn::Module& module,

@@ -149,6 +149,18 @@ TORCH_MODULE(RewardNet);
 // architecture): the hard target-network update.
 void CopyParameters(const torch::nn::Module& source, torch::nn::Module& target);
 
+// average <- decay * average + (1 - decay) * live, parameter by parameter (by
+// name); buffers are copied. Polyak averaging of weights.
+void MoveAverage(const torch::nn::Module& live, torch::nn::Module& average,
+                 double decay);
+
+// The decay of a weight average's update after `updates` updates: as
+// TensorFlow's ExponentialMovingAverage with num_updates, min(cap, (1 + n) /
+// (10 + n)), a short memory over the first updates so that the initial
+// weights fade out of it. The cap binds from n = (10 cap - 1) / (1 - cap)
+// (0.999: ~9000 updates); before, the average is the warm-up's.
+double AverageDecay(double cap, int64_t updates);
+
 // module->load(archive), then checks that every parameter and buffer kept
 // its shape: LibTorch's loader silently resizes to whatever the file holds.
 // Throws std::runtime_error naming `what` and the first tensor that does

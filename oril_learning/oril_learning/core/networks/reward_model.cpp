@@ -1,5 +1,7 @@
 #include "oril_learning/core/networks/reward_model.h"
 
+#include <ATen/CPUGeneratorImpl.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -64,6 +66,19 @@ RewardModel::RewardModel(RewardLoss loss, const RewardConfig& config,
   net_->to(device);
   target_->to(device);
   CopyParameters(*net_, *target_);
+  if (config.average > 0.0) {
+    // Initialised from the global generator's state as it is now, then
+    // restored: every network after this one starts as with the average
+    // off. It starts as a copy anyway.
+    at::Generator generator = at::detail::getDefaultCPUGenerator();
+    const torch::Tensor state = generator.get_state();
+    average_ = RewardNet(seen, network);
+    generator.set_state(state);
+    average_->to(device);
+    CopyParameters(*net_, *average_);
+    average_updates_ =
+        torch::zeros({}, torch::TensorOptions(torch::kLong).device(device));
+  }
   optimizer_ = std::make_unique<ClippedAdam>(
       net_->parameters(), torch::optim::AdamOptions(config.learning_rate),
       config.gradient_clip);
@@ -133,6 +148,12 @@ std::map<std::string, double> RewardModel::Step(const UpdateInputs& inputs) {
   loss.backward();
   if (sync_gradients_) sync_gradients_(net_->parameters());
   optimizer_->ClipAndStep();
+  if (average_) {
+    MoveAverage(
+        *net_, *average_,
+        AverageDecay(config_.average, average_updates_.item<int64_t>()));
+    average_updates_ += 1;
+  }
   std::map<std::string, double> metrics;
   metrics["reward_loss"] = value;
   // Mean R on this update's (augmented) inputs, before the step.
@@ -141,6 +162,10 @@ std::map<std::string, double> RewardModel::Step(const UpdateInputs& inputs) {
   metrics["reward_unlabeled"] =
       torch::sigmoid(last_unlabeled_logits_).mean().item<double>();
   return metrics;
+}
+
+void RewardModel::UpdateTarget() {
+  CopyParameters(average_ ? *average_ : *net_, *target_);
 }
 
 torch::Tensor RewardModel::Reward(const NetworkInput& input, bool use_target) {

@@ -64,9 +64,14 @@ class RewardModel {
   // R(s) in (0, 1) without gradient, from the target (or online) network.
   torch::Tensor Reward(const NetworkInput& input, bool use_target);
 
-  void UpdateTarget() { CopyParameters(*net_, *target_); }
+  // The target copies the online network, or its average (reward.average).
+  void UpdateTarget();
   RewardNet& net() { return net_; }
   RewardNet& target() { return target_; }
+  // reward.average: the averaged network and the updates averaged so far
+  // (int64 scalar); null / undefined when off.
+  RewardNet& average() { return average_; }
+  torch::Tensor& average_updates() { return average_updates_; }
   torch::optim::Adam& optimizer() { return *optimizer_; }
   double ForwardFlops() const { return net_->ForwardFlops(); }
 
@@ -86,6 +91,8 @@ class RewardModel {
   GradientHook sync_gradients_;
   RewardNet net_{nullptr};
   RewardNet target_{nullptr};
+  RewardNet average_{nullptr};
+  torch::Tensor average_updates_;
   std::unique_ptr<ClippedAdam> optimizer_;
   torch::Tensor last_expert_logits_, last_unlabeled_logits_;
 };
