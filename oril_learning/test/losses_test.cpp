@@ -237,6 +237,35 @@ TEST(PuLoss, NonNegativeClampsTheNegativeRisk) {
   EXPECT_THROW(PuLoss(expert, unlabeled, 1.5, false), std::invalid_argument);
 }
 
+TEST(PuLoss, SigmoidSurrogateMatchesHandComputed) {
+  // eta 0.5, R_E = 0.5, R_U = 0.75: 0.5 (1 - 0.5) + (0.75 - 0.5 0.5).
+  const at::Tensor expert = at::zeros({1});
+  const at::Tensor unlabeled = at::full({1}, std::log(3.0));
+  EXPECT_NEAR(PuLoss(expert, unlabeled, 0.5, true, PuSurrogate::kSigmoid)
+                  .item<double>(),
+              0.75, kTolerance);
+}
+
+// Why the sigmoid surrogate: with the log loss, experts rated near 1 make
+// eta E_E[-log(1 - R)] so large that the clamped negative risk leaves an
+// unlabeled state rated 0.9 alone (no gradient); the sigmoid loss is
+// bounded (E_U[R] - eta E_E[R] >= 0.9 - 0.5 here) and still pushes it down.
+TEST(PuLoss, SigmoidSurrogateKeepsPushingUnlabeledDownBesideSureExperts) {
+  for (const PuSurrogate surrogate :
+       {PuSurrogate::kLog, PuSurrogate::kSigmoid}) {
+    const at::Tensor expert = at::full({1}, 10.0);
+    at::Tensor unlabeled = at::full({1}, std::log(9.0));  // R_U = 0.9
+    unlabeled.set_requires_grad(true);
+    PuLoss(expert, unlabeled, 0.5, true, surrogate).backward();
+    const double gradient = unlabeled.grad().item<double>();
+    if (surrogate == PuSurrogate::kLog) {
+      EXPECT_EQ(gradient, 0.0);
+    } else {
+      EXPECT_GT(gradient, 0.05);  // R (1 - R) = 0.09
+    }
+  }
+}
+
 TEST(TrailIndicator, OnWhenEarlyExpertStatesRateHigher) {
   const at::Tensor high = at::full({4}, 2.0);
   const at::Tensor low = at::full({4}, -2.0);

@@ -325,6 +325,13 @@ TEST(ChangedLearningSettings, OlderRunsHadOneStepTargets) {
   EXPECT_EQ(ChangedLearningSettings("reward: {eta: 0.5}",
                                     "reward: {eta: 0.5, average: 0.999}"),
             std::vector<std::string>{"reward.average: 0 -> 0.999"});
+  // Before reward.pu_loss, ORIL_P's loss was the log loss.
+  EXPECT_TRUE(ChangedLearningSettings("reward: {eta: 0.5}",
+                                      "reward: {eta: 0.5, pu_loss: log}")
+                  .empty());
+  EXPECT_EQ(ChangedLearningSettings("reward: {eta: 0.5}",
+                                    "reward: {eta: 0.5, pu_loss: sigmoid}"),
+            std::vector<std::string>{"reward.pu_loss: log -> sigmoid"});
 }
 
 TEST_F(TrainingRunTest, MissingOutputDirIsRefused) {

@@ -20,7 +20,8 @@ FILE = "learner_defaults"
 # exports exactly as before they existed: left out of the fingerprint, so
 # those run folders still count as made under these defaults. A dotted key
 # names a key of a section.
-NEUTRAL_ADDITIONS = {"policy_average": 0.0, "reward.average": 0.0}
+NEUTRAL_ADDITIONS = {"policy_average": 0.0, "reward.average": 0.0,
+                     "reward.pu_loss": "log"}
 
 
 def fingerprint():

@@ -18,6 +18,7 @@ using MapReader = YamlMapReader;
 const std::vector<std::string> kBaselineNames{"mean", "max"};
 const std::vector<std::string> kWeightNames{"binary", "exp"};
 const std::vector<std::string> kScheduleNames{"joint", "two_phase"};
+const std::vector<std::string> kPuLossNames{"log", "sigmoid"};
 
 void Require(bool ok, const std::string& key, const std::string& rule) {
   if (!ok) {
@@ -80,6 +81,7 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
   keys.Section("reward", [&](auto& reward) {
     auto& r = config.reward;
     reward.Key("eta", r.eta);
+    reward.Choice("pu_loss", kPuLossNames, r.pu_loss);
     reward.Key("non_negative", r.non_negative);
     reward.Key("learning_rate", r.learning_rate);
     reward.Key("gradient_clip", r.gradient_clip);

@@ -143,14 +143,19 @@ at::Tensor ClassifierLoss(const at::Tensor& positive_logits,
 
 at::Tensor PuLoss(const at::Tensor& expert_logits,
                   const at::Tensor& unlabeled_logits, double eta,
-                  bool non_negative) {
+                  bool non_negative, PuSurrogate surrogate) {
   if (!(eta > 0.0 && eta < 1.0)) {
     throw std::invalid_argument("reward.eta must lie in (0, 1), got " +
                                 std::to_string(eta));
   }
-  const at::Tensor positive_risk = eta * at::softplus(-expert_logits).mean();
-  at::Tensor negative_risk = at::softplus(unlabeled_logits).mean() -
-                             eta * at::softplus(expert_logits).mean();
+  // l-(z) = l+(-z) for both: -log(1 - R) = softplus(z), R = sigmoid(z).
+  const auto negative_loss = [surrogate](const at::Tensor& logits) {
+    return surrogate == PuSurrogate::kLog ? at::softplus(logits)
+                                          : at::sigmoid(logits);
+  };
+  const at::Tensor positive_risk = eta * negative_loss(-expert_logits).mean();
+  at::Tensor negative_risk = negative_loss(unlabeled_logits).mean() -
+                             eta * negative_loss(expert_logits).mean();
   if (non_negative) negative_risk = negative_risk.clamp_min(0.0);
   return positive_risk + negative_risk;
 }

@@ -74,13 +74,21 @@ at::Tensor GmmNllWeights(const GaussianMixture& mixture,
 at::Tensor ClassifierLoss(const at::Tensor& positive_logits,
                           const at::Tensor& negative_logits);
 
-// Positive-unlabeled risk (ORIL_P) with class prior eta:
-// eta E_E[-log R] + (E_U[-log(1 - R)] - eta E_E[-log(1 - R)]); with
-// `non_negative` the bracket (the negative-class risk) is clamped at 0
-// (Kiryo et al. 2017).
+// ORIL_P's surrogate loss on a logit: the log loss (-log R, the paper's) or
+// the sigmoid loss (1 - R; Kiryo et al. 2017's choice), which is bounded, so
+// that rating D_E's states ever higher cannot make room in the negative-class
+// risk for rating D_U high too.
+enum class PuSurrogate { kLog, kSigmoid };
+
+// Positive-unlabeled risk (ORIL_P) with class prior eta and a surrogate
+// loss l+ for the positive class, l- for the negative:
+// eta E_E[l+] + (E_U[l-] - eta E_E[l-]); with `non_negative` the bracket
+// (the negative-class risk) is clamped at 0 (Kiryo et al. 2017). The log
+// loss: l+ = -log R, l- = -log(1 - R); the sigmoid loss: l+ = 1 - R,
+// l- = R.
 at::Tensor PuLoss(const at::Tensor& expert_logits,
                   const at::Tensor& unlabeled_logits, double eta,
-                  bool non_negative);
+                  bool non_negative, PuSurrogate surrogate = PuSurrogate::kLog);
 
 // The TRAIL indicator as a float scalar without gradient: 1 when the model
 // rates the early expert states higher on average than the early unlabeled

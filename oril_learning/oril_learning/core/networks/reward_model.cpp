@@ -106,7 +106,7 @@ torch::Tensor RewardModel::Loss(const NetworkInput& expert,
       return ClassifierLoss(expert_logits, unlabeled_logits);
     case RewardLoss::kPositiveUnlabeled:
       return PuLoss(expert_logits, unlabeled_logits, config_.eta,
-                    config_.non_negative);
+                    config_.non_negative, config_.pu_loss);
     case RewardLoss::kTrail:
       return TrailLoss(
           expert_logits, unlabeled_logits,
