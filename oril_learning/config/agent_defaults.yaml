@@ -34,7 +34,7 @@ batch:                   # Algorithm 1: batch = B_E + B_U^1 + B_U^2
 
 reward:                  # ORIL_R, ORIL_P, ORIL_T
   eta: 0.5               # ORIL_P positive class prior
-  pu_loss: log           # ORIL_P surrogate loss: log (-log R, the paper's) or sigmoid (1 - R, bounded; Kiryo et al. 2017)
+  pu_loss: log           # ORIL_P surrogate losses: log (the paper's), sigmoid (bounded; Kiryo et al. 2017) or bounded_negative (log for D_E's class, sigmoid for the negative class); README "PU surrogate"
   non_negative: true     # ORIL_P: clamp the negative-class risk at 0 (nnPU; false = the unbounded uPU risk)
   learning_rate: 0.0003  # Adam (every agent alike: 3e-4 for a budget of 1e4 updates; the paper's 1e-4 ran 1e6)
   gradient_clip: 40.0    # global gradient norm

@@ -244,15 +244,21 @@ TEST(PuLoss, SigmoidSurrogateMatchesHandComputed) {
   EXPECT_NEAR(PuLoss(expert, unlabeled, 0.5, true, PuSurrogate::kSigmoid)
                   .item<double>(),
               0.75, kTolerance);
+  // bounded_negative: 0.5 ln 2 + (0.75 - 0.5 0.5).
+  EXPECT_NEAR(
+      PuLoss(expert, unlabeled, 0.5, true, PuSurrogate::kBoundedNegative)
+          .item<double>(),
+      0.5 * std::log(2.0) + 0.5, kTolerance);
 }
 
 // Why the sigmoid surrogate: with the log loss, experts rated near 1 make
 // eta E_E[-log(1 - R)] so large that the clamped negative risk leaves an
 // unlabeled state rated 0.9 alone (no gradient); the sigmoid loss is
-// bounded (E_U[R] - eta E_E[R] >= 0.9 - 0.5 here) and still pushes it down.
+// bounded (E_U[R] - eta E_E[R] >= 0.9 - 0.5 here) and still pushes it down,
+// alone or as the negative class's loss beside the log loss.
 TEST(PuLoss, SigmoidSurrogateKeepsPushingUnlabeledDownBesideSureExperts) {
-  for (const PuSurrogate surrogate :
-       {PuSurrogate::kLog, PuSurrogate::kSigmoid}) {
+  for (const PuSurrogate surrogate : {PuSurrogate::kLog, PuSurrogate::kSigmoid,
+                                      PuSurrogate::kBoundedNegative}) {
     const at::Tensor expert = at::full({1}, 10.0);
     at::Tensor unlabeled = at::full({1}, std::log(9.0));  // R_U = 0.9
     unlabeled.set_requires_grad(true);

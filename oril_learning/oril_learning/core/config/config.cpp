@@ -18,7 +18,8 @@ using MapReader = YamlMapReader;
 const std::vector<std::string> kBaselineNames{"mean", "max"};
 const std::vector<std::string> kWeightNames{"binary", "exp"};
 const std::vector<std::string> kScheduleNames{"joint", "two_phase"};
-const std::vector<std::string> kPuLossNames{"log", "sigmoid"};
+const std::vector<std::string> kPuLossNames{"log", "sigmoid",
+                                            "bounded_negative"};
 
 void Require(bool ok, const std::string& key, const std::string& rule) {
   if (!ok) {

@@ -26,8 +26,9 @@ struct AugmentationConfig {
 
 // Reward models (ORIL_R, ORIL_P, ORIL_T).
 struct RewardConfig {
-  double eta = 0.5;                         // ORIL_P class prior of D_E in D_U
-  PuSurrogate pu_loss = PuSurrogate::kLog;  // ORIL_P: log or sigmoid loss
+  double eta = 0.5;  // ORIL_P class prior of D_E in D_U
+  // ORIL_P: log, sigmoid or bounded_negative losses (PuSurrogate).
+  PuSurrogate pu_loss = PuSurrogate::kLog;
   // ORIL_P: clamp the negative-class risk at 0 (nnPU). Without it the PU
   // risk is unbounded below and the reward model memorises D_E (measured:
   // loss -> -200, R ~ 1e-4 on every unlabeled success).

@@ -148,12 +148,16 @@ at::Tensor PuLoss(const at::Tensor& expert_logits,
     throw std::invalid_argument("reward.eta must lie in (0, 1), got " +
                                 std::to_string(eta));
   }
-  // l-(z) = l+(-z) for both: -log(1 - R) = softplus(z), R = sigmoid(z).
+  // -log R = softplus(-z), -log(1 - R) = softplus(z); 1 - R = sigmoid(-z).
+  const auto positive_loss = [surrogate](const at::Tensor& logits) {
+    return surrogate == PuSurrogate::kSigmoid ? at::sigmoid(-logits)
+                                              : at::softplus(-logits);
+  };
   const auto negative_loss = [surrogate](const at::Tensor& logits) {
     return surrogate == PuSurrogate::kLog ? at::softplus(logits)
                                           : at::sigmoid(logits);
   };
-  const at::Tensor positive_risk = eta * negative_loss(-expert_logits).mean();
+  const at::Tensor positive_risk = eta * positive_loss(expert_logits).mean();
   at::Tensor negative_risk = negative_loss(unlabeled_logits).mean() -
                              eta * negative_loss(expert_logits).mean();
   if (non_negative) negative_risk = negative_risk.clamp_min(0.0);

@@ -74,18 +74,20 @@ at::Tensor GmmNllWeights(const GaussianMixture& mixture,
 at::Tensor ClassifierLoss(const at::Tensor& positive_logits,
                           const at::Tensor& negative_logits);
 
-// ORIL_P's surrogate loss on a logit: the log loss (-log R, the paper's) or
-// the sigmoid loss (1 - R; Kiryo et al. 2017's choice), which is bounded, so
-// that rating D_E's states ever higher cannot make room in the negative-class
-// risk for rating D_U high too.
-enum class PuSurrogate { kLog, kSigmoid };
+// ORIL_P's surrogate losses on a logit, l+ for the positive class and l- for
+// the negative: the log loss for both (-log R, -log(1 - R); the paper's), the
+// sigmoid loss for both (1 - R, R; Kiryo et al. 2017's), or the log loss for
+// the positive class and the sigmoid loss for the negative. The sigmoid loss
+// is bounded, so that rating D_E's states ever higher cannot make room in the
+// negative-class risk for rating D_U high too; the log loss of the positive
+// class keeps a gradient where the sigmoid's vanishes (R -> 0).
+enum class PuSurrogate { kLog, kSigmoid, kBoundedNegative };
 
 // Positive-unlabeled risk (ORIL_P) with class prior eta and a surrogate
 // loss l+ for the positive class, l- for the negative:
 // eta E_E[l+] + (E_U[l-] - eta E_E[l-]); with `non_negative` the bracket
-// (the negative-class risk) is clamped at 0 (Kiryo et al. 2017). The log
-// loss: l+ = -log R, l- = -log(1 - R); the sigmoid loss: l+ = 1 - R,
-// l- = R.
+// (the negative-class risk) is clamped at 0 (Kiryo et al. 2017). The risk
+// is unbiased for any pair (l+, l-).
 at::Tensor PuLoss(const at::Tensor& expert_logits,
                   const at::Tensor& unlabeled_logits, double eta,
                   bool non_negative, PuSurrogate surrogate = PuSurrogate::kLog);
