@@ -50,7 +50,7 @@ result_files:
   oril_bringup/rosunit-flywheel.xml: 8
   oril_bringup/rosunit-flywheel_module.xml: 9
   oril_bringup/rosunit-message_roundtrip.xml: 4
-  oril_bringup/rosunit-pipeline_module.xml: 16
+  oril_bringup/rosunit-pipeline_module.xml: 17
   oril_bringup/rosunit-record_jaco.xml: 1
   oril_bringup/rosunit-record_multi_robot.xml: 5
   oril_bringup/rosunit-record_sim.xml: 3

@@ -54,6 +54,10 @@ policy_average: 0.0
 # DrQ's random shift of the policy's and critic's image inputs, up to this
 # many pixels (oril_learning's input_augmentation.image_shift); 0 = off.
 input_shift: 0
+# ORIL_P's surrogate losses (oril_learning's reward.pu_loss): log (the
+# paper's), sigmoid, or bounded_negative (log for the demonstrations' class,
+# sigmoid for the negative class). Agents without a PU reward ignore it.
+pu_loss: log
 # Network preset: cpu (width 256, 2 blocks) or paper (width 1024, 4 blocks).
 network: cpu
 # LibTorch threads per training run (intra_op_threads; 0 = the learner's

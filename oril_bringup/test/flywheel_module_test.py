@@ -190,7 +190,8 @@ class FlywheelModule(unittest.TestCase):
                     "topics": "", "side_camera": False,
                     "warm_start": False, "steps": 100, "warm_steps": 0,
                     "schedule": "two_phase", "threads": 1,
-                    "policy_average": 0.0, "input_shift": 0}
+                    "policy_average": 0.0, "input_shift": 0,
+                    "pu_loss": "log"}
         console = mock.Mock()
         # Snapshots and warm starts count policy updates: no reward phase.
         with self.assertRaisesRegex(PipelineError, "'schedule'"):

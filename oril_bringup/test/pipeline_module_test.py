@@ -148,6 +148,13 @@ class PipelineModule(unittest.TestCase):
             fingerprint("policy_average: 0.0\ncrr: {n_step: 5}\n"), five)
         self.assertNotEqual(
             fingerprint("policy_average: 0.999\ncrr: {n_step: 5}\n"), five)
+        # Likewise a key of a section (reward.average, reward.pu_loss).
+        self.assertEqual(fingerprint(
+            "crr: {n_step: 5}\nreward: {average: 0.0, pu_loss: log}\n"),
+            fingerprint("crr: {n_step: 5}\nreward: {}\n"))
+        self.assertNotEqual(
+            fingerprint("crr: {n_step: 5}\nreward: {pu_loss: sigmoid}\n"),
+            fingerprint("crr: {n_step: 5}\nreward: {}\n"))
         run = os.path.join(self.dir, "run")
         self.assertIsNone(learner_defaults.recorded(run))
         learner_defaults.record(run, five)
@@ -174,6 +181,7 @@ class PipelineModule(unittest.TestCase):
         self.assertEqual(demo.steps_note("ORIL_P"), str(demo.s["steps"]))
         self.assertNotIn("policy_average", config["agent"])
         self.assertNotIn("input_augmentation", config["agent"])
+        self.assertNotIn("pu_loss", config["agent"]["reward"])
 
     def test_policy_average_and_input_shift_reach_every_agent(self):
         demo = self.demo(policy_average=0.999, input_shift=4)
@@ -182,6 +190,13 @@ class PipelineModule(unittest.TestCase):
             self.assertEqual(config["agent"]["policy_average"], 0.999, agent)
             self.assertEqual(config["agent"]["input_augmentation"],
                              {"enabled": True, "image_shift": 4}, agent)
+
+    def test_pu_loss_reaches_the_reward_mapping(self):
+        demo = self.demo(pu_loss="bounded_negative", reward_keys="image")
+        config = yaml.safe_load(demo.train_config("ORIL_P"))
+        self.assertEqual(config["agent"]["reward"],
+                         {"observation_keys": ["image"],
+                          "pu_loss": "bounded_negative"})
 
     def test_two_phase_agents_get_their_reward_steps_on_top(self):
         demo = self.demo(schedule="two_phase", reward_steps=30, steps=20,
@@ -254,6 +269,8 @@ class PipelineModule(unittest.TestCase):
             self.demo(policy_average=1.0)
         with self.assertRaisesRegex(PipelineError, "'input_shift'"):
             self.demo(input_shift=-2)
+        with self.assertRaisesRegex(PipelineError, "'pu_loss'"):
+            self.demo(pu_loss="hinge")
 
     def test_strip_colour(self):
         self.assertEqual(process.strip_colour("\x1b[31mERROR\x1b[0m x"),

@@ -43,12 +43,14 @@ SETTINGS = {
     "reward_keys": str,
     "policy_average": float,
     "input_shift": int,
+    "pu_loss": str,
     "eval_episodes": int,
     "eval_base_seed": int,
     "deterministic": bool,
     "reference": str,
 }
 SCHEDULES = ("joint", "two_phase")
+PU_LOSSES = ("log", "sigmoid", "bounded_negative")  # oril_learning's
 _learner_agents = None
 
 
@@ -238,6 +240,9 @@ class Demo:
         if settings["input_shift"] < 0:
             raise PipelineError("setting 'input_shift': %d is not >= 0 "
                                 "(0 = off)" % settings["input_shift"])
+        if settings["pu_loss"] not in PU_LOSSES:
+            raise PipelineError("setting 'pu_loss': '%s' is not one of %s"
+                                % (settings["pu_loss"], ", ".join(PU_LOSSES)))
         self._learner_defaults = None  # looked up by the first train stage
 
     # --- helpers -----------------------------------------------------------
@@ -402,16 +407,19 @@ class Demo:
         if self.s["input_shift"] > 0:
             options += (", input_augmentation: {enabled: true, image_shift: "
                         "%d}" % self.s["input_shift"])
+        reward = ("" if self.s["pu_loss"] == "log"
+                  else ", pu_loss: %s" % self.s["pu_loss"])
         return ("# Written by run_demo; bags come from the command line.\n"
                 "dataset: %s\n"
                 "agent: {agent: %s, seed: %d, device: cpu, "
                 "intra_op_threads: %d%s, network: {preset: %s}, "
-                "reward: {observation_keys: [%s]}%s}\n"
+                "reward: {observation_keys: [%s]%s}%s}\n"
                 "training: {output_dir: %s, steps: %d, log_every: %d, "
                 "checkpoint_every: %d, snapshot_every: %d, resume: true}\n"
                 "annotate_bags: false\n"
                 % (dataset, agent, self.s["train_seed"], self.s["threads"],
-                   options, self.s["network"], ", ".join(keys), schedule,
+                   options, self.s["network"], ", ".join(keys), reward,
+                   schedule,
                    self.train_dir(agent), steps, max(1, steps // 10),
                    self.s["checkpoint_every"], self.s["snapshot_every"]))
 
