@@ -59,7 +59,7 @@ result_files:
   oril_learning/gtest-oril_learning_core_test.xml: 155
   oril_learning/gtest-oril_learning_deploy_test.xml: 45
   oril_learning/gtest-oril_learning_distributed_test.xml: 17
-  oril_learning/gtest-oril_learning_ros_test.xml: 50
+  oril_learning/gtest-oril_learning_ros_test.xml: 51
   oril_learning/rostest-test_jaco_driver_bridge.xml: 1
   oril_learning/rostest-test_policy_node_lockstep.xml: 1
   oril_learning/rostest-test_policy_node_realtime.xml: 1
@@ -70,7 +70,7 @@ result_files:
   oril_learning/rosunit-jaco_driver_bridge_test.xml: 11
   oril_learning/rosunit-policy_node_lockstep.xml: 6
   oril_learning/rosunit-policy_node_realtime.xml: 2
-  oril_learning/rosunit-reward_by_source.xml: 2
+  oril_learning/rosunit-reward_by_source.xml: 3
   oril_learning/rosunit-rollout_runner_test.xml: 1
   oril_learning/rosunit-stock_tools.xml: 2
   oril_learning/rosunit-train_resume.xml: 3

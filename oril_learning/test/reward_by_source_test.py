@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""reward_by_source groups a run's annotations by label, source and outcome
-(the layout TrainingRun::WriteAnnotations writes), and names a folder that
-has none."""
+"""reward_by_source groups a run's annotations by part of the data (or, in
+older runs, label), source and outcome (the layout
+TrainingRun::WriteAnnotations writes), and names a folder that has none."""
 
 import os
 import subprocess
@@ -53,6 +53,27 @@ class RewardBySource(unittest.TestCase):
         self.assertEqual(lines[2].split(), ["unlabeled", "scripted/random",
                                             "failure", "1", "0.50", "0.50",
                                             "0.50"])
+
+    def test_groups_by_part_of_the_data_when_summary_names_it(self):
+        run = tempfile.mkdtemp(prefix="oril_reward_by_source_")
+        folder = os.path.join(run, "annotations")
+        os.makedirs(folder)
+        with open(os.path.join(folder, "summary.csv"), "w") as f:
+            f.write("episode,label,source,outcome,length,mean_reward,part\n"
+                    "a,unlabeled,scripted/random,0,5,0,D_U^1\n"
+                    "b,unlabeled,scripted/random,0,5,0,D_U^2\n"
+                    "c,demonstration,scripted/expert,1,5,0,D_E\n")
+        write_episode(folder, "a", [0.1, 0.1, 0.1, 0.1])
+        write_episode(folder, "b", [0.7, 0.7, 0.7, 0.7])
+        write_episode(folder, "c", [0.9, 0.9, 0.9, 0.9])
+        out = self.run_tool(run, "--window", "2")
+        self.assertEqual(out.returncode, 0, out.stderr)
+        rows = [line.split()[:4] for line in out.stdout.splitlines()]
+        self.assertEqual(rows[0][0], "part")
+        self.assertEqual(rows[1:], [
+            ["D_E", "scripted/expert", "success", "1"],
+            ["D_U^1", "scripted/random", "failure", "1"],
+            ["D_U^2", "scripted/random", "failure", "1"]])
 
     def test_a_run_without_annotations_is_named(self):
         run = tempfile.mkdtemp(prefix="oril_reward_by_source_")

@@ -168,6 +168,55 @@ TEST_F(TrainingRunTest, SnapshotsArePolicyArtifactsWithTheirDatasetConfig) {
       options.artifact_dataset_yaml);
 }
 
+// Each episode's part of the data in annotations/summary.csv: the halves
+// of D_U follow split_seed, which defaults to the training seed.
+TEST_F(TrainingRunTest, AnnotationsNameEachEpisodesPartOfTheSplitSeedsSplit) {
+  for (int i = 3; i <= 8; ++i) {
+    const std::string id = "u" + std::to_string(i);
+    WriteBag(dir_ + "/" + id + ".bag", {id, "scripted/random"});
+  }
+  const auto data = std::make_shared<CachedDataset>(
+      LoadBagDataset(Config(dir_), [](const std::string&) {}));
+  int runs = 0;
+  const auto parts_of = [&](const std::string& settings) {
+    TrainingOptions options = Options(1);
+    options.output_dir = dir_ + "/run_" + std::to_string(++runs);
+    std::string yaml = kTinyAgent;
+    yaml.replace(yaml.find("seed: 3\n"), 8, settings);
+    TrainingRun run(options, AgentConfigFromYaml(yaml), data);
+    EXPECT_TRUE(run.Run(nullptr, nullptr));
+    std::ifstream summary(fs::path(options.output_dir) / "annotations" /
+                          "summary.csv");
+    std::string line;
+    std::getline(summary, line);
+    EXPECT_EQ(line, "episode,label,source,outcome,length,mean_reward,part");
+    std::map<std::string, std::string> parts;
+    while (std::getline(summary, line)) {
+      parts[line.substr(0, line.find(','))] =
+          line.substr(line.rfind(',') + 1);
+    }
+    return parts;
+  };
+  const auto seed_0 = parts_of("seed: 0\n");
+  const auto seed_1 = parts_of("seed: 1\n");
+  ASSERT_EQ(seed_0.size(), 9u);
+  EXPECT_EQ(seed_0.at("d0"), "D_E");
+  EXPECT_EQ(std::count_if(seed_0.begin(), seed_0.end(),
+                          [](const auto& p) { return p.second == "D_U^1"; }),
+            4);
+  EXPECT_EQ(std::count_if(seed_0.begin(), seed_0.end(),
+                          [](const auto& p) { return p.second == "D_U^2"; }),
+            4);
+  EXPECT_NE(seed_1, seed_0);
+  EXPECT_EQ(parts_of("seed: 1\nsplit_seed: 0\n"), seed_0);
+  EXPECT_EQ(parts_of("seed: 0\nsplit_seed: 1\n"), seed_1);
+  // Without the split, every unlabeled episode is in D_U whole.
+  for (const auto& [episode, part] :
+       parts_of("seed: 0\nreward: {split_unlabeled: false}\n")) {
+    EXPECT_EQ(part, episode == "d0" ? "D_E" : "D_U") << episode;
+  }
+}
+
 TEST_F(TrainingRunTest, InterruptedRunResumesToTheSameWeights) {
   const AgentConfig config = AgentConfigFromYaml(kTinyAgent);
   {  // Uninterrupted reference in its own folder.
@@ -332,6 +381,11 @@ TEST(ChangedLearningSettings, OlderRunsHadOneStepTargets) {
   EXPECT_EQ(ChangedLearningSettings("reward: {eta: 0.5}",
                                     "reward: {eta: 0.5, pu_loss: sigmoid}"),
             std::vector<std::string>{"reward.pu_loss: log -> sigmoid"});
+  // Before split_seed, the training seed split D_U.
+  EXPECT_TRUE(
+      ChangedLearningSettings("seed: 1", "seed: 1\nsplit_seed: -1").empty());
+  EXPECT_EQ(ChangedLearningSettings("seed: 1", "seed: 1\nsplit_seed: 0"),
+            std::vector<std::string>{"split_seed: -1 -> 0"});
 }
 
 TEST_F(TrainingRunTest, MissingOutputDirIsRefused) {

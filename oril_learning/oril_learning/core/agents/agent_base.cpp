@@ -85,9 +85,9 @@ AgentBase::AgentBase(const AgentConfig& config,
   normalization_.state_std = stats.state_std.to(device_);
   normalization_.action_mean = stats.action_mean.to(device_);
   normalization_.action_std = stats.action_std.to(device_);
-  // Same split on every rank (config.seed); each rank samples its own shard
-  // with its own stream (seed + rank; rank 0 = a single-process run).
-  split_ = SplitUnlabeled(*dataset_, config.seed);
+  // Same split on every rank; each rank samples its own shard with its own
+  // stream (seed + rank; rank 0 = a single-process run).
+  split_ = SplitUnlabeled(*dataset_, SplitSeed(config));
   pools_ = ShardPools(*dataset_,
                       MakePools(*dataset_, split_, config.reward.early_steps),
                       rank_, world_size_, &shard_notes_);

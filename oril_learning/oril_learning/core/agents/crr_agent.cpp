@@ -96,8 +96,9 @@ class CrrAgent : public AgentBase {
                                     " needs unlabeled data: D_U is empty");
       }
       expert_.emplace(pools_.expert, "B_E (D_E)");
-      const bool split =
-          source_ == RewardSource::kLearned && config.reward.split_unlabeled;
+      splits_unlabeled_ = source_ == RewardSource::kLearned &&
+                          config.reward.split_unlabeled;
+      const bool split = splits_unlabeled_;
       if (split && pools_.unlabeled_2.numel() == 0) {
         throw std::invalid_argument(
             "agent " + name_ +
@@ -320,6 +321,10 @@ class CrrAgent : public AgentBase {
   }
 
   int update_threads() const override { return concurrent_ ? 2 : 1; }
+
+  const UnlabeledSplit* unlabeled_split() const override {
+    return splits_unlabeled_ ? &split_ : nullptr;
+  }
 
   double FlopsPerStep() const override {
     const CrrConfig& crr = config_.crr;
@@ -595,6 +600,7 @@ class CrrAgent : public AgentBase {
 
   RewardSource source_ = RewardSource::kFlat;
   bool concurrent_ = false;  // the side task on a second thread
+  bool splits_unlabeled_ = false;  // B_U^1, B_U^2 from the halves of D_U
   std::optional<Sampler> expert_, unlabeled_1_, unlabeled_2_, all_;
   std::optional<Sampler> early_expert_, early_unlabeled_;
   std::optional<RewardModel> reward_;

@@ -114,6 +114,9 @@ struct AgentConfig {
   // FR, ORIL_R, ORIL_P (alias ORIL), ORIL_T, CRR_GT, BC_pos or BC_all.
   std::string agent = "ORIL_P";
   uint64_t seed = 0;
+  // Seeds the split of D_U into D_U^1 and D_U^2 apart from `seed`, so that
+  // training seeds can share one split (or one seed try two); -1 = `seed`.
+  int64_t split_seed = -1;
   // One ATen thread: a second one is 1.7x on an idle machine's pixel
   // training but 5x slower beside any other load (README, "Benchmark").
   // intra_op_threads 0 = by input (2 with an image, 1 for state; the agent
@@ -195,6 +198,9 @@ std::string AgentConfigToYaml(const AgentConfig& config);
 
 // Throws std::invalid_argument naming the key for values out of range.
 void ValidateAgentConfig(const AgentConfig& config);
+
+// The seed of the D_U^1 / D_U^2 split: split_seed, or seed when it is -1.
+uint64_t SplitSeed(const AgentConfig& config);
 
 }  // namespace oril_learning
 

@@ -29,7 +29,8 @@ const std::map<std::string, std::string>& ImpliedInOlderRuns() {
       {"crr.reward_cache", "false"},
       {"policy_average", "0"},
       {"reward.average", "0"},
-      {"reward.pu_loss", "log"}};
+      {"reward.pu_loss", "log"},
+      {"split_seed", "-1"}};
   return keys;
 }
 

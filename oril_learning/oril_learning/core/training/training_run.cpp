@@ -114,6 +114,20 @@ std::string DatasetReport(const CachedDataset& data) {
   return std::string(out.c_str()) + "\n";
 }
 
+// Each episode's part of Algorithm 1's data: D_E, or D_U^1 / D_U^2 when the
+// agent splits D_U (the reward model contrasts D_E with D_U^1), else D_U.
+std::vector<std::string> DatasetParts(const Agent& agent,
+                                      const CachedDataset& data) {
+  std::vector<std::string> parts;
+  for (const EpisodeRecord& e : data.episodes)
+    parts.push_back(e.label == EpisodeLabel::kUnlabeled ? "D_U" : "D_E");
+  if (const UnlabeledSplit* split = agent.unlabeled_split()) {
+    for (const int64_t index : split->first) parts[index] = "D_U^1";
+    for (const int64_t index : split->second) parts[index] = "D_U^2";
+  }
+  return parts;
+}
+
 }  // namespace
 
 std::string SnapshotDir(const std::string& output_dir, int64_t step) {
@@ -362,7 +376,8 @@ void TrainingRun::WriteAnnotations(const AnnotationCallback& on_annotation) {
   const fs::path dir = fs::path(options_.output_dir) / "annotations";
   fs::create_directories(dir);
   std::ostringstream summary;
-  summary << "episode,label,source,outcome,length,mean_reward\n";
+  summary << "episode,label,source,outcome,length,mean_reward,part\n";
+  const std::vector<std::string> parts = DatasetParts(*agent_, *data_);
   std::vector<EpisodeRewards> diagnostic_input;
   const Dataset& dataset = data_->dataset;
   for (size_t index = 0; index < data_->episodes.size(); ++index) {
@@ -407,7 +422,8 @@ void TrainingRun::WriteAnnotations(const AnnotationCallback& on_annotation) {
     diagnostic_input.push_back(std::move(rewards));
     summary << CsvField(e.id) << ',' << EpisodeLabelName(e.label) << ','
             << CsvField(e.source) << ',' << e.outcome << ',' << e.length << ','
-            << (e.length > 1 ? sum / (e.length - 1) : 0.0) << '\n';
+            << (e.length > 1 ? sum / (e.length - 1) : 0.0) << ','
+            << parts[index] << '\n';
     if (on_annotation) on_annotation(annotation);
   }
   oril_episodes::WriteFileAtomically((dir / "summary.csv").string(),
