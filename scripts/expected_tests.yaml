@@ -48,7 +48,7 @@ result_files:
   oril_bringup/rosunit-demo_pipeline.xml: 8
   oril_bringup/rosunit-deploy_jaco_config.xml: 5
   oril_bringup/rosunit-flywheel.xml: 8
-  oril_bringup/rosunit-flywheel_module.xml: 9
+  oril_bringup/rosunit-flywheel_module.xml: 10
   oril_bringup/rosunit-message_roundtrip.xml: 4
   oril_bringup/rosunit-pipeline_module.xml: 17
   oril_bringup/rosunit-record_jaco.xml: 1

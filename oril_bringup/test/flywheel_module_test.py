@@ -5,6 +5,7 @@ incomplete bags, added successes), the binomial interval of its table, the
 settings a resumed run may change, and the warm start's copy. Temporary
 folders only."""
 
+import argparse
 import os
 import shutil
 import sys
@@ -13,13 +14,26 @@ import unittest
 from unittest import mock
 
 import rostest
-from oril_bringup import PipelineError, flywheel, splits
+from oril_bringup import PipelineError, demo_stages, flywheel, paths, splits
 
 
 def summary(episode_id, source, outcome, status="complete"):
     return ("episode_id: %s\ntask: reach\nsource: %s\noutcome: %s\n"
             "status: %s\nbag: %s.bag\n" % (episode_id, source, outcome,
                                            status, episode_id))
+
+
+def shipped_settings(**changes):
+    """The flywheel's settings as its command resolves them from the
+    shipped flywheel.yaml and demo.yaml, with `changes`."""
+    kinds = dict(demo_stages.SETTINGS, **flywheel.SETTINGS)
+    config = os.path.join(paths.package_path("oril_bringup"), "config")
+    settings = demo_stages.resolve_settings(
+        kinds, argparse.Namespace(**dict.fromkeys(kinds)),
+        [os.path.join(config, "flywheel.yaml"),
+         os.path.join(config, "demo.yaml")])
+    settings.update(changes)
+    return settings
 
 
 class FlywheelModule(unittest.TestCase):
@@ -128,6 +142,27 @@ class FlywheelModule(unittest.TestCase):
         self.assertEqual(flywheel.snapshot_name("ORIL_P", 5000),
                          "ORIL_P_step_00005000")
 
+    def test_two_phase_agents_are_scored_over_their_policy_updates(self):
+        """schedule: two_phase (fresh rounds only): a reward agent's policy
+        updates follow its reward_steps, and its second half is theirs."""
+        settings = shipped_settings(
+            agents="ORIL_P,BC_all", deploy_agent="ORIL_P", bags_dir=self.bags,
+            warm_start=False, steps=200, schedule="two_phase",
+            reward_steps=300)
+        run = os.path.join(self.dir, "run")
+        wheel = flywheel.Flywheel(settings, run, mock.Mock())
+        for agent, steps in (("ORIL_P", range(100, 501, 100)),
+                             ("BC_all", range(100, 201, 100))):
+            for step in steps:
+                snapshot = os.path.join(run, "round_1", "train", agent,
+                                        "snapshots", "step_%08d" % step)
+                os.makedirs(snapshot)
+                open(os.path.join(snapshot, "dataset.yaml"), "w").close()
+        self.assertEqual(wheel.policy_updates(1, "ORIL_P"), (300, 500))
+        self.assertEqual(wheel.scored(1, "ORIL_P"), [400, 500])
+        self.assertEqual(wheel.policy_updates(1, "BC_all"), (0, 200))
+        self.assertEqual(wheel.scored(1, "BC_all"), [100, 200])
+
     def test_wilson_interval(self):
         low, high = flywheel.wilson_interval(8, 20)
         self.assertAlmostEqual(low, 0.2188, places=3)
@@ -182,18 +217,15 @@ class FlywheelModule(unittest.TestCase):
         policy = os.path.join(run, "round_0", "train", "ORIL_P", "policy")
         os.makedirs(policy)
         open(os.path.join(policy, "dataset.yaml"), "w").close()
-        settings = {"agents": "ORIL_P,BC_all", "deploy_agent": "ORIL_P",
-                    "robot": "jaco", "rollouts": 2, "bags_dir": self.bags,
-                    "rollout_base_seed": 300000, "task": "reach",
-                    "jaco_args": "deadman:=joy driver:=j2n6s300_driver",
-                    "episode_length": 200, "deterministic": True,
-                    "topics": "", "side_camera": False,
-                    "warm_start": False, "steps": 100, "warm_steps": 0,
-                    "schedule": "two_phase", "threads": 1,
-                    "policy_average": 0.0, "input_shift": 0,
-                    "pu_loss": "log"}
+        settings = shipped_settings(
+            agents="ORIL_P,BC_all", deploy_agent="ORIL_P", robot="jaco",
+            rollouts=2, bags_dir=self.bags, rollout_base_seed=300000,
+            task="reach", jaco_args="deadman:=joy driver:=j2n6s300_driver",
+            episode_length=200, deterministic=True, topics="",
+            side_camera=False, warm_start=True, steps=100, warm_steps=0,
+            schedule="two_phase", threads=1)
         console = mock.Mock()
-        # Snapshots and warm starts count policy updates: no reward phase.
+        # A warm round would keep the last round's two-phase annotation.
         with self.assertRaisesRegex(PipelineError, "'schedule'"):
             flywheel.Flywheel(settings, run, console)
         settings["schedule"] = "joint"

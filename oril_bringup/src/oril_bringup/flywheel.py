@@ -234,10 +234,13 @@ class Flywheel:
         if not 0 < settings["rollouts"] < SEED_STRIDE:
             raise PipelineError("setting 'rollouts': %d is not in 1..%d" %
                                 (settings["rollouts"], SEED_STRIDE - 1))
-        if settings["schedule"] != "joint":
-            # Its snapshots and warm starts count policy updates only.
-            raise PipelineError("setting 'schedule': the flywheel trains "
-                                "with the joint schedule only, not '%s'"
+        if settings["schedule"] != "joint" and settings["warm_start"]:
+            # two_phase annotates D_U once, when the reward phase ends: a warm
+            # round would train on round k-1's annotation, without its own
+            # rollouts' rewards.
+            raise PipelineError("setting 'schedule': a warm start trains "
+                                "with the joint schedule only, not '%s' "
+                                "(or set warm_start: false)"
                                 % settings["schedule"])
         self.sim = settings["robot"] == "sim"
 
@@ -405,11 +408,18 @@ class Flywheel:
                      "checkpoint (%s)" % (agent, k, k - 1, previous))
         return stages.train(agent)
 
+    def policy_updates(self, k, agent):
+        """The learner steps (first, last) of round k's policy updates of
+        `agent`: from round k-1's last step with a warm start, after the
+        reward phase when it trains in two phases."""
+        last = self.stages(k).training_steps(agent)
+        if self.s["warm_start"] and k > 0:
+            return self.stages(k - 1).training_steps(agent), last
+        return last - self.s["steps"], last
+
     def scored(self, k, agent):
-        """The steps round k's `agent` is scored at (scored_steps): its
-        training starts at round k-1's last step with a warm start."""
-        start = (self.round_settings(k - 1)["steps"]
-                 if self.s["warm_start"] and k > 0 else 0)
+        """The steps round k's `agent` is scored at (scored_steps over its
+        policy updates)."""
         folder = os.path.join(self.stages(k).train_dir(agent), "snapshots")
         steps = []
         if os.path.isdir(folder):
@@ -418,7 +428,7 @@ class Flywheel:
                 if match and os.path.isfile(os.path.join(folder, name,
                                                          "dataset.yaml")):
                     steps.append(int(match.group(1)))
-        return scored_steps(steps, start, self.round_settings(k)["steps"])
+        return scored_steps(steps, *self.policy_updates(k, agent))
 
     def evaluate(self, k, agent):
         """The final policy (eval/<agent>), then the round's other scored
@@ -427,7 +437,7 @@ class Flywheel:
         notes = [stages.evaluate(agent, "policy/" + agent.lower(),
                                  os.path.join(stages.train_dir(agent),
                                               "policy"))]
-        final = self.round_settings(k)["steps"]
+        final = self.policy_updates(k, agent)[1]
         for step in self.scored(k, agent):
             if step != final:
                 notes.append(stages.evaluate(
@@ -499,7 +509,7 @@ class Flywheel:
     def score(self, k, agent):
         """The round's score of an agent: its success over the scored
         steps' evaluations (each the same seeds), None until all exist."""
-        final = self.round_settings(k)["steps"]
+        final = self.policy_updates(k, agent)[1]
         reports = [self.summary(k, agent if step == final
                                 else snapshot_name(agent, step))
                    for step in self.scored(k, agent)]
