@@ -192,8 +192,7 @@ TEST_F(TrainingRunTest, AnnotationsNameEachEpisodesPartOfTheSplitSeedsSplit) {
     EXPECT_EQ(line, "episode,label,source,outcome,length,mean_reward,part");
     std::map<std::string, std::string> parts;
     while (std::getline(summary, line)) {
-      parts[line.substr(0, line.find(','))] =
-          line.substr(line.rfind(',') + 1);
+      parts[line.substr(0, line.find(','))] = line.substr(line.rfind(',') + 1);
     }
     return parts;
   };

@@ -96,8 +96,8 @@ class CrrAgent : public AgentBase {
                                     " needs unlabeled data: D_U is empty");
       }
       expert_.emplace(pools_.expert, "B_E (D_E)");
-      splits_unlabeled_ = source_ == RewardSource::kLearned &&
-                          config.reward.split_unlabeled;
+      splits_unlabeled_ =
+          source_ == RewardSource::kLearned && config.reward.split_unlabeled;
       const bool split = splits_unlabeled_;
       if (split && pools_.unlabeled_2.numel() == 0) {
         throw std::invalid_argument(
@@ -599,7 +599,7 @@ class CrrAgent : public AgentBase {
   }
 
   RewardSource source_ = RewardSource::kFlat;
-  bool concurrent_ = false;  // the side task on a second thread
+  bool concurrent_ = false;        // the side task on a second thread
   bool splits_unlabeled_ = false;  // B_U^1, B_U^2 from the halves of D_U
   std::optional<Sampler> expert_, unlabeled_1_, unlabeled_2_, all_;
   std::optional<Sampler> early_expert_, early_unlabeled_;
