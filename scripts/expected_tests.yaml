@@ -56,7 +56,7 @@ result_files:
   oril_bringup/rosunit-record_sim.xml: 3
   oril_bringup/rosunit-record_sim_realtime.xml: 3
   oril_episodes/gtest-oril_episodes_report_test.xml: 9
-  oril_learning/gtest-oril_learning_core_test.xml: 155
+  oril_learning/gtest-oril_learning_core_test.xml: 156
   oril_learning/gtest-oril_learning_deploy_test.xml: 45
   oril_learning/gtest-oril_learning_distributed_test.xml: 17
   oril_learning/gtest-oril_learning_ros_test.xml: 51

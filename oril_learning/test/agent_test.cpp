@@ -629,6 +629,39 @@ TEST(RewardAverage, AnnotatesWithTheMovingAverageAndTrainsAsWithout) {
   std::filesystem::remove_all(dir);
 }
 
+bool SameTensors(const std::map<std::string, at::Tensor>& a,
+                 const std::map<std::string, at::Tensor>& b) {
+  if (a.size() != b.size()) return false;
+  for (const auto& [key, value] : a) {
+    if (!b.count(key) || !at::equal(value, b.at(key))) return false;
+  }
+  return true;
+}
+
+// init_seed: the networks start as init_seed's, and what training draws
+// (batches, augmentation) is still seed's.
+TEST(InitSeed, ChoosesTheInitialWeightsOnly) {
+  const auto dataset = PixelData();
+  const ObservationSpec& spec = dataset->spec();
+  AgentConfig seed_0 = TinyConfig("ORIL_P");
+  seed_0.seed = 0;
+  AgentConfig seed_1 = seed_0;
+  seed_1.seed = 1;
+  AgentConfig mixed = seed_1;
+  mixed.init_seed = 0;
+  auto zero = MakeAgent(seed_0, dataset);
+  auto one = MakeAgent(seed_1, dataset);
+  auto one_from_zero = MakeAgent(mixed, dataset);
+  const auto policy_0 = PolicyParameters(*zero, "init_0");
+  EXPECT_TRUE(
+      SameTensors(PolicyParameters(*one_from_zero, "init_mixed"), policy_0));
+  EXPECT_FALSE(SameTensors(PolicyParameters(*one, "init_1"), policy_0));
+  EXPECT_TRUE(SameTensors(RewardModule(*one_from_zero, spec, mixed, "reward"),
+                          RewardModule(*zero, spec, seed_0, "reward")));
+  // The same weights, seed 1's batches: another first update.
+  EXPECT_NE(one_from_zero->Step(), zero->Step());
+}
+
 // update_threads 0 (auto) takes a second thread, except where one was
 // measured faster: without the block cache, a learned reward that reads the
 // camera over an n-step window.

@@ -109,6 +109,7 @@ TEST(AgentConfig, RejectsBadInputNamingFileAndKey) {
   ExpectRejected("input_augmentation: {image_shift: -1}",
                  "input_augmentation.image_shift");
   ExpectRejected("split_seed: -2", "split_seed");
+  ExpectRejected("init_seed: -2", "init_seed");
   ExpectRejected("crr: [1, 2", "not valid YAML");
   EXPECT_THROW(LoadAgentConfig("/nonexistent/learner.yaml"),
                std::invalid_argument);

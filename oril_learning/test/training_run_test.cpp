@@ -380,11 +380,14 @@ TEST(ChangedLearningSettings, OlderRunsHadOneStepTargets) {
   EXPECT_EQ(ChangedLearningSettings("reward: {eta: 0.5}",
                                     "reward: {eta: 0.5, pu_loss: sigmoid}"),
             std::vector<std::string>{"reward.pu_loss: log -> sigmoid"});
-  // Before split_seed, the training seed split D_U.
+  // Before split_seed and init_seed, the training seed split D_U and drew
+  // the initial weights.
   EXPECT_TRUE(
       ChangedLearningSettings("seed: 1", "seed: 1\nsplit_seed: -1").empty());
   EXPECT_EQ(ChangedLearningSettings("seed: 1", "seed: 1\nsplit_seed: 0"),
             std::vector<std::string>{"split_seed: -1 -> 0"});
+  EXPECT_TRUE(
+      ChangedLearningSettings("seed: 1", "seed: 1\ninit_seed: -1").empty());
 }
 
 TEST_F(TrainingRunTest, MissingOutputDirIsRefused) {

@@ -105,8 +105,10 @@ AgentBase::AgentBase(const AgentConfig& config,
     average_policy_ = PolicyNet(average_encoder_->output_size(),
                                 dataset_->action_size(), config.network);
   }
-  // Parameter initialisation draws from the global generator: seed it.
-  torch::manual_seed(config.seed);
+  // Parameter initialisation draws from the global generator (and nothing
+  // after it does: sampling and augmentation draw from generator_ and
+  // host_generator_): seed it.
+  torch::manual_seed(InitSeed(config));
   encoder_ = ObservationEncoder(dataset_->spec(), config.network);
   policy_ = PolicyNet(encoder_->output_size(), dataset_->action_size(),
                       config.network);

@@ -54,6 +54,7 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
   keys.Key("agent", config.agent);
   keys.Key("seed", config.seed);
   keys.Key("split_seed", config.split_seed);
+  keys.Key("init_seed", config.init_seed);
   keys.Key("device", config.runtime.device);
   keys.Key("intra_op_threads", config.runtime.intra_op_threads);
   keys.Key("blas_threads", config.runtime.blas_threads);
@@ -218,9 +219,18 @@ std::string AgentConfigToYaml(const AgentConfig& config) {
   return std::string(out.c_str()) + "\n";
 }
 
+namespace {
+uint64_t SeedOr(int64_t seed, const AgentConfig& config) {
+  return seed < 0 ? config.seed : static_cast<uint64_t>(seed);
+}
+}  // namespace
+
 uint64_t SplitSeed(const AgentConfig& config) {
-  return config.split_seed < 0 ? config.seed
-                               : static_cast<uint64_t>(config.split_seed);
+  return SeedOr(config.split_seed, config);
+}
+
+uint64_t InitSeed(const AgentConfig& config) {
+  return SeedOr(config.init_seed, config);
 }
 
 void ValidateAgentConfig(const AgentConfig& config) {
@@ -230,6 +240,7 @@ void ValidateAgentConfig(const AgentConfig& config) {
   Require(config.update_threads >= 0 && config.update_threads <= 2,
           "update_threads", "0 (auto), 1 or 2");
   Require(config.split_seed >= -1, "split_seed", ">= -1 (-1 = seed)");
+  Require(config.init_seed >= -1, "init_seed", ">= -1 (-1 = seed)");
   Require(config.policy_average >= 0.0 && config.policy_average < 1.0,
           "policy_average", "in [0, 1) (0 = off)");
   const NetworkConfig& n = config.network;

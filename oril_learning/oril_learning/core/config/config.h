@@ -114,9 +114,11 @@ struct AgentConfig {
   // FR, ORIL_R, ORIL_P (alias ORIL), ORIL_T, CRR_GT, BC_pos or BC_all.
   std::string agent = "ORIL_P";
   uint64_t seed = 0;
-  // Seeds the split of D_U into D_U^1 and D_U^2 apart from `seed`, so that
-  // training seeds can share one split (or one seed try two); -1 = `seed`.
+  // Seed the split of D_U into D_U^1 and D_U^2, and the networks' initial
+  // weights, apart from `seed` (which also seeds sampling and
+  // augmentation), so that training seeds can share either; -1 = `seed`.
   int64_t split_seed = -1;
+  int64_t init_seed = -1;
   // One ATen thread: a second one is 1.7x on an idle machine's pixel
   // training but 5x slower beside any other load (README, "Benchmark").
   // intra_op_threads 0 = by input (2 with an image, 1 for state; the agent
@@ -199,8 +201,10 @@ std::string AgentConfigToYaml(const AgentConfig& config);
 // Throws std::invalid_argument naming the key for values out of range.
 void ValidateAgentConfig(const AgentConfig& config);
 
-// The seed of the D_U^1 / D_U^2 split: split_seed, or seed when it is -1.
+// The seeds of the D_U^1 / D_U^2 split and of the initial weights:
+// split_seed and init_seed, or seed where they are -1.
 uint64_t SplitSeed(const AgentConfig& config);
+uint64_t InitSeed(const AgentConfig& config);
 
 }  // namespace oril_learning
 
