@@ -162,6 +162,23 @@ class FlywheelModule(unittest.TestCase):
         self.assertEqual(wheel.scored(1, "ORIL_P"), [400, 500])
         self.assertEqual(wheel.policy_updates(1, "BC_all"), (0, 200))
         self.assertEqual(wheel.scored(1, "BC_all"), [100, 200])
+        # Scored once the final policy's and the snapshot's reports exist;
+        # evaluated: the final policy and the one snapshot.
+        self.assertIsNone(wheel.score(1, "ORIL_P"))
+        for name, successes in (("ORIL_P", 3), ("ORIL_P_step_00000400", 1)):
+            report = os.path.join(run, "round_1", "eval", name)
+            os.makedirs(report)
+            with open(os.path.join(report, "summary.json"), "w") as f:
+                f.write('{"success_rate": %g, "successes": %d, '
+                        '"episodes": 4}' % (successes / 4.0, successes))
+        self.assertEqual(wheel.score(1, "ORIL_P"),
+                         {"snapshots": 2, "success_rate": 0.5,
+                          "successes": 4, "episodes": 8})
+        with mock.patch.object(flywheel.demo_stages.Demo, "evaluate",
+                               return_value="done") as evaluate:
+            wheel.evaluate(1, "ORIL_P")
+        self.assertEqual([c.args[0] for c in evaluate.call_args_list],
+                         ["ORIL_P", "ORIL_P_step_00000400"])
 
     def test_wilson_interval(self):
         low, high = flywheel.wilson_interval(8, 20)

@@ -155,6 +155,12 @@ class PipelineModule(unittest.TestCase):
         self.assertNotEqual(
             fingerprint("crr: {n_step: 5}\nreward: {pu_loss: sigmoid}\n"),
             fingerprint("crr: {n_step: 5}\nreward: {}\n"))
+        # The seeds of the D_U halves and of the initial weights: -1 = seed.
+        self.assertEqual(fingerprint("unlabeled_split_seed: -1\n"
+                                     "init_seed: -1\ncrr: {n_step: 5}\n"),
+                         five)
+        self.assertNotEqual(
+            fingerprint("init_seed: 0\ncrr: {n_step: 5}\n"), five)
         run = os.path.join(self.dir, "run")
         self.assertIsNone(learner_defaults.recorded(run))
         learner_defaults.record(run, five)

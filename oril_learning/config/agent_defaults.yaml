@@ -3,8 +3,8 @@
 # Test: config_test.cpp checks that this file reads back as the defaults.
 
 agent: ORIL_P            # FR | ORIL_R | ORIL_P (alias ORIL) | ORIL_T | CRR_GT | BC_pos | BC_all
-seed: 0                  # seeds sampling, augmentation, and unless split_seed / init_seed the D_U split and initialisation
-split_seed: -1           # seeds the D_U^1 / D_U^2 split apart from seed (e.g. several training seeds on one split); -1 = seed
+seed: 0                  # seeds sampling, augmentation, and unless unlabeled_split_seed / init_seed the D_U split and initialisation
+unlabeled_split_seed: -1  # seeds the D_U^1 / D_U^2 split apart from seed (e.g. several training seeds on one split); -1 = seed
 init_seed: -1            # seeds the networks' initial weights apart from seed; -1 = seed
 device: cpu              # cpu | cuda | cuda:N
 intra_op_threads: 1      # ATen threads [count]; 0 = by input: 2 with an image (faster on an idle machine, much slower beside other load: doc/benchmarks.md), 1 for state

@@ -649,6 +649,7 @@ TEST(InitSeed, ChoosesTheInitialWeightsOnly) {
   seed_1.seed = 1;
   AgentConfig mixed = seed_1;
   mixed.init_seed = 0;
+  mixed.unlabeled_split_seed = 0;  // seed 0's split: only the draws differ
   auto zero = MakeAgent(seed_0, dataset);
   auto one = MakeAgent(seed_1, dataset);
   auto one_from_zero = MakeAgent(mixed, dataset);

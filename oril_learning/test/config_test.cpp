@@ -108,7 +108,7 @@ TEST(AgentConfig, RejectsBadInputNamingFileAndKey) {
   ExpectRejected("network: {image_head: pooled}", "network.image_head");
   ExpectRejected("input_augmentation: {image_shift: -1}",
                  "input_augmentation.image_shift");
-  ExpectRejected("split_seed: -2", "split_seed");
+  ExpectRejected("unlabeled_split_seed: -2", "unlabeled_split_seed");
   ExpectRejected("init_seed: -2", "init_seed");
   ExpectRejected("crr: [1, 2", "not valid YAML");
   EXPECT_THROW(LoadAgentConfig("/nonexistent/learner.yaml"),

@@ -169,7 +169,7 @@ TEST_F(TrainingRunTest, SnapshotsArePolicyArtifactsWithTheirDatasetConfig) {
 }
 
 // Each episode's part of the data in annotations/summary.csv: the halves
-// of D_U follow split_seed, which defaults to the training seed.
+// of D_U follow unlabeled_split_seed, which defaults to the training seed.
 TEST_F(TrainingRunTest, AnnotationsNameEachEpisodesPartOfTheSplitSeedsSplit) {
   for (int i = 3; i <= 8; ++i) {
     const std::string id = "u" + std::to_string(i);
@@ -380,12 +380,12 @@ TEST(ChangedLearningSettings, OlderRunsHadOneStepTargets) {
   EXPECT_EQ(ChangedLearningSettings("reward: {eta: 0.5}",
                                     "reward: {eta: 0.5, pu_loss: sigmoid}"),
             std::vector<std::string>{"reward.pu_loss: log -> sigmoid"});
-  // Before split_seed and init_seed, the training seed split D_U and drew
-  // the initial weights.
+  // Before unlabeled_split_seed and init_seed, the training seed split D_U and
+  // drew the initial weights.
   EXPECT_TRUE(
       ChangedLearningSettings("seed: 1", "seed: 1\nsplit_seed: -1").empty());
   EXPECT_EQ(ChangedLearningSettings("seed: 1", "seed: 1\nsplit_seed: 0"),
-            std::vector<std::string>{"split_seed: -1 -> 0"});
+            std::vector<std::string>{"unlabeled_split_seed: -1 -> 0"});
   EXPECT_TRUE(
       ChangedLearningSettings("seed: 1", "seed: 1\ninit_seed: -1").empty());
 }

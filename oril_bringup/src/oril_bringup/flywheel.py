@@ -599,7 +599,8 @@ class Flywheel:
         if any(row["score"] and row["score"]["snapshots"] > 1
                for row in rows):
             reference = ("\nSuccess in **bold**: over the snapshots of the "
-                         "second half of the round's training (snapshot_every"
+                         "second half of the round's policy updates "
+                         "(snapshot_every"
                          " %d; each on the same seeds, the interval pooled), "
                          "then the final policy's alone (the deployed one)."
                          "\n" % s["snapshot_every"])

@@ -21,7 +21,7 @@ FILE = "learner_defaults"
 # those run folders still count as made under these defaults. A dotted key
 # names a key of a section.
 NEUTRAL_ADDITIONS = {"policy_average": 0.0, "reward.average": 0.0,
-                     "reward.pu_loss": "log", "split_seed": -1,
+                     "reward.pu_loss": "log", "unlabeled_split_seed": -1,
                      "init_seed": -1}
 
 

@@ -96,8 +96,8 @@ class Agent {
   // Threads one Step() runs on (update_threads, with 0 resolved): 1 or 2.
   virtual int update_threads() const { return 1; }
 
-  // The halves of D_U that B_U^1 and B_U^2 are drawn from (Algorithm 1), or
-  // null when the agent draws from D_U whole.
+  // The halves of D_U that B_U^1 and B_U^2 (or TRAIL's early negatives) are
+  // drawn from (Algorithm 1), or null when the agent draws from D_U whole.
   virtual const UnlabeledSplit* unlabeled_split() const { return nullptr; }
 };
 

@@ -87,17 +87,10 @@ AgentBase::AgentBase(const AgentConfig& config,
   normalization_.action_std = stats.action_std.to(device_);
   // Same split on every rank; each rank samples its own shard with its own
   // stream (seed + rank; rank 0 = a single-process run).
-  split_ = SplitUnlabeled(*dataset_, SplitSeed(config));
+  split_ = SplitUnlabeled(*dataset_, UnlabeledSplitSeed(config));
   pools_ = ShardPools(*dataset_,
                       MakePools(*dataset_, split_, config.reward.early_steps),
                       rank_, world_size_, &shard_notes_);
-  host_generator_ = at::detail::createCPUGenerator(config.seed + rank_);
-  if (device_.is_cpu()) {
-    generator_ = host_generator_;
-  } else {
-    generator_ = at::globalContext().defaultGenerator(device_);
-    generator_.set_current_seed(config.seed + rank_);
-  }
   if (config.policy_average > 0.0) {
     // Built before the global generator is seeded below, so that every
     // network starts as it would with the average off; they start as copies.
@@ -109,6 +102,14 @@ AgentBase::AgentBase(const AgentConfig& config,
   // after it does: sampling and augmentation draw from generator_ and
   // host_generator_): seed it.
   torch::manual_seed(InitSeed(config));
+  // After manual_seed, which seeds the CUDA default generator too.
+  host_generator_ = at::detail::createCPUGenerator(config.seed + rank_);
+  if (device_.is_cpu()) {
+    generator_ = host_generator_;
+  } else {
+    generator_ = at::globalContext().defaultGenerator(device_);
+    generator_.set_current_seed(config.seed + rank_);
+  }
   encoder_ = ObservationEncoder(dataset_->spec(), config.network);
   policy_ = PolicyNet(encoder_->output_size(), dataset_->action_size(),
                       config.network);

@@ -98,17 +98,18 @@ class CrrAgent : public AgentBase {
       expert_.emplace(pools_.expert, "B_E (D_E)");
       splits_unlabeled_ =
           source_ == RewardSource::kLearned && config.reward.split_unlabeled;
-      const bool split = splits_unlabeled_;
-      if (split && pools_.unlabeled_2.numel() == 0) {
+      if (splits_unlabeled_ && pools_.unlabeled_2.numel() == 0) {
         throw std::invalid_argument(
             "agent " + name_ +
             ": the D_U half split needs at least 2 unlabeled episodes with "
             "transitions (or set reward.split_unlabeled: false)");
       }
-      unlabeled_1_.emplace(split ? pools_.unlabeled_1 : pools_.unlabeled,
-                           "B_U^1 (D_U^1)");
-      unlabeled_2_.emplace(split ? pools_.unlabeled_2 : pools_.unlabeled,
-                           "B_U^2 (D_U^2)");
+      unlabeled_1_.emplace(
+          splits_unlabeled_ ? pools_.unlabeled_1 : pools_.unlabeled,
+          "B_U^1 (D_U^1)");
+      unlabeled_2_.emplace(
+          splits_unlabeled_ ? pools_.unlabeled_2 : pools_.unlabeled,
+          "B_U^2 (D_U^2)");
     }
     if (source_ == RewardSource::kLearned) {
       const RewardLoss loss = LossOf(kind_);
@@ -322,8 +323,9 @@ class CrrAgent : public AgentBase {
 
   int update_threads() const override { return concurrent_ ? 2 : 1; }
 
+  // TRAIL's early negatives are D_U^1's even without the halved batches.
   const UnlabeledSplit* unlabeled_split() const override {
-    return splits_unlabeled_ ? &split_ : nullptr;
+    return splits_unlabeled_ || early_unlabeled_ ? &split_ : nullptr;
   }
 
   double FlopsPerStep() const override {

@@ -53,7 +53,7 @@ template <typename Config, typename Keys>
 void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
   keys.Key("agent", config.agent);
   keys.Key("seed", config.seed);
-  keys.Key("split_seed", config.split_seed);
+  keys.Key("unlabeled_split_seed", config.unlabeled_split_seed);
   keys.Key("init_seed", config.init_seed);
   keys.Key("device", config.runtime.device);
   keys.Key("intra_op_threads", config.runtime.intra_op_threads);
@@ -125,6 +125,11 @@ void VisitAgentKeys(Config& config, Keys& keys, const std::string& source) {
     auxiliary.Key("episode_contrast", config.auxiliary.episode_contrast);
     auxiliary.Key("contrast_pairs", config.auxiliary.contrast_pairs);
   });
+}
+
+// A seed of one part of training: its own, or the training seed at -1.
+uint64_t SeedOr(int64_t seed, const AgentConfig& config) {
+  return seed < 0 ? config.seed : static_cast<uint64_t>(seed);
 }
 
 }  // namespace
@@ -219,14 +224,8 @@ std::string AgentConfigToYaml(const AgentConfig& config) {
   return std::string(out.c_str()) + "\n";
 }
 
-namespace {
-uint64_t SeedOr(int64_t seed, const AgentConfig& config) {
-  return seed < 0 ? config.seed : static_cast<uint64_t>(seed);
-}
-}  // namespace
-
-uint64_t SplitSeed(const AgentConfig& config) {
-  return SeedOr(config.split_seed, config);
+uint64_t UnlabeledSplitSeed(const AgentConfig& config) {
+  return SeedOr(config.unlabeled_split_seed, config);
 }
 
 uint64_t InitSeed(const AgentConfig& config) {
@@ -239,7 +238,8 @@ void ValidateAgentConfig(const AgentConfig& config) {
           ">= 0 (0 = by input)");
   Require(config.update_threads >= 0 && config.update_threads <= 2,
           "update_threads", "0 (auto), 1 or 2");
-  Require(config.split_seed >= -1, "split_seed", ">= -1 (-1 = seed)");
+  Require(config.unlabeled_split_seed >= -1, "unlabeled_split_seed",
+          ">= -1 (-1 = seed)");
   Require(config.init_seed >= -1, "init_seed", ">= -1 (-1 = seed)");
   Require(config.policy_average >= 0.0 && config.policy_average < 1.0,
           "policy_average", "in [0, 1) (0 = off)");

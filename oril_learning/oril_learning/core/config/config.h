@@ -117,7 +117,7 @@ struct AgentConfig {
   // Seed the split of D_U into D_U^1 and D_U^2, and the networks' initial
   // weights, apart from `seed` (which also seeds sampling and
   // augmentation), so that training seeds can share either; -1 = `seed`.
-  int64_t split_seed = -1;
+  int64_t unlabeled_split_seed = -1;
   int64_t init_seed = -1;
   // One ATen thread: a second one is 1.7x on an idle machine's pixel
   // training but 5x slower beside any other load (README, "Benchmark").
@@ -202,8 +202,8 @@ std::string AgentConfigToYaml(const AgentConfig& config);
 void ValidateAgentConfig(const AgentConfig& config);
 
 // The seeds of the D_U^1 / D_U^2 split and of the initial weights:
-// split_seed and init_seed, or seed where they are -1.
-uint64_t SplitSeed(const AgentConfig& config);
+// unlabeled_split_seed and init_seed, or seed where they are -1.
+uint64_t UnlabeledSplitSeed(const AgentConfig& config);
 uint64_t InitSeed(const AgentConfig& config);
 
 }  // namespace oril_learning

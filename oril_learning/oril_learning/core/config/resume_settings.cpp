@@ -23,12 +23,13 @@ const std::set<std::string>& FreeOnResume() {
 // sampled state before crr.reward_cache, the last weights exported before
 // policy_average, the target reward network the last online weights before
 // reward.average, ORIL_P the log loss before reward.pu_loss, the training
-// seed's split of D_U and initial weights before split_seed and init_seed.
+// seed's split of D_U and initial weights before unlabeled_split_seed and
+// init_seed.
 const std::map<std::string, std::string>& ImpliedInOlderRuns() {
   static const std::map<std::string, std::string> keys = {
       {"crr.n_step", "1"},       {"crr.reward_cache", "false"},
       {"policy_average", "0"},   {"reward.average", "0"},
-      {"reward.pu_loss", "log"}, {"split_seed", "-1"},
+      {"reward.pu_loss", "log"}, {"unlabeled_split_seed", "-1"},
       {"init_seed", "-1"},
   };
   return keys;

@@ -119,8 +119,9 @@ std::string DatasetReport(const CachedDataset& data) {
 std::vector<std::string> DatasetParts(const Agent& agent,
                                       const CachedDataset& data) {
   std::vector<std::string> parts;
-  for (const EpisodeRecord& e : data.episodes)
+  for (const EpisodeRecord& e : data.episodes) {
     parts.push_back(e.label == EpisodeLabel::kUnlabeled ? "D_U" : "D_E");
+  }
   if (const UnlabeledSplit* split = agent.unlabeled_split()) {
     for (const int64_t index : split->first) parts[index] = "D_U^1";
     for (const int64_t index : split->second) parts[index] = "D_U^2";
