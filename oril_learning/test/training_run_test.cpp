@@ -207,8 +207,8 @@ TEST_F(TrainingRunTest, AnnotationsNameEachEpisodesPartOfTheSplitSeedsSplit) {
                           [](const auto& p) { return p.second == "D_U^2"; }),
             4);
   EXPECT_NE(seed_1, seed_0);
-  EXPECT_EQ(parts_of("seed: 1\nsplit_seed: 0\n"), seed_0);
-  EXPECT_EQ(parts_of("seed: 0\nsplit_seed: 1\n"), seed_1);
+  EXPECT_EQ(parts_of("seed: 1\nunlabeled_split_seed: 0\n"), seed_0);
+  EXPECT_EQ(parts_of("seed: 0\nunlabeled_split_seed: 1\n"), seed_1);
   // Without the split, every unlabeled episode is in D_U whole.
   for (const auto& [episode, part] :
        parts_of("seed: 0\nreward: {split_unlabeled: false}\n")) {
@@ -383,9 +383,11 @@ TEST(ChangedLearningSettings, OlderRunsHadOneStepTargets) {
   // Before unlabeled_split_seed and init_seed, the training seed split D_U and
   // drew the initial weights.
   EXPECT_TRUE(
-      ChangedLearningSettings("seed: 1", "seed: 1\nsplit_seed: -1").empty());
-  EXPECT_EQ(ChangedLearningSettings("seed: 1", "seed: 1\nsplit_seed: 0"),
-            std::vector<std::string>{"unlabeled_split_seed: -1 -> 0"});
+      ChangedLearningSettings("seed: 1", "seed: 1\nunlabeled_split_seed: -1")
+          .empty());
+  EXPECT_EQ(
+      ChangedLearningSettings("seed: 1", "seed: 1\nunlabeled_split_seed: 0"),
+      std::vector<std::string>{"unlabeled_split_seed: -1 -> 0"});
   EXPECT_TRUE(
       ChangedLearningSettings("seed: 1", "seed: 1\ninit_seed: -1").empty());
 }
