@@ -30,18 +30,26 @@ class RewardBySource(unittest.TestCase):
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                               text=True)
 
-    def test_groups_by_label_source_and_outcome(self):
+    def annotated_run(self, summary, rewards):
+        """A run folder whose annotations/ hold `summary` (summary.csv's
+        text) and each episode's rewards (name -> list)."""
         run = tempfile.mkdtemp(prefix="oril_reward_by_source_")
         folder = os.path.join(run, "annotations")
         os.makedirs(folder)
         with open(os.path.join(folder, "summary.csv"), "w") as f:
-            f.write("episode,label,source,outcome,length,mean_reward\n"
-                    "a,unlabeled,scripted/expert,1,5,0\n"
-                    "b,unlabeled,scripted/expert,1,5,0\n"
-                    "c,unlabeled,scripted/random,0,5,0\n")
-        write_episode(folder, "a", [0.0, 0.0, 1.0, 1.0])
-        write_episode(folder, "b", [0.2, 0.2, 0.6, 0.6])
-        write_episode(folder, "c", [0.5, 0.5, 0.5, 0.5])
+            f.write(summary)
+        for name, episode in rewards.items():
+            write_episode(folder, name, episode)
+        return run
+
+    def test_groups_by_label_source_and_outcome(self):
+        run = self.annotated_run(
+            "episode,label,source,outcome,length,mean_reward\n"
+            "a,unlabeled,scripted/expert,1,5,0\n"
+            "b,unlabeled,scripted/expert,1,5,0\n"
+            "c,unlabeled,scripted/random,0,5,0\n",
+            {"a": [0.0, 0.0, 1.0, 1.0], "b": [0.2, 0.2, 0.6, 0.6],
+             "c": [0.5, 0.5, 0.5, 0.5]})
         out = self.run_tool(run, "--window", "2")
         self.assertEqual(out.returncode, 0, out.stderr)
         lines = out.stdout.splitlines()
@@ -55,17 +63,12 @@ class RewardBySource(unittest.TestCase):
                                             "0.50"])
 
     def test_groups_by_part_of_the_data_when_summary_names_it(self):
-        run = tempfile.mkdtemp(prefix="oril_reward_by_source_")
-        folder = os.path.join(run, "annotations")
-        os.makedirs(folder)
-        with open(os.path.join(folder, "summary.csv"), "w") as f:
-            f.write("episode,label,source,outcome,length,mean_reward,part\n"
-                    "a,unlabeled,scripted/random,0,5,0,D_U^1\n"
-                    "b,unlabeled,scripted/random,0,5,0,D_U^2\n"
-                    "c,demonstration,scripted/expert,1,5,0,D_E\n")
-        write_episode(folder, "a", [0.1, 0.1, 0.1, 0.1])
-        write_episode(folder, "b", [0.7, 0.7, 0.7, 0.7])
-        write_episode(folder, "c", [0.9, 0.9, 0.9, 0.9])
+        run = self.annotated_run(
+            "episode,label,source,outcome,length,mean_reward,part\n"
+            "a,unlabeled,scripted/random,0,5,0,D_U^1\n"
+            "b,unlabeled,scripted/random,0,5,0,D_U^2\n"
+            "c,demonstration,scripted/expert,1,5,0,D_E\n",
+            {"a": [0.1] * 4, "b": [0.7] * 4, "c": [0.9] * 4})
         out = self.run_tool(run, "--window", "2")
         self.assertEqual(out.returncode, 0, out.stderr)
         rows = [line.split()[:4] for line in out.stdout.splitlines()]
